@@ -1,0 +1,33 @@
+# rimu_warnings: the warning set every rimu target uses (clean in our code).
+add_library(rimu_warnings INTERFACE)
+target_compile_options(rimu_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+  -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
+
+# rimu_add_library(NAME DIR DEPS...): a static library from every .cpp directly in DIR.
+# Folders own their file lists this way, so adding a source never touches a shared file.
+function(rimu_add_library name dir)
+  file(GLOB _src CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(NOT _src)  # header-only so far
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${name} INTERFACE ${ARGN})
+    return()
+  endif()
+  add_library(${name} STATIC ${_src})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARGN} PRIVATE rimu_warnings)
+endfunction()
+
+# rimu_add_gtest(NAME DIR DEPS...): one test program from every *_test.cpp in DIR.
+function(rimu_add_gtest name dir)
+  file(GLOB _src CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  if(NOT _src)
+    return()
+  endif()
+  add_executable(${name} ${_src})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock rimu_warnings)
+  target_compile_definitions(${name} PRIVATE
+    RIMU_SHARED_DIR="${RIMU_SHARED_DIR}" RIMU_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+    RIMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()

@@ -1,0 +1,45 @@
+#pragma once
+// The RM core as one object: ImuSamples and ReedEdges in (in time order), Outputs and
+// RmEvents out. ControlPointTracker → PhaseModel → BiasEstimator → Compensator.
+// Pure computation: no I/O, no clocks, deterministic. No heap allocation per sample.
+#include <memory>
+
+#include "core/imu_sample.hpp"
+#include "core/output.hpp"
+#include "core/reed_edge.hpp"
+#include "core/rm/rm_options.hpp"
+#include "core/rm/rm_status.hpp"
+
+namespace rimu {
+
+/// Receives what the engine produces. Calls happen inside push_sample / push_edge.
+class RmSink {
+ public:
+  virtual ~RmSink() = default;
+  virtual void on_output(const Output& out) = 0;
+  virtual void on_event(const RmEvent& ev) = 0;
+};
+
+class RmEngine {
+ public:
+  explicit RmEngine(const RmOptions& options);
+  ~RmEngine();
+  RmEngine(const RmEngine&) = delete;
+  RmEngine& operator=(const RmEngine&) = delete;
+
+  /// Samples and edges must arrive in device-time order (an edge after the sample that
+  /// precedes it). Out-of-order input is counted and dropped, never a crash.
+  void push_sample(const ImuSample& s, RmSink& sink);
+  void push_edge(const ReedEdge& e, RmSink& sink);
+  /// End of input: emit what can still be emitted.
+  void finish(RmSink& sink);
+
+  const RmStatus& status() const;
+  const RmOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rimu

@@ -1,0 +1,5 @@
+# daemon/: pipeline wiring, publisher, subscriptions, recorder, service plumbing, rimud.
+rimu_add_library(rimu_daemon ${CMAKE_CURRENT_SOURCE_DIR} rimu_core rimu_rm rimu_xbus rimu_config spdlog::spdlog Threads::Threads)
+add_executable(rimud main/rimud.cpp)
+target_link_libraries(rimud PRIVATE rimu_daemon rimu_warnings)
+install(TARGETS rimud RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,13 @@
+#pragma once
+// rimuctl subcommands: each `int run_X(args)` gets the words after the subcommand name
+// and returns the process exit code (0 ok, 1 failure, 64 bad command line, 66 no input).
+#include <string>
+#include <vector>
+
+namespace rimu::ctl {
+
+using Args = std::vector<std::string>;
+
+int run_decode(const Args& args);  // rimuctl decode IN            (decode_cmd.cpp)
+
+}  // namespace rimu::ctl

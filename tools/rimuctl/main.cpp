@@ -1,0 +1,39 @@
+// rimuctl — the rimu client: watch, status, decode, eval, plot (INTERFACES.md).
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "tools/rimuctl/commands.hpp"
+
+namespace {
+
+void usage(std::FILE* to) {
+  std::fprintf(to,
+               "usage: rimuctl <command> [options]\n"
+               "commands:\n"
+               "  decode IN        every Xbus message of a byte stream as one JSON line\n"
+               "  --version        print the version\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 64;
+  }
+  const std::string cmd = argv[1];
+  const rimu::ctl::Args args(argv + 2, argv + argc);
+  if (cmd == "--version") {
+    std::printf("rimuctl %s\n", RIMU_VERSION);
+    return 0;
+  }
+  if (cmd == "--help" || cmd == "-h") {
+    usage(stdout);
+    return 0;
+  }
+  if (cmd == "decode") return rimu::ctl::run_decode(args);
+  std::fprintf(stderr, "rimuctl: unknown command '%s'\n", cmd.c_str());
+  usage(stderr);
+  return 64;
+}
