@@ -18,9 +18,9 @@ function(rimu_add_library name dir)
   target_link_libraries(${name} PUBLIC ${ARGN} PRIVATE rimu_warnings)
 endfunction()
 
-# rimu_add_gtest(NAME DIR DEPS...): one test program from every *_test.cpp in DIR.
+# rimu_add_gtest(NAME DIR DEPS...): one test program from every .cpp in DIR (tests and their helpers).
 function(rimu_add_gtest name dir)
-  file(GLOB _src CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  file(GLOB _src CONFIGURE_DEPENDS ${dir}/*.cpp)
   if(NOT _src)
     return()
   endif()

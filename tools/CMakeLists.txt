@@ -8,5 +8,5 @@ endif()
 
 file(GLOB _ctl_src CONFIGURE_DEPENDS rimuctl/*.cpp)
 add_executable(rimuctl ${_ctl_src})
-target_link_libraries(rimuctl PRIVATE rimu_daemon rimu_xbus rimu_config rimu_warnings)
+target_link_libraries(rimuctl PRIVATE rimu_daemon rimu_eval rimu_xbus rimu_config nlohmann_json::nlohmann_json rimu_warnings)
 install(TARGETS rimuctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,5 +9,6 @@ namespace rimu::ctl {
 using Args = std::vector<std::string>;
 
 int run_decode(const Args& args);  // rimuctl decode IN            (decode_cmd.cpp)
+int run_eval(const Args& args);    // rimuctl eval --jsonl FILE …  (eval_cmd.cpp)
 
 }  // namespace rimu::ctl

@@ -12,6 +12,9 @@ void usage(std::FILE* to) {
                "usage: rimuctl <command> [options]\n"
                "commands:\n"
                "  decode IN        every Xbus message of a byte stream as one JSON line\n"
+               "  eval --jsonl FILE (--truth FILE | --static) [--at 300] [--from S]\n"
+               "       [--baseline FILE] [--plot OUT.png] [--json]\n"
+               "                   the Eq. (3) error table of a run\n"
                "  --version        print the version\n");
 }
 
@@ -33,6 +36,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (cmd == "decode") return rimu::ctl::run_decode(args);
+  if (cmd == "eval") return rimu::ctl::run_eval(args);
   std::fprintf(stderr, "rimuctl: unknown command '%s'\n", cmd.c_str());
   usage(stderr);
   return 64;

@@ -1,0 +1,149 @@
+#include "core/clock/device_clock_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace rimu::clock {
+
+std::string validate(const DeviceClockOptions& o) {
+  if (!(o.bucket_s > 0.0)) return "bucket_s: must be > 0";
+  if (!(o.offset_window_s >= o.bucket_s)) return "offset_window_s: must be >= bucket_s";
+  if (!(o.drift_window_s >= o.offset_window_s)) return "drift_window_s: must be >= offset_window_s";
+  if (!(o.drift_min_span_s > 0.0) || o.drift_min_span_s > o.drift_window_s) {
+    return "drift_min_span_s: must be > 0 and <= drift_window_s";
+  }
+  if (!(o.fixed_latency_s >= 0.0) || !std::isfinite(o.fixed_latency_s)) {
+    return "fixed_latency_s: must be a finite value >= 0";
+  }
+  if (!(o.reset_threshold_s > 0.0)) return "reset_threshold_s: must be > 0";
+  return {};
+}
+
+DeviceClockModel::DeviceClockModel(DeviceClockOptions options) : options_(options) {
+  const double window = std::max(options_.drift_window_s, options_.offset_window_s);
+  const auto capacity = static_cast<std::size_t>(std::ceil(window / options_.bucket_s)) + 2;
+  ring_.resize(capacity);
+  ordered_.reserve(capacity);
+  hull_.reserve(capacity);
+}
+
+void DeviceClockModel::reset() {
+  ring_head_ = 0;
+  ring_size_ = 0;
+  open_valid_ = false;
+  slope_valid_ = false;
+  slope_ = 0.0;
+  closed_offset_valid_ = false;
+  count_ = 0;
+}
+
+void DeviceClockModel::observe(double device_t, double host_t) {
+  if (!std::isfinite(device_t) || !std::isfinite(host_t)) {
+    return;
+  }
+  if (count_ > 0) {
+    const bool backwards = device_t < last_x_;
+    const bool impossible_early =
+        host_t < to_host(device_t) + options_.fixed_latency_s - options_.reset_threshold_s;
+    if (backwards || impossible_early) {
+      reset();
+      ++resets_;
+    }
+  }
+  if (count_ == 0) {
+    x_ref_ = device_t;
+    y_ref_ = host_t - device_t;
+  }
+  ++count_;
+  last_x_ = device_t;
+  const EnvelopePoint p{device_t - x_ref_, (host_t - device_t) - y_ref_};
+  if (open_valid_ && p.x >= open_start_ + options_.bucket_s) {
+    close_bucket();
+  }
+  if (!open_valid_) {
+    open_ = p;
+    open_start_ = p.x;
+    open_valid_ = true;
+  } else if (p.y < open_.y) {
+    open_ = p;
+  }
+}
+
+void DeviceClockModel::close_bucket() {
+  const std::size_t capacity = ring_.size();
+  if (ring_size_ == capacity) {
+    ring_head_ = (ring_head_ + 1) % capacity;
+    --ring_size_;
+  }
+  ring_[(ring_head_ + ring_size_) % capacity] = open_;
+  ++ring_size_;
+  open_valid_ = false;
+  // Drop buckets older than the longest window.
+  const double window = std::max(options_.drift_window_s, options_.offset_window_s);
+  while (ring_size_ > 1 && ring_[ring_head_].x < open_.x - window) {
+    ring_head_ = (ring_head_ + 1) % capacity;
+    --ring_size_;
+  }
+  refit();
+}
+
+void DeviceClockModel::refit() {
+  const std::size_t capacity = ring_.size();
+  ordered_.clear();
+  for (std::size_t i = 0; i < ring_size_; ++i) {
+    ordered_.push_back(ring_[(ring_head_ + i) % capacity]);
+  }
+  const double newest = ordered_.back().x;
+  if (options_.estimate_drift) {
+    // The drift window's buckets.
+    auto first = std::find_if(ordered_.begin(), ordered_.end(), [&](const EnvelopePoint& q) {
+      return q.x >= newest - options_.drift_window_s;
+    });
+    const std::span<const EnvelopePoint> span(first, ordered_.end());
+    if (span.size() >= 2 && span.back().x - span.front().x >= options_.drift_min_span_s) {
+      if (const auto line = fit_lower_envelope(span, hull_)) {
+        slope_ = line->slope;
+        slope_valid_ = true;
+      }
+    }
+  }
+  closed_offset_valid_ = false;
+  for (const EnvelopePoint& q : ordered_) {
+    if (q.x < newest - options_.offset_window_s) {
+      continue;
+    }
+    const double r = residual(q);
+    if (!closed_offset_valid_ || r < closed_offset_) {
+      closed_offset_ = r;
+      closed_offset_valid_ = true;
+    }
+  }
+}
+
+double DeviceClockModel::offset_at(double device_t) const {
+  double level = 0.0;
+  bool have = false;
+  if (closed_offset_valid_) {
+    level = closed_offset_;
+    have = true;
+  }
+  if (open_valid_) {
+    const double r = residual(open_);
+    if (!have || r < level) {
+      level = r;
+    }
+  }
+  return y_ref_ + level + slope() * (device_t - x_ref_) - options_.fixed_latency_s;
+}
+
+double DeviceClockModel::to_host(double device_t) const { return device_t + offset_at(device_t); }
+
+double DeviceClockModel::to_device(double host_t) const {
+  // host = x + c + b (x − x_ref)  with c = offset_at(x_ref)  →  x = (host − c + b x_ref) / (1 + b)
+  const double b = slope();
+  const double c = offset_at(x_ref_);
+  return (host_t - c + b * x_ref_) / (1.0 + b);
+}
+
+}  // namespace rimu::clock

@@ -1,0 +1,152 @@
+#pragma once
+// Options of the simulated rotating MTi-1 (rimu-sim): sensor errors, platform motion, reed
+// switch, vehicle and output. Values are in the units their names say (the config file's
+// units, docs/simulator.md); the models convert to SI once when they are built.
+// config/sim_config reads and writes these from/to JSON under the same key names.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rimu::sim {
+
+/// Gyroscope triad errors (defaults: MTi-1, paper Table 1; turn-on biases as the paper's
+/// static column implies, Δω ≈ ε(300 s)/300 s).
+struct GyroOptions {
+  double range_dps = 2000.0;                                    ///< clipping limit ±
+  std::array<double, 3> turn_on_bias_dps{0.055, -0.177, 0.019};  ///< constant bias
+  std::array<double, 3> bias_instability_dph{10.0, 10.0, 10.0};  ///< ADEV floor of the GM process
+  std::array<double, 3> bias_corr_time_s{30.0, 30.0, 30.0};      ///< GM correlation time τc
+  std::array<double, 3> noise_density_dps_rthz{0.007, 0.007, 0.007};  ///< white noise N
+  std::array<double, 3> scale_error_ppm{0.0, 0.0, 0.0};          ///< 1000 ppm = 0.1 %
+  /// Small-angle axis misalignment, off-diagonal terms xy, xz, yx, yz, zx, zy [mrad]:
+  /// measured_x picks up m_xy · true_y, …
+  std::array<double, 6> misalignment_mrad{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+};
+
+/// Accelerometer triad errors ("g" is standard gravity 9.80665 m/s²).
+struct AccOptions {
+  double range_g = 16.0;
+  std::array<double, 3> turn_on_bias_mg{-1.5, 2.0, -2.4};
+  std::array<double, 3> bias_instability_mg{0.03, 0.03, 0.03};
+  std::array<double, 3> bias_corr_time_s{80.0, 80.0, 80.0};
+  std::array<double, 3> noise_density_ug_rthz{120.0, 120.0, 120.0};
+  std::array<double, 3> scale_error_ppm{0.0, 0.0, 0.0};
+  std::array<double, 6> misalignment_mrad{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+};
+
+struct SensorOptions {
+  double rate_hz = 100.0;  ///< output rate (sample times are whole 10 kHz ticks)
+  GyroOptions gyro;
+  AccOptions acc;
+};
+
+/// A change of a commanded rate: from `at_s` the rate ramps to `rate_dps`.
+struct RateChange {
+  double at_s = 0.0;
+  double rate_dps = 0.0;
+};
+
+/// One rate-ripple harmonic: rate × (1 + amplitude · sin(harmonic · θ + phase)).
+struct RippleHarmonic {
+  int harmonic = 1;
+  double amplitude = 0.0;  ///< relative: 0.02 = 2 %
+  double phase_deg = 0.0;
+};
+
+struct PlatformOptions {
+  double locked_s = 30.0;  ///< standing at magnet 0 before the first spin-up
+  double ramp_s = 2.0;     ///< every rate change is a linear ramp this long
+  double rate_dps = 150.0; ///< rate after spin-up (signed: + turns counter-clockwise about z)
+  /// Later changes (stop, restart, reversal) at absolute times; empty: turn until the end.
+  std::vector<RateChange> changes;
+  std::vector<RippleHarmonic> ripple{RippleHarmonic{1, 0.02, 0.0}};
+  double mount_tilt_deg = 0.0;          ///< angle between the rotation axis and sensor z
+  double mount_tilt_azimuth_deg = 0.0;  ///< direction of that tilt in the x/y plane (from x)
+  std::array<double, 3> lever_arm_m{0.0, 0.0, 0.0};  ///< IMU position from the axis, frame S
+};
+
+struct ReedOptions {
+  int magnets = 4;                      ///< nominally at k·360°/M
+  std::vector<double> angle_error_deg;  ///< per magnet (empty: all 0)
+  double half_width_deg = 3.0;          ///< closed while |θ − magnet| < half width
+  double bounce_s = 0.0;                ///< contact bounce burst length after each edge (0: off)
+  double bounce_probability = 1.0;      ///< chance an edge bounces (when bounce_s > 0)
+  int bounce_max_pairs = 3;             ///< a burst has 1…max extra open/close pairs
+  double miss_probability = 0.0;        ///< chance a closure does not happen
+  double spurious_rate_hz = 0.0;        ///< Poisson rate of spurious closures
+  double spurious_duration_s = 0.005;   ///< length of one spurious closure
+  bool initial_edge = true;             ///< report the switch's level (an edge) at the start
+};
+
+struct VehicleOptions {
+  std::array<double, 3> attitude_deg{0.0, 0.0, 0.0};  ///< roll, pitch, yaw of B w.r.t. local level (ENU)
+  double latitude_deg = 50.45;
+  double gravity_mps2 = 9.80665;
+  bool earth_rate = true;
+  double yaw_ramp_s = 1.0;
+  std::vector<RateChange> yaw_changes;  ///< yaw rate about local up; empty: static
+};
+
+/// MTData2 items the simulated device sends (the vendor's XDI names).
+enum class OutputItem {
+  packet_counter,
+  sample_time_fine,
+  sample_time_coarse,
+  acceleration,
+  rate_of_turn,
+  delta_v,
+  delta_q,
+  status_word,
+};
+enum class OutputPrecision { float32, fp1220, fp1632, float64 };
+
+const char* to_string(OutputItem item);
+std::optional<OutputItem> output_item_from_string(std::string_view name);
+const char* to_string(OutputPrecision p);
+std::optional<OutputPrecision> output_precision_from_string(std::string_view name);
+/// Every item, in the order above (for messages listing the allowed names).
+const std::vector<OutputItem>& all_output_items();
+
+struct OutputOptions {
+  std::vector<OutputItem> items{OutputItem::packet_counter, OutputItem::sample_time_fine,
+                                OutputItem::acceleration, OutputItem::rate_of_turn,
+                                OutputItem::status_word};
+  OutputPrecision precision = OutputPrecision::float32;
+  std::uint16_t packet_counter_start = 0;
+  std::uint32_t sample_time_fine_start = 0;
+  bool bridge_edges = true;      ///< send ReedEdge bridge frames
+  int bridge_mid = 0xF1;
+  std::uint16_t edge_seq_start = 0;
+  double frame_delay_us = 0.0;   ///< bridge: edge times count from sample time + this
+};
+
+struct SimOptions {
+  double duration_s = 330.0;  ///< simulated time (30 s locked + 300 s turning by default)
+  std::uint64_t seed = 1;
+  SensorOptions sensor;
+  PlatformOptions platform;
+  ReedOptions reed;
+  VehicleOptions vehicle;
+  OutputOptions output;
+};
+
+/// A problem found by validate(): the JSON pointer of the key and what is wrong.
+struct OptionError {
+  std::string pointer;  ///< e.g. "/reed/half_width_deg"
+  std::string message;
+};
+
+/// Consistency checks the models rely on (single-value ranges are checked by the config
+/// reader as well). Empty when the options are usable.
+std::optional<OptionError> validate(const SimOptions& options);
+
+/// Realised magnet angles [rad]: k·2π/M + error_k.
+std::vector<double> magnet_angles_rad(const ReedOptions& reed);
+
+/// Number of samples the run produces: ⌊duration · rate⌋ (at least 1).
+std::uint64_t sample_count(const SimOptions& options);
+
+}  // namespace rimu::sim

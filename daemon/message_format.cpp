@@ -1,0 +1,91 @@
+#include "daemon/message_format.hpp"
+
+#include <fmt/compile.h>
+
+#include <cmath>
+#include <iterator>
+
+namespace rimu {
+namespace {
+
+void append_vec(fmt::memory_buffer& b, const char* key, const Eigen::Vector3d& v) {
+  fmt::format_to(std::back_inserter(b), FMT_COMPILE(",\"{}\":[{:.9g},{:.9g},{:.9g}]"), key, v.x(),
+                 v.y(), v.z());
+}
+
+nlohmann::json vec_json(const Eigen::Vector2d& v) { return nlohmann::json::array({v.x(), v.y()}); }
+
+}  // namespace
+
+std::string_view ImuFormatter::format(const Output& out, std::uint64_t seq,
+                                      std::optional<double> host_time) {
+  buf_.clear();
+  auto it = std::back_inserter(buf_);
+  fmt::format_to(it, FMT_COMPILE("{{\"type\":\"imu\",\"v\":1,\"seq\":{},\"t\":{:.6f},\"dt\":{:.6f}"),
+                 seq, out.t, out.dt);
+  append_vec(buf_, "acc", out.acc);
+  append_vec(buf_, "gyr", out.gyr);
+  append_vec(buf_, "dv", out.dv);
+  append_vec(buf_, "dth", out.dth);
+  fmt::format_to(it, FMT_COMPILE(",\"mode\":\"{}\",\"rm\":{},\"rev\":{}"), to_string(out.mode),
+                 out.rm ? "true" : "false", out.rev);
+  if (out.cp >= 0) fmt::format_to(it, FMT_COMPILE(",\"cp\":{}"), out.cp);
+  if (host_time) fmt::format_to(it, FMT_COMPILE(",\"host_time\":{:.6f}"), *host_time);
+  buf_.push_back('}');
+  return {buf_.data(), buf_.size()};
+}
+
+nlohmann::json status_message(double t, const RmStatus& st) {
+  nlohmann::json j = {{"type", "status"}, {"v", message_version}, {"t", t},
+                      {"state", to_string(st.state)}, {"rev", st.rev}};
+  if (st.period_s > 0.0) {
+    j["period_s"] = st.period_s;
+    j["rate_rad_s"] = st.rate_rad_s;
+  }
+  nlohmann::json bias = nlohmann::json::object();
+  if (st.bias_valid) {
+    bias["acc"] = vec_json(st.acc_bias);
+    bias["gyr"] = vec_json(st.gyr_bias);
+  }
+  if (st.axial_bias_valid) bias["axial_bias"] = st.axial_bias;
+  if (st.axial_scale_valid) bias["axial_scale"] = st.axial_scale;
+  j["bias"] = std::move(bias);
+  nlohmann::json magnets = nlohmann::json::array();
+  for (int k = 0; k < st.magnets && k < RmStatus::max_magnets; ++k) {
+    magnets.push_back(st.magnet_angles[static_cast<std::size_t>(k)]);
+  }
+  j["magnets"] = std::move(magnets);
+  const RmCounters& c = st.counters;
+  j["counters"] = {{"samples", c.samples},
+                   {"edges", c.edges},
+                   {"edges_ok", c.edges_ok},
+                   {"edges_missed", c.closures_missed},
+                   {"edges_spurious", c.closures_spurious},
+                   {"edges_debounced", c.edges_debounced},
+                   {"edges_lost", c.edges_lost},
+                   {"tracking_lost", c.tracking_lost},
+                   {"outputs", c.outputs}};
+  return j;
+}
+
+nlohmann::json event_message(const RmEvent& ev) {
+  nlohmann::json j = {{"type", "event"}, {"v", message_version}, {"event", ev.event}};
+  if (std::isfinite(ev.t)) j["t"] = ev.t;
+  if (!ev.detail.empty()) j["detail"] = ev.detail;
+  return j;
+}
+
+nlohmann::json error_message(std::string_view code, std::string_view msg) {
+  return {{"type", "error"}, {"v", message_version}, {"code", code}, {"msg", msg}};
+}
+
+nlohmann::json ack_message(std::string_view cmd) {
+  return {{"type", "ack"}, {"v", message_version}, {"cmd", cmd}};
+}
+
+nlohmann::json version_message() {
+  return {{"type", "version"}, {"v", message_version}, {"version", RIMU_VERSION},
+          {"proto", protocol_version}};
+}
+
+}  // namespace rimu

@@ -1,0 +1,48 @@
+#pragma once
+// The published messages (INTERFACES.md "Messages"): `imu` is formatted on the hot path
+// into a reused buffer with fmt; the rarer ones (`status`, `event`, replies) through
+// nlohmann::json. Fields never carry null: what is unknown is left out.
+#include <fmt/format.h>
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "core/output.hpp"
+#include "core/rm/rm_status.hpp"
+
+namespace rimu {
+
+inline constexpr int message_version = 1;
+inline constexpr int protocol_version = 1;
+
+/// Formats `imu` messages; reuses its buffer, so steady-state formatting allocates nothing.
+class ImuFormatter {
+ public:
+  /// The message for one output; valid until the next call.
+  std::string_view format(const Output& out, std::uint64_t seq,
+                          std::optional<double> host_time = std::nullopt);
+
+ private:
+  fmt::memory_buffer buf_;
+};
+
+/// `status`: the RM core's state and estimates; `extra` (counters, link, …) is merged in
+/// by the layer that owns those facts.
+nlohmann::json status_message(double t, const RmStatus& st);
+
+/// `event` on a state change.
+nlohmann::json event_message(const RmEvent& ev);
+
+/// `error` reply: code is a short token (bad_request, unknown_cmd, too_large, …).
+nlohmann::json error_message(std::string_view code, std::string_view msg);
+
+/// `ack` reply to a request.
+nlohmann::json ack_message(std::string_view cmd);
+
+/// `version` reply.
+nlohmann::json version_message();
+
+}  // namespace rimu

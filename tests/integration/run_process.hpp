@@ -1,0 +1,37 @@
+#pragma once
+// Runs the real binaries from integration tests: fork/exec with captured stdout/stderr.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace rimu::test {
+
+struct ProcessResult {
+  int exit_code = -1;  ///< exit status, or 128 + signal when killed
+  std::string out;     ///< everything written to stdout
+  std::string err;     ///< everything written to stderr
+};
+
+/// Runs `program` (a path) with `args`, waits for it, returns its exit code and output.
+/// `stdin_data`, when given, is written to its standard input.
+ProcessResult run_process(const std::string& program, const std::vector<std::string>& args,
+                          const std::string* stdin_data = nullptr);
+
+/// Path of a built rimu program (RIMU_BIN_DIR/name).
+std::string bin(const std::string& name);
+
+/// A fresh temporary directory removed when the object goes out of scope.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace rimu::test

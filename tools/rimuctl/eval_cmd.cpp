@@ -1,0 +1,358 @@
+// rimuctl eval — the Eq. (3) table of a run (INTERFACES.md "rimuctl eval").
+//
+// The run is the `imu` messages of `rimud --replay` (JSON lines). Its error over the window
+// [a, b] is the sum of its increments minus the truth's integral over the same interval:
+//   Δω = (Σ dth − ∫ω_true dt) / (b − a),   Δa = (Σ dv − ∫f_true dt) / (b − a),
+// then Eq. (3) at T. With --truth the truth is rimu-sim's body-frame f and ω (and the
+// realised white noise, so the table can say how much of ε is the noise draw); with
+// --static the vehicle is taken as still: ω = 0 (the paper's assumption that a MEMS gyro
+// does not see the Earth rate) and f = the mean output over the first 10 s (the paper's
+// initial alignment).
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/eval/error_growth.hpp"
+#include "tools/rimuctl/commands.hpp"
+#include "tools/rimuctl/eval_plot.hpp"
+#include "tools/rimuctl/jsonl.hpp"
+
+namespace rimu::ctl {
+namespace {
+
+constexpr double deg = M_PI / 180.0;
+constexpr double mti1_gyro_noise = 0.007 * deg;         // rad/s/√Hz (paper Table 1)
+constexpr double mti1_acc_noise = 120e-6 * 9.80665;     // m/s²/√Hz
+constexpr double alignment_s = 10.0;
+
+struct ImuRecord {
+  double t = 0, dt = 0;
+  Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dth = Eigen::Vector3d::Zero();
+  bool rm = false;
+};
+
+struct EvalOptions {
+  std::string jsonl, truth, baseline, plot;
+  bool is_static = false, json = false;
+  double at = 300.0;
+  std::optional<double> from;
+  std::optional<double> gyro_noise, acc_noise;
+};
+
+Eigen::Vector3d vec3(const nlohmann::json& j) {
+  if (!j.is_array() || j.size() != 3) return Eigen::Vector3d::Constant(NAN);
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+bool load_run(const std::string& path, std::vector<ImuRecord>& out, std::string& err) {
+  return for_each_json_line(path, [&](const nlohmann::json& j) {
+    if (j.value("type", "") != "imu") return;
+    ImuRecord r;
+    r.t = j.value("t", NAN);
+    r.dt = j.value("dt", NAN);
+    r.dv = vec3(j.value("dv", nlohmann::json()));
+    r.dth = vec3(j.value("dth", nlohmann::json()));
+    r.rm = j.value("rm", false);
+    if (std::isfinite(r.t) && std::isfinite(r.dt) && r.dv.allFinite() && r.dth.allFinite()) out.push_back(r);
+  }, err);
+}
+
+/// The truth a run is compared with.
+struct Truth {
+  eval::CumulativeIntegral w, f, nw, nf;
+  bool has_noise = false;
+  std::optional<double> gyro_noise, acc_noise;  // from the header, when it says
+};
+
+std::optional<double> find_number(const nlohmann::json& j, std::initializer_list<const char*> path) {
+  const nlohmann::json* p = &j;
+  for (const char* k : path) {
+    if (!p->is_object() || !p->contains(k)) return std::nullopt;
+    p = &(*p)[k];
+  }
+  if (!p->is_number()) return std::nullopt;
+  return p->get<double>();
+}
+
+bool load_truth(const std::string& path, Truth& truth, std::string& err) {
+  return for_each_json_line(path, [&](const nlohmann::json& j) {
+    const std::string type = j.value("type", "");
+    if (type == "sample") {
+      const double t = j.value("t", NAN);
+      truth.w.add(t, vec3(j.value("w", nlohmann::json())));
+      truth.f.add(t, vec3(j.value("f", nlohmann::json())));
+      if (j.contains("nw") && j.contains("nf")) {
+        truth.has_noise = true;
+        truth.nw.add_integrated(t, vec3(j["nw"]));
+        truth.nf.add_integrated(t, vec3(j["nf"]));
+      }
+    } else if (type == "header") {
+      // Noise densities as the simulator's header states them (SI units).
+      if (auto v = find_number(j, {"noise", "gyro_noise_density"})) truth.gyro_noise = v;
+      if (auto v = find_number(j, {"noise", "acc_noise_density"})) truth.acc_noise = v;
+    }
+  }, err);
+}
+
+/// The errors of one run over its window.
+struct RunResult {
+  double a = 0, b = 0;  // covered interval
+  std::size_t outputs = 0;
+  Eigen::Vector3d dw = Eigen::Vector3d::Zero(), da = Eigen::Vector3d::Zero();
+  eval::ErrorGrowth at_T;
+  std::optional<eval::ErrorGrowth> noise;  // the realised white noise's share
+  std::vector<CurvePoint> curve;           // ε, ΔV, ΔS against time since a
+};
+
+struct TruthSource {
+  const Truth* truth = nullptr;      // nullptr: static
+  Eigen::Vector3d static_f = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w(double a, double b) const {
+    return truth ? truth->w.integral(a, b) : Eigen::Vector3d::Zero();
+  }
+  Eigen::Vector3d f(double a, double b) const {
+    return truth ? truth->f.integral(a, b) : Eigen::Vector3d(static_f * (b - a));
+  }
+};
+
+Eigen::Vector3d alignment_f(const std::vector<ImuRecord>& run) {
+  Eigen::Vector3d sum_dv = Eigen::Vector3d::Zero();
+  double sum_dt = 0;
+  const double start = run.front().t - run.front().dt;
+  for (const ImuRecord& r : run) {
+    if (r.t > start + alignment_s) break;
+    sum_dv += r.dv;
+    sum_dt += r.dt;
+  }
+  return sum_dt > 0 ? Eigen::Vector3d(sum_dv / sum_dt) : Eigen::Vector3d::Zero();
+}
+
+/// The window start: --from seconds after the stream's start, or by default 20 s after
+/// the first rotation-compensated output (the stream start when the run never rotates).
+double window_start(const std::vector<ImuRecord>& run, const std::optional<double>& from) {
+  const double stream_start = run.front().t - run.front().dt;
+  if (from) return stream_start + *from;
+  for (const ImuRecord& r : run)
+    if (r.rm) return r.t - r.dt + 20.0;
+  return stream_start;
+}
+
+RunResult evaluate(const std::vector<ImuRecord>& run, const TruthSource& src, double start,
+                   double T, const Truth* noise_truth) {
+  RunResult res;
+  Eigen::Vector3d sum_dv = Eigen::Vector3d::Zero(), sum_dth = Eigen::Vector3d::Zero();
+  bool started = false;
+  for (const ImuRecord& r : run) {
+    const double r0 = r.t - r.dt;
+    if (r0 < start - 1e-9) continue;
+    if (!started) {
+      res.a = r0;
+      started = true;
+    }
+    sum_dv += r.dv;
+    sum_dth += r.dth;
+    res.b = r.t;
+    ++res.outputs;
+    const double tau = res.b - res.a;
+    if (tau > 0) {
+      const Eigen::Vector3d dw = (sum_dth - src.w(res.a, res.b)) / tau;
+      const Eigen::Vector3d da = (sum_dv - src.f(res.a, res.b)) / tau;
+      const eval::ErrorGrowth g = eval::error_growth(dw, da, tau);
+      res.curve.push_back({tau, g.eps, g.dv, g.ds});
+    }
+    if (tau >= T - 1e-9) break;
+  }
+  const double tau = res.b - res.a;
+  if (res.outputs == 0 || tau <= 0) return res;
+  res.dw = (sum_dth - src.w(res.a, res.b)) / tau;
+  res.da = (sum_dv - src.f(res.a, res.b)) / tau;
+  res.at_T = eval::error_growth(res.dw, res.da, T);
+  if (noise_truth && noise_truth->has_noise) {
+    res.noise = eval::error_growth(noise_truth->nw.integral(res.a, res.b) / tau,
+                                   noise_truth->nf.integral(res.a, res.b) / tau, T);
+  }
+  return res;
+}
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: rimuctl eval --jsonl FILE (--truth FILE | --static) [--at 300] [--from S]\n"
+               "                    [--baseline FILE] [--plot OUT.png] [--json]\n"
+               "                    [--gyro-noise RAD_S_RTHZ] [--acc-noise M_S2_RTHZ]\n");
+  return 64;
+}
+
+bool parse_number(const std::string& s, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return end && *end == '\0' && !s.empty() && std::isfinite(out);
+}
+
+nlohmann::json growth_json(const eval::ErrorGrowth& g, int axis) {
+  return {{"eps_deg", g.eps[axis] / deg}, {"dv_m_s", g.dv[axis]}, {"ds_km", g.ds[axis] / 1000.0}};
+}
+
+}  // namespace
+
+int run_eval(const Args& args) {
+  EvalOptions o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= args.size()) return false;
+      out = args[++i];
+      return true;
+    };
+    auto number = [&](double& out) {
+      std::string s;
+      return value(s) && parse_number(s, out);
+    };
+    double x = 0;
+    if (a == "--jsonl") {
+      if (!value(o.jsonl)) return usage();
+    } else if (a == "--truth") {
+      if (!value(o.truth)) return usage();
+    } else if (a == "--baseline") {
+      if (!value(o.baseline)) return usage();
+    } else if (a == "--plot") {
+      if (!value(o.plot)) return usage();
+    } else if (a == "--static") {
+      o.is_static = true;
+    } else if (a == "--json") {
+      o.json = true;
+    } else if (a == "--at") {
+      if (!number(o.at) || o.at <= 0) return usage();
+    } else if (a == "--from") {
+      if (!number(x) || x < 0) return usage();
+      o.from = x;
+    } else if (a == "--gyro-noise") {
+      if (!number(x) || x < 0) return usage();
+      o.gyro_noise = x;
+    } else if (a == "--acc-noise") {
+      if (!number(x) || x < 0) return usage();
+      o.acc_noise = x;
+    } else {
+      std::fprintf(stderr, "rimuctl eval: unknown option '%s'\n", a.c_str());
+      return usage();
+    }
+  }
+  if (o.jsonl.empty() || (o.truth.empty() == !o.is_static)) return usage();
+
+  std::string err;
+  std::vector<ImuRecord> run, base;
+  if (!load_run(o.jsonl, run, err)) {
+    std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
+    return 66;
+  }
+  if (run.empty()) {
+    std::fprintf(stderr, "rimuctl eval: %s has no imu messages\n", o.jsonl.c_str());
+    return 1;
+  }
+  if (!o.baseline.empty()) {
+    if (!load_run(o.baseline, base, err)) {
+      std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
+      return 66;
+    }
+    if (base.empty()) {
+      std::fprintf(stderr, "rimuctl eval: baseline %s has no imu messages\n", o.baseline.c_str());
+      return 1;
+    }
+  }
+  Truth truth;
+  if (!o.truth.empty()) {
+    if (!load_truth(o.truth, truth, err)) {
+      std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
+      return 66;
+    }
+    if (truth.w.empty()) {
+      std::fprintf(stderr, "rimuctl eval: %s has no sample records\n", o.truth.c_str());
+      return 1;
+    }
+  }
+  const double ng = o.gyro_noise.value_or(truth.gyro_noise.value_or(mti1_gyro_noise));
+  const double na = o.acc_noise.value_or(truth.acc_noise.value_or(mti1_acc_noise));
+  const eval::NoiseFloor floor = eval::noise_floor(ng, na, o.at);
+
+  TruthSource src;
+  if (!o.is_static) src.truth = &truth;
+  src.static_f = alignment_f(run);
+  const double start = window_start(run, o.from);
+  const RunResult res = evaluate(run, src, start, o.at, o.is_static ? nullptr : &truth);
+  if (res.outputs == 0) {
+    std::fprintf(stderr, "rimuctl eval: no output starts at or after t=%.3f\n", start);
+    return 1;
+  }
+  std::optional<RunResult> bres;
+  if (!base.empty()) {
+    TruthSource bsrc = src;
+    bsrc.static_f = alignment_f(base);
+    bres = evaluate(base, bsrc, window_start(base, o.from), o.at, o.is_static ? nullptr : &truth);
+  }
+  const double covered = res.b - res.a;
+  if (covered < o.at * 0.99) {
+    std::fprintf(stderr, "rimuctl eval: warning: the run covers only %.1f s of the %.1f s window; "
+                         "the table extrapolates its mean errors to T\n", covered, o.at);
+  }
+
+  const char* names[3] = {"x", "y", "z"};
+  if (o.json) {
+    nlohmann::json j = {{"T", o.at}, {"from", res.a}, {"to", res.b}, {"outputs", res.outputs},
+                        {"floor", {{"eps_deg", floor.eps / deg}, {"dv_m_s", floor.dv}, {"ds_km", floor.ds / 1000.0}}}};
+    for (int k = 0; k < 3; ++k) {
+      nlohmann::json ax = growth_json(res.at_T, k);
+      ax["eps_over_floor"] = std::abs(res.at_T.eps[k]) / floor.eps;
+      ax["dv_over_floor"] = std::abs(res.at_T.dv[k]) / floor.dv;
+      ax["acc_err_mg"] = res.da[k] / 9.80665 * 1000.0;
+      if (res.noise) {
+        ax["eps_noise_deg"] = res.noise->eps[k] / deg;
+        ax["eps_excess_deg"] = (res.at_T.eps[k] - res.noise->eps[k]) / deg;
+        ax["dv_noise_m_s"] = res.noise->dv[k];
+      }
+      if (bres && bres->outputs > 0) {
+        ax["baseline"] = growth_json(bres->at_T, k);
+        ax["eps_ratio"] = std::abs(res.at_T.eps[k]) / std::max(1e-300, std::abs(bres->at_T.eps[k]));
+        ax["dv_ratio"] = std::abs(res.at_T.dv[k]) / std::max(1e-300, std::abs(bres->at_T.dv[k]));
+        ax["ds_ratio"] = std::abs(res.at_T.ds[k]) / std::max(1e-300, std::abs(bres->at_T.ds[k]));
+      }
+      j["axes"][names[k]] = std::move(ax);
+    }
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("window %.1f s from t=%.4f (%zu outputs), Eq. (3) at T=%.0f s\n", covered, res.a,
+                res.outputs, o.at);
+    std::printf("axis  eps[deg]     dV[m/s]      dS[km]   acc err[mg]  eps/floor");
+    if (res.noise) std::printf("  noise eps[deg]  excess[deg]");
+    if (bres) std::printf("  eps ratio  dV ratio");
+    std::printf("\n");
+    for (int k = 0; k < 3; ++k) {
+      std::printf("%-4s %9.4f %11.3f %11.4f %11.4f %10.2f", names[k], res.at_T.eps[k] / deg,
+                  res.at_T.dv[k], res.at_T.ds[k] / 1000.0, res.da[k] / 9.80665 * 1000.0,
+                  std::abs(res.at_T.eps[k]) / floor.eps);
+      if (res.noise)
+        std::printf("  %14.4f  %11.4f", res.noise->eps[k] / deg, (res.at_T.eps[k] - res.noise->eps[k]) / deg);
+      if (bres)
+        std::printf("  %9.4f  %8.4f", std::abs(res.at_T.eps[k]) / std::abs(bres->at_T.eps[k]),
+                    std::abs(res.at_T.dv[k]) / std::abs(bres->at_T.dv[k]));
+      std::printf("\n");
+    }
+    std::printf("white-noise floor: eps %.4f deg, dV %.3f m/s, dS %.4f km\n", floor.eps / deg,
+                floor.dv, floor.ds / 1000.0);
+  }
+
+  if (!o.plot.empty()) {
+    PlotSeries run_series{o.jsonl, res.curve};
+    std::optional<PlotSeries> base_series;
+    if (bres) base_series = PlotSeries{o.baseline, bres->curve};
+    if (!write_eval_plot(o.plot, run_series, base_series, floor, err)) {
+      std::fprintf(stderr, "rimuctl eval: plot failed: %s\n", err.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace rimu::ctl
