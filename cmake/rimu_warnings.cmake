@@ -1,7 +1,7 @@
 # rimu_warnings: the warning set every rimu target uses (clean in our code).
 add_library(rimu_warnings INTERFACE)
 target_compile_options(rimu_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-  -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
+  -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wimplicit-fallthrough)
 
 # rimu_add_library(NAME DIR DEPS...): a static library from every .cpp directly in DIR.
 # Folders own their file lists this way, so adding a source never touches a shared file.

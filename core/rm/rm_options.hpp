@@ -1,6 +1,7 @@
 #pragma once
 // Options of the RM core: the `rm` and `reed` config sections (INTERFACES.md) plus `site`.
 // Validation of each value lives here, next to the field (ARCHITECTURE.md).
+#include <cstddef>
 #include <optional>
 #include <string>
 
@@ -11,6 +12,18 @@ namespace rimu {
 enum class BiasMethod { harmonic, mean };   ///< `rm.bias`
 enum class IndexAcquisition { start, wide };  ///< `reed.index`
 
+/// How the coupling of the platform rate into the in-plane sensors is removed per sample
+/// (docs/method-implementation.md, "Rate coupling"). `rm.coupling`.
+enum class CouplingMethod {
+  joint,  ///< gyros: tilt coefficient from the joint x/y (counter-rotating) fit, averaged over revolutions; accelerometers: none
+  axis,   ///< the per-axis fit's own coefficient (METHOD.md item 5 literally), gyros and accelerometers
+  none    ///< fit it, but subtract only the bias
+};
+
+const char* to_string(BiasMethod m);
+const char* to_string(IndexAcquisition m);
+const char* to_string(CouplingMethod m);
+
 struct RmOptions {
   // --- rm ---
   RmMode mode = RmMode::increment;
@@ -20,13 +33,27 @@ struct RmOptions {
   bool magnet_calibration = true;  ///< METHOD.md item 4
   double passthrough_period_s = 0.5;  ///< max interval of rm:false outputs when not rotating
   double axial_bias_window_s = 10.0;  ///< max locked time averaged for the axial bias
+  double axial_bias_min_s = 1.0;      ///< less locked time than this: no axial calibration
   int axial_scale_revs = 3;           ///< revolutions used for the axial scale error
+  CouplingMethod coupling = CouplingMethod::joint;
+  int coupling_revs = 16;             ///< memory (revolutions) of the joint coupling average
+  double vertical_tolerance_deg = 5.0;  ///< axis counts as vertical within this of gravity
 
   // --- reed ---
   int magnets = 4;  ///< magnets per revolution, equally spaced nominally
   IndexAcquisition index = IndexAcquisition::start;
   double debounce_s = 0.003;   ///< edges closer than this to the previous edge are bounce
   double stall_factor = 2.0;   ///< stalled after this many expected intervals without a closure
+  double index_tolerance = 0.25;   ///< accepted step error, fraction of the magnet spacing
+  double wide_ratio = 1.6;         ///< `wide`: index closure ≥ this × median closure width
+  double min_width_ratio = 0.3;    ///< closures narrower than this × median are spurious
+  double motion_threshold_rad_s = 0.1;  ///< |axial rate| above this: the platform turns
+  double stop_s = 1.0;             ///< not turning this long: locked again
+
+  // --- input / buffers ---
+  double gap_factor = 3.0;           ///< sample interval > this × nominal: a gap
+  double max_sample_rate_hz = 1000.0;  ///< sizes the sample buffer
+  double max_rev_period_s = 10.0;      ///< slowest revolution handled (≥ 0.1 rev/s)
 
   // --- site ---
   std::optional<double> latitude_deg;  ///< lets axial calibration keep the Earth's rate
@@ -34,6 +61,9 @@ struct RmOptions {
   /// Empty when valid; otherwise "<field>: <what is wrong>" for the first bad field,
   /// the field named by its config key (e.g. "points").
   std::optional<std::string> validate() const;
+
+  /// Samples the engine's ring buffer holds: one slowest revolution at the highest rate.
+  std::size_t buffer_capacity() const;
 };
 
 }  // namespace rimu

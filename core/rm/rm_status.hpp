@@ -8,6 +8,9 @@
 
 namespace rimu {
 
+/// METHOD.md item 8. locked: not turning; spinup: turning, RM not yet active (index being
+/// acquired or the first revolution being collected); rotating: RM active; stalled: no
+/// control point where one was due; lost: magnet tracking lost.
 enum class RmState { locked, spinup, rotating, stalled, lost };
 const char* to_string(RmState state);
 
@@ -21,6 +24,13 @@ struct RmCounters {
   std::uint64_t edges_lost = 0;     ///< reported lost by the source (seq gaps)
   std::uint64_t tracking_lost = 0;  ///< times tracking was lost
   std::uint64_t outputs = 0;
+  std::uint64_t closures_rejected = 0;  ///< not a control point: began/ended standing still, broken edges
+  std::uint64_t samples_nonfinite = 0;  ///< dropped
+  std::uint64_t samples_out_of_order = 0;  ///< dropped
+  std::uint64_t edges_out_of_order = 0;    ///< dropped (also non-finite edge times)
+  std::uint64_t samples_clipped = 0;  ///< StatusWord clip bits; their segment is not used for the bias
+  std::uint64_t gaps = 0;             ///< sample interval > gap_factor × nominal
+  std::uint64_t buffer_overflows = 0; ///< a segment longer than the sample buffer
 };
 
 struct RmStatus {
@@ -30,21 +40,32 @@ struct RmStatus {
   double rate_rad_s = 0.0;      ///< platform rate, signed (0: unknown)
   Eigen::Vector2d acc_bias = Eigen::Vector2d::Zero();  ///< x/y, sensor frame [m/s^2]
   Eigen::Vector2d gyr_bias = Eigen::Vector2d::Zero();  ///< x/y, sensor frame [rad/s]
+  /// Per-sample coupling coefficients applied: x/y correction −c·(ω_z − ω̄) for the gyros
+  /// [rad/s per rad/s], −c·(ω_z² − mean) for the accelerometers [m].
+  Eigen::Vector2d gyr_coupling = Eigen::Vector2d::Zero();
+  Eigen::Vector2d acc_coupling = Eigen::Vector2d::Zero();
   bool bias_valid = false;
   bool axial_bias_valid = false;
   double axial_bias = 0.0;      ///< [rad/s]
   bool axial_scale_valid = false;
   double axial_scale = 0.0;     ///< relative scale error (0.001 = 0.1 %)
+  bool axis_vertical = false;   ///< from the locked accelerometer (axial calibration)
+  bool earth_rate_kept = false; ///< the axial bias excludes the Earth's rate (latitude known, axis vertical)
   static constexpr int max_magnets = 16;
   int magnets = 4;
   std::array<double, max_magnets> magnet_angles{};  ///< [rad], magnet 0 = 0
+  int magnet_revs = 0;          ///< revolutions averaged into the magnet angles
+  bool index_acquired = false;
+  int magnet = -1;              ///< magnet of the last control point (-1: none)
+  int direction = 0;            ///< +1 / -1 turning direction of the platform, 0 unknown
+  double last_cp_t = 0.0;       ///< time of the last control point
   RmCounters counters;
 };
 
 /// A state change, reported once when it happens.
 struct RmEvent {
   double t = 0.0;
-  std::string event;   ///< rotation_started | rotation_stalled | tracking_lost | tracking_regained | axial_calibrated | …
+  std::string event;   ///< rotation_started | rm_active | rotation_stalled | rotation_stopped | tracking_lost | tracking_regained | index_acquired | direction_changed | axial_bias_estimated | axial_calibrated | magnets_calibrated
   std::string detail;  ///< a sentence for a person
 };
 

@@ -1,5 +1,6 @@
 #include "core/sim/platform_geometry.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "core/sim/rotations.hpp"

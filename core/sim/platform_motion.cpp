@@ -58,12 +58,23 @@ PlatformState PlatformMotion::make_state(double t, double theta) const {
 
 PlatformState PlatformMotion::rk4(const PlatformState& s, double t1) const {
   const double h = t1 - s.t;
-  auto f = [&](double t, double theta) { return schedule_.rate(t) * ripple_factor(theta); };
-  const double k1 = s.rate;
+  // One linear piece of r(t) for the whole substep (substeps end on the pieces' borders), so
+  // the end state carries the rate just before a step change: the substep's Hermite curve
+  // stays exact up to it.
+  const std::size_t piece = schedule_.piece_index(s.t + 0.5 * h);
+  auto f = [&](double t, double theta) { return schedule_.rate_on(piece, t) * ripple_factor(theta); };
+  const double k1 = f(s.t, s.theta);
   const double k2 = f(s.t + 0.5 * h, s.theta + 0.5 * h * k1);
   const double k3 = f(s.t + 0.5 * h, s.theta + 0.5 * h * k2);
   const double k4 = f(t1, s.theta + h * k3);
-  return make_state(t1, s.theta + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4));
+  PlatformState e;
+  e.t = t1;
+  e.theta = s.theta + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  const double r = schedule_.rate_on(piece, t1);
+  const double fr = ripple_factor(e.theta);
+  e.rate = r * fr;
+  e.accel = schedule_.accel_on(piece) * fr + r * ripple_slope(e.theta) * e.rate;
+  return e;
 }
 
 }  // namespace rimu::sim

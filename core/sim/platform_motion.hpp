@@ -32,6 +32,8 @@ class PlatformMotion {
 
   explicit PlatformMotion(const PlatformOptions& options, double max_step = default_max_step);
 
+  /// The state at the end of the last substep. At a step change of the commanded rate
+  /// (ramp 0) its rate is the one before the step; make_state(t, θ) gives the one after.
   const PlatformState& state() const { return state_; }
   const RateSchedule& schedule() const { return schedule_; }
 

@@ -26,11 +26,18 @@ RateSchedule::RateSchedule(const std::vector<Change>& changes, double ramp, doub
   }
 }
 
-const RateSchedule::Piece& RateSchedule::piece_at(double t) const {
+std::size_t RateSchedule::piece_index(double t) const {
   // The last piece whose start is ≤ t (the first piece also covers t < 0).
   auto it = std::upper_bound(pieces_.begin() + 1, pieces_.end(), t,
                              [](double v, const Piece& p) { return v < p.t0; });
-  return *(it - 1);
+  return static_cast<std::size_t>(it - pieces_.begin()) - 1;
+}
+
+const RateSchedule::Piece& RateSchedule::piece_at(double t) const { return pieces_[piece_index(t)]; }
+
+double RateSchedule::rate_on(std::size_t piece, double t) const {
+  const Piece& p = pieces_[piece];
+  return p.r0 + p.slope * (t - p.t0);
 }
 
 double RateSchedule::rate(double t) const {

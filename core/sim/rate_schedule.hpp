@@ -1,6 +1,7 @@
 #pragma once
 // A commanded rate over time: piecewise constant levels joined by linear ramps. Used for the
 // platform's turn rate (locked, spin-up, stop, restart, reversal) and the vehicle's yaw rate.
+#include <cstddef>
 #include <vector>
 
 namespace rimu::sim {
@@ -29,6 +30,12 @@ class RateSchedule {
   const std::vector<double>& breakpoints() const { return breakpoints_; }
   /// True when the rate is zero over all of [t0, t1].
   bool still(double t0, double t1) const;
+
+  /// The linear piece that holds time t (for integrators: evaluating one piece across a
+  /// substep that ends on a step change uses the rate before the step, not after it).
+  std::size_t piece_index(double t) const;
+  double rate_on(std::size_t piece, double t) const;
+  double accel_on(std::size_t piece) const { return pieces_[piece].slope; }
 
  private:
   struct Piece {

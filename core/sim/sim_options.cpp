@@ -18,6 +18,7 @@ constexpr ItemName item_names[] = {
     {OutputItem::sample_time_coarse, "SampleTimeCoarse"}, {OutputItem::acceleration, "Acceleration"},
     {OutputItem::rate_of_turn, "RateOfTurn"},        {OutputItem::delta_v, "DeltaV"},
     {OutputItem::delta_q, "DeltaQ"},                 {OutputItem::status_word, "StatusWord"},
+    {OutputItem::acceleration_hr, "AccelerationHR"}, {OutputItem::rate_of_turn_hr, "RateOfTurnHR"},
 };
 
 struct PrecisionName {
@@ -223,8 +224,9 @@ std::optional<OptionError> validate(const SimOptions& o) {
     }
   }
   if (out.bridge_mid < 0 || out.bridge_mid > 255) return OptionError{"/output/bridge_mid", "must be 0 to 255"};
-  if (!(out.frame_delay_us >= 0.0 && out.frame_delay_us <= 1e6)) {
-    return OptionError{"/output/frame_delay_us", "must be in [0, 1000000]"};
+  if (!(out.frame_delay_us >= 0.0 && out.frame_delay_us < 1e6 / o.sensor.rate_hz)) {
+    return OptionError{"/output/frame_delay_us", "must be at least 0 and less than one sample interval (" +
+                                                     num(1e6 / o.sensor.rate_hz) + " us)"};
   }
   return std::nullopt;
 }

@@ -78,7 +78,7 @@ struct ReedOptions {
   double miss_probability = 0.0;        ///< chance a closure does not happen
   double spurious_rate_hz = 0.0;        ///< Poisson rate of spurious closures
   double spurious_duration_s = 0.005;   ///< length of one spurious closure
-  bool initial_edge = true;             ///< report the switch's level (an edge) at the start
+  bool initial_edge = true;             ///< closed at the start: report it as a closing edge
 };
 
 struct VehicleOptions {
@@ -100,6 +100,8 @@ enum class OutputItem {
   delta_v,
   delta_q,
   status_word,
+  acceleration_hr,
+  rate_of_turn_hr,
 };
 enum class OutputPrecision { float32, fp1220, fp1632, float64 };
 

@@ -1,5 +1,6 @@
 #include "core/sim/vehicle_model.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "core/sim/rotations.hpp"
@@ -21,8 +22,7 @@ VehicleModel::VehicleModel(const VehicleOptions& options)
       gravity_(options.gravity_mps2),
       yaw_(make_yaw(options)) {
   const double lat = options.latitude_deg * deg_to_rad;
-  earth_rate_level_ = options.earth_rate ? Eigen::Vector3d(0.0, std::cos(lat), std::sin(lat)) * earth_rate
-                                         : Eigen::Vector3d::Zero();
+  earth_rate_level_ = Eigen::Vector3d(0.0, std::cos(lat), std::sin(lat)) * (options.earth_rate ? earth_rate : 0.0);
 }
 
 VehicleState VehicleModel::at(double t) const {

@@ -1,16 +1,130 @@
 // rimud — the rimu daemon (INTERFACES.md "rimud").
+//   rimud --config FILE                          run as a service (foreground)
+//   rimud --config FILE --replay IN [--jsonl OUT] offline replay of an Xbus byte stream
+//   rimud --check-config FILE                    validate, print the effective config
+//   rimud --version
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <optional>
 #include <string>
 
-int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--version") {
-      std::printf("rimud %s\n", RIMU_VERSION);
-      return 0;
+#include "config/daemon_config.hpp"
+#include "config/json_reader.hpp"
+#include "daemon/live.hpp"
+#include "daemon/replay.hpp"
+
+namespace {
+
+constexpr int exit_usage = 64;
+constexpr int exit_noinput = 66;
+constexpr int exit_config = 78;
+
+int usage(const char* why) {
+  if (why) std::fprintf(stderr, "rimud: %s\n", why);
+  std::fprintf(stderr,
+               "usage: rimud --config FILE\n"
+               "       rimud [--config FILE] --replay IN [--jsonl OUT]\n"
+               "       rimud --check-config FILE\n"
+               "       rimud --version\n");
+  return exit_usage;
+}
+
+/// Loads the config or reports why not; returns the exit code on failure.
+std::optional<rimu::config::DaemonConfig> load(const std::string& path, int& code) {
+  try {
+    return rimu::config::load_daemon_config_file(path);
+  } catch (const rimu::config::ConfigError& e) {
+    if (e.pointer.empty() && e.message.rfind("cannot read", 0) == 0) {
+      std::fprintf(stderr, "rimud: %s: %s\n", e.message.c_str(), std::strerror(ENOENT));
+      code = exit_noinput;
+    } else {
+      std::fprintf(stderr, "rimud: %s: %s\n", path.c_str(), e.what());
+      code = exit_config;
     }
   }
-  std::fprintf(stderr, "usage: rimud --config FILE | --config FILE --replay IN [--jsonl OUT] | "
-                       "--check-config FILE | --version\n");
-  return 64;
+  return std::nullopt;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::optional<std::string> config, replay_in, jsonl_out, check;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::optional<std::string>& out) {
+      if (i + 1 >= argc) return false;
+      out = argv[++i];
+      return true;
+    };
+    if (a == "--version") {
+      std::printf("rimud %s (protocol %d)\n", RIMU_VERSION, 1);
+      return 0;
+    } else if (a == "--help" || a == "-h") {
+      usage(nullptr);
+      return 0;
+    } else if (a == "--config") {
+      if (!value(config)) return usage("--config needs a file");
+    } else if (a == "--replay") {
+      if (!value(replay_in)) return usage("--replay needs a file or -");
+    } else if (a == "--jsonl") {
+      if (!value(jsonl_out)) return usage("--jsonl needs a file or -");
+    } else if (a == "--check-config") {
+      if (!value(check)) return usage("--check-config needs a file");
+    } else {
+      return usage(("unknown argument '" + a + "'").c_str());
+    }
+  }
+
+  if (check) {
+    if (config || replay_in || jsonl_out) return usage("--check-config takes no other option");
+    int code = 0;
+    const auto c = load(*check, code);
+    if (!c) return code;
+    std::printf("%s\n", rimu::config::daemon_config_to_json(*c).dump(2).c_str());
+    return 0;
+  }
+
+  rimu::config::DaemonConfig cfg;
+  if (config) {
+    int code = 0;
+    const auto c = load(*config, code);
+    if (!c) return code;
+    cfg = *c;
+  }
+
+  if (replay_in) {
+    std::FILE* in = stdin;
+    if (*replay_in != "-") {
+      in = std::fopen(replay_in->c_str(), "rb");
+      if (!in) {
+        std::fprintf(stderr, "rimud: cannot open %s: %s\n", replay_in->c_str(), std::strerror(errno));
+        return exit_noinput;
+      }
+    }
+    std::FILE* out = stdout;
+    if (jsonl_out && *jsonl_out != "-") {
+      out = std::fopen(jsonl_out->c_str(), "w");
+      if (!out) {
+        std::fprintf(stderr, "rimud: cannot write %s: %s\n", jsonl_out->c_str(), std::strerror(errno));
+        return 73;  // EX_CANTCREAT
+      }
+    }
+    rimu::ReplayOptions o;
+    o.rm = cfg.rm;
+    o.stream = cfg.stream;
+    o.status_period_s = cfg.publish.status_period_s;
+    rimu::replay(in, out, *replay_in, o);
+    if (in != stdin) std::fclose(in);
+    const bool write_ok = std::fflush(out) == 0 && !std::ferror(out);
+    if (out != stdout) std::fclose(out);
+    if (!write_ok) {
+      std::fprintf(stderr, "rimud: writing the output failed: %s\n", std::strerror(errno));
+      return 74;  // EX_IOERR
+    }
+    return 0;
+  }
+  if (jsonl_out) return usage("--jsonl goes with --replay");
+  if (!config) return usage("--config FILE is required to run as a service");
+  return rimu::run_live(cfg, *config);
 }

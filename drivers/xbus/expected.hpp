@@ -30,7 +30,9 @@ class DecodeError {
   std::string_view what() const { return {text_.data(), size_}; }
 
  private:
-  std::array<char, capacity + 1> text_{};
+  // Left uninitialised on purpose: only text_[0..size_) is ever read, and a default
+  // DecodeError (carried by every successful Expected) must cost nothing to make.
+  std::array<char, capacity + 1> text_;  // NOLINT(cppcoreguidelines-pro-type-member-init)
   std::size_t size_ = 0;
 };
 

@@ -25,9 +25,19 @@ inline bool pick_format(std::size_t size, std::size_t count, Precision announced
   return true;
 }
 
+template <Precision P, std::size_t W = precision_width(P)>
+inline void read_reals_as(const std::uint8_t* d, std::size_t count, double* out) {
+  for (std::size_t k = 0; k < count; ++k) out[k] = read_real(d + k * W, P);
+}
+
+/// `count` values of format p; the format switch is outside the loop.
 inline void read_reals(const std::uint8_t* d, std::size_t count, Precision p, double* out) {
-  const std::size_t w = precision_width(p);
-  for (std::size_t k = 0; k < count; ++k) out[k] = read_real(d + k * w, p);
+  switch (p) {
+    case Precision::float32: read_reals_as<Precision::float32>(d, count, out); return;
+    case Precision::fp1220: read_reals_as<Precision::fp1220>(d, count, out); return;
+    case Precision::fp1632: read_reals_as<Precision::fp1632>(d, count, out); return;
+    case Precision::float64: read_reals_as<Precision::float64>(d, count, out); return;
+  }
 }
 
 DecodeError layout_error_zero(std::uint16_t x, std::size_t offset) {
@@ -65,9 +75,7 @@ inline bool read_vector(const std::uint8_t* d, std::size_t size, std::uint16_t x
                         std::optional<Eigen::Matrix<double, N, 1>>& out) {
   Precision p;
   if (!pick_format(size, N, xdi_precision(x), p)) return false;
-  Eigen::Matrix<double, N, 1> v;
-  read_reals(d, N, p, v.data());
-  out = v;
+  read_reals(d, N, p, out.emplace().data());  // straight into the optional's storage
   return true;
 }
 
@@ -89,6 +97,30 @@ inline void note_frame(Mtdata2Sample& s, std::uint16_t x) {
 }
 
 }  // namespace
+
+void Mtdata2Sample::clear() {
+  packet_counter.reset();
+  sample_time_fine.reset();
+  sample_time_coarse.reset();
+  utc_time.reset();
+  temperature.reset();
+  quaternion.reset();
+  rotation_matrix.reset();
+  euler_angles.reset();
+  baro_pressure.reset();
+  delta_v.reset();
+  acceleration.reset();
+  free_acceleration.reset();
+  acceleration_hr.reset();
+  rate_of_turn.reset();
+  delta_q.reset();
+  rate_of_turn_hr.reset();
+  magnetic_field.reset();
+  status_byte.reset();
+  status_word.reset();
+  frame.reset();
+  unknown_items = 0;
+}
 
 Expected<std::size_t> decode_mtdata2(std::span<const std::uint8_t> payload, Mtdata2Sample& s) {
   s.clear();

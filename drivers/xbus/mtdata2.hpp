@@ -56,8 +56,8 @@ struct Mtdata2Sample {
   std::optional<CoordinateFrame> frame;
   std::uint16_t unknown_items = 0;  ///< items of an unknown XDI (skipped by their size)
 
-  /// Empties every field.
-  void clear() { *this = Mtdata2Sample{}; }
+  /// Empties every field (cheaply: only the optionals' flags are touched).
+  void clear();
 };
 
 /**

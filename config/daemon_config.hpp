@@ -1,0 +1,105 @@
+#pragma once
+// rimud's config file (INTERFACES.md "Config"): every section, its defaults and its
+// validation. Sections owned by core/ and drivers/ are their own option structs; the
+// daemon-only sections (publish, record, log, realtime) are defined here.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/rm/rm_options.hpp"
+#include "drivers/transport/transport_options.hpp"
+#include "drivers/xbus/stream_decoder.hpp"
+
+namespace rimu::config {
+
+/// `device`: the link and what rimud does with the MTi-1 on connect.
+struct DeviceOptions {
+  transport::TransportOptions link;  ///< transport + serial / rfcomm / tcp
+  bool configure = true;             ///< run the MTi config handshake on connect
+  double output_rate_hz = 100.0;     ///< MTData2 rate asked for (configure: true)
+  bool high_rate = false;            ///< AccelerationHR / RateOfTurnHR instead of the 100 Hz items
+  double high_rate_hz = 1000.0;      ///< HR rate (needs ≥ 921600 baud)
+  unsigned set_baud = 0;             ///< SetBaudrate after configuring (0: keep the line rate)
+  double step_timeout_s = 1.0;       ///< per handshake step
+  int step_retries = 3;
+  int retries = 0;                   ///< reconnect attempts before exit 69 (0: forever)
+  double backoff_initial_s = 0.5;
+  double backoff_max_s = 10.0;
+  bool usb_hotplug = true;           ///< libusb hotplug: reconnect at once on arrival
+  std::string usb_id = "2639:0300";  ///< VID:PID watched (the Xsens development kit)
+};
+
+enum class ReedSource { bridge, gpio, modem };
+const char* to_string(ReedSource s);
+
+/// `reed` beyond what the RM core reads: where the edges come from.
+struct ReedSourceOptions {
+  ReedSource source = ReedSource::bridge;
+  std::uint8_t bridge_mid = 0xF1;
+  std::string gpio_chip = "/dev/gpiochip0";
+  unsigned gpio_line = 0;
+  bool gpio_active_low = true;        ///< a reed switch pulling the line to ground when closed
+  unsigned gpio_debounce_us = 1000;   ///< the kernel's debounce attribute (0: off)
+  std::string modem_path = "/dev/ttyUSB1";
+  std::string modem_line = "cts";     ///< cts | dsr | dcd | ri
+  bool modem_active_low = false;
+};
+
+/// `publish`: the UDP control address and where streams go.
+struct PublishOptions {
+  std::string control = "127.0.0.1:47830";
+  std::vector<std::string> allow{"127.0.0.0/8", "::1/128"};
+  unsigned max_subscribers = 32;
+  std::vector<std::string> destinations;  ///< "host:port", unicast or multicast
+  std::vector<std::string> destination_streams{"imu", "status", "event"};
+  double status_period_s = 1.0;
+  double error_rate_per_s = 20.0;  ///< error replies per second at most (all sources)
+  unsigned multicast_ttl = 1;
+};
+
+/// `record`: raw input bytes to size-rotated files.
+struct RecordOptions {
+  std::string directory;       ///< empty: not recording
+  double rotate_mb = 64.0;     ///< start a new file past this size
+  unsigned max_files = 0;      ///< keep at most this many (0: all)
+};
+
+/// `log`.
+struct LogOptions {
+  std::string level = "info";  ///< trace | debug | info | warn | error
+  bool journald = false;       ///< prefix lines with sd-daemon priorities (<6>…) for journald
+};
+
+/// `realtime`: optional scheduling of the core thread.
+struct RealtimeOptions {
+  int priority = 0;           ///< SCHED_FIFO priority 1–99 (0: normal scheduling)
+  std::vector<int> cpus;      ///< CPU affinity (empty: any)
+  bool mlockall = false;
+};
+
+struct DaemonConfig {
+  DeviceOptions device;
+  ReedSourceOptions reed;
+  xbus::StreamDecoderOptions stream;  ///< bridge.frame_delay_us, reed.bridge_mid
+  RmOptions rm;                       ///< rm, reed (magnets, index, debounce), site
+  PublishOptions publish;
+  RecordOptions record;
+  LogOptions log;
+  RealtimeOptions realtime;
+};
+
+/// Reads a config document over the defaults; throws ConfigError naming the JSON pointer.
+DaemonConfig load_daemon_config(const nlohmann::json& doc);
+
+/// Reads and parses a file (// comments allowed); throws ConfigError. A file that cannot be
+/// read is a ConfigError with pointer "" and a message starting "cannot read".
+DaemonConfig load_daemon_config_file(const std::string& path);
+
+/// The effective config, every key with its value (rimud --check-config).
+nlohmann::json daemon_config_to_json(const DaemonConfig& c);
+
+/// Which keys differ between two configs and cannot change without a restart (SIGHUP).
+std::vector<std::string> restart_required_changes(const DaemonConfig& running, const DaemonConfig& next);
+
+}  // namespace rimu::config

@@ -1,0 +1,137 @@
+#include "core/rm/control_point_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace rimu {
+
+ControlPointTracker::ControlPointTracker(const RmOptions& o, const MagnetCalibration& magnets)
+    : o_(o), mag_(magnets), m_(magnets.magnets()), spacing_(2.0 * std::numbers::pi / m_) {}
+
+void ControlPointTracker::start_from_rest(double angle) {
+  acquired_ = true;
+  has_cp_ = false;
+  from_rest_ = true;
+  pos_ = 0;
+  last_a_ = angle;
+  rejects_ = 0;
+}
+
+void ControlPointTracker::lose() {
+  acquired_ = false;
+  has_cp_ = false;
+  from_rest_ = false;
+  rejects_ = 0;
+}
+
+int ControlPointTracker::magnet() const {
+  const std::int64_t k = pos_ % m_;
+  return static_cast<int>(k < 0 ? k + m_ : k);
+}
+
+double ControlPointTracker::median_width() const {
+  if (n_widths_ == 0) return 0.0;
+  std::array<double, kWidths> w = widths_;
+  const std::size_t mid = (n_widths_ - 1) / 2;  // lower median: with 2 widths, the narrower
+  std::nth_element(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(mid),
+                   w.begin() + static_cast<std::ptrdiff_t>(n_widths_));
+  return w[mid];
+}
+
+bool ControlPointTracker::is_wide(double w) const {
+  return n_widths_ + 1 >= static_cast<std::size_t>(m_) && w >= o_.wide_ratio * median_width();
+}
+
+void ControlPointTracker::add_width(double w) {
+  if (n_widths_ < kWidths) {
+    widths_[n_widths_++] = w;
+  } else {
+    widths_[w_head_] = w;
+    w_head_ = (w_head_ + 1) % kWidths;
+  }
+}
+
+TrackDecision ControlPointTracker::on_closure(const ClosureObservation& c) {
+  TrackDecision d;
+  const bool wide = o_.index == IndexAcquisition::wide && is_wide(c.width);
+  d.wide = wide;
+  const bool narrow = n_widths_ >= 3 && c.width < o_.min_width_ratio * median_width();
+  if (!wide && !narrow) add_width(c.width);
+
+  if (!acquired_) {
+    if (wide) {  // `wide`: this is magnet 0
+      acquired_ = true;
+      has_cp_ = true;
+      pos_ = 0;
+      last_a_ = c.angle;
+      last_t_ = c.t;
+      dir_ = 0;
+      rejects_ = 0;
+      d.kind = TrackDecision::Kind::acquired;
+      d.magnet = 0;
+      d.first = true;
+    }
+    return d;  // waiting
+  }
+  if (narrow) {
+    d.kind = TrackDecision::Kind::spurious;
+    return d;
+  }
+
+  // Step since the previous control point (or since rest), in true platform angle.
+  const double step = (c.angle - last_a_) / scale_;
+  const auto n0 = static_cast<std::int64_t>(std::llround(step / spacing_));
+  std::int64_t best_n = n0;
+  double best_res = step - mag_.separation(pos_, n0);
+  for (std::int64_t n = n0 - 1; n <= n0 + 1; n += 2) {
+    const double res = step - mag_.separation(pos_, n);
+    if (std::abs(res) < std::abs(best_res)) {
+      best_res = res;
+      best_n = n;
+    }
+  }
+  d.residual = best_res;
+  const bool fits = std::abs(best_res) <= o_.index_tolerance * spacing_;
+  if (fits && best_n == 0 && !from_rest_) {
+    // A step near 0: a spurious closure right after a control point. (From rest n = 0 is
+    // magnet 0 itself: the platform rested just before it.)
+    d.kind = TrackDecision::Kind::spurious;
+    return d;
+  }
+  if (!fits) {
+    // Off every magnet: spurious. Three in a row: the gyro angle no longer explains the
+    // closures (e.g. a long gap), tracking is lost.
+    if (++rejects_ >= 3) {
+      lose();
+      d.kind = TrackDecision::Kind::lost;
+      return d;
+    }
+    d.kind = TrackDecision::Kind::spurious;
+    return d;
+  }
+  rejects_ = 0;
+  const bool was_first = !has_cp_;
+  const std::int64_t new_pos = pos_ + best_n;
+  d.steps = best_n;
+  d.known = mag_.separation(pos_, best_n);
+  d.first = was_first;
+  pos_ = new_pos;
+  last_a_ = c.angle;
+  last_t_ = c.t;
+  has_cp_ = true;
+  from_rest_ = false;
+  if (best_n != 0) dir_ = best_n > 0 ? 1 : -1;
+  d.magnet = magnet();
+  d.kind = was_first ? TrackDecision::Kind::acquired : TrackDecision::Kind::accepted;
+  if (wide && d.magnet != 0) {
+    // The index magnet says otherwise: re-anchor here as magnet 0.
+    pos_ = new_pos - d.magnet;
+    d.magnet = 0;
+    d.kind = TrackDecision::Kind::reacquired;
+    d.first = true;
+  }
+  return d;
+}
+
+}  // namespace rimu

@@ -1,0 +1,63 @@
+#include "core/rm/harmonic_sums.hpp"
+
+#include <cmath>
+
+namespace rimu {
+
+void HarmonicSums::add(double theta, double w, const Eigen::Vector2d& acc_xy,
+                       const Eigen::Vector2d& gyr_xy) {
+  if (n == 0.0) {
+    ref_g = w;
+    ref_a = w * w;
+  }
+  const double c = std::cos(theta), s = std::sin(theta);
+  const Eigen::Vector4d pg(1.0, c, s, w - ref_g);
+  const Eigen::Vector4d pa(1.0, c, s, w * w - ref_a);
+  n += 1.0;
+  gram_g.noalias() += pg * pg.transpose();
+  gram_a.noalias() += pa * pa.transpose();
+  m_gx += gyr_xy.x() * pg;
+  m_gy += gyr_xy.y() * pg;
+  m_ax += acc_xy.x() * pa;
+  m_ay += acc_xy.y() * pa;
+}
+
+namespace {
+// q' = q − d  ⇒  φ' = T φ with T = I − d·e3·e0ᵀ.
+void shift(Eigen::Matrix4d& gram, Eigen::Vector4d& m1, Eigen::Vector4d& m2, double d) {
+  if (d == 0.0) return;
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T(3, 0) = -d;
+  gram = T * gram * T.transpose();
+  m1 = T * m1;
+  m2 = T * m2;
+}
+}  // namespace
+
+void HarmonicSums::shift_to(double new_ref_g, double new_ref_a) {
+  shift(gram_g, m_gx, m_gy, new_ref_g - ref_g);
+  shift(gram_a, m_ax, m_ay, new_ref_a - ref_a);
+  ref_g = new_ref_g;
+  ref_a = new_ref_a;
+}
+
+void HarmonicSums::merge(const HarmonicSums& other) {
+  if (other.n == 0.0) return;
+  if (n == 0.0) {
+    *this = other;
+    return;
+  }
+  HarmonicSums o = other;
+  o.shift_to(ref_g, ref_a);
+  n += o.n;
+  gram_g += o.gram_g;
+  gram_a += o.gram_a;
+  m_gx += o.m_gx;
+  m_gy += o.m_gy;
+  m_ax += o.m_ax;
+  m_ay += o.m_ay;
+}
+
+void HarmonicSums::centre() { shift_to(mean_g(), mean_a()); }
+
+}  // namespace rimu

@@ -1,0 +1,85 @@
+#include "core/rm/magnet_calibration.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace rimu {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  std::int64_t q = a / b;
+  if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
+  return q;
+}
+}  // namespace
+
+MagnetCalibration::MagnetCalibration(int magnets, bool enabled)
+    : m_(magnets < 1 ? 1 : (magnets > kMax ? kMax : magnets)), enabled_(enabled) {}
+
+double MagnetCalibration::angle(int k) const {
+  k = ((k % m_) + m_) % m_;
+  if (k == 0) return 0.0;
+  if (enabled_ && count_[static_cast<std::size_t>(k)] > 0)
+    return sum_[static_cast<std::size_t>(k)] / count_[static_cast<std::size_t>(k)];
+  return kTwoPi * k / m_;
+}
+
+double MagnetCalibration::position(std::int64_t p) const {
+  const std::int64_t turns = floor_div(p, m_);
+  const int k = static_cast<int>(p - turns * m_);
+  return angle(k) + kTwoPi * static_cast<double>(turns);
+}
+
+bool MagnetCalibration::on_control_point(std::int64_t p, double a, bool segment_ok) {
+  if (!enabled_) return false;
+  if (!segment_ok) open_ = false;
+  const bool at_index = floor_div(p, m_) * m_ == p;
+  if (!open_) {
+    if (at_index) {
+      open_ = true;
+      p0_ = p;
+      a0_ = a;
+      n_pts_ = 0;
+    }
+    return false;
+  }
+  const std::int64_t d = p - p0_;
+  if (d == m_ || d == -m_) {
+    const double g_rev = a - a0_;  // signed gyro angle of the revolution
+    const double dir = d > 0 ? 1.0 : -1.0;
+    if (std::abs(g_rev) > 0.0) {
+      for (int i = 0; i < n_pts_; ++i) {
+        const std::size_t iu = static_cast<std::size_t>(i);
+        const double frac = (pts_a_[iu] - a0_) / g_rev;  // (0, 1)
+        double ang = std::fmod(dir * kTwoPi * frac, kTwoPi);
+        if (ang < 0) ang += kTwoPi;
+        const std::int64_t k = pts_p_[iu] - floor_div(pts_p_[iu], m_) * m_;
+        sum_[static_cast<std::size_t>(k)] += ang;
+        ++count_[static_cast<std::size_t>(k)];
+      }
+      ++revs_;
+    }
+    p0_ = p;  // this control point opens the next revolution
+    a0_ = a;
+    n_pts_ = 0;
+    return true;
+  }
+  // Inside the revolution (same direction by construction: a direction change breaks the segment).
+  if ((d > 0 && d < m_) || (d < 0 && d > -m_)) {
+    if (n_pts_ < static_cast<int>(pts_p_.size())) {
+      pts_p_[static_cast<std::size_t>(n_pts_)] = p;
+      pts_a_[static_cast<std::size_t>(n_pts_)] = a;
+      ++n_pts_;
+    }
+    return false;
+  }
+  // Jumped past the revolution's end (its closing magnet-0 closure was missed): restart.
+  open_ = at_index;
+  p0_ = p;
+  a0_ = a;
+  n_pts_ = 0;
+  return false;
+}
+
+}  // namespace rimu

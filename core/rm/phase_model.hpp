@@ -1,0 +1,47 @@
+#pragma once
+// Platform angle θ(t) between control points from the axial gyro (METHOD.md item 2).
+
+namespace rimu {
+
+/// A segment between two consecutive control points.
+struct PhaseSegment {
+  double t0 = 0.0, t1 = 0.0;  ///< control-point times [s]
+  double a0 = 0.0, a1 = 0.0;  ///< cumulative axial gyro angle at t0, t1 [rad]
+  double alpha0 = 0.0;        ///< known platform angle at t0 (magnet angle) [rad]
+  double delta = 0.0;         ///< known signed angle from t0 to t1 [rad]
+  double duration() const { return t1 - t0; }
+  /// Gyro-to-platform scale of the segment: known angle / gyro angle.
+  double scale() const { return a1 != a0 ? delta / (a1 - a0) : 1.0; }
+};
+
+/// θ = anchor angle + axial-gyro angle since the anchor, re-scaled so that the gyro angle
+/// between two control points equals their known separation: the axial gyro's bias and
+/// scale error leave the phase (only their variation within a segment remains).
+/// Within a closed segment θ is interpolated that way (`theta`); after the last control
+/// point it is extrapolated with the last segment's scale (`extrapolate`, for
+/// `continuous`).
+class PhaseModel {
+ public:
+  static double theta(const PhaseSegment& s, double a) {
+    return s.alpha0 + s.scale() * (a - s.a0);
+  }
+  /// A new control point: angle alpha at cumulative gyro angle a.
+  void anchor(double alpha, double a) {
+    alpha_ = alpha;
+    a_ = a;
+    valid_ = true;
+  }
+  void set_scale(double scale) { scale_ = scale; }
+  double extrapolate(double a) const { return alpha_ + scale_ * (a - a_); }
+  /// Platform rate for an axial rate w (the same scale as `extrapolate`).
+  double rate(double w) const { return scale_ * w; }
+  double scale() const { return scale_; }
+  bool valid() const { return valid_; }
+  void invalidate() { valid_ = false; }
+
+ private:
+  double alpha_ = 0.0, a_ = 0.0, scale_ = 1.0;
+  bool valid_ = false;
+};
+
+}  // namespace rimu

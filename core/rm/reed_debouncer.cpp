@@ -1,0 +1,71 @@
+#include "core/rm/reed_debouncer.hpp"
+
+namespace rimu {
+
+void ReedDebouncer::enqueue(const Closure& c) {
+  if (q_size_ == kQueue) {  // cannot happen with sane input; count, never crash
+    ++dropped_;
+    return;
+  }
+  queue_[(q_head_ + q_size_) % kQueue] = c;
+  ++q_size_;
+}
+
+void ReedDebouncer::finish_pending() {
+  if (state_ == State::opening) enqueue(cur_);
+  state_ = State::open;
+}
+
+void ReedDebouncer::push(const ReedEdge& e) {
+  if (e.lost_before > 0) {
+    lost_ += e.lost_before;
+    // Edges of the current closure are missing: its centre is unknown.
+    if (state_ != State::open) cur_.intact = false;
+  }
+  if (e.closed) {
+    switch (state_) {
+      case State::opening:
+        if (e.t - cur_.t_open < debounce_s_) {  // bounce: re-joins the closure
+          debounced_ += 2;
+          state_ = State::closed;
+          return;
+        }
+        finish_pending();
+        break;
+      case State::closed:  // two closing edges: the opening edge was lost
+        cur_.intact = false;
+        cur_.t_open = e.t;
+        enqueue(cur_);
+        break;
+      case State::open: break;
+    }
+    cur_ = Closure{e.t, e.t, e.lost_before == 0};
+    state_ = State::closed;
+  } else {
+    switch (state_) {
+      case State::closed:
+      case State::opening:  // a second opening edge in the bounce window moves the end
+        if (state_ == State::opening) ++debounced_;
+        cur_.t_open = e.t;
+        state_ = State::opening;
+        break;
+      case State::open:
+        // Opening without closing: the closure began before we listened (e.g. resting on
+        // a magnet at start) or its closing edge was lost. Not a control point.
+        break;
+    }
+  }
+}
+
+std::optional<Closure> ReedDebouncer::poll(double t) {
+  if (state_ == State::opening && t - cur_.t_open >= debounce_s_) finish_pending();
+  if (q_size_ == 0) return std::nullopt;
+  const Closure c = queue_[q_head_];
+  q_head_ = (q_head_ + 1) % kQueue;
+  --q_size_;
+  return c;
+}
+
+void ReedDebouncer::flush() { finish_pending(); }
+
+}  // namespace rimu

@@ -1,0 +1,61 @@
+#include "core/rm/sample_buffer.hpp"
+
+namespace rimu {
+
+SampleBuffer::SampleBuffer(std::size_t capacity) : data_(capacity < 4 ? 4 : capacity) {}
+
+bool SampleBuffer::push(const BufferedSample& s) {
+  bool ok = true;
+  if (size_ == data_.size()) {
+    head_ = (head_ + 1) % data_.size();
+    --size_;
+    ok = false;
+  }
+  data_[(head_ + size_) % data_.size()] = s;
+  ++size_;
+  return ok;
+}
+
+std::size_t SampleBuffer::upper_index(double t) const {
+  std::size_t lo = 0;
+  std::size_t hi = size_;
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if ((*this)[mid].t > t) hi = mid; else lo = mid + 1;
+  }
+  return lo;
+}
+
+double SampleBuffer::angle_at(double t) const {
+  if (size_ == 0) return 0.0;
+  if (t <= front().t) return front().angle;
+  if (t >= back().t) return back().angle;
+  const std::size_t j = upper_index(t);  // 1 ≤ j < size_
+  const BufferedSample& a = (*this)[j - 1];
+  const BufferedSample& b = (*this)[j];
+  const double h = b.t - a.t;
+  const double tau = t - a.t;
+  // ∫ of the linear rate from a.t to t.
+  return a.angle + a.rate * tau + (b.rate - a.rate) * tau * tau / (2.0 * h);
+}
+
+double SampleBuffer::rate_at(double t) const {
+  if (size_ == 0) return 0.0;
+  if (t <= front().t) return front().rate;
+  if (t >= back().t) return back().rate;
+  const std::size_t j = upper_index(t);
+  const BufferedSample& a = (*this)[j - 1];
+  const BufferedSample& b = (*this)[j];
+  const double w = (t - a.t) / (b.t - a.t);
+  return a.rate + w * (b.rate - a.rate);
+}
+
+void SampleBuffer::drop_before(double t) {
+  const std::size_t j = upper_index(t);  // samples [0, j) have t_i ≤ t
+  if (j <= 1) return;
+  const std::size_t drop = j - 1;
+  head_ = (head_ + drop) % data_.size();
+  size_ -= drop;
+}
+
+}  // namespace rimu

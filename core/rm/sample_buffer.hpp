@@ -1,0 +1,58 @@
+#pragma once
+// Fixed-capacity ring of recent samples with the cumulative axial angle, so a segment
+// between two control points can be revisited once its closing control point is known.
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+namespace rimu {
+
+/// One sample as the RM core keeps it.
+struct BufferedSample {
+  double t = 0.0;
+  Eigen::Vector3d acc = Eigen::Vector3d::Zero();  ///< raw, sensor frame
+  Eigen::Vector3d gyr = Eigen::Vector3d::Zero();  ///< raw, sensor frame
+  double rate = 0.0;   ///< axial rate used for the phase: ω_z − axial bias [rad/s]
+  double angle = 0.0;  ///< cumulative trapezoidal integral of `rate` up to t [rad]
+  bool gap_before = false;  ///< the interval ending at this sample was a gap
+  bool clipped = false;
+};
+
+/// Ring buffer of BufferedSample, oldest first. The storage is allocated once.
+///
+/// Between two samples the axial rate is taken as linear in time, so the cumulative angle
+/// is quadratic there (the trapezoid rule at the samples, METHOD.md item 5 end).
+class SampleBuffer {
+ public:
+  explicit SampleBuffer(std::size_t capacity);
+
+  /// Appends; when full the oldest sample is dropped first and false is returned.
+  bool push(const BufferedSample& s);
+  void clear() { head_ = 0; size_ = 0; }
+
+  std::size_t size() const { return size_; }
+  std::size_t capacity() const { return data_.size(); }
+  bool empty() const { return size_ == 0; }
+  /// i = 0 is the oldest.
+  const BufferedSample& operator[](std::size_t i) const { return data_[(head_ + i) % data_.size()]; }
+  const BufferedSample& front() const { return (*this)[0]; }
+  const BufferedSample& back() const { return (*this)[size_ - 1]; }
+
+  /// First index whose t is > t (size() if none).
+  std::size_t upper_index(double t) const;
+  /// True when t lies within [front().t, back().t].
+  bool covers(double t) const { return size_ > 0 && t >= front().t && t <= back().t; }
+  /// Cumulative angle at t (t inside the buffer; clamped otherwise).
+  double angle_at(double t) const;
+  /// Axial rate at t, linear between samples (clamped outside).
+  double rate_at(double t) const;
+  /// Drops samples older than t, keeping the last sample at or before t.
+  void drop_before(double t);
+
+ private:
+  std::vector<BufferedSample> data_;
+  std::size_t head_ = 0;
+  std::size_t size_ = 0;
+};
+
+}  // namespace rimu

@@ -1,0 +1,98 @@
+#include "daemon/replay.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "core/rm/rm_engine.hpp"
+#include "daemon/message_format.hpp"
+#include "daemon/status_report.hpp"
+
+namespace rimu {
+namespace {
+
+/// The single-threaded wiring: decoder sink → engine → JSON lines.
+class ReplayWiring final : public xbus::StreamSink, public RmSink {
+ public:
+  ReplayWiring(std::FILE* out, const std::string& source, const ReplayOptions& o)
+      : out_(out), options_(o), decoder_(*this, o.stream), engine_(o.rm) {
+    link_.transport = "file:" + source;
+    link_.connected = true;
+  }
+
+  void feed(std::span<const std::uint8_t> bytes) { decoder_.feed(bytes); }
+
+  void finish() {
+    decoder_.finish();
+    engine_.finish(*this);
+    write_status(last_t_);
+  }
+
+  const ReplayResult& result() const { return result_; }
+
+  // xbus::StreamSink
+  void on_sample(const ImuSample& s) override {
+    ++result_.samples;
+    last_t_ = s.t;
+    engine_.push_sample(s, *this);
+    if (options_.status_period_s > 0.0) {
+      if (!std::isfinite(next_status_t_)) next_status_t_ = s.t + options_.status_period_s;
+      if (s.t >= next_status_t_) {
+        write_status(s.t);
+        next_status_t_ += options_.status_period_s * std::floor((s.t - next_status_t_) / options_.status_period_s + 1.0);
+      }
+    }
+  }
+  void on_edge(const ReedEdge& e) override { engine_.push_edge(e, *this); }
+
+  // RmSink
+  void on_output(const Output& out) override {
+    ++result_.outputs;
+    write_line(imu_.format(out, seq_++));
+  }
+  void on_event(const RmEvent& ev) override { write_line(event_message(ev).dump()); }
+
+ private:
+  void write_status(double t) {
+    write_line(status_report(t, engine_.status(), decoder_.frame_counters(), decoder_.counters(),
+                             pipeline_, link_)
+                   .dump());
+  }
+  void write_line(std::string_view line) {
+    std::fwrite(line.data(), 1, line.size(), out_);
+    std::fputc('\n', out_);
+    ++result_.messages;
+  }
+
+  std::FILE* out_;
+  ReplayOptions options_;
+  xbus::StreamDecoder decoder_;
+  RmEngine engine_;
+  ImuFormatter imu_;
+  PipelineCounters pipeline_;
+  LinkInfo link_;
+  ReplayResult result_;
+  std::uint64_t seq_ = 0;
+  double last_t_ = 0.0;
+  double next_status_t_ = NAN;
+};
+
+}  // namespace
+
+ReplayResult replay(std::FILE* in, std::FILE* out, const std::string& source_name,
+                    const ReplayOptions& options) {
+  ReplayWiring wiring(out, source_name, options);
+  std::vector<std::uint8_t> buf(1 << 20);
+  std::uint64_t bytes = 0;
+  for (;;) {
+    const std::size_t n = std::fread(buf.data(), 1, buf.size(), in);
+    if (n == 0) break;
+    bytes += n;
+    wiring.feed(std::span<const std::uint8_t>(buf.data(), n));
+  }
+  wiring.finish();
+  ReplayResult r = wiring.result();
+  r.bytes = bytes;
+  return r;
+}
+
+}  // namespace rimu

@@ -1,0 +1,86 @@
+#include "daemon/service/realtime.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace rimu::service {
+
+std::string validate(const RealtimeOptions& o) {
+  if (o.fifo_priority < 0 || o.fifo_priority > 99) return "fifo_priority: must be 0 (off) or 1-99";
+  for (int cpu : o.cpus) {
+    if (cpu < 0 || cpu >= CPU_SETSIZE) return "cpus: " + std::to_string(cpu) + " is not a CPU number";
+  }
+  return {};
+}
+
+std::string set_fifo_priority(int priority) {
+  sched_param param{};
+  param.sched_priority = priority;
+  const int rc = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param);
+  if (rc == 0) return {};
+  std::string text = "SCHED_FIFO priority " + std::to_string(priority) + ": " + std::strerror(rc);
+  if (rc == EPERM) {
+    text += " \u2014 needs CAP_SYS_NICE or LimitRTPRIO=" + std::to_string(priority) +
+            " (or higher) in the unit (ulimit -r outside systemd)";
+  } else if (rc == EINVAL) {
+    text += " \u2014 the priority must be within 1-99";
+  }
+  return text;
+}
+
+std::string set_cpu_affinity(const std::vector<int>& cpus) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int cpu : cpus) {
+    if (cpu < 0 || cpu >= CPU_SETSIZE) return "CPU affinity: " + std::to_string(cpu) + " is not a CPU number";
+    CPU_SET(cpu, &set);
+  }
+  const int rc = ::pthread_setaffinity_np(::pthread_self(), sizeof set, &set);
+  if (rc == 0) return {};
+  std::string list;
+  for (int cpu : cpus) list += (list.empty() ? "" : ",") + std::to_string(cpu);
+  std::string text = "CPU affinity " + list + ": " + std::strerror(rc);
+  if (rc == EINVAL) {
+    text += " \u2014 none of these CPUs is online or allowed (this machine has " +
+            std::to_string(::sysconf(_SC_NPROCESSORS_ONLN)) + " online; check CPUAffinity=/cpusets)";
+  } else if (rc == EPERM) {
+    text += " \u2014 needs CAP_SYS_NICE";
+  }
+  return text;
+}
+
+std::string lock_all_memory() {
+  if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) return {};
+  const int err = errno;
+  std::string text = std::string("mlockall: ") + std::strerror(err);
+  if (err == EPERM || err == ENOMEM) {
+    text += " \u2014 needs CAP_IPC_LOCK or a large enough LimitMEMLOCK= in the unit (ulimit -l outside systemd)";
+  }
+  return text;
+}
+
+RealtimeReport apply_realtime(const RealtimeOptions& o) {
+  RealtimeReport report;
+  const auto record = [&report](std::string error, std::string what) {
+    if (error.empty()) {
+      report.applied.push_back(std::move(what));
+    } else {
+      report.errors.push_back(std::move(error));
+    }
+  };
+  if (!o.cpus.empty()) {
+    std::string list;
+    for (int cpu : o.cpus) list += (list.empty() ? "" : ",") + std::to_string(cpu);
+    record(set_cpu_affinity(o.cpus), "CPUs " + list);
+  }
+  if (o.fifo_priority > 0) record(set_fifo_priority(o.fifo_priority), "SCHED_FIFO " + std::to_string(o.fifo_priority));
+  if (o.lock_memory) record(lock_all_memory(), "mlockall");
+  return report;
+}
+
+}  // namespace rimu::service

@@ -1,0 +1,25 @@
+#include "drivers/transport/backoff.hpp"
+
+#include <cmath>
+
+namespace rimu::transport {
+
+std::string validate(const BackoffOptions& o) {
+  if (o.initial.count() < 0) return "initial_ms: must be >= 0";
+  if (o.max < o.initial) return "max_ms: must be >= initial_ms";
+  if (!(o.factor >= 1.0) || !std::isfinite(o.factor)) return "factor: must be a finite value >= 1";
+  return {};
+}
+
+std::chrono::milliseconds backoff_delay(const BackoffOptions& o, std::uint32_t attempt) {
+  const double initial = static_cast<double>(o.initial.count());
+  const double cap = static_cast<double>(o.max.count());
+  // Computed in floating point and capped before converting, so it cannot overflow.
+  const double delay = initial * std::pow(o.factor, static_cast<double>(attempt));
+  if (!(delay < cap)) {
+    return o.max;
+  }
+  return std::chrono::milliseconds(static_cast<std::chrono::milliseconds::rep>(std::llround(delay)));
+}
+
+}  // namespace rimu::transport

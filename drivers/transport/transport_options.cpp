@@ -1,0 +1,40 @@
+#include "drivers/transport/transport_options.hpp"
+
+namespace rimu::transport {
+
+const char* to_string(TransportKind kind) {
+  switch (kind) {
+    case TransportKind::serial: return "serial";
+    case TransportKind::rfcomm: return "rfcomm";
+    case TransportKind::tcp: return "tcp";
+  }
+  return "?";
+}
+
+std::optional<TransportKind> parse_transport_kind(std::string_view text) {
+  if (text == "serial") return TransportKind::serial;
+  if (text == "rfcomm") return TransportKind::rfcomm;
+  if (text == "tcp") return TransportKind::tcp;
+  return std::nullopt;
+}
+
+std::string validate(const TransportOptions& o) {
+  std::string error;
+  switch (o.kind) {
+    case TransportKind::serial: error = validate(o.serial); break;
+    case TransportKind::rfcomm: error = validate(o.rfcomm); break;
+    case TransportKind::tcp: error = validate(o.tcp); break;
+  }
+  return error.empty() ? error : std::string(to_string(o.kind)) + "." + error;
+}
+
+std::unique_ptr<Opener> make_opener(boost::asio::io_context& io, const TransportOptions& o) {
+  switch (o.kind) {
+    case TransportKind::serial: return std::make_unique<SerialOpener>(io, o.serial);
+    case TransportKind::rfcomm: return std::make_unique<RfcommOpener>(io, o.rfcomm);
+    case TransportKind::tcp: return std::make_unique<TcpOpener>(io, o.tcp);
+  }
+  return nullptr;
+}
+
+}  // namespace rimu::transport

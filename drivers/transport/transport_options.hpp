@@ -1,0 +1,38 @@
+#pragma once
+// The device section's choice of link and the factory that turns it into an Opener.
+#include "drivers/transport/opener.hpp"
+#include "drivers/transport/rfcomm_transport.hpp"
+#include "drivers/transport/serial_transport.hpp"
+#include "drivers/transport/tcp_transport.hpp"
+
+#include <boost/asio/io_context.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace rimu::transport {
+
+/// device.transport: serial | rfcomm | tcp.
+enum class TransportKind { serial, rfcomm, tcp };
+
+const char* to_string(TransportKind kind);
+/// Parses "serial" | "rfcomm" | "tcp"; nullopt otherwise.
+std::optional<TransportKind> parse_transport_kind(std::string_view text);
+
+/// Config section `device` (the transport part): the kind and each kind's options.
+struct TransportOptions {
+  TransportKind kind = TransportKind::serial;
+  SerialOptions serial{};
+  RfcommOptions rfcomm{};
+  TcpOptions tcp{};
+};
+
+/// Checks the options of the chosen kind; empty when usable, else "serial.baud: …".
+std::string validate(const TransportOptions& options);
+
+/// The Opener for the chosen kind (throws std::invalid_argument for a bad RFCOMM address).
+std::unique_ptr<Opener> make_opener(boost::asio::io_context& io, const TransportOptions& options);
+
+}  // namespace rimu::transport

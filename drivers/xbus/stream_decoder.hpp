@@ -1,0 +1,115 @@
+#pragma once
+// The ingest stage: an Xbus byte stream -> ImuSample, ReedEdge and other messages.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+#include "core/imu_sample.hpp"
+#include "core/reed_edge.hpp"
+#include "drivers/xbus/bridge_edge.hpp"
+#include "drivers/xbus/frame_parser.hpp"
+#include "drivers/xbus/mtdata2.hpp"
+
+namespace rimu::xbus {
+
+/// Settings of a StreamDecoder.
+struct StreamDecoderOptions {
+  std::uint8_t bridge_mid = default_bridge_mid;  ///< `reed.bridge_mid`
+  double frame_delay_us = 0.0;                   ///< `bridge.frame_delay_us`
+  std::size_t max_payload = default_max_payload;
+};
+
+/// What a StreamDecoder has produced and dropped (framing counters are separate).
+struct StreamCounters {
+  std::uint64_t mtdata2 = 0;            ///< MTData2 frames seen
+  std::uint64_t samples = 0;            ///< ImuSample emitted
+  std::uint64_t lost_samples = 0;       ///< samples missing according to PacketCounter gaps
+  std::uint64_t mtdata2_errors = 0;     ///< MTData2 payloads that failed to decode
+  std::uint64_t no_time = 0;            ///< MTData2 without SampleTimeFine (skipped)
+  std::uint64_t no_motion = 0;          ///< MTData2 without acceleration or rate of turn (skipped)
+  std::uint64_t time_wraps = 0;         ///< SampleTimeFine wraps past 2^32
+  std::uint64_t time_regressions = 0;   ///< SampleTimeFine steps backwards that are no wrap
+  std::uint64_t edges = 0;              ///< ReedEdge emitted
+  std::uint64_t lost_edges = 0;         ///< edges missing according to bridge seq gaps
+  std::uint64_t bad_edges = 0;          ///< bridge frames with a bad payload, level or repeated seq
+  std::uint64_t edges_without_time = 0; ///< bridge frames before any timed MTData2 (skipped)
+  std::uint64_t messages = 0;           ///< other frames passed through
+};
+
+/**
+ * @brief Receives what a StreamDecoder produces, in stream order.
+ *
+ * Called synchronously from StreamDecoder::feed(); the Frame spans are valid only
+ * during the call.
+ */
+class StreamSink {
+ public:
+  virtual ~StreamSink() = default;
+  /// One IMU sample (from an MTData2 with time and motion data).
+  virtual void on_sample(const ImuSample& sample) = 0;
+  /// One reed-switch edge from a bridge frame.
+  virtual void on_edge(const ReedEdge& edge) = 0;
+  /// Any frame that is neither MTData2 nor a bridge edge (acks, errors, replies).
+  virtual void on_message(const Frame& frame) { (void)frame; }
+  /// A frame dropped by the decoder (not by framing), with the reason.
+  virtual void on_rejected(const Frame& frame, std::string_view reason) {
+    (void)frame;
+    (void)reason;
+  }
+};
+
+/**
+ * @brief Turns bytes into samples, edges and messages (the daemon's and replay's ingest).
+ *
+ * - ImuSample: t = SampleTimeFine unwrapped past its 2^32 wrap / 10 000 (so the first
+ *   sample's t is its own SampleTimeFine / 10 000); acc = AccelerationHR if present, else
+ *   Acceleration; gyr = RateOfTurnHR if present, else RateOfTurn; status = StatusWord
+ *   (or StatusByte, else 0); counter = PacketCounter (else 0). PacketCounter gaps
+ *   (mod 2^16) are counted as lost samples.
+ * - ReedEdge: t = t of the last MTData2 with a time + frame_delay_us + elapsed_us;
+ *   lost_before = gap in seq (mod 2^16); level 1 = closed.
+ * - MTData2 without SampleTimeFine, or without acceleration or rate of turn, is counted and
+ *   passed to on_rejected() with a reason, as are payloads that fail to decode.
+ *
+ * Nothing is allocated per frame or sample.
+ */
+class StreamDecoder {
+ public:
+  explicit StreamDecoder(StreamSink& sink, StreamDecoderOptions options = {});
+
+  /// Decodes the next chunk of the stream (any size).
+  void feed(std::span<const std::uint8_t> chunk);
+
+  /// End of input: decodes what the framing still holds back.
+  void finish();
+
+  const FrameParserCounters& frame_counters() const { return parser_.counters(); }
+  const StreamCounters& counters() const { return counters_; }
+  const StreamDecoderOptions& options() const { return options_; }
+
+  /// The MTData2 items of the last decoded MTData2 frame.
+  const Mtdata2Sample& last_mtdata2() const { return mtdata2_; }
+
+ private:
+  void handle(const Frame& frame);
+  void handle_mtdata2(const Frame& frame);
+  void handle_bridge(const Frame& frame);
+
+  StreamSink& sink_;
+  StreamDecoderOptions options_;
+  FrameParser parser_;
+  StreamCounters counters_;
+  Mtdata2Sample mtdata2_;
+
+  bool have_time_ = false;
+  std::uint32_t last_stf_ = 0;     ///< last SampleTimeFine
+  std::uint64_t stf_epoch_ = 0;    ///< 2^32 * wraps so far
+  double last_t_ = 0.0;            ///< t of the last timed MTData2 [s]
+  bool have_counter_ = false;
+  std::uint16_t last_counter_ = 0;
+  bool have_seq_ = false;
+  std::uint16_t last_seq_ = 0;
+};
+
+}  // namespace rimu::xbus

@@ -1,0 +1,272 @@
+#!/usr/bin/python3
+"""The paper's experiments on the simulator, one command (issue 3 item 4).
+
+Simulates the paper's three cases (static, RM about a vertical axis, RM about a
+horizontal axis) at its rate (150 deg/s) and raw rates (40 Hz, 100 Hz) with its sensor
+figures plus realistic imperfections, replays every stream through `rimud --replay` in
+every output mode and P, evaluates with `rimuctl eval`, and writes a Table-2-style
+comparison (the paper's figures beside ours) to docs/results.md with a plot.
+
+Run it through scripts/experiments.sh (builds Release first). Uses only the standard
+library; the plot comes from `rimuctl eval --plot` (matplotlib).
+"""
+import argparse
+import concurrent.futures as cf
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+# Paper Table 2 (T = 300 s): eps [deg], dV [m/s], dS [km] for X, Y, Z.
+PAPER = {
+    "static":     {"eps": [16.35, -53.11, 5.62], "dv": [415.37, -332.5, 137.26], "ds": [41.46, -33.29, 6.67]},
+    "vertical":   {"eps": [-0.95, 0.9, 14.07],   "dv": [-33.66, 15.62, 95.76],   "ds": [-3.75, 4.2, 8.79]},
+    "horizontal": {"eps": [1.08, 0.86, 9.2],     "dv": [30.83, 32.96, 117.3],    "ds": [3.3, 6.08, 23.16]},
+}
+CASES = ["static", "vertical", "horizontal"]
+RATES = [100, 40]
+MODES = ["paper", "increment", "continuous"]
+POINTS = [4, 2, 1]
+LOCKED_S = 30.0
+RAMP_S = 2.0
+WINDOW_FROM = LOCKED_S + RAMP_S + 20.0   # 20 s after spin-up
+T = 300.0
+DURATION = WINDOW_FROM + T + 5.0
+
+
+def run(cmd, **kw):
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+    if r.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} exited {r.returncode}: {r.stderr.strip()[:2000]}")
+    return r.stdout
+
+
+class Runner:
+    def __init__(self, bindir, work):
+        self.bindir = bindir
+        self.work = work
+
+    def exe(self, name):
+        return os.path.join(self.bindir, name)
+
+    def simulate(self, case, rate, seed, extra=()):
+        tag = f"{case}-{rate}-{seed}" + ("-" + "-".join(e.replace("=", "_").replace(".", "_") for e in extra) if extra else "")
+        out = os.path.join(self.work, tag + ".bin")
+        truth = os.path.join(self.work, tag + ".truth.jsonl")
+        cmd = [self.exe("rimu-sim"), "--config", os.path.join(ROOT, "config", "examples", f"sim-{case}.json"),
+               "--set", f"sensor.rate_hz={rate}", "--set", f"duration_s={DURATION}",
+               "--seed", str(seed), "--out", out, "--truth", truth]
+        if case == "static":
+            cmd += ["--set", f"platform.locked_s={DURATION + 10}"]  # never spins up
+        for e in extra:
+            cmd += ["--set", e]
+        run(cmd)
+        return out, truth
+
+    def replay(self, stream, mode, points, tag):
+        cfg = os.path.join(self.work, f"rm-{mode}-{points}.json")
+        if not os.path.exists(cfg):
+            with open(cfg, "w") as f:
+                # The site's latitude is known (the simulator's): axial calibration keeps
+                # the Earth's rate when the axis is vertical (METHOD.md item 7).
+                json.dump({"rm": {"mode": mode, "points": points}, "site": {"latitude_deg": 50.45}}, f)
+        out = os.path.join(self.work, f"{tag}.{mode}{points}.jsonl")
+        run([self.exe("rimud"), "--config", cfg, "--replay", stream, "--jsonl", out])
+        return out
+
+    def evaluate(self, jsonl, truth, baseline=None, plot=None, window_from=WINDOW_FROM):
+        cmd = [self.exe("rimuctl"), "eval", "--jsonl", jsonl, "--truth", truth, "--at", str(T),
+               "--from", str(window_from), "--json"]
+        if baseline:
+            cmd += ["--baseline", baseline]
+        if plot:
+            cmd += ["--plot", plot]
+        return json.loads(run(cmd))
+
+
+def last_status(jsonl):
+    st = None
+    with open(jsonl) as f:
+        for line in f:
+            if '"type":"status"' in line:
+                st = json.loads(line)
+    return st or {}
+
+
+def one_seed(runner, case, rate, seed):
+    """All modes and P for one simulated stream; returns {(mode, P): eval result}."""
+    stream, truth = runner.simulate(case, rate, seed)
+    tag = os.path.splitext(stream)[0]
+    res = {}
+    variants = [("increment", 4)] if case == "static" else [(m, p) for m in MODES for p in POINTS]
+    for mode, p in variants:
+        jl = runner.replay(stream, mode, p, tag)
+        r = runner.evaluate(jl, truth)
+        r["status"] = last_status(jl)
+        res[(mode, p)] = r
+        os.remove(jl)
+    os.remove(stream)
+    os.remove(truth)
+    return res
+
+
+def rms(xs):
+    return math.sqrt(sum(x * x for x in xs) / len(xs)) if xs else float("nan")
+
+
+def fmt(x, nd=3):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "–"
+    return f"{x:.{nd}f}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "release", "bin"))
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs", "results.md"))
+    ap.add_argument("--plot", default=os.path.join(ROOT, "docs", "results-plot.png"))
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--quick", action="store_true", help="one rate, fewer variants (a smoke run)")
+    args = ap.parse_args()
+
+    work = tempfile.mkdtemp(prefix="rimu-exp-")
+    runner = Runner(args.bin, work)
+    seeds = list(range(1, args.seeds + 1))
+    rates = RATES[:1] if args.quick else RATES
+    jobs = [(c, r, s) for c in CASES for r in rates for s in seeds]
+    results = {}
+    with cf.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futs = {pool.submit(one_seed, runner, c, r, s): (c, r, s) for (c, r, s) in jobs}
+        for i, fut in enumerate(cf.as_completed(futs)):
+            key = futs[fut]
+            results[key] = fut.result()
+            print(f"[{i + 1}/{len(jobs)}] {key[0]} {key[1]} Hz seed {key[2]}", file=sys.stderr)
+
+    floor = next(iter(results.values()))[next(iter(next(iter(results.values()))))]["floor"]
+    lines = []
+    P = lines.append
+    P("# Results: the paper's experiments on the simulator")
+    P("")
+    P("Produced by `scripts/experiments.sh` (do not edit by hand). Each figure is Eq. (3) at "
+      f"T = {T:.0f} s over a window starting {WINDOW_FROM - LOCKED_S - RAMP_S:.0f} s after spin-up, "
+      f"{len(seeds)} seeds per case; 'rms' is over the seeds, 'worst' the largest magnitude.")
+    P("")
+    P("Simulated set-up: MTi-1 figures of the paper's Table 1 (gyro 10 °/h, 0.007 °/s/√Hz; accelerometer "
+      "0.03 mg, 120 µg/√Hz), turn-on gyro biases like the paper's static column, 150 °/s, 2 % once-per-rev "
+      "rate ripple, 0.25° mount tilt, 4 mm lever arm, magnets off by up to 0.5°, 0.1 % axial gyro scale error "
+      "(config/examples/sim-*.json).")
+    P("")
+    P(f"White-noise floor at T: ε = {floor['eps_deg']:.4f}°, ΔV = {floor['dv_m_s']:.3f} m/s, ΔS = {floor['ds_km']:.4f} km.")
+    P("")
+
+    def collect(case, rate, mode, p, axis, key):
+        vals = []
+        for s in seeds:
+            r = results.get((case, rate, s), {}).get((mode, p))
+            if r:
+                vals.append(r["axes"][axis][key])
+        return vals
+
+    # Table-2 style: the paper beside ours (100 Hz and 40 Hz, RMS over seeds, signed mean shown).
+    for rate in rates:
+        P(f"## Table 2, side by side ({rate} Hz raw)")
+        P("")
+        P("| quantity | axis | paper static | ours static (rms) | paper RM vertical | ours `paper` P=4 vertical | ours `increment` vertical "
+          "| paper RM horizontal | ours `paper` P=4 horizontal | ours `increment` horizontal |")
+        P("|---|---|---|---|---|---|---|---|---|---|")
+        for q, key, nd in (("ε [deg]", "eps_deg", 3), ("ΔV [m/s]", "dv_m_s", 2), ("ΔS [km]", "ds_km", 3)):
+            pk = {"eps_deg": "eps", "dv_m_s": "dv", "ds_km": "ds"}[key]
+            for ai, axis in enumerate("xyz"):
+                row = [q, axis.upper(), fmt(PAPER["static"][pk][ai], 2),
+                       fmt(rms(collect("static", rate, "increment", 4, axis, key)), nd),
+                       fmt(PAPER["vertical"][pk][ai], 2),
+                       fmt(rms(collect("vertical", rate, "paper", 4, axis, key)), nd),
+                       fmt(rms(collect("vertical", rate, "increment", 4, axis, key)), nd),
+                       fmt(PAPER["horizontal"][pk][ai], 2),
+                       fmt(rms(collect("horizontal", rate, "paper", 4, axis, key)), nd),
+                       fmt(rms(collect("horizontal", rate, "increment", 4, axis, key)), nd)]
+                P("| " + " | ".join(row) + " |")
+        P("")
+
+    # Every mode and P against the targets.
+    P("## Every mode and P (X/Y ε in multiples of the floor)")
+    P("")
+    P("| case | rate | mode | P | X/Y ε rms/floor | X/Y ε worst/floor | seeds > 3× (noise draws) | X/Y ΔV rms/floor "
+      "| in-plane acc err rms [mg] | Z ε rms [deg] | Z ε worst/static |")
+    P("|---|---|---|---|---|---|---|---|---|---|---|")
+    verdicts = []
+    for case in CASES[1:]:
+        for rate in rates:
+            static_z = {s: abs(results[("static", rate, s)][("increment", 4)]["axes"]["z"]["eps_deg"]) for s in seeds}
+            for mode in MODES:
+                for p in POINTS:
+                    xy_ratio, xy_dv, acc_mg, above, draws, z_ratio, z_eps = [], [], [], 0, 0, [], []
+                    for s in seeds:
+                        r = results[(case, rate, s)][(mode, p)]
+                        for axis in "xy":
+                            a = r["axes"][axis]
+                            xy_ratio.append(a["eps_over_floor"])
+                            xy_dv.append(a["dv_over_floor"])
+                            acc_mg.append(a["acc_err_mg"])
+                            if a["eps_over_floor"] > 3.0:
+                                above += 1
+                                if "eps_excess_deg" in a and abs(a["eps_excess_deg"]) <= 1.5 * floor["eps_deg"]:
+                                    draws += 1
+                        z = abs(r["axes"]["z"]["eps_deg"])
+                        z_eps.append(z)
+                        z_ratio.append(z / static_z[s] if static_z[s] > 0 else float("nan"))
+                    row = [case, f"{rate} Hz", mode, str(p), fmt(rms(xy_ratio), 2), fmt(max(xy_ratio), 2),
+                           f"{above} ({draws})", fmt(rms(xy_dv), 2), fmt(rms(acc_mg), 3), fmt(rms(z_eps), 3),
+                           fmt(max(z_ratio), 3)]
+                    P("| " + " | ".join(row) + " |")
+                    verdicts.append(((case, rate, mode, p), rms(xy_ratio), max(xy_ratio), above - draws,
+                                     rms(xy_dv), max(abs(x) for x in acc_mg), max(z_ratio)))
+    P("")
+    P("## Targets (issue 3)")
+    P("")
+    P("| target | measured | met |")
+    P("|---|---|---|")
+
+    def target(name, measured, ok):
+        P(f"| {name} | {measured} | {'yes' if ok else '**no**'} |")
+
+    for (case, rate, mode, p), r_rms, r_max, shortfalls, dv_rms, acc_max, z_max in verdicts:
+        if mode == "increment" and p == 4:
+            target(f"`increment` {case} {rate} Hz: X/Y ε rms ≤ 1.5× floor, every seed ≤ 3× (or a noise draw)",
+                   f"rms {r_rms:.2f}×, worst {r_max:.2f}×, {shortfalls} shortfalls", r_rms <= 1.5 and shortfalls == 0)
+            target(f"`increment` {case} {rate} Hz: X/Y ΔV rms ≤ 1.5× floor", f"{dv_rms:.2f}×", dv_rms <= 1.5)
+            target(f"`increment` {case} {rate} Hz: Z ε ≤ 0.5× static on every seed", f"worst {z_max:.3f}×", z_max <= 0.5)
+            if case == "horizontal":
+                target(f"`increment` horizontal {rate} Hz: in-plane acc error ≤ 0.5 mg", f"worst {acc_max:.3f} mg", acc_max <= 0.5)
+        elif mode == "paper" and p == 4:
+            # the paper's pattern: X/Y at least 10x below static; Z not better
+            sx = [abs(results[("static", rate, s)][("increment", 4)]["axes"][a]["eps_deg"]) for s in seeds for a in "xy"]
+            px = [abs(results[(case, rate, s)][("paper", 4)]["axes"][a]["eps_deg"]) for s in seeds for a in "xy"]
+            target(f"`paper` {case} {rate} Hz: X/Y ε ≥ 10× below static", f"static rms {rms(sx):.2f}°, paper rms {rms(px):.3f}°",
+                   rms(px) * 10 <= rms(sx))
+        elif mode in ("continuous",) or p in (1, 2):
+            target(f"`{mode}` P={p} {case} {rate} Hz: X/Y ε ≤ 3× floor (or a noise draw)",
+                   f"rms {r_rms:.2f}×, worst {r_max:.2f}×, {shortfalls} shortfalls", shortfalls == 0)
+    P("")
+
+    # The plot: one seed, increment vertical vs the static baseline.
+    stream, truth = runner.simulate("vertical", 100, 1)
+    base_stream, base_truth = runner.simulate("static", 100, 1)
+    jl = runner.replay(stream, "increment", 4, os.path.splitext(stream)[0])
+    bjl = runner.replay(base_stream, "increment", 4, os.path.splitext(base_stream)[0])
+    runner.evaluate(jl, truth, baseline=bjl, plot=args.plot)
+    P(f"![Eq. 3 error growth, increment mode, vertical axis, 100 Hz, seed 1, against the static run]({os.path.basename(args.plot)})")
+    P("")
+    with open(args.out, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,155 @@
+// The rimud config schema: defaults as INTERFACES.md fixes them, and a clear error naming
+// the JSON pointer for every bad rm / reed / site / bridge value.
+#include "config/daemon_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "config/json_reader.hpp"
+
+namespace rimu::config {
+namespace {
+
+DaemonConfig load_text(const std::string& text) { return load_daemon_config(parse_json_with_comments(text, "test.json")); }
+
+TEST(DaemonConfig, DefaultsAreTheInterfaceValues) {
+  const DaemonConfig c = load_text("{}");
+  EXPECT_EQ(c.device.link.kind, transport::TransportKind::serial);
+  EXPECT_EQ(c.device.link.serial.path, "/dev/ttyUSB0");
+  EXPECT_EQ(c.device.link.serial.baud, 115200u);
+  EXPECT_EQ(c.device.link.rfcomm.address, "00:11:22:33:44:55");
+  EXPECT_EQ(c.device.link.rfcomm.channel, 1);
+  EXPECT_EQ(c.device.link.tcp.host, "127.0.0.1");
+  EXPECT_EQ(c.device.link.tcp.port, 4001);
+  EXPECT_TRUE(c.device.configure);
+  EXPECT_EQ(c.publish.control, "127.0.0.1:47830");
+  EXPECT_EQ(c.publish.allow, (std::vector<std::string>{"127.0.0.0/8", "::1/128"}));
+  EXPECT_EQ(c.publish.max_subscribers, 32u);
+  EXPECT_TRUE(c.publish.destinations.empty());
+  EXPECT_DOUBLE_EQ(c.publish.status_period_s, 1.0);
+  EXPECT_EQ(c.record.directory, "");
+  EXPECT_FALSE(c.rm.latitude_deg.has_value());
+  EXPECT_EQ(c.reed.source, ReedSource::bridge);
+  EXPECT_EQ(c.rm.magnets, 4);
+  EXPECT_EQ(c.rm.index, IndexAcquisition::start);
+  EXPECT_EQ(c.reed.bridge_mid, 241);
+  EXPECT_EQ(c.stream.bridge_mid, 241);
+  EXPECT_EQ(c.rm.mode, RmMode::increment);
+  EXPECT_EQ(c.rm.points, 4);
+  EXPECT_EQ(c.rm.bias, BiasMethod::harmonic);
+  EXPECT_TRUE(c.rm.axial_calibration);
+  EXPECT_TRUE(c.rm.magnet_calibration);
+}
+
+TEST(DaemonConfig, ReadsTheDocumentedExample) {
+  const DaemonConfig c = load_text(R"({
+    "device":  { "transport": "tcp", "tcp": { "host": "10.0.0.2", "port": 5000 }, "configure": false },
+    "publish": { "destinations": ["239.1.2.3:47831"], "status_period_s": 0.5 },
+    "site":    { "latitude_deg": 50.45 },   // Kyiv
+    "reed": { "source": "gpio", "magnets": 8, "index": "wide", "bridge_mid": 242, "gpio": {"line": 17} },
+    "rm":   { "mode": "paper", "points": 2, "bias": "mean", "axial_calibration": false,
+              "magnet_calibration": false },
+    "bridge": { "frame_delay_us": 120 }
+  })");
+  EXPECT_EQ(c.device.link.kind, transport::TransportKind::tcp);
+  EXPECT_EQ(c.device.link.tcp.port, 5000);
+  EXPECT_FALSE(c.device.configure);
+  EXPECT_EQ(c.publish.destinations.size(), 1u);
+  ASSERT_TRUE(c.rm.latitude_deg.has_value());
+  EXPECT_DOUBLE_EQ(*c.rm.latitude_deg, 50.45);
+  EXPECT_EQ(c.reed.source, ReedSource::gpio);
+  EXPECT_EQ(c.reed.gpio_line, 17u);
+  EXPECT_EQ(c.rm.magnets, 8);
+  EXPECT_EQ(c.rm.index, IndexAcquisition::wide);
+  EXPECT_EQ(c.stream.bridge_mid, 242);
+  EXPECT_EQ(c.rm.mode, RmMode::paper);
+  EXPECT_EQ(c.rm.points, 2);
+  EXPECT_EQ(c.rm.bias, BiasMethod::mean);
+  EXPECT_FALSE(c.rm.axial_calibration);
+  EXPECT_FALSE(c.rm.magnet_calibration);
+  EXPECT_DOUBLE_EQ(c.stream.frame_delay_us, 120.0);
+}
+
+TEST(DaemonConfig, EffectiveConfigRoundTrips) {
+  const DaemonConfig a = load_text(R"({"rm":{"mode":"continuous","points":1},"reed":{"magnets":6,"debounce_ms":2}})");
+  const nlohmann::json j = daemon_config_to_json(a);
+  const DaemonConfig b = load_daemon_config(j);
+  EXPECT_EQ(daemon_config_to_json(b), j);
+  EXPECT_EQ(j["rm"]["mode"], "continuous");
+  EXPECT_EQ(j["reed"]["magnets"], 6);
+}
+
+struct BadCase {
+  const char* doc;
+  const char* pointer;
+};
+
+class BadConfig : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadConfig, NamesThePointer) {
+  const BadCase& c = GetParam();
+  try {
+    load_text(c.doc);
+    FAIL() << "accepted: " << c.doc;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.pointer, c.pointer) << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.pointer), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    RmReedSiteBridge, BadConfig,
+    ::testing::Values(
+        BadCase{R"({"rm":{"mode":"fast"}})", "/rm/mode"},
+        BadCase{R"({"rm":{"mode":3}})", "/rm/mode"},
+        BadCase{R"({"rm":{"points":3}})", "/rm/points"},
+        BadCase{R"({"rm":{"points":8}})", "/rm/points"},
+        BadCase{R"({"rm":{"points":"4"}})", "/rm/points"},
+        BadCase{R"({"rm":{"bias":"median"}})", "/rm/bias"},
+        BadCase{R"({"rm":{"axial_calibration":"yes"}})", "/rm/axial_calibration"},
+        BadCase{R"({"rm":{"magnet_calibration":1}})", "/rm/magnet_calibration"},
+        BadCase{R"({"rm":{"moed":"paper"}})", "/rm/moed"},
+        BadCase{R"({"rm":[]})", "/rm"},
+        BadCase{R"({"reed":{"source":"usb"}})", "/reed/source"},
+        BadCase{R"({"reed":{"magnets":1}})", "/reed/magnets"},
+        BadCase{R"({"reed":{"magnets":4.5}})", "/reed/magnets"},
+        BadCase{R"({"reed":{"magnets":6},"rm":{"points":4}})", "/reed/magnets"},
+        BadCase{R"({"reed":{"index":"middle"}})", "/reed/index"},
+        BadCase{R"({"reed":{"bridge_mid":256}})", "/reed/bridge_mid"},
+        BadCase{R"({"reed":{"bridge_mid":-1}})", "/reed/bridge_mid"},
+        BadCase{R"({"reed":{"debounce_ms":-1}})", "/reed/debounce_ms"},
+        BadCase{R"({"reed":{"gpio":{"line":"7"}}})", "/reed/gpio/line"},
+        BadCase{R"({"reed":{"modem":{"line":"rts"}}})", "/reed/modem/line"},
+        BadCase{R"({"site":{"latitude_deg":91}})", "/site/latitude_deg"},
+        BadCase{R"({"site":{"latitude_deg":"north"}})", "/site/latitude_deg"},
+        BadCase{R"({"site":{"longitude_deg":30}})", "/site/longitude_deg"},
+        BadCase{R"({"bridge":{"frame_delay_us":"0"}})", "/bridge/frame_delay_us"},
+        BadCase{R"({"device":{"transport":"usb"}})", "/device/transport"},
+        BadCase{R"({"device":{"tcp":{"port":70000}}})", "/device/tcp/port"},
+        BadCase{R"({"device":{"rfcomm":{"channel":0}}})", "/device/rfcomm/channel"},
+        BadCase{R"({"publish":{"max_subscribers":-3}})", "/publish/max_subscribers"},
+        BadCase{R"({"publish":{"allow":"127.0.0.1"}})", "/publish/allow"},
+        BadCase{R"({"publish":{"destination_streams":["imu","gps"]}})", "/publish/destination_streams/1"},
+        BadCase{R"({"realtime":{"priority":120}})", "/realtime/priority"},
+        BadCase{R"({"log":{"level":"loud"}})", "/log/level"},
+        BadCase{R"({"extra":{}})", "/extra"}));
+
+TEST(DaemonConfig, SyntaxErrorsSayWhere) {
+  try {
+    load_text("{\n  \"rm\": { \"mode\": \"paper\", }\n}");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("test.json:2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DaemonConfig, ReloadReportsWhatNeedsARestart) {
+  const DaemonConfig a = load_text("{}");
+  const DaemonConfig b = load_text(R"({"publish":{"destinations":["127.0.0.1:9"]},"rm":{"mode":"paper"},"log":{"level":"debug"}})");
+  const std::vector<std::string> r = restart_required_changes(a, b);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0], "/rm/mode");
+  EXPECT_TRUE(restart_required_changes(a, a).empty());
+}
+
+}  // namespace
+}  // namespace rimu::config

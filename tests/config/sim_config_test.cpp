@@ -1,0 +1,166 @@
+// config/sim_config: the simulator's schema, defaults, validation and the effective config;
+// the example files load.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "config/json_reader.hpp"
+#include "config/sim_config.hpp"
+
+namespace rimu::config {
+namespace {
+
+using nlohmann::json;
+
+std::string load_error(const std::string& text) {
+  try {
+    load_sim_options(parse_json_with_comments(text, "test.json"));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SimConfig, EmptyDocumentGivesTheDefaults) {
+  const sim::SimOptions o = load_sim_options(json::object());
+  const sim::SimOptions d;
+  EXPECT_EQ(o.duration_s, 330.0);
+  EXPECT_EQ(o.sensor.rate_hz, 100.0);
+  EXPECT_EQ(o.sensor.gyro.turn_on_bias_dps, d.sensor.gyro.turn_on_bias_dps);
+  EXPECT_EQ(o.sensor.gyro.bias_instability_dph[0], 10.0);
+  EXPECT_EQ(o.sensor.gyro.noise_density_dps_rthz[0], 0.007);
+  EXPECT_EQ(o.sensor.acc.bias_instability_mg[0], 0.03);
+  EXPECT_EQ(o.sensor.acc.noise_density_ug_rthz[0], 120.0);
+  EXPECT_EQ(o.platform.locked_s, 30.0);
+  EXPECT_EQ(o.platform.ramp_s, 2.0);
+  EXPECT_EQ(o.platform.rate_dps, 150.0);
+  ASSERT_EQ(o.platform.ripple.size(), 1u);
+  EXPECT_EQ(o.platform.ripple[0].amplitude, 0.02);
+  EXPECT_EQ(o.reed.magnets, 4);
+  EXPECT_EQ(o.vehicle.latitude_deg, 50.45);
+  EXPECT_EQ(o.output.items.size(), 5u);
+  EXPECT_EQ(o.output.precision, sim::OutputPrecision::float32);
+}
+
+TEST(SimConfig, RoundTripThroughTheEffectiveConfig) {
+  sim::SimOptions o;
+  o.duration_s = 123.0;
+  o.seed = 99;
+  o.sensor.rate_hz = 40.0;
+  o.sensor.gyro.scale_error_ppm = {0, 0, 1000};
+  o.sensor.acc.misalignment_mrad = {1, 2, 3, 4, 5, 6};
+  o.platform.changes = {{100.0, 0.0}, {110.0, -150.0}};
+  o.platform.ripple = {{1, 0.02, 10.0}, {2, 0.005, 0.0}};
+  o.platform.mount_tilt_deg = 0.25;
+  o.platform.lever_arm_m = {0.004, 0, 0};
+  o.reed.angle_error_deg = {0, 0.3, -0.5, 0.2};
+  o.vehicle.attitude_deg = {90, 0, 0};
+  o.vehicle.yaw_changes = {{50.0, 5.0}};
+  o.output.items = {sim::OutputItem::sample_time_fine, sim::OutputItem::acceleration_hr,
+                    sim::OutputItem::rate_of_turn_hr};
+  o.output.precision = sim::OutputPrecision::fp1632;
+  o.output.sample_time_fine_start = 4294000000u;
+  o.output.packet_counter_start = 65535;
+  const json j = sim_options_to_json(o);
+  const sim::SimOptions back = load_sim_options(j);
+  EXPECT_EQ(sim_options_to_json(back), j);
+  EXPECT_EQ(back.seed, 99u);
+  EXPECT_EQ(back.platform.changes.size(), 2u);
+  EXPECT_EQ(back.platform.changes[1].rate_dps, -150.0);
+  EXPECT_EQ(back.output.items[1], sim::OutputItem::acceleration_hr);
+  EXPECT_EQ(back.output.sample_time_fine_start, 4294000000u);
+  // Every key the loader knows is in the effective config (and the other way round).
+  EXPECT_EQ(sim_options_to_json(load_sim_options(json::object())).size(), 7u);
+}
+
+TEST(SimConfig, ValuesOverTheDefaultsAndScalarsForAllAxes) {
+  const sim::SimOptions o = load_sim_options(parse_json_with_comments(R"({
+    "sensor": { "rate_hz": 40,                       // the paper's rate
+                "gyro": { "noise_density_dps_rthz": 0.01, "scale_error_ppm": [0, 0, 1000] } },
+    "platform": { "rate_dps": -100, "ripple": [] },
+    "reed": { "magnets": 2, "angle_error_deg": [0.5, -0.5] }
+  })", "x.json"));
+  EXPECT_EQ(o.sensor.rate_hz, 40.0);
+  EXPECT_EQ(o.sensor.gyro.noise_density_dps_rthz, (std::array<double, 3>{0.01, 0.01, 0.01}));
+  EXPECT_EQ(o.sensor.gyro.scale_error_ppm[2], 1000.0);
+  EXPECT_EQ(o.sensor.gyro.turn_on_bias_dps[1], -0.177);  // untouched default
+  EXPECT_EQ(o.platform.rate_dps, -100.0);
+  EXPECT_TRUE(o.platform.ripple.empty());
+  EXPECT_EQ(o.reed.magnets, 2);
+}
+
+TEST(SimConfig, ErrorsNameThePointer) {
+  EXPECT_EQ(load_error(R"({"platform": {"rate_dps": "x"}})"), R"(/platform/rate_dps: expected number, got "x")");
+  EXPECT_EQ(load_error(R"({"platform": {"rate": 1}})").rfind("/platform/rate: unknown key (known: locked_s,", 0), 0u);
+  EXPECT_EQ(load_error(R"({"sensor": {"rate_hz": 0}})"), "/sensor/rate_hz: 0 is out of range (0, 10000]");
+  EXPECT_EQ(load_error(R"({"sensor": {"gyro": {"turn_on_bias_dps": [1, 2]}}})"),
+            "/sensor/gyro/turn_on_bias_dps: expected 3 numbers, got 2");
+  EXPECT_EQ(load_error(R"({"reed": {"magnets": 17}})"), "/reed/magnets: 17 is out of range [1, 16]");
+  EXPECT_EQ(load_error(R"({"reed": {"angle_error_deg": [0, 1]}})"),
+            "/reed/angle_error_deg: needs one value per magnet (4) or none");
+  EXPECT_EQ(load_error(R"({"reed": {"half_width_deg": 46}})"),
+            "/reed/half_width_deg: closure windows of magnets 0 and 1 overlap");
+  EXPECT_EQ(load_error(R"({"platform": {"changes": [{"at_s": 10, "rate_dps": 0}]}})"),
+            "/platform/changes/0/at_s: must be at least 32 s (after the previous change and its ramp)");
+  EXPECT_EQ(load_error(R"({"platform": {"changes": [{"rate_dps": 0}]}})"), "/platform/changes/0/at_s: required");
+  EXPECT_EQ(load_error(R"({"platform": {"ripple": [{"harmonic": 1, "amplitude": 0.3}, {"harmonic": 2, "amplitude": 0.3}]}})"),
+            "/platform/ripple: the amplitudes' sum must stay below 0.5");
+  EXPECT_EQ(load_error(R"({"output": {"items": ["Acceleration", "Quaternion"]}})").rfind(
+                R"(/output/items/1: expected one of "PacketCounter",)", 0),
+            0u);
+  EXPECT_EQ(load_error(R"({"output": {"items": ["Acceleration", "Acceleration"]}})"),
+            R"(/output/items/1: "Acceleration" listed twice)");
+  EXPECT_EQ(load_error(R"({"output": {"precision": "half"}})"),
+            R"(/output/precision: expected one of "float32", "fp1220", "fp1632", "float64", got "half")");
+  EXPECT_EQ(load_error(R"({"output": {"packet_counter_start": 65536}})"),
+            "/output/packet_counter_start: 65536 is out of range [0, 65535]");
+  EXPECT_EQ(load_error(R"({"output": {"frame_delay_us": 10000}})"),
+            "/output/frame_delay_us: must be at least 0 and less than one sample interval (10000 us)");
+  EXPECT_EQ(load_error(R"({"vehicle": {"earth_rate": 1}})"), "/vehicle/earth_rate: expected boolean, got 1");
+  EXPECT_EQ(load_error(R"({"seed": -1})"), "/seed: expected unsigned integer, got -1");
+  EXPECT_EQ(load_error("[1]"), "top level: expected object, got [1]");
+}
+
+TEST(SimConfig, SetOverridesOnTheEffectiveConfig) {
+  json j = sim_options_to_json(load_sim_options(json::object()));
+  apply_set(j, "platform.rate_dps=100");
+  apply_set(j, "sensor.rate_hz=40");
+  apply_set(j, "platform.ripple.0.amplitude=0.05");  // indexes the default list
+  const sim::SimOptions o = load_sim_options(j);
+  EXPECT_EQ(o.platform.rate_dps, 100.0);
+  EXPECT_EQ(o.sensor.rate_hz, 40.0);
+  EXPECT_EQ(o.platform.ripple[0].amplitude, 0.05);
+  apply_set(j, "platform.rate_dps=x");
+  EXPECT_THROW(load_sim_options(j), ConfigError);
+}
+
+TEST(SimConfig, ExampleFilesLoad) {
+  const std::filesystem::path dir = std::filesystem::path(RIMU_SOURCE_DIR) / "config" / "examples";
+  int loaded = 0;
+  for (const char* name : {"sim-default.json", "sim-vertical.json", "sim-horizontal.json", "sim-static.json"}) {
+    const auto text = read_text_file((dir / name).string());
+    ASSERT_TRUE(text.has_value()) << name;
+    sim::SimOptions o;
+    ASSERT_NO_THROW(o = load_sim_options(parse_json_with_comments(*text, name))) << name;
+    ++loaded;
+    if (std::string(name) == "sim-default.json") {
+      // The default file spells out exactly the defaults.
+      EXPECT_EQ(sim_options_to_json(o), sim_options_to_json(sim::SimOptions{}));
+    }
+    if (std::string(name) == "sim-horizontal.json") {
+      EXPECT_EQ(o.vehicle.attitude_deg[0], 90.0);
+    }
+    if (std::string(name) == "sim-static.json") {
+      EXPECT_GE(o.platform.locked_s, o.duration_s);
+    }
+    if (std::string(name) != "sim-default.json") {
+      EXPECT_EQ(o.platform.mount_tilt_deg, 0.25) << name;
+      EXPECT_EQ(o.platform.lever_arm_m[0], 0.004) << name;
+      EXPECT_EQ(o.sensor.gyro.scale_error_ppm[2], 1000.0) << name;
+    }
+  }
+  EXPECT_EQ(loaded, 4);
+}
+
+}  // namespace
+}  // namespace rimu::config

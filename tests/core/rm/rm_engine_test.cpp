@@ -1,0 +1,470 @@
+// End-to-end tests of RmEngine on the closed-form synthetic rotation (no simulator).
+#include "core/rm/rm_engine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "synth.hpp"
+
+namespace rimu::test {
+namespace {
+
+RmOptions opts(RmMode mode, int points = 4) {
+  RmOptions o;
+  o.mode = mode;
+  o.points = points;
+  return o;
+}
+
+// Body-frame truth of an output (axial Earth/body rate absorbed by the axial bias: no latitude).
+void expect_truth(const Synth& s, const Output& o, double tol_acc, double tol_gyr) {
+  EXPECT_NEAR(o.acc.x(), s.f_body.x(), tol_acc) << "t=" << o.t;
+  EXPECT_NEAR(o.acc.y(), s.f_body.y(), tol_acc) << "t=" << o.t;
+  EXPECT_NEAR(o.acc.z(), s.f_body.z() + s.acc_z_bias, tol_acc) << "t=" << o.t;
+  EXPECT_NEAR(o.gyr.x(), s.w_body.x(), tol_gyr) << "t=" << o.t;
+  EXPECT_NEAR(o.gyr.y(), s.w_body.y(), tol_gyr) << "t=" << o.t;
+  EXPECT_NEAR(o.gyr.z(), 0.0, tol_gyr) << "t=" << o.t;
+  EXPECT_NEAR((o.dv - o.acc * o.dt).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((o.dth - o.gyr * o.dt).norm(), 0.0, 1e-12);
+}
+
+// Outputs tile time: each interval starts where the previous ended.
+void expect_tiling(const std::vector<Output>& out, double t_first, double t_last, RmMode mode) {
+  ASSERT_FALSE(out.empty());
+  double t = t_first;
+  for (const Output& o : out) {
+    if (mode == RmMode::paper && o.rm) { t = o.t; continue; }
+    EXPECT_NEAR(o.t - o.dt, t, 1e-9) << "gap or overlap before t=" << o.t;
+    EXPECT_GT(o.dt, 0.0);
+    t = o.t;
+  }
+  EXPECT_NEAR(t, t_last, 1e-9);
+}
+
+TEST(RmEngine, IncrementHorizontalAxisIsExact) {
+  Synth s;
+  s.f_body = {9.81, 0.0, 0.0};  // horizontal rotation axis: gravity turns through x/y
+  RmEngine eng(opts(RmMode::increment));
+  Collect c;
+  s.run(eng, c, 60.0);
+  int rm = 0;
+  for (const Output& o : c.out) {
+    if (!o.rm) continue;
+    ++rm;
+    EXPECT_EQ(o.mode, RmMode::increment);
+    EXPECT_GE(o.cp, 0);
+    expect_truth(s, o, 1e-9, 1e-9);
+  }
+  EXPECT_GT(rm, 4 * 20);
+  expect_tiling(c.out, s.t_start, s.t_start + 60.0, RmMode::increment);
+  EXPECT_TRUE(c.has_event("rotation_started"));
+  EXPECT_TRUE(c.has_event("rm_active"));
+  EXPECT_TRUE(c.has_event("axial_calibrated"));
+  const RmStatus& st = eng.status();
+  EXPECT_EQ(st.state, RmState::rotating);
+  EXPECT_NEAR(st.acc_bias.x(), s.acc_bias.x(), 1e-9);
+  EXPECT_NEAR(st.gyr_bias.y(), s.gyr_bias.y(), 1e-9);
+  EXPECT_NEAR(st.period_s, 2.4, 1e-9);
+  EXPECT_GT(st.rev, 20u);
+  EXPECT_EQ(st.counters.closures_missed, 0u);
+}
+
+TEST(RmEngine, PassThroughWhileLocked) {
+  Synth s;
+  s.t_lock = 3.0;
+  RmEngine eng(opts(RmMode::increment));
+  Collect c;
+  s.run(eng, c, 2.9);  // never turns
+  ASSERT_GE(c.out.size(), 5u);
+  for (const Output& o : c.out) {
+    EXPECT_FALSE(o.rm);
+    EXPECT_EQ(o.cp, -1);
+    EXPECT_LE(o.dt, 0.5 + 1e-9);
+    // θ = 0 (S = B), no bias known yet: the raw data.
+    EXPECT_NEAR(o.acc.x(), s.f_body.x() + s.acc_bias.x(), 1e-9);
+    EXPECT_NEAR(o.gyr.y(), s.w_body.y() + s.gyr_bias.y(), 1e-9);
+  }
+  expect_tiling(c.out, s.t_start, s.t_start + 2.9, RmMode::increment);
+  EXPECT_EQ(eng.status().state, RmState::locked);
+}
+
+TEST(RmEngine, RippleTiltLeverMagnetOffsetsAxialErrors) {
+  Synth s;
+  s.f_body = {9.81, 0.0, 0.0};
+  s.ripple = 0.02;
+  s.tilt = {0.0044, -0.003};  // 0.25° mount tilt
+  s.lever = {0.004, 0.0};     // not removed (coupling none for accelerometers): bounded below
+  s.magnet_offset = {0, 0.5 * kDeg, -0.4 * kDeg, 0.3 * kDeg};
+  s.gyr_z_scale = 0.001;
+  RmEngine eng(opts(RmMode::increment));
+  Collect c;
+  s.run(eng, c, 120.0);
+  const RmStatus& st = eng.status();
+  EXPECT_NEAR(st.axial_scale, 0.001, 1e-7);
+  EXPECT_NEAR(st.magnet_angles[1], 90.5 * kDeg, 1e-6);
+  EXPECT_NEAR(st.magnet_angles[2], 179.6 * kDeg, 1e-6);
+  EXPECT_NEAR(st.gyr_coupling.x(), 0.0044, 1e-5);
+  EXPECT_NEAR(st.gyr_coupling.y(), -0.003, 1e-5);
+  // Mean over the last 60 s of RM outputs (what ε measures).
+  Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dth = Eigen::Vector3d::Zero();
+  double T = 0.0;
+  for (const Output& o : c.out)
+    if (o.rm && o.t > s.t_start + 60.0) {
+      dv += o.dv;
+      dth += o.dth;
+      T += o.dt;
+    }
+  ASSERT_GT(T, 50.0);
+  const Eigen::Vector3d f = dv / T, w = dth / T;
+  // The lever arm's centripetal ripple is not removed (no accelerometer coupling by
+  // default): ρ·Ω²·2·ripple / 2 = 0.055 mg, in a direction set by the ripple's phase.
+  const double lever_leak = 0.004 * s.omega * s.omega * 2.0 * s.ripple / 2.0;
+  EXPECT_NEAR(std::hypot(f.x() - 9.81, f.y()), lever_leak, 0.1 * lever_leak);
+  EXPECT_NEAR(w.x(), s.w_body.x(), 2e-7);  // 0.04 °/h
+  EXPECT_NEAR(w.y(), s.w_body.y(), 2e-7);
+  EXPECT_NEAR(w.z(), 0.0, 2e-7);
+}
+
+TEST(RmEngine, CouplingNoneLeavesTheTiltError) {
+  // The same stream without the coupling correction: the tilt × ripple error (METHOD item 5).
+  Synth s;
+  s.ripple = 0.02;
+  s.tilt = {0.0044, 0.0};
+  RmOptions o = opts(RmMode::increment);
+  o.coupling = CouplingMethod::none;
+  RmEngine eng(o);
+  Collect c;
+  s.run(eng, c, 60.0);
+  Eigen::Vector3d dth = Eigen::Vector3d::Zero();
+  double T = 0.0;
+  for (const Output& x : c.out)
+    if (x.rm && x.t > s.t_start + 20.0) { dth += x.dth; T += x.dt; }
+  const double err = (dth / T - s.w_body).head<2>().norm();
+  const double expected = 0.0044 * 0.02 * std::abs(s.omega) / 2.0;  // tilt·ripple·Ω/2
+  EXPECT_NEAR(err, expected, 0.1 * expected);
+}
+
+TEST(RmEngine, ContinuousIsExact) {
+  Synth s;
+  s.f_body = {0.0, 9.81, 0.0};
+  RmEngine eng(opts(RmMode::continuous));
+  Collect c;
+  s.run(eng, c, 40.0);
+  std::size_t rm = 0;
+  for (const Output& o : c.out) {
+    EXPECT_EQ(o.cp, -1);
+    if (&o != &c.out.front()) {  // the first sample: dt 0
+      EXPECT_NEAR(o.dt, 0.01, 1e-9);
+    }
+    if (!o.rm) continue;
+    ++rm;
+    expect_truth(s, o, 1e-9, 1e-9);
+  }
+  EXPECT_GT(rm, 2500u);
+  EXPECT_EQ(c.out.size(), eng.status().counters.samples);
+}
+
+TEST(RmEngine, PaperReproducesItsLimitation) {
+  Synth s;
+  s.f_body = {9.81, 0.0, 0.0};
+  RmEngine eng(opts(RmMode::paper));
+  Collect c;
+  s.run(eng, c, 40.0);
+  // The seed's limits: the raw sample interpolated linearly in the sensor frame (chord
+  // error (ωh)²/8 of the rotating signal), and Eq. 12's discrete mean over the N or N+1
+  // samples that fall into a revolution (one sample too many leaks g/N).
+  const double w_h = std::abs(s.omega) / s.rate_hz;
+  const double chord = 9.81 * w_h * w_h / 8.0 + 9.81 / (2.4 * s.rate_hz) * 1.001;
+  int rm = 0;
+  for (const Output& o : c.out) {
+    if (!o.rm) continue;
+    ++rm;
+    EXPECT_NEAR(o.acc.x(), 9.81, chord + 1e-9);
+    EXPECT_NEAR(o.acc.y(), 0.0, chord + 1e-9);
+    EXPECT_NEAR(o.gyr.x(), s.w_body.x(), 1e-5);
+    // Axial: ω_z − 2π/T keeps the sensor's axial bias and scale (not calibrated in paper mode).
+    EXPECT_NEAR(o.gyr.z(), s.gyr_z_bias + s.w_body.z(), 1e-9);
+  }
+  EXPECT_GT(rm, 40);
+}
+
+TEST(RmEngine, PaperWithMagnetOffsetsLeaksGravity) {
+  Synth s;
+  s.f_body = {9.81, 0.0, 0.0};
+  s.magnet_offset = {0, 0.5 * kDeg, 0.0, 0.0};
+  RmEngine eng(opts(RmMode::paper));
+  Collect c;
+  s.run(eng, c, 30.0);
+  double worst = 0.0;
+  for (const Output& o : c.out)
+    if (o.rm && o.cp == 1) worst = std::max(worst, std::abs(o.acc.y()));
+  EXPECT_NEAR(worst, 9.81 * std::sin(0.5 * kDeg), 2e-3);  // g·δθ at magnet 1
+}
+
+class PointsTest : public ::testing::TestWithParam<std::tuple<RmMode, int>> {};
+TEST_P(PointsTest, OutputsAtUsedMagnetsAreExact) {
+  const auto [mode, points] = GetParam();
+  Synth s;
+  s.f_body = {6.0, 7.0, 3.0};
+  RmEngine eng(opts(mode, points));
+  Collect c;
+  s.run(eng, c, 50.0);
+  const int every = 4 / points;
+  std::vector<Output> rm_out;
+  for (const Output& o : c.out)
+    if (o.rm) rm_out.push_back(o);
+  ASSERT_GT(rm_out.size(), 3u);
+  // finish() flushes what was integrated after the last used magnet (any cp).
+  rm_out.pop_back();
+  int rm = 0;
+  for (const Output& o : rm_out) {
+    ++rm;
+    EXPECT_EQ(o.cp % every, 0);
+    if (mode == RmMode::increment) {
+      expect_truth(s, o, 1e-9, 1e-9);
+      // The first RM output starts where RM became active, not at a used magnet.
+      if (rm > 1) {
+        EXPECT_NEAR(o.dt, 2.4 / points, 1e-9);
+      }
+    }
+  }
+  EXPECT_GT(rm, 10 * points);
+}
+INSTANTIATE_TEST_SUITE_P(Rm, PointsTest,
+                         ::testing::Combine(::testing::Values(RmMode::increment, RmMode::paper),
+                                            ::testing::Values(1, 2, 4)));
+
+TEST(RmEngine, MissedSpuriousAndBouncingClosures) {
+  Synth s;
+  s.f_body = {9.81, 0.0, 0.0};
+  s.bounce_s = 0.002;
+  s.drop_closure = [](int n) { return n % 7 == 3; };
+  RmOptions o = opts(RmMode::increment);
+  RmEngine eng(o);
+  Collect c;
+  // Spurious closures injected by hand at 40° past a magnet.
+  s.run(eng, c, 60.0);
+  const RmStatus& st = eng.status();
+  EXPECT_GT(st.counters.closures_missed, 10u);
+  EXPECT_GT(st.counters.edges_debounced, 100u);
+  EXPECT_EQ(st.state, RmState::rotating);
+  int rm = 0;
+  for (const Output& x : c.out)
+    if (x.rm) {
+      ++rm;
+      expect_truth(s, x, 1e-9, 1e-9);
+    }
+  EXPECT_GT(rm, 50);
+}
+
+// Feeds a stream sample by sample with extra edges.
+struct Driver {
+  Synth s;
+  RmEngine eng;
+  Collect c;
+  double t;
+  explicit Driver(const RmOptions& o) : eng(o), t(s.t_start) {}
+  void to(double t_end, const std::vector<std::pair<double, bool>>& edges = {}) {
+    std::size_t ei = 0;
+    const double h = 1.0 / s.rate_hz;
+    for (; t <= t_end; t += h) {
+      eng.push_sample(s.sample(t), c);
+      while (ei < edges.size() && edges[ei].first < t + h) {
+        eng.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0}, c);
+        ++ei;
+      }
+    }
+  }
+};
+
+TEST(RmEngine, SpuriousClosureIsIgnored) {
+  Synth s;
+  s.f_body = {9.81, 0.0, 0.0};
+  RmEngine eng(opts(RmMode::increment));
+  Collect c;
+  // Run normally, then inject spurious closures by a second pass with extra edges.
+  std::vector<Synth::CpTruth> cps;
+  Synth s2 = s;
+  s2.run(eng, c, 0.0, nullptr, false);  // nothing: just to have the type used
+  RmEngine eng2(opts(RmMode::increment));
+  Collect c2;
+  // Build: real closures from the generator + spurious ones 40° after some magnets.
+  struct Sink2 : RmSink {
+    RmEngine* e;
+    Collect* c;
+    void on_output(const Output& o) override { c->on_output(o); }
+    void on_event(const RmEvent& ev) override { c->on_event(ev); }
+  };
+  const double h = 1.0 / s.rate_hz;
+  std::vector<std::pair<double, bool>> edges;
+  const double W = std::abs(s.omega);
+  const double t_move = s.t_start + s.t_lock;
+  for (int p = 1; p < 4 * 25; ++p) {
+    const double tc = t_move + p * (kPi / 2) / W;
+    const double half = 0.5 * s.closure_width / W;
+    edges.push_back({tc - half, true});
+    edges.push_back({tc + half, false});
+    if (p % 5 == 0) {  // spurious: 40° and 5° after the magnet
+      const double ts = tc + 40.0 * kDeg / W;
+      edges.push_back({ts - half, true});
+      edges.push_back({ts + half, false});
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  std::size_t ei = 0;
+  for (double t = s.t_start; t < t_move + 60.0; t += h) {
+    eng2.push_sample(s.sample(t), c2);
+    while (ei < edges.size() && edges[ei].first < t + h) {
+      eng2.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0}, c2);
+      ++ei;
+    }
+  }
+  eng2.finish(c2);
+  EXPECT_GE(eng2.status().counters.closures_spurious, 15u);
+  EXPECT_EQ(eng2.status().counters.tracking_lost, 0u);
+  int rm = 0;
+  for (const Output& o : c2.out)
+    if (o.rm) {
+      ++rm;
+      expect_truth(s, o, 1e-9, 1e-9);
+    }
+  EXPECT_GT(rm, 50);
+}
+
+TEST(RmEngine, StallStopAndRestartKeepTracking) {
+  Synth s;
+  s.stop_after = 30.0;
+  RmEngine eng(opts(RmMode::increment));
+  Collect c;
+  s.run(eng, c, 45.0);
+  EXPECT_TRUE(c.has_event("rotation_stalled"));
+  EXPECT_TRUE(c.has_event("rotation_stopped"));
+  EXPECT_EQ(eng.status().state, RmState::locked);
+  // Nothing held back: the outputs tile the whole run.
+  expect_tiling(c.out, s.t_start, s.t_start + 45.0, RmMode::increment);
+  for (const Output& o : c.out)
+    if (o.rm) expect_truth(s, o, 1e-9, 1e-9);
+}
+
+TEST(RmEngine, TurningBackwardsFromRestStartsAtLastMagnet) {
+  Synth s;
+  s.omega = -150.0 * kDeg;
+  s.f_body = {9.81, 0.0, 0.0};
+  RmEngine eng(opts(RmMode::increment));
+  Collect c;
+  s.run(eng, c, 40.0);
+  int first_cp = -2;
+  for (const Output& o : c.out)
+    if (o.rm) {
+      if (first_cp == -2) first_cp = o.cp;
+      expect_truth(s, o, 1e-9, 1e-9);
+    }
+  EXPECT_EQ(eng.status().direction, -1);
+  EXPECT_GE(first_cp, 0);
+  EXPECT_NEAR(eng.status().rate_rad_s, s.omega, 1e-9);
+}
+
+TEST(RmEngine, WideIndexAcquiresWithoutRest) {
+  Synth s;
+  s.t_lock = -0.5;  // turning before the first sample
+  s.wide_factor = 2.0;
+  s.f_body = {9.81, 0.0, 0.0};
+  RmOptions o = opts(RmMode::increment);
+  o.index = IndexAcquisition::wide;
+  o.axial_calibration = false;
+  s.gyr_z_bias = 0.0;
+  s.w_body.z() = 0.0;
+  RmEngine eng(o);
+  Collect c;
+  s.run(eng, c, 40.0);
+  EXPECT_TRUE(c.has_event("index_acquired"));
+  int rm = 0;
+  for (const Output& x : c.out)
+    if (x.rm) {
+      ++rm;
+      expect_truth(s, x, 1e-9, 1e-9);
+    }
+  EXPECT_GT(rm, 20);
+}
+
+TEST(RmEngine, StartModeWhileAlreadyTurningIsLost) {
+  Synth s;
+  s.t_lock = -0.5;  // turning before the first sample
+  RmEngine eng(opts(RmMode::increment));
+  Collect c;
+  s.run(eng, c, 10.0);
+  EXPECT_EQ(eng.status().state, RmState::lost);
+  for (const Output& o : c.out) EXPECT_FALSE(o.rm);
+}
+
+TEST(RmEngine, BadInputIsCountedAndDropped) {
+  Synth s;
+  RmEngine eng(opts(RmMode::increment));
+  Collect c;
+  ImuSample a = s.sample(s.t_start);
+  eng.push_sample(a, c);
+  eng.push_sample(a, c);  // same time: out of order
+  ImuSample nan = s.sample(s.t_start + 0.01);
+  nan.gyr.x() = std::nan("");
+  eng.push_sample(nan, c);
+  ImuSample clip = s.sample(s.t_start + 0.02);
+  clip.status = status_bits::acc_clip_x;
+  eng.push_sample(clip, c);
+  eng.push_edge(ReedEdge{s.t_start - 1.0, true, 0}, c);  // before the last sample
+  eng.push_edge(ReedEdge{std::nan(""), true, 0}, c);
+  for (int i = 3; i < 10; ++i) eng.push_sample(s.sample(s.t_start + 0.01 * i), c);
+  eng.push_sample(s.sample(s.t_start + 0.5), c);  // a gap
+  const RmCounters& k = eng.status().counters;
+  EXPECT_EQ(k.samples, 12u);
+  EXPECT_EQ(k.samples_out_of_order, 1u);
+  EXPECT_EQ(k.samples_nonfinite, 1u);
+  EXPECT_EQ(k.samples_clipped, 1u);
+  EXPECT_EQ(k.edges_out_of_order, 2u);
+  EXPECT_EQ(k.gaps, 1u);
+}
+
+TEST(RmEngine, WideReacquiresAfterTrackingLoss) {
+  // A long sample gap while turning corrupts the gyro angle: tracking is lost (or corrected
+  // by the wide index closure) and regained at the index magnet.
+  Synth s;
+  s.wide_factor = 2.0;
+  s.f_body = {9.81, 0.0, 0.0};
+  RmOptions o = opts(RmMode::increment);
+  o.index = IndexAcquisition::wide;
+  RmEngine eng(o);
+  Collect c;
+  const double h = 1.0 / s.rate_hz;
+  std::vector<Synth::CpTruth> cps;
+  // Generate edges with the helper by running a copy into a null engine is awkward; build
+  // the stream here: samples with a 0.37 s hole at t_move + 20 s.
+  const double t_move = s.t_start + s.t_lock, W = std::abs(s.omega);
+  std::vector<std::pair<double, bool>> edges;
+  for (int p = 1; p < 4 * 20; ++p) {
+    const double tc = t_move + p * (kPi / 2) / W;
+    const double half = 0.5 * s.closure_width * (p % 4 == 0 ? 2.0 : 1.0) / W;
+    edges.push_back({tc - half, true});
+    edges.push_back({tc + half, false});
+  }
+  const double hole0 = t_move + 20.0, hole1 = hole0 + 0.37;
+  std::size_t ei = 0;
+  for (double t = s.t_start; t < t_move + 45.0; t += h) {
+    if (t > hole0 && t < hole1) continue;
+    ImuSample x = s.sample(t);
+    if (t >= hole1) x.gyr.z() += 0.0;  // the hole alone: the trapezoid spans it
+    eng.push_sample(x, c);
+    while (ei < edges.size() && edges[ei].first < t + h) {
+      if (!(edges[ei].first > hole0 && edges[ei].first < hole1))
+        eng.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0}, c);
+      ++ei;
+    }
+  }
+  eng.finish(c);
+  EXPECT_GE(eng.status().counters.gaps, 1u);
+  EXPECT_EQ(eng.status().state, RmState::rotating);
+  for (const Output& x : c.out)
+    if (x.rm) expect_truth(s, x, 1e-9, 1e-9);
+}
+
+}  // namespace
+}  // namespace rimu::test

@@ -1,0 +1,168 @@
+#pragma once
+// A small closed-form generator of a rotating IMU for the RM core's tests: no noise,
+// known biases, tilt coupling, lever arm, rate ripple, magnet offsets, scripted reed edges.
+// Independent of core/sim on purpose.
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "core/imu_sample.hpp"
+#include "core/reed_edge.hpp"
+#include "core/rm/rm_engine.hpp"
+
+namespace rimu::test {
+
+inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kDeg = kPi / 180.0;
+
+struct Synth {
+  double rate_hz = 100.0;
+  double t_start = 1000.0;   ///< first sample time
+  double t_lock = 5.0;       ///< locked (θ = 0) this long, then turning
+  double omega = 150.0 * kDeg;  ///< mean platform rate [rad/s], signed
+  double ripple = 0.0;       ///< ω = Ω(1 + ripple·cos(Ωτ + ripple_phase))
+  double ripple_phase = 0.3;
+  double stop_after = 1e30;  ///< platform stops (θ frozen) this long after it started
+  Eigen::Vector3d f_body{0.0, 0.0, 9.81};
+  Eigen::Vector3d w_body{1e-5, -2e-5, 3e-5};
+  Eigen::Vector2d acc_bias{0.02, -0.015};
+  Eigen::Vector2d gyr_bias{0.003, -0.002};
+  Eigen::Vector2d tilt{0.0, 0.0};      ///< gyro x/y += tilt · ω_platform
+  Eigen::Vector2d lever{0.0, 0.0};     ///< acc x/y += −ω_platform² · lever
+  double acc_z_bias = 0.05, gyr_z_bias = 0.002, gyr_z_scale = 0.0;
+  int magnets = 4;
+  std::vector<double> magnet_offset = std::vector<double>(16, 0.0);  ///< [rad]
+  double closure_width = 4.0 * kDeg;
+  double wide_factor = 1.0;           ///< magnet 0's closure width multiplier
+  std::function<bool(int /*n-th closure*/)> drop_closure;  ///< true: no edges
+  double bounce_s = 0.0;               ///< >0: each edge followed by 2 bounce edges
+  double gyr_noise = 0.0;   ///< white noise density [rad/s/√Hz] (0: none)
+  double acc_noise = 0.0;   ///< [m/s²/√Hz]
+  unsigned seed = 1;
+  mutable std::mt19937_64 rng{1};
+
+  double tau(double t) const { return t - t_start - t_lock; }
+  double theta(double t) const {
+    double u = tau(t);
+    if (u <= 0.0) return 0.0;
+    u = std::min(u, stop_after);
+    const double W = std::abs(omega), sgn = omega >= 0 ? 1.0 : -1.0;
+    return sgn * (W * u + ripple * (std::sin(W * u + ripple_phase) - std::sin(ripple_phase)));
+  }
+  double rate(double t) const {
+    const double u = tau(t);
+    if (u <= 0.0 || u > stop_after) return 0.0;
+    const double W = std::abs(omega), sgn = omega >= 0 ? 1.0 : -1.0;
+    return sgn * W * (1.0 + ripple * std::cos(W * u + ripple_phase));
+  }
+  double magnet_angle(int k) const { return 2.0 * kPi * k / magnets + (k == 0 ? 0.0 : magnet_offset[static_cast<std::size_t>(k)]); }
+
+  ImuSample sample(double t) const {
+    const double th = theta(t), w = rate(t);
+    const double c = std::cos(th), s = std::sin(th);
+    auto to_sensor = [&](const Eigen::Vector3d& v) {  // C_B^S = Rz(−θ)
+      return Eigen::Vector3d(c * v.x() + s * v.y(), -s * v.x() + c * v.y(), v.z());
+    };
+    ImuSample x;
+    x.t = t;
+    x.acc = to_sensor(f_body);
+    x.acc.head<2>() += acc_bias - w * w * lever;
+    x.acc.z() += acc_z_bias;
+    x.gyr = to_sensor(w_body);
+    x.gyr.head<2>() += gyr_bias + tilt * w;
+    x.gyr.z() = (1.0 + gyr_z_scale) * (w + w_body.z()) + gyr_z_bias;
+    if (gyr_noise > 0.0 || acc_noise > 0.0) {
+      std::normal_distribution<double> n01(0.0, 1.0);
+      const double k = std::sqrt(rate_hz);  // density → per-sample σ (ε_floor = N·√T)
+      for (int i = 0; i < 3; ++i) {
+        x.gyr(i) += gyr_noise * k * n01(rng);
+        x.acc(i) += acc_noise * k * n01(rng);
+      }
+    }
+    return x;
+  }
+
+  /// Time after t_lo where θ reaches `target` (θ monotonic there), by bisection.
+  double time_at(double target, double t_lo, double t_hi) const {
+    const double sgn = omega >= 0 ? 1.0 : -1.0;
+    for (int i = 0; i < 200; ++i) {
+      const double m = 0.5 * (t_lo + t_hi);
+      if (sgn * (theta(m) - target) < 0) t_lo = m; else t_hi = m;
+    }
+    return 0.5 * (t_lo + t_hi);
+  }
+
+  struct CpTruth { double t; int magnet; };
+
+  /// Runs the engine from t_start over `duration` seconds; edges placed symmetrically in
+  /// time around each magnet's passing time (so the closure centre is exact).
+  void run(RmEngine& eng, RmSink& sink, double duration, std::vector<CpTruth>* cps = nullptr,
+           bool finish = true) const {
+    rng.seed(seed);
+    const double h = 1.0 / rate_hz;
+    const double t_end = t_start + duration;
+    const double t_move = t_start + t_lock;
+    // Closures: walk magnet positions in the direction of motion.
+    struct E { double t; bool closed; };
+    std::vector<E> edges;
+    const double W = std::abs(omega);
+    const double sgn = omega >= 0 ? 1.0 : -1.0;
+    const double theta_end = theta(t_end);
+    int n = 0;
+    for (long long p = 1;; ++p) {
+      const long long pp = static_cast<long long>(sgn) * p;
+      const long long turns = (pp >= 0 ? pp / magnets : -((-pp + magnets - 1) / magnets));
+      const int k = static_cast<int>(pp - turns * magnets);
+      const double a = magnet_angle(k) + 2.0 * kPi * static_cast<double>(turns);
+      if (sgn * (a - theta_end) > -closure_width) break;
+      const double tc = time_at(a, t_move, t_end);
+      const double half = 0.5 * closure_width * (k == 0 ? wide_factor : 1.0) / (W * (1.0 + ripple * std::cos(W * tau(tc) + ripple_phase)));
+      if (tc - half <= t_move || tc + half >= t_end - 2 * h) continue;
+      if (drop_closure && drop_closure(n++)) continue;
+      if (cps) cps->push_back({tc, k});
+      edges.push_back({tc - half, true});
+      if (bounce_s > 0) {
+        edges.push_back({tc - half + 0.3 * bounce_s, false});
+        edges.push_back({tc - half + 0.6 * bounce_s, true});
+      }
+      if (bounce_s > 0) {
+        edges.push_back({tc + half - 0.6 * bounce_s, false});
+        edges.push_back({tc + half - 0.3 * bounce_s, true});
+      }
+      edges.push_back({tc + half, false});
+    }
+    std::sort(edges.begin(), edges.end(), [](const E& x, const E& y) { return x.t < y.t; });
+    std::size_t ei = 0;
+    for (long long i = 0;; ++i) {
+      const double t = t_start + static_cast<double>(i) * h;
+      if (t > t_end) break;
+      eng.push_sample(sample(t), sink);
+      const double t_next = t + h;
+      while (ei < edges.size() && edges[ei].t < t_next) {
+        eng.push_edge(ReedEdge{edges[ei].t, edges[ei].closed, 0}, sink);
+        ++ei;
+      }
+    }
+    if (finish) eng.finish(sink);
+  }
+};
+
+/// Collects what the engine produces.
+struct Collect : RmSink {
+  std::vector<Output> out;
+  std::vector<RmEvent> ev;
+  void on_output(const Output& o) override { out.push_back(o); }
+  void on_event(const RmEvent& e) override { ev.push_back(e); }
+  bool has_event(const std::string& name) const {
+    return std::any_of(ev.begin(), ev.end(), [&](const RmEvent& e) { return e.event == name; });
+  }
+  std::size_t count_event(const std::string& name) const {
+    return static_cast<std::size_t>(std::count_if(ev.begin(), ev.end(), [&](const RmEvent& e) { return e.event == name; }));
+  }
+};
+
+}  // namespace rimu::test

@@ -1,0 +1,126 @@
+// Real-time settings: affinity for real, and the "not permitted" errors in a child
+// process that has shed the capabilities and limits (as the daemon without them would).
+#include "daemon/service/realtime.hpp"
+
+#include <gtest/gtest.h>
+
+#include <linux/capability.h>
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstring>
+#include <string>
+
+namespace rimu::service {
+namespace {
+
+/// Runs `body` in a forked child without `caps` (effective and permitted) and with
+/// `limit` set to 0; returns what the child wrote (or "SKIP: ..." ).
+template <typename Body>
+std::string in_unprivileged_child(std::initializer_list<int> caps, int limit, Body body) {
+  int fds[2];
+  if (::pipe(fds) != 0) return "pipe failed";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    __user_cap_header_struct h{_LINUX_CAPABILITY_VERSION_3, 0};
+    __user_cap_data_struct d[2]{};
+    std::string out;
+    if (::syscall(SYS_capget, &h, d) == 0) {
+      for (int cap : caps) {
+        d[cap / 32].effective &= ~(1u << (cap % 32));
+        d[cap / 32].permitted &= ~(1u << (cap % 32));
+      }
+      ::syscall(SYS_capset, &h, d);
+    }
+    rlimit zero{0, 0};
+    if (::setrlimit(limit, &zero) != 0) {
+      out = "SKIP: setrlimit failed";
+    } else {
+      out = body();
+    }
+    [[maybe_unused]] const ssize_t n = ::write(fds[1], out.data(), out.size());
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string result;
+  std::array<char, 512> buf{};
+  ssize_t n = 0;
+  while ((n = ::read(fds[0], buf.data(), buf.size())) > 0) result.append(buf.data(), static_cast<std::size_t>(n));
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return result;
+}
+
+TEST(Realtime, FifoWithoutPermissionSaysWhatToGrant) {
+  const std::string error = in_unprivileged_child({CAP_SYS_NICE}, RLIMIT_RTPRIO, [] { return set_fifo_priority(50); });
+  EXPECT_EQ(error,
+            "SCHED_FIFO priority 50: Operation not permitted \u2014 needs CAP_SYS_NICE or LimitRTPRIO=50 (or higher) "
+            "in the unit (ulimit -r outside systemd)");
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+#else
+constexpr bool kAsan = false;
+#endif
+
+TEST(Realtime, MlockallWithoutPermissionSaysWhatToGrant) {
+  if (kAsan) {
+    GTEST_SKIP() << "AddressSanitizer intercepts mlockall() as a no-op that succeeds; this test runs in "
+                    "builds without RIMU_SANITIZE";
+  }
+  const std::string error = in_unprivileged_child({CAP_IPC_LOCK}, RLIMIT_MEMLOCK, [] { return lock_all_memory(); });
+  EXPECT_NE(error.find("mlockall: "), std::string::npos) << error;
+  EXPECT_NE(error.find("needs CAP_IPC_LOCK or a large enough LimitMEMLOCK="), std::string::npos) << error;
+}
+
+TEST(Realtime, AffinityToAnAllowedCpuWorksAndAnAbsentOneIsExplained) {
+  cpu_set_t original;
+  ASSERT_EQ(::pthread_getaffinity_np(::pthread_self(), sizeof original, &original), 0);
+  int first = -1;
+  for (int cpu = 0; cpu < CPU_SETSIZE && first < 0; ++cpu) {
+    if (CPU_ISSET(cpu, &original)) first = cpu;
+  }
+  ASSERT_GE(first, 0);
+  EXPECT_EQ(set_cpu_affinity({first}), "");
+  const std::string error = set_cpu_affinity({CPU_SETSIZE - 1});
+  EXPECT_NE(error.find("CPU affinity 1023: Invalid argument \u2014 none of these CPUs is online or allowed"),
+            std::string::npos)
+      << error;
+  ASSERT_EQ(::pthread_setaffinity_np(::pthread_self(), sizeof original, &original), 0);
+}
+
+TEST(Realtime, ApplyReportsEachSettingAndValidateNamesFields) {
+  RealtimeOptions none;
+  const RealtimeReport nothing = apply_realtime(none);
+  EXPECT_TRUE(nothing.ok());
+  EXPECT_TRUE(nothing.applied.empty());
+  RealtimeOptions bad;
+  bad.fifo_priority = 120;
+  EXPECT_EQ(validate(bad), "fifo_priority: must be 0 (off) or 1-99");
+  bad = {};
+  bad.cpus = {-1};
+  EXPECT_EQ(validate(bad), "cpus: -1 is not a CPU number");
+  const std::string report = in_unprivileged_child({CAP_SYS_NICE}, RLIMIT_RTPRIO, [] {
+    RealtimeOptions o;
+    o.fifo_priority = 10;
+    const RealtimeReport r = apply_realtime(o);
+    return std::to_string(r.applied.size()) + "/" + std::to_string(r.errors.size());
+  });
+  EXPECT_EQ(report, "0/1");
+}
+
+}  // namespace
+}  // namespace rimu::service

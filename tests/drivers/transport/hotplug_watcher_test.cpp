@@ -1,0 +1,79 @@
+// USB hotplug: the id text, and a watcher that starts and stops cleanly with no device.
+//
+// These tests need transport_test to link rimu_hotplug (tests/CMakeLists.txt). That link
+// also brings libusb's include directory, which is how this file knows: without it, the
+// tests below are replaced by one skipped test saying so, and the program still builds.
+#include <gtest/gtest.h>
+
+#if __has_include(<libusb.h>)
+#include "drivers/hotplug/hotplug_watcher.hpp"
+#include "drivers/hotplug/usb_id.hpp"
+
+#include <iostream>
+#include <stdexcept>
+
+namespace rimu::hotplug {
+namespace {
+
+TEST(UsbId, ParsesVidPid) {
+  EXPECT_EQ(parse_usb_id("2639:0300"), (UsbId{0x2639, 0x0300}));
+  EXPECT_EQ(parse_usb_id("2639:0300"), xsens_mti_devkit);
+  EXPECT_EQ(parse_usb_id("403:6001"), (UsbId{0x0403, 0x6001}));
+  EXPECT_EQ(parse_usb_id("ABCD:ef01"), (UsbId{0xABCD, 0xEF01}));
+  EXPECT_EQ(to_string(UsbId{0x2639, 0x0300}), "2639:0300");
+  EXPECT_EQ(to_string(UsbId{0x403, 0x6001}), "0403:6001");
+}
+
+TEST(UsbId, RejectsMalformedIds) {
+  for (const char* bad : {"26390300", "2639-0300", "2639:", ":0300", "12345:0300", "2639:03000", "xyz:0300", ""}) {
+    EXPECT_THROW((void)parse_usb_id(bad), std::invalid_argument) << bad;
+  }
+  try {
+    (void)parse_usb_id("2639-0300");
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "bad USB id \"2639-0300\": no ':' (expected VID:PID in hex, like 2639:0300)");
+  }
+}
+
+TEST(HotplugWatcher, StartsAndStopsCleanlyWithNoDevice) {
+  int events = 0;
+  HotplugCallbacks cb;
+  cb.on_arrival = [&](const UsbId&) { ++events; };
+  cb.on_departure = [&](const UsbId&) { ++events; };
+  HotplugOptions o;
+  o.enumerate_present = true;
+  HotplugWatcher watcher(o, cb);
+  // Either it listens (a machine with USB) or it says why not; it never throws.
+  if (!watcher.active()) {
+    EXPECT_FALSE(watcher.inactive_reason().empty());
+  }
+  std::cout << "hotplug watcher here: " << (watcher.active() ? "active" : watcher.inactive_reason()) << "\n";
+  watcher.stop();
+  EXPECT_FALSE(watcher.active());
+  watcher.stop();  // idempotent
+  EXPECT_EQ(events, 0);
+}
+
+TEST(HotplugWatcher, RepeatedConstructionAndDestruction) {
+  for (int i = 0; i < 3; ++i) {
+    HotplugWatcher watcher(HotplugOptions{}, HotplugCallbacks{});
+    (void)watcher.active();
+  }
+}
+
+TEST(HotplugWatcher, DisabledDoesNothing) {
+  HotplugOptions o;
+  o.enabled = false;
+  HotplugWatcher watcher(o, HotplugCallbacks{});
+  EXPECT_FALSE(watcher.active());
+  EXPECT_EQ(watcher.inactive_reason(), "disabled");
+}
+
+}  // namespace
+}  // namespace rimu::hotplug
+#else
+TEST(HotplugWatcher, NeedsRimuHotplugLinkedIntoTransportTest) {
+  GTEST_SKIP() << "transport_test does not link rimu_hotplug: add it to transport_test's libraries in "
+                  "tests/CMakeLists.txt to run the hotplug tests";
+}
+#endif

@@ -1,0 +1,134 @@
+// rimu-sim: a simulated rotating MTi-1 with reed switch and bridge (INTERFACES.md "rimu-sim").
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "config/json_reader.hpp"
+#include "config/sim_config.hpp"
+#include "core/sim/simulator.hpp"
+#include "tools/rimu-sim/cli.hpp"
+#include "tools/rimu-sim/stream_encoder.hpp"
+#include "tools/rimu-sim/truth_writer.hpp"
+
+namespace {
+
+constexpr int exit_usage = 64;
+constexpr int exit_no_input = 66;
+constexpr int exit_cant_create = 73;
+constexpr int exit_io = 74;
+constexpr int exit_config = 78;
+
+struct FileCloser {
+  void operator()(std::FILE* f) const {
+    if (f != nullptr && f != stdout) std::fclose(f);
+  }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+File open_output(const std::string& path) {
+  if (path == "-") return File(stdout);
+  return File(std::fopen(path.c_str(), "wb"));
+}
+
+int run(const rimu::sim::CommandLine& cl) {
+  using namespace rimu;
+  // Config: the file over the defaults, then each --set over the effective config (so a set
+  // may index into a default list), then --seed.
+  sim::SimOptions options;
+  try {
+    nlohmann::json doc = nlohmann::json::object();
+    if (cl.config) {
+      const std::optional<std::string> text = config::read_text_file(*cl.config);
+      if (!text) {
+        std::fprintf(stderr, "rimu-sim: cannot read config file %s\n", cl.config->c_str());
+        return exit_no_input;
+      }
+      doc = config::parse_json_with_comments(*text, *cl.config);
+    }
+    options = config::load_sim_options(doc);
+    if (!cl.sets.empty()) {
+      nlohmann::json effective = config::sim_options_to_json(options);
+      for (const std::string& s : cl.sets) config::apply_set(effective, s);
+      options = config::load_sim_options(effective);
+    }
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "rimu-sim: %s\n%s", e.what(), sim::usage());
+    return exit_usage;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "rimu-sim: %s\n", e.what());
+    return exit_config;
+  }
+  if (cl.seed) options.seed = *cl.seed;
+  const nlohmann::json effective = config::sim_options_to_json(options);
+
+  if (cl.print_config) {
+    std::printf("%s\n", effective.dump(2).c_str());
+    return 0;
+  }
+
+  File out = open_output(*cl.out);
+  if (!out) {
+    std::fprintf(stderr, "rimu-sim: cannot create %s\n", cl.out->c_str());
+    return exit_cant_create;
+  }
+  File truth_file;
+  if (cl.truth) {
+    truth_file = open_output(*cl.truth);
+    if (!truth_file) {
+      std::fprintf(stderr, "rimu-sim: cannot create %s\n", cl.truth->c_str());
+      return exit_cant_create;
+    }
+  }
+
+  sim::Simulator simulator(options);
+  sim::StreamEncoder encoder(options.output, options.sensor.rate_hz);
+  std::unique_ptr<sim::TruthWriter> truth;
+  if (truth_file) truth = std::make_unique<sim::TruthWriter>(truth_file.get(), simulator, effective);
+
+  std::vector<std::uint8_t> bytes;
+  bytes.reserve(1u << 17);
+  bool ok = true;
+  auto drain = [&](bool force) {
+    if (bytes.size() >= (1u << 16) || (force && !bytes.empty())) {
+      ok = ok && std::fwrite(bytes.data(), 1, bytes.size(), out.get()) == bytes.size();
+      bytes.clear();
+    }
+  };
+  sim::SimStep step;
+  while (ok && simulator.next(step)) {
+    encoder.append(step, bytes);
+    if (truth) ok = truth->write(step);
+    drain(false);
+  }
+  encoder.finish(bytes);
+  drain(true);
+  ok = ok && std::fflush(out.get()) == 0;
+  if (truth) ok = truth->flush() && ok;
+  if (!ok) {
+    std::fprintf(stderr, "rimu-sim: write error\n");
+    return exit_io;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  std::string error;
+  const std::optional<rimu::sim::CommandLine> cl = rimu::sim::parse_command_line(args, error);
+  if (!cl) {
+    std::fprintf(stderr, "rimu-sim: %s\n%s", error.c_str(), rimu::sim::usage());
+    return exit_usage;
+  }
+  if (cl->help) {
+    std::fputs(rimu::sim::usage(), stdout);
+    return 0;
+  }
+  if (cl->version) {
+    std::printf("rimu-sim %s\n", RIMU_VERSION);
+    return 0;
+  }
+  return run(*cl);
+}
