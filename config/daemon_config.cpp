@@ -132,6 +132,7 @@ void read_rm(ObjectReader& r, RmOptions& rm) {
   r.read("axial_calibration", rm.axial_calibration);
   r.read("magnet_calibration", rm.magnet_calibration);
   r.read_enum("coupling", rm.coupling, {{"joint", CouplingMethod::joint}, {"axis", CouplingMethod::axis}, {"none", CouplingMethod::none}});
+  r.read_integer("coupling_revs", rm.coupling_revs, 1, 100000);
   r.read_number("passthrough_period_s", rm.passthrough_period_s, NumberRange::closed(0.001, 60));
   r.read_number("axial_bias_window_s", rm.axial_bias_window_s, NumberRange::closed(0.1, 3600));
   r.read_integer("axial_scale_revs", rm.axial_scale_revs, 1, 1000);
@@ -253,7 +254,7 @@ nlohmann::json daemon_config_to_json(const DaemonConfig& c) {
   j["bridge"] = {{"frame_delay_us", c.stream.frame_delay_us}};
   j["rm"] = {{"mode", to_string(c.rm.mode)}, {"points", c.rm.points}, {"bias", to_string(c.rm.bias)},
              {"axial_calibration", c.rm.axial_calibration}, {"magnet_calibration", c.rm.magnet_calibration},
-             {"coupling", to_string(c.rm.coupling)}, {"passthrough_period_s", c.rm.passthrough_period_s},
+             {"coupling", to_string(c.rm.coupling)}, {"coupling_revs", c.rm.coupling_revs}, {"passthrough_period_s", c.rm.passthrough_period_s},
              {"axial_bias_window_s", c.rm.axial_bias_window_s}, {"axial_scale_revs", c.rm.axial_scale_revs},
              {"max_sample_rate_hz", c.rm.max_sample_rate_hz}, {"max_rev_period_s", c.rm.max_rev_period_s}};
   j["site"] = nlohmann::json::object();

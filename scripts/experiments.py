@@ -250,7 +250,7 @@ def main():
             px = [abs(results[(case, rate, s)][("paper", 4)]["axes"][a]["eps_deg"]) for s in seeds for a in "xy"]
             target(f"`paper` {case} {rate} Hz: X/Y ε ≥ 10× below static", f"static rms {rms(sx):.2f}°, paper rms {rms(px):.3f}°",
                    rms(px) * 10 <= rms(sx))
-        elif mode in ("continuous",) or p in (1, 2):
+        elif mode != "paper":
             target(f"`{mode}` P={p} {case} {rate} Hz: X/Y ε ≤ 3× floor (or a noise draw)",
                    f"rms {r_rms:.2f}×, worst {r_max:.2f}×, {shortfalls} shortfalls", shortfalls == 0)
     P("")

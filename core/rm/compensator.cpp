@@ -9,6 +9,7 @@ void Correction::apply(const BufferedSample& s, Eigen::Vector3d& acc, Eigen::Vec
     const double w = s.rate;
     // x/y: bias at the window's mean rate plus the rate coupling (item 5).
     acc.head<2>() -= sol.acc_correction(w);
+    acc.head<2>() += axis.head<2>() * axis_force;  // the tilt's part, not a sensor bias
     gyr.head<2>() -= sol.gyr_correction(w);
   }
   gyr.z() = (s.gyr.z() - axial_bias) / (1.0 + axial_scale);  // item 7

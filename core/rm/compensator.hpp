@@ -2,6 +2,7 @@
 // Sample correction, body-frame rotation and exact integration over sub-sample intervals
 // (METHOD.md "Output modes", items 1, 5, 6).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -20,6 +21,19 @@ struct Correction {
   BiasSolution sol;  ///< with its coupling set; sol.valid false: no x/y correction yet
   double axial_bias = 0.0;   ///< [rad/s]
   double axial_scale = 0.0;  ///< relative
+  /// The rotation axis n in the sensor frame. A mount tilt puts n off z: the gyros show it
+  /// as their rate coupling (x/y += n_xy·ω_z), so n ≈ normalize(gyr_c, 1).
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  /// Mean axial specific force over the bias window. Along a tilted axis the force n·f is
+  /// constant in S and puts n_xy·(n·f) into the in-plane accelerometers: the bias fit takes
+  /// it for a sensor bias, so it is given back here.
+  double axis_force = 0.0;
+
+  /// Sets the axis from the gyro coupling and the window's mean axial force.
+  void set_axis(const Eigen::Vector2d& gyr_coupling, double mean_axial_force) {
+    axis = Eigen::Vector3d(gyr_coupling.x(), gyr_coupling.y(), 1.0).normalized();
+    axis_force = mean_axial_force;
+  }
 
   /// Corrected sensor-frame specific force and rate. w is the sample's axial rate
   /// (ω_z − axial bias) that the coupling regressors use.
@@ -32,13 +46,23 @@ inline Eigen::Vector3d rotate_z(double theta, const Eigen::Vector3d& v) {
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
 }
 
+/// Rotation by θ about the unit axis n (Rodrigues): C_S^B(θ) when the platform turns S
+/// about n (Eq. 5 when n = z).
+inline Eigen::Vector3d rotate_axis(double theta, const Eigen::Vector3d& n, const Eigen::Vector3d& v) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  return c * v + s * n.cross(v) + (1.0 - c) * n.dot(v) * n;
+}
+
 /// Body-frame integrand of one sample at phase θ: [f_B (3), ω_B x, ω_B y, ω_z'] where
 /// ω_z' is the corrected axial rate (the platform's turn is removed per segment, item 6).
+/// The specific force turns about the estimated axis: with a mount tilt τ, turning about z
+/// instead would leave g·τ in the in-plane output (4.4 mg for 0.25° with a vertical axis).
+/// The rates turn about z: their coupling is already removed, and what stays is small.
 inline Vector6d body_integrand(const Correction& k, const BufferedSample& s, double theta) {
   Eigen::Vector3d acc, gyr;
   k.apply(s, acc, gyr);
   Vector6d f;
-  f.head<3>() = rotate_z(theta, acc);
+  f.head<3>() = rotate_axis(theta, k.axis, acc);
   f.tail<3>() = rotate_z(theta, gyr);
   return f;
 }

@@ -65,6 +65,7 @@ struct RmEngine::Impl {
   CouplingEstimator coupling;
   PhaseModel phase;
   Correction corr;
+  double acc_z_mean = 0.0;  ///< running mean of the axial specific force (≈ one revolution)
   double spacing;
   RmSink* sink = nullptr;
 
@@ -196,6 +197,13 @@ struct RmEngine::Impl {
       cum += 0.5 * (last_rate + b.rate) * h;  // trapezoid (item 5 end)
     }
     b.angle = cum;
+    if (have && o.mode != RmMode::paper) {
+      // ~one revolution of memory: the tilt correction needs the mean axial force only.
+      const double tau = st.period_s > 0.0 ? st.period_s : 2.0;
+      acc_z_mean += std::min(1.0, h / tau) * (s.acc.z() - acc_z_mean);
+    } else if (!have) {
+      acc_z_mean = s.acc.z();
+    }
     if (b.clipped) ++st.counters.samples_clipped;
     if (!buf.push(b) && seg_open && buf.front().t > seg_t0 && !seg_broken) {
       seg_broken = true;
@@ -486,6 +494,7 @@ struct RmEngine::Impl {
         }
       }
       corr.sol.set_coupling(gc, ac);
+      if (o.mode != RmMode::paper) corr.set_axis(gc, acc_z_mean);
       st.bias_valid = true;
       st.acc_bias = corr.sol.acc_b;
       st.gyr_bias = corr.sol.gyr_b;

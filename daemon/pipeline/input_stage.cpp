@@ -1,0 +1,249 @@
+#include "daemon/pipeline/input_stage.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "daemon/pipeline/counter_sum.hpp"
+#include "drivers/xbus/bridge_edge.hpp"
+#include "drivers/xbus/mtdata2_writer.hpp"
+#include "drivers/xbus/xdi.hpp"
+
+namespace rimu::pipeline {
+
+namespace {
+
+double clock_s(clockid_t id) {
+  timespec ts{};
+  ::clock_gettime(id, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+}  // namespace
+
+ArrivalTime ArrivalTime::now() { return {clock_s(CLOCK_MONOTONIC), clock_s(CLOCK_REALTIME)}; }
+
+std::optional<std::uint32_t> peek_sample_time_fine(std::span<const std::uint8_t> p) {
+  std::size_t i = 0;
+  while (i + 3 <= p.size()) {
+    const std::uint16_t id = static_cast<std::uint16_t>(p[i] << 8 | p[i + 1]);
+    const std::size_t len = p[i + 2];
+    if (i + 3 + len > p.size()) return std::nullopt;
+    if (id == xbus::xdi::sample_time_fine && len == 4) {
+      const std::uint8_t* d = p.data() + i + 3;
+      return static_cast<std::uint32_t>(d[0]) << 24 | static_cast<std::uint32_t>(d[1]) << 16 |
+             static_cast<std::uint32_t>(d[2]) << 8 | static_cast<std::uint32_t>(d[3]);
+    }
+    i += 3 + len;
+  }
+  return std::nullopt;
+}
+
+InputStage::InputStage(const InputStageOptions& options, InputSink& sink, PipelineStats& stats, ByteSink* tap)
+    : options_(options),
+      sink_(sink),
+      stats_(stats),
+      tap_(tap),
+      clock_(options.clock),
+      outer_(xbus::FrameParserOptions{options.stream.max_payload}) {
+  if (options_.host_edges) {
+    carry_.reserve(2 * (options_.stream.max_payload + 16));
+    pending_.resize(std::max<std::size_t>(1, options_.max_pending_edges));
+    frame_scratch_.reserve(32);
+  }
+}
+
+InputStage::~InputStage() = default;
+
+void InputStage::push(const InputEvent& e) {
+  if (!sink_.push(e)) PipelineStats::add(stats_.input_drops);
+}
+
+void InputStage::link_up(std::string_view description) {
+  decoder_ = std::make_unique<xbus::StreamDecoder>(*this, options_.stream);
+  clock_.reset();
+  have_sample_ = false;
+  outer_.reset();
+  carry_.clear();
+  carry_offset_ = chunk_offset_ = emitted_ = 0;
+  pending_head_ = pending_size_ = 0;
+  LinkIn l;
+  l.change = LinkChange::up;
+  l.text = description;
+  push(l);
+}
+
+void InputStage::link_down(std::string_view reason) {
+  if (decoder_) {
+    frames_done_ = frames_done_ + decoder_->frame_counters();
+    stream_done_ = stream_done_ + decoder_->counters();
+    decoder_.reset();
+  }
+  if (tap_ && !carry_.empty()) {
+    tap_->write(carry_);  // the recording keeps every byte received
+    tap_->flush();
+  }
+  carry_.clear();
+  host_edges_dropped_ += pending_size_;
+  pending_head_ = pending_size_ = 0;
+  LinkIn l;
+  l.change = LinkChange::down;
+  l.text = reason;
+  push(l);
+}
+
+void InputStage::link_note(LinkChange change, std::string_view text) {
+  LinkIn l;
+  l.change = change;
+  l.text = text;
+  push(l);
+}
+
+xbus::FrameParserCounters InputStage::frame_counters() const {
+  return decoder_ ? frames_done_ + decoder_->frame_counters() : frames_done_;
+}
+
+xbus::StreamCounters InputStage::stream_counters() const {
+  return decoder_ ? stream_done_ + decoder_->counters() : stream_done_;
+}
+
+void InputStage::publish_counters(double now_mono_s, bool configuring) {
+  CountersIn c;
+  c.frames = frame_counters();
+  c.stream = stream_counters();
+  c.link_up = link_is_up();
+  c.configuring = configuring;
+  c.since_sample_s = last_sample_mono_s_ < 0 ? -1.0 : std::max(0.0, now_mono_s - last_sample_mono_s_);
+  c.host_edges = host_edges_;
+  c.host_edges_dropped = host_edges_dropped_;
+  push(c);
+}
+
+void InputStage::feed(std::span<const std::uint8_t> bytes, ArrivalTime at) {
+  if (!decoder_ || bytes.empty()) return;
+  arrival_ = at;
+  if (options_.host_edges) {
+    feed_spliced(bytes);
+  } else {
+    if (tap_) tap_->write(bytes);
+    decoder_->feed(bytes);
+  }
+  if (tap_) tap_->flush();
+}
+
+// ---- the decoder's output ------------------------------------------------------------
+
+void InputStage::on_sample(const ImuSample& s) {
+  clock_.observe(s.t, arrival_.mono_s);
+  SampleIn in;
+  in.sample = s;
+  if (clock_.ready()) {
+    in.unix_offset = clock_.offset_at(s.t) + (arrival_.unix_s - arrival_.mono_s);
+    in.has_time_map = true;
+  }
+  last_t_ = s.t;
+  have_sample_ = true;
+  last_sample_mono_s_ = arrival_.mono_s;
+  push(in);
+}
+
+void InputStage::on_edge(const ReedEdge& e) { push(EdgeIn{e}); }
+
+// ---- host edges ----------------------------------------------------------------------
+
+void InputStage::host_edge(const reed::HostEdge& edge) {
+  ++host_edges_;
+  const std::optional<ReedEdge> mapped = options_.host_edges && decoder_ ? reed::to_reed_edge(edge, clock_) : std::nullopt;
+  if (!mapped || !std::isfinite(mapped->t)) {
+    ++host_edges_dropped_;
+    return;
+  }
+  if (pending_size_ == pending_.size()) {  // full: the oldest goes
+    pending_head_ = (pending_head_ + 1) % pending_.size();
+    --pending_size_;
+    ++host_edges_dropped_;
+  }
+  pending_[(pending_head_ + pending_size_) % pending_.size()] = *mapped;
+  ++pending_size_;
+}
+
+void InputStage::feed_spliced(std::span<const std::uint8_t> bytes) {
+  chunk_ = bytes;
+  chunk_offset_ = carry_offset_ + carry_.size();
+  outer_.feed(bytes, [this](const xbus::Frame& f) { on_outer_frame(f); });
+  // Everything before the parser's first undecided byte can go; the rest waits.
+  const std::uint64_t decided = outer_.offset() - outer_.pending();
+  emit_upto(decided);
+  // Keep input [decided, end) for the next read.
+  const std::uint64_t end = chunk_offset_ + chunk_.size();
+  if (decided >= chunk_offset_) {
+    carry_.assign(chunk_.begin() + static_cast<std::ptrdiff_t>(decided - chunk_offset_), chunk_.end());
+  } else {
+    carry_.erase(carry_.begin(), carry_.begin() + static_cast<std::ptrdiff_t>(decided - carry_offset_));
+    carry_.insert(carry_.end(), chunk_.begin(), chunk_.end());
+  }
+  carry_offset_ = decided;
+  (void)end;
+  chunk_ = {};
+}
+
+void InputStage::on_outer_frame(const xbus::Frame& f) {
+  if (pending_size_ == 0 || f.mid != xbus::mtdata2_mid) return;
+  const std::optional<std::uint32_t> stf = peek_sample_time_fine(f.payload);
+  if (!stf) return;
+  emit_upto(f.offset);  // the decoder now knows every frame before this one
+  double t = static_cast<double>(*stf) / 10000.0;
+  if (have_sample_) {
+    const std::optional<std::uint32_t>& last = decoder_->last_mtdata2().sample_time_fine;
+    if (last) {
+      const std::uint32_t forward = *stf - *last;  // mod 2^32, like the decoder's unwrap
+      t = forward < 0x80000000u ? last_t_ + forward / 10000.0 : last_t_ - (*last - *stf) / 10000.0;
+    }
+  }
+  while (pending_size_ > 0 && pending_[pending_head_].t <= t) {
+    const ReedEdge e = pending_[pending_head_];
+    pending_head_ = (pending_head_ + 1) % pending_.size();
+    --pending_size_;
+    splice(e);
+  }
+}
+
+void InputStage::emit(std::span<const std::uint8_t> bytes) {
+  if (bytes.empty()) return;
+  if (tap_) tap_->write(bytes);
+  decoder_->feed(bytes);
+}
+
+void InputStage::emit_upto(std::uint64_t offset) {
+  if (offset <= emitted_) return;
+  if (emitted_ < chunk_offset_) {  // from the carried bytes first
+    const std::uint64_t stop = std::min(offset, chunk_offset_);
+    emit(std::span<const std::uint8_t>(carry_).subspan(emitted_ - carry_offset_, stop - emitted_));
+    emitted_ = stop;
+  }
+  if (offset > emitted_) {
+    emit(chunk_.subspan(emitted_ - chunk_offset_, offset - emitted_));
+    emitted_ = offset;
+  }
+}
+
+void InputStage::splice(const ReedEdge& edge) {
+  if (!have_sample_) {
+    ++host_edges_dropped_;  // no MTData2 to time it from
+    return;
+  }
+  const double us = (edge.t - last_t_) * 1e6 - options_.stream.frame_delay_us;
+  const double clamped = std::clamp(std::round(us), 0.0, static_cast<double>(std::numeric_limits<std::uint32_t>::max()));
+  host_seq_ = static_cast<std::uint16_t>(host_seq_ + 1 + edge.lost_before);
+  xbus::BridgeEdge b;
+  b.seq = host_seq_;
+  b.level = edge.closed ? 1 : 0;
+  b.elapsed_us = static_cast<std::uint32_t>(clamped);
+  frame_scratch_.clear();
+  xbus::append_bridge_edge_frame(frame_scratch_, b, options_.stream.bridge_mid);
+  emit(frame_scratch_);
+}
+
+}  // namespace rimu::pipeline

@@ -1,0 +1,25 @@
+#pragma once
+// The pipeline's own counters, written by whichever thread sees the event and read by
+// the publisher for `status` and `overflow` events: relaxed atomics, no locks.
+#include <atomic>
+#include <cstdint>
+
+#include "daemon/status_report.hpp"
+
+namespace rimu::pipeline {
+
+struct PipelineStats {
+  std::atomic<std::uint64_t> input_drops{0};   ///< I/O → core queue full
+  std::atomic<std::uint64_t> output_drops{0};  ///< core → publisher queue full
+  std::atomic<std::uint64_t> record_drops{0};  ///< recorder queue full (chunks)
+  std::atomic<std::uint64_t> record_errors{0}; ///< recorder write/open failures
+  std::atomic<std::uint64_t> samples_in{0};    ///< samples the core has processed
+  std::atomic<std::int64_t> last_sample_ns{0}; ///< steady clock of the last sample the core processed
+
+  static void add(std::atomic<std::uint64_t>& c, std::uint64_t n = 1) { c.fetch_add(n, std::memory_order_relaxed); }
+  static std::uint64_t get(const std::atomic<std::uint64_t>& c) { return c.load(std::memory_order_relaxed); }
+  /// The drop counters as status_report wants them (subscribers etc. are filled by the caller).
+  PipelineCounters snapshot() const;
+};
+
+}  // namespace rimu::pipeline

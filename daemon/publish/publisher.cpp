@@ -1,0 +1,150 @@
+#include "daemon/publish/publisher.hpp"
+
+#include <boost/asio/buffer.hpp>
+#include <boost/asio/ip/multicast.hpp>
+#include <boost/asio/ip/v6_only.hpp>
+#include <spdlog/spdlog.h>
+
+#include <system_error>
+
+#include "daemon/publish/host_port.hpp"
+
+namespace rimu::publish {
+
+namespace asio = boost::asio;
+using asio::ip::udp;
+
+namespace {
+constexpr auto lease_check_period = std::chrono::milliseconds(100);
+}
+
+Publisher::Publisher(asio::io_context& io, const PublishSettings& settings, const ReplyFormat& format)
+    : io_(io),
+      control_(io),
+      lease_timer_(io),
+      table_(settings.max_subscribers),
+      handler_(format, table_, settings.allow, settings.error_rate_per_s) {
+  boost::system::error_code ec;
+  control_.open(settings.control.protocol(), ec);
+  if (!ec && settings.control.address().is_v6() && settings.control.address().is_unspecified())
+    control_.set_option(asio::ip::v6_only(false), ec);  // [::] serves IPv4 clients too
+  if (!ec) control_.bind(settings.control, ec);
+  if (ec) {
+    throw std::system_error(ec.value(), std::generic_category(),
+                            "cannot bind the control socket to " + to_string(settings.control));
+  }
+  control_.non_blocking(true, ec);
+  reconfigure(settings);
+}
+
+Publisher::~Publisher() { stop(); }
+
+udp::endpoint Publisher::local_endpoint() const {
+  boost::system::error_code ec;
+  return control_.local_endpoint(ec);
+}
+
+void Publisher::start() {
+  receive();
+  tick();
+}
+
+void Publisher::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  boost::system::error_code ec;
+  lease_timer_.cancel();
+  control_.close(ec);
+  if (sender_v4_) sender_v4_->close(ec);
+  if (sender_v6_) sender_v6_->close(ec);
+}
+
+void Publisher::reconfigure(const PublishSettings& s) {
+  handler_.reconfigure(s.allow, s.error_rate_per_s);
+  table_.set_max(s.max_subscribers);
+  destinations_ = s.destinations;
+  destination_streams_ = s.destination_streams;
+  multicast_ttl_ = s.multicast_ttl;
+  open_senders();
+}
+
+void Publisher::open_senders() {
+  boost::system::error_code ec;
+  if (sender_v4_) sender_v4_->close(ec);
+  if (sender_v6_) sender_v6_->close(ec);
+  sender_v4_.reset();
+  sender_v6_.reset();
+  for (const udp::endpoint& d : destinations_) {
+    std::optional<udp::socket>& s = d.address().is_v4() ? sender_v4_ : sender_v6_;
+    if (s) continue;
+    s.emplace(io_);
+    s->open(d.protocol(), ec);
+    if (ec) {
+      spdlog::error("publish: cannot open a socket for {}: {}", to_string(d), ec.message());
+      s.reset();
+      continue;
+    }
+    s->non_blocking(true, ec);
+    s->set_option(asio::ip::multicast::hops(static_cast<int>(multicast_ttl_)), ec);
+    if (ec) spdlog::warn("publish: multicast TTL {}: {}", multicast_ttl_, ec.message());
+  }
+}
+
+void Publisher::receive() {
+  if (stopped_) return;
+  control_.async_receive_from(asio::buffer(rx_), rx_from_, [this](const boost::system::error_code& ec, std::size_t n) {
+    if (ec == asio::error::operation_aborted || stopped_) return;
+    if (!ec) {
+      on_request(n);
+    } else {
+      spdlog::debug("publish: receive: {}", ec.message());
+    }
+    receive();
+  });
+}
+
+void Publisher::on_request(std::size_t n) {
+  const std::string reply =
+      handler_.handle(rx_from_, std::string_view(rx_.data(), n), SubscriptionTable::Clock::now());
+  if (!reply.empty()) send_to(control_, rx_from_, reply);
+  check_count();
+}
+
+void Publisher::tick() {
+  if (stopped_) return;
+  const std::size_t gone = table_.expire(SubscriptionTable::Clock::now());
+  if (gone > 0) spdlog::debug("publish: {} lease(s) expired", gone);
+  check_count();
+  lease_timer_.expires_after(lease_check_period);
+  lease_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) tick();
+  });
+}
+
+void Publisher::check_count() {
+  if (table_.size() == last_count_) return;
+  last_count_ = table_.size();
+  if (subscribers_changed_) subscribers_changed_(last_count_);
+}
+
+void Publisher::send_to(udp::socket& s, const udp::endpoint& to, std::string_view m) {
+  boost::system::error_code ec;
+  s.send_to(asio::buffer(m.data(), m.size()), to, 0, ec);
+  if (ec) {
+    ++counters_.send_errors;
+  } else {
+    ++counters_.sent;
+  }
+}
+
+void Publisher::send(Stream stream, std::string_view message) {
+  if (stopped_) return;
+  table_.for_each(stream, [&](const udp::endpoint& to) { send_to(control_, to, message); });
+  if (!destination_streams_.has(stream)) return;
+  for (const udp::endpoint& d : destinations_) {
+    std::optional<udp::socket>& s = d.address().is_v4() ? sender_v4_ : sender_v6_;
+    if (s) send_to(*s, d, message);
+  }
+}
+
+}  // namespace rimu::publish

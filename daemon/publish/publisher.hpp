@@ -1,0 +1,86 @@
+#pragma once
+// The publishing endpoint on the publisher thread's io_context: the UDP control socket
+// (requests → RequestHandler → replies), the lease timer, and the fan-out of each
+// message to the subscribers of its stream and to the static destinations.
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/udp.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "daemon/publish/publish_settings.hpp"
+#include "daemon/publish/reply_format.hpp"
+#include "daemon/publish/request_handler.hpp"
+#include "daemon/publish/subscription_table.hpp"
+
+namespace rimu::publish {
+
+/// Counts of the fan-out.
+struct SendCounters {
+  std::uint64_t sent = 0;         ///< datagrams sent (every copy counts)
+  std::uint64_t send_errors = 0;  ///< sendto failures (full socket buffer, unreachable)
+};
+
+class Publisher {
+ public:
+  /// Binds the control socket (throws std::system_error saying which address failed).
+  /// Call everything from the io_context's thread.
+  Publisher(boost::asio::io_context& io, const PublishSettings& settings, const ReplyFormat& format);
+  ~Publisher();
+  Publisher(const Publisher&) = delete;
+  Publisher& operator=(const Publisher&) = delete;
+
+  /// Starts receiving requests and checking leases.
+  void start();
+  /// Closes the sockets and cancels the timer.
+  void stop();
+
+  /// Applies what can change while running: allow-list, max subscribers, destinations,
+  /// their streams, the error rate and the multicast TTL. The control address cannot.
+  void reconfigure(const PublishSettings& settings);
+
+  /// Sends `message` to every subscriber of `stream` and, if the destinations carry that
+  /// stream, to each destination. Never blocks, never allocates.
+  void send(Stream stream, std::string_view message);
+
+  /// Called when the subscriber count changes (e.g. for STATUS= and logs).
+  void on_subscribers_changed(std::function<void(std::size_t)> fn) { subscribers_changed_ = std::move(fn); }
+
+  std::size_t subscribers() const { return table_.size(); }
+  const ControlCounters& control_counters() const { return handler_.counters(); }
+  const SendCounters& send_counters() const { return counters_; }
+  boost::asio::ip::udp::endpoint local_endpoint() const;
+
+ private:
+  void receive();
+  void on_request(std::size_t n);
+  void tick();
+  void open_senders();
+  void send_to(boost::asio::ip::udp::socket& s, const boost::asio::ip::udp::endpoint& to, std::string_view m);
+  void check_count();
+
+  boost::asio::io_context& io_;
+  boost::asio::ip::udp::socket control_;
+  std::optional<boost::asio::ip::udp::socket> sender_v4_;  ///< to destinations (unbound)
+  std::optional<boost::asio::ip::udp::socket> sender_v6_;
+  boost::asio::steady_timer lease_timer_;
+  SubscriptionTable table_;
+  RequestHandler handler_;
+  std::vector<boost::asio::ip::udp::endpoint> destinations_;
+  StreamSet destination_streams_;
+  unsigned multicast_ttl_ = 1;
+  std::array<char, max_request_bytes + 1> rx_{};  ///< one byte more: longer is too large
+  boost::asio::ip::udp::endpoint rx_from_;
+  SendCounters counters_;
+  std::size_t last_count_ = 0;
+  std::function<void(std::size_t)> subscribers_changed_;
+  bool stopped_ = false;
+};
+
+}  // namespace rimu::publish

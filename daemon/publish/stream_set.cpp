@@ -1,0 +1,31 @@
+#include "daemon/publish/stream_set.hpp"
+
+namespace rimu::publish {
+
+const char* to_string(Stream s) {
+  switch (s) {
+    case Stream::imu: return "imu";
+    case Stream::status: return "status";
+    case Stream::event: return "event";
+  }
+  return "?";
+}
+
+std::optional<Stream> parse_stream(std::string_view name) {
+  if (name == "imu") return Stream::imu;
+  if (name == "status") return Stream::status;
+  if (name == "event") return Stream::event;
+  return std::nullopt;
+}
+
+std::string StreamSet::to_string() const {
+  std::string s;
+  for (Stream x : {Stream::imu, Stream::status, Stream::event}) {
+    if (!has(x)) continue;
+    if (!s.empty()) s += ',';
+    s += publish::to_string(x);
+  }
+  return s;
+}
+
+}  // namespace rimu::publish
