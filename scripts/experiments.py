@@ -55,7 +55,7 @@ class Runner:
         return os.path.join(self.bindir, name)
 
     def simulate(self, case, rate, seed, extra=()):
-        tag = f"{case}-{rate}-{seed}" + ("-" + "-".join(e.replace("=", "_").replace(".", "_") for e in extra) if extra else "")
+        tag = f"{case}-{rate}-{seed}" + (f"-x{abs(hash(extra)) % 10**8}" if extra else "")
         out = os.path.join(self.work, tag + ".bin")
         truth = os.path.join(self.work, tag + ".truth.jsonl")
         cmd = [self.exe("rimu-sim"), "--config", os.path.join(ROOT, "config", "examples", f"sim-{case}.json"),
@@ -253,6 +253,69 @@ def main():
         elif mode != "paper":
             target(f"`{mode}` P={p} {case} {rate} Hz: X/Y ε ≤ 3× floor (or a noise draw)",
                    f"rms {r_rms:.2f}×, worst {r_max:.2f}×, {shortfalls} shortfalls", shortfalls == 0)
+    P("")
+
+    # Tracking and faults (issue 3): a 1-hour run with 1 % axial scale error must never slip;
+    # 5 % missed closures, 1 spurious closure per 100 s and 2 ms contact bounce must keep
+    # X/Y ε within 3x the floor, with the counters telling what happened.
+    P("## Tracking and reed faults (vertical axis, 100 Hz, `increment`, P = 4)")
+    P("")
+    P("| run | seed | outputs | cp checked | cp slips | truth missed / spurious | counted missed / spurious / debounced | tracking lost | X/Y ε / floor |")
+    P("|---|---|---|---|---|---|---|---|---|")
+    fault_runs = [
+        ("1 h, 1 % axial scale error", ["duration_s=3630", "sensor.gyro.scale_error_ppm=[0,0,10000]"], 3630.0),
+        ("5 % missed, 1 spurious/100 s, 2 ms bounce", ["reed.miss_probability=0.05", "reed.spurious_rate_hz=0.01",
+                                                      "reed.bounce_s=0.002"], None),
+    ]
+    fault_seeds = seeds[:3]
+    for name, extra, dur in fault_runs:
+        for s in fault_seeds:
+            stream, truth = runner.simulate("vertical", 100, s, extra=tuple(extra))
+            tag = os.path.splitext(stream)[0]
+            jl = runner.replay(stream, "increment", 4, tag)
+            closures, missed, spurious = [], 0, 0
+            with open(truth) as f:
+                for line in f:
+                    if '"closure"' not in line:
+                        continue
+                    j = json.loads(line)
+                    if j.get("type") != "closure":
+                        continue
+                    if j.get("missed"):
+                        missed += 1
+                    elif j.get("spurious"):
+                        spurious += 1
+                    elif not j.get("still") and not j.get("partial"):
+                        closures.append((j["t"], j["magnet"]))
+            closures.sort()
+            import bisect
+            times = [c[0] for c in closures]
+            checked = slips = outputs = 0
+            with open(jl) as f:
+                for line in f:
+                    if '"type":"imu"' not in line:
+                        continue
+                    j = json.loads(line)
+                    outputs += 1
+                    if "cp" not in j or not j["rm"]:
+                        continue
+                    i = bisect.bisect_left(times, j["t"])
+                    best = min((abs(times[k] - j["t"]), k) for k in (i - 1, i) if 0 <= k < len(times))
+                    if best[0] < 0.01:
+                        checked += 1
+                        if closures[best[1]][1] != j["cp"]:
+                            slips += 1
+            st = last_status(jl)
+            c = st.get("counters", {})
+            w_from = WINDOW_FROM if dur is None else dur - T - 5.0
+            ev = runner.evaluate(jl, truth, window_from=w_from)
+            xy = max(ev["axes"][a]["eps_over_floor"] for a in "xy")
+            P(f"| {name} | {s} | {outputs} | {checked} | {slips} | {missed} / {spurious} | "
+              f"{c.get('edges_missed', '–')} / {c.get('edges_spurious', '–')} / {c.get('edges_debounced', '–')} | "
+              f"{c.get('tracking_lost', '–')} | {xy:.2f} |")
+            os.remove(jl)
+            os.remove(stream)
+            os.remove(truth)
     P("")
 
     # The plot: one seed, increment vertical vs the static baseline.

@@ -1,0 +1,76 @@
+// A fixed-seed regression test pinning the experiment's table (issue 3): the paper's three
+// cases at 100 Hz, seed 1, through the real binaries: rimu-sim → rimud --replay →
+// rimuctl eval. The figures are deterministic for a seed; the tolerances allow for
+// floating-point differences between builds (sanitizers, optimisation), and catch a real
+// regression of the algorithm (the X/Y errors are ~1.3× the white-noise floor; a broken
+// phase, bias or axial calibration moves them by whole multiples).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/integration/run_process.hpp"
+
+namespace rimu::test {
+namespace {
+
+const std::string examples = std::string(RIMU_SOURCE_DIR) + "/config/examples/";
+
+struct Pinned {
+  const char* sim;   // config/examples/sim-*.json
+  const char* mode;  // rm.mode
+  double eps[3];     // ε(300 s) [deg]
+  double acc_mg[2];  // in-plane mean acceleration error [mg]
+};
+
+nlohmann::json run_case(const TempDir& d, const Pinned& p) {
+  const std::string stream = d.file(std::string(p.sim) + ".bin");
+  const std::string truth = d.file(std::string(p.sim) + ".truth.jsonl");
+  std::vector<std::string> sim_args = {"--config", examples + "sim-" + p.sim + ".json", "--set",
+                                       "duration_s=360", "--seed", "1", "--out", stream, "--truth", truth};
+  if (std::string(p.sim) == "static") sim_args.insert(sim_args.end(), {"--set", "platform.locked_s=1000"});
+  const ProcessResult sim = run_process(bin("rimu-sim"), sim_args);
+  EXPECT_EQ(sim.exit_code, 0) << sim.err;
+  const std::string cfg = d.file(std::string("rm-") + p.mode + ".json");
+  {
+    std::ofstream f(cfg);
+    f << R"({"site":{"latitude_deg":50.45},"rm":{"mode":")" << p.mode << R"("}})";
+  }
+  const std::string out = d.file(std::string(p.sim) + "." + p.mode + ".jsonl");
+  const ProcessResult rep = run_process(bin("rimud"), {"--config", cfg, "--replay", stream, "--jsonl", out});
+  EXPECT_EQ(rep.exit_code, 0) << rep.err;
+  const ProcessResult ev =
+      run_process(bin("rimuctl"), {"eval", "--jsonl", out, "--truth", truth, "--from", "52", "--json"});
+  EXPECT_EQ(ev.exit_code, 0) << ev.err;
+  return nlohmann::json::parse(ev.out);
+}
+
+TEST(ExperimentRegression, Table2FiguresSeed1) {
+  const Pinned cases[] = {
+      {"static", "increment", {16.4935, -53.6698, 6.0010}, {-1.4834, 1.9621}},
+      {"vertical", "increment", {0.1492, 0.1547, -3.6061}, {-0.3138, 0.0591}},
+      {"vertical", "paper", {0.9641, 1.6111, 54.9553}, {-4.3332, -0.0282}},
+      {"horizontal", "increment", {0.1569, 0.1547, -2.8070}, {-0.0274, -0.0313}},
+      {"horizontal", "paper", {0.9718, 1.6111, 54.9536}, {0.1598, -0.1749}},
+  };
+  TempDir d;
+  for (const Pinned& p : cases) {
+    SCOPED_TRACE(std::string(p.sim) + " " + p.mode);
+    const nlohmann::json j = run_case(d, p);
+    const char* axes[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+      const double got = j["axes"][axes[k]]["eps_deg"].get<double>();
+      EXPECT_NEAR(got, p.eps[k], std::max(0.02, 0.03 * std::abs(p.eps[k]))) << "eps " << axes[k];
+    }
+    for (int k = 0; k < 2; ++k) {
+      const double got = j["axes"][axes[k]]["acc_err_mg"].get<double>();
+      EXPECT_NEAR(got, p.acc_mg[k], std::max(0.02, 0.05 * std::abs(p.acc_mg[k]))) << "acc " << axes[k];
+    }
+    // The yardstick's own floor: MTi-1 gyro noise over 300 s.
+    EXPECT_NEAR(j["floor"]["eps_deg"].get<double>(), 0.1212, 0.0005);
+  }
+}
+
+}  // namespace
+}  // namespace rimu::test
