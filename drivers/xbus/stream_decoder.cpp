@@ -28,11 +28,15 @@ void StreamDecoder::handle(const Frame& f) {
 
 void StreamDecoder::handle_mtdata2(const Frame& f) {
   ++counters_.mtdata2;
-  const Expected<std::size_t> decoded = decode_mtdata2(f.payload, mtdata2_);
-  if (!decoded) {
-    ++counters_.mtdata2_errors;
-    sink_.on_rejected(f, decoded.error().what());
-    return;
+  if (!fast_.decode(f.payload, mtdata2_)) {
+    const Expected<std::size_t> decoded = decode_mtdata2(f.payload, mtdata2_);
+    if (!decoded) {
+      fast_.reset();
+      ++counters_.mtdata2_errors;
+      sink_.on_rejected(f, decoded.error().what());
+      return;
+    }
+    fast_.learn(f.payload, mtdata2_);
   }
   const Mtdata2Sample& m = mtdata2_;
   if (m.packet_counter) {

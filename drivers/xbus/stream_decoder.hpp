@@ -10,6 +10,7 @@
 #include "drivers/xbus/bridge_edge.hpp"
 #include "drivers/xbus/frame_parser.hpp"
 #include "drivers/xbus/mtdata2.hpp"
+#include "drivers/xbus/mtdata2_fast_layout.hpp"
 
 namespace rimu::xbus {
 
@@ -101,6 +102,7 @@ class StreamDecoder {
   FrameParser parser_;
   StreamCounters counters_;
   Mtdata2Sample mtdata2_;
+  Mtdata2FastLayout fast_;  ///< the repeated layout, decoded by offsets
 
   bool have_time_ = false;
   std::uint32_t last_stf_ = 0;     ///< last SampleTimeFine
