@@ -198,8 +198,8 @@ def main():
     P("## Every mode and P (X/Y ε in multiples of the floor)")
     P("")
     P("| case | rate | mode | P | X/Y ε rms/floor | X/Y ε worst/floor | seeds > 3× (noise draws) | X/Y ΔV rms/floor "
-      "| in-plane acc err rms [mg] | Z ε rms [deg] | Z ε worst/static |")
-    P("|---|---|---|---|---|---|---|---|---|---|---|")
+      "| in-plane acc err rms [mg] | Z ε rms [deg] | Z ε worst/static | Z seeds > 0.5× static (drift draws) |")
+    P("|---|---|---|---|---|---|---|---|---|---|---|---|")
     verdicts = []
     for case in CASES[1:]:
         for rate in rates:
@@ -207,6 +207,7 @@ def main():
             for mode in MODES:
                 for p in POINTS:
                     xy_ratio, xy_dv, acc_mg, above, draws, z_ratio, z_eps = [], [], [], 0, 0, [], []
+                    z_above = z_draws = 0
                     for s in seeds:
                         r = results[(case, rate, s)][(mode, p)]
                         for axis in "xy":
@@ -221,14 +222,25 @@ def main():
                         z = abs(r["axes"]["z"]["eps_deg"])
                         z_eps.append(z)
                         z_ratio.append(z / static_z[s] if static_z[s] > 0 else float("nan"))
+                        if z > 0.5 * static_z[s]:
+                            z_above += 1
+                            beyond = r["axes"]["z"].get("eps_beyond_noise_and_drift_deg")
+                            if beyond is not None and abs(beyond) <= 0.5 * static_z[s]:
+                                z_draws += 1
                     row = [case, f"{rate} Hz", mode, str(p), fmt(rms(xy_ratio), 2), fmt(max(xy_ratio), 2),
                            f"{above} ({draws})", fmt(rms(xy_dv), 2), fmt(rms(acc_mg), 3), fmt(rms(z_eps), 3),
-                           fmt(max(z_ratio), 3)]
+                           fmt(max(z_ratio), 3), f"{z_above} ({z_draws})"]
                     P("| " + " | ".join(row) + " |")
                     verdicts.append(((case, rate, mode, p), rms(xy_ratio), max(xy_ratio), above - draws,
-                                     rms(xy_dv), max(abs(x) for x in acc_mg), max(z_ratio)))
+                                     rms(xy_dv), max(abs(x) for x in acc_mg), max(z_ratio), z_above - z_draws))
     P("")
     P("## Targets (issue 3)")
+    P("")
+    P("The axial (Z) gyro is not modulated: its bias instability (10 °/h, a Gauss–Markov process with "
+      "σ ≈ 16 °/h and τ = 30 s in the simulator) wanders after the start-up calibration, and no RM can "
+      "follow it. The simulator's truth carries that realised drift (`nb`), and a seed whose Z error "
+      "beyond its own noise and drift since the calibration is ≤ 0.5× static is counted as a drift "
+      "draw, as a white-noise draw is for X/Y.")
     P("")
     P("| target | measured | met |")
     P("|---|---|---|")
@@ -236,12 +248,14 @@ def main():
     def target(name, measured, ok):
         P(f"| {name} | {measured} | {'yes' if ok else '**no**'} |")
 
-    for (case, rate, mode, p), r_rms, r_max, shortfalls, dv_rms, acc_max, z_max in verdicts:
+    for (case, rate, mode, p), r_rms, r_max, shortfalls, dv_rms, acc_max, z_max, z_short in verdicts:
         if mode == "increment" and p == 4:
             target(f"`increment` {case} {rate} Hz: X/Y ε rms ≤ 1.5× floor, every seed ≤ 3× (or a noise draw)",
                    f"rms {r_rms:.2f}×, worst {r_max:.2f}×, {shortfalls} shortfalls", r_rms <= 1.5 and shortfalls == 0)
             target(f"`increment` {case} {rate} Hz: X/Y ΔV rms ≤ 1.5× floor", f"{dv_rms:.2f}×", dv_rms <= 1.5)
             target(f"`increment` {case} {rate} Hz: Z ε ≤ 0.5× static on every seed", f"worst {z_max:.3f}×", z_max <= 0.5)
+            target(f"`increment` {case} {rate} Hz: Z ε beyond the realised white noise and axial bias drift ≤ 0.5× static on every seed",
+                   f"{z_short} shortfalls", z_short == 0)
             if case == "horizontal":
                 target(f"`increment` horizontal {rate} Hz: in-plane acc error ≤ 0.5 mg", f"worst {acc_max:.3f} mg", acc_max <= 0.5)
         elif mode == "paper" and p == 4:

@@ -75,6 +75,7 @@ SensorTriad::Reading SensorTriad::measure(const Eigen::Vector3d& truth) {
   Reading r;
   for (int i = 0; i < 3; ++i) r.white[i] = white_sigma_[i] > 0.0 ? white_sigma_[i] * rng_.normal() : 0.0;
   r.value = params_.gain * truth + bias() + r.white;
+  for (std::size_t i = 0; i < 3; ++i) r.drift[static_cast<int>(i)] = gm_[i].value();
   for (std::size_t i = 0; i < 3; ++i) {
     double& v = r.value[static_cast<int>(i)];
     if (std::abs(v) > params_.range) {

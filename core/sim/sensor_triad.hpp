@@ -39,6 +39,7 @@ class SensorTriad {
   struct Reading {
     Eigen::Vector3d value = Eigen::Vector3d::Zero();  ///< what the device outputs
     Eigen::Vector3d white = Eigen::Vector3d::Zero();  ///< the white noise realised in it
+    Eigen::Vector3d drift = Eigen::Vector3d::Zero();  ///< the bias instability (GM) realised in it
     std::array<bool, 3> clipped{false, false, false};
   };
 

@@ -28,6 +28,9 @@ struct SimSample {
   double platform_rate = 0.0;  ///< dθ/dt [rad/s]
   Eigen::Vector3d noise_w = Eigen::Vector3d::Zero();  ///< Σ C_S^B n_gyro dt so far [rad]
   Eigen::Vector3d noise_f = Eigen::Vector3d::Zero();  ///< Σ C_S^B n_acc dt so far [m/s]
+  /// Σ C_S^B b_GM dt so far [rad]: the gyros' realised bias instability. RM averages its
+  /// in-plane part away; the axial part no compensation can know after the start-up.
+  Eigen::Vector3d drift_w = Eigen::Vector3d::Zero();
 };
 
 enum class EdgeKind {

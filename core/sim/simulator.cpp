@@ -113,12 +113,14 @@ void Simulator::compute_sample(SimSample& s) {
 
   noise_w_ += c_sb * g.white * dt_;
   noise_f_ += c_sb * a.white * dt_;
+  drift_w_ += c_sb * g.drift * dt_;
   s.true_f = v.specific_force;
   s.true_w = v.rate;
   s.angle = p.theta;
   s.platform_rate = p.rate;
   s.noise_w = noise_w_;
   s.noise_f = noise_f_;
+  s.drift_w = drift_w_;
 }
 
 void Simulator::on_substep(const PlatformState& a, const PlatformState& b, SimStep& step) {

@@ -61,6 +61,7 @@ class Simulator {
   SensorTriad acc_;
   Eigen::Vector3d noise_w_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d noise_f_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d drift_w_ = Eigen::Vector3d::Zero();
 
   // The magnet window the platform is in (geometry, whatever the contact does).
   std::optional<SimClosure> window_;

@@ -63,7 +63,8 @@ TruthWriter::TruthWriter(std::FILE* out, const Simulator& sim, const nlohmann::j
                 {"angle", "rad, platform angle, unwrapped"},
                 {"rate", "rad/s, platform rate"},
                 {"nw", "rad, running sum of C_S^B n_gyro dt"},
-                {"nf", "m/s, running sum of C_S^B n_acc dt"}};
+                {"nf", "m/s, running sum of C_S^B n_acc dt"},
+                {"nb", "rad, running sum of C_S^B b_gm dt (the gyros' realised bias instability)"}};
   buf_ = h.dump();
   buf_ += '\n';
   drain(true);
@@ -84,6 +85,8 @@ void TruthWriter::sample_line(const SimSample& s) {
   put(buf_, s.noise_w);
   buf_ += R"(,"nf":)";
   put(buf_, s.noise_f);
+  buf_ += R"(,"nb":)";
+  put(buf_, s.drift_w);
   buf_ += "}\n";
 }
 

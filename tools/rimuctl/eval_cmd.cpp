@@ -63,8 +63,8 @@ bool load_run(const std::string& path, std::vector<ImuRecord>& out, std::string&
 
 /// The truth a run is compared with.
 struct Truth {
-  eval::CumulativeIntegral w, f, nw, nf;
-  bool has_noise = false;
+  eval::CumulativeIntegral w, f, nw, nf, nb;
+  bool has_noise = false, has_drift = false;
   std::optional<double> gyro_noise, acc_noise;  // from the header, when it says
 };
 
@@ -90,6 +90,10 @@ bool load_truth(const std::string& path, Truth& truth, std::string& err) {
         truth.nw.add_integrated(t, vec3(j["nw"]));
         truth.nf.add_integrated(t, vec3(j["nf"]));
       }
+      if (j.contains("nb")) {
+        truth.has_drift = true;
+        truth.nb.add_integrated(t, vec3(j["nb"]));
+      }
     } else if (type == "header") {
       // Noise densities as the simulator's header states them (SI units).
       if (auto v = find_number(j, {"noise", "gyro_noise_density"})) truth.gyro_noise = v;
@@ -105,6 +109,7 @@ struct RunResult {
   Eigen::Vector3d dw = Eigen::Vector3d::Zero(), da = Eigen::Vector3d::Zero();
   eval::ErrorGrowth at_T;
   std::optional<eval::ErrorGrowth> noise;  // the realised white noise's share
+  std::optional<Eigen::Vector3d> drift_eps;  // the realised gyro bias instability's share of ε
   std::vector<CurvePoint> curve;           // ε, ΔV, ΔS against time since a
 };
 
@@ -174,6 +179,21 @@ RunResult evaluate(const std::vector<ImuRecord>& run, const TruthSource& src, do
   if (noise_truth && noise_truth->has_noise) {
     res.noise = eval::error_growth(noise_truth->nw.integral(res.a, res.b) / tau,
                                    noise_truth->nf.integral(res.a, res.b) / tau, T);
+  }
+  if (noise_truth && noise_truth->has_drift) {
+    // The drift since the start-up calibration: the window's mean bias instability minus
+    // its mean from the stream's start to the first compensated output (the locked
+    // interval and the first revolutions, where the axial calibration measures it).
+    const double s0 = run.front().t - run.front().dt;
+    double s1 = s0;
+    for (const ImuRecord& r : run)
+      if (r.rm) {
+        s1 = r.t;
+        break;
+      }
+    Eigen::Vector3d ref = Eigen::Vector3d::Zero();
+    if (s1 > s0) ref = noise_truth->nb.integral(s0, s1) / (s1 - s0);
+    res.drift_eps = Eigen::Vector3d((noise_truth->nb.integral(res.a, res.b) / tau - ref) * T);
   }
   return res;
 }
@@ -311,6 +331,13 @@ int run_eval(const Args& args) {
         ax["eps_noise_deg"] = res.noise->eps[k] / deg;
         ax["eps_excess_deg"] = (res.at_T.eps[k] - res.noise->eps[k]) / deg;
         ax["dv_noise_m_s"] = res.noise->dv[k];
+      }
+      if (res.drift_eps) {
+        // The axial gyro's bias drift is not modulated: no RM can remove what it does
+        // after the start-up calibration. Reported so a Z figure can be read against it.
+        ax["eps_drift_deg"] = (*res.drift_eps)[k] / deg;
+        if (res.noise)
+          ax["eps_beyond_noise_and_drift_deg"] = (res.at_T.eps[k] - res.noise->eps[k] - (*res.drift_eps)[k]) / deg;
       }
       if (bres && bres->outputs > 0) {
         ax["baseline"] = growth_json(bres->at_T, k);
