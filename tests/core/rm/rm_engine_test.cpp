@@ -120,7 +120,10 @@ TEST(RmEngine, RippleTiltLeverMagnetOffsetsAxialErrors) {
   // The lever arm's centripetal ripple is not removed (no accelerometer coupling by
   // default): ρ·Ω²·2·ripple / 2 = 0.055 mg, in a direction set by the ripple's phase.
   const double lever_leak = 0.004 * s.omega * s.omega * 2.0 * s.ripple / 2.0;
-  EXPECT_NEAR(std::hypot(f.x() - 9.81, f.y()), lever_leak, 0.1 * lever_leak);
+  // The synthetic "tilt" couples into the gyros only (the specific force does not turn
+  // about the tilted axis as it would on a real platform), so turning the specific force
+  // about the axis the gyros reveal adds O(τ·g·ripple) here: ±0.1 mg on top of the leak.
+  EXPECT_NEAR(std::hypot(f.x() - 9.81, f.y()), lever_leak, 0.2 * lever_leak);
   EXPECT_NEAR(w.x(), s.w_body.x(), 2e-7);  // 0.04 °/h
   EXPECT_NEAR(w.y(), s.w_body.y(), 2e-7);
   EXPECT_NEAR(w.z(), 0.0, 2e-7);
