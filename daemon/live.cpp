@@ -1,13 +1,31 @@
 #include "daemon/live.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include <csignal>
 #include <cstdio>
+#include <system_error>
+
+#include "daemon/live_daemon.hpp"
+#include "daemon/log_setup.hpp"
+#include "daemon/service/signal_fd.hpp"
 
 namespace rimu {
 
-int run_live(const config::DaemonConfig& /*config*/, const std::string& config_path) {
-  std::fprintf(stderr, "rimud: %s: live operation is being built (issue 4); use --replay for now\n",
-               config_path.c_str());
-  return 69;
+int run_live(const config::DaemonConfig& config, const std::string& config_path) {
+  // Before any thread: every thread inherits the blocked SIGTERM/SIGINT/SIGHUP, which then
+  // only reach the signalfd.
+  std::optional<service::SignalFd> signals;
+  try {
+    signals.emplace();
+  } catch (const std::system_error& e) {
+    std::fprintf(stderr, "rimud: %s\n", e.what());
+    return 71;
+  }
+  std::signal(SIGPIPE, SIG_IGN);  // a vanished TCP peer is an error code, not a death
+  setup_logging(config.log);
+  LiveDaemon daemon(config, config_path, *signals);
+  return daemon.run();
 }
 
 }  // namespace rimu

@@ -13,7 +13,7 @@ rimu_add_gtest(session_test ${CMAKE_CURRENT_SOURCE_DIR}/drivers/session rimu_ses
 rimu_add_gtest(config_test ${CMAKE_CURRENT_SOURCE_DIR}/config rimu_config)
 rimu_add_gtest(daemon_test ${CMAKE_CURRENT_SOURCE_DIR}/daemon rimu_daemon)
 rimu_add_gtest(service_test ${CMAKE_CURRENT_SOURCE_DIR}/daemon/service rimu_service)
-rimu_add_gtest(integration_test ${CMAKE_CURRENT_SOURCE_DIR}/integration rimu_xbus rimu_sim nlohmann_json::nlohmann_json)
+rimu_add_gtest(integration_test ${CMAKE_CURRENT_SOURCE_DIR}/integration rimu_xbus rimu_sim rimu_session nlohmann_json::nlohmann_json)
 if(TARGET integration_test)
   add_dependencies(integration_test rimud rimuctl)
   if(TARGET rimu-sim)

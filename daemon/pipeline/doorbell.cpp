@@ -28,6 +28,11 @@ void Doorbell::ring() {
   }
 }
 
+void Doorbell::wake() {
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t n = ::write(fd_, &one, sizeof one);
+}
+
 void Doorbell::arm() {
   armed_.store(true, std::memory_order_relaxed);
   std::atomic_thread_fence(std::memory_order_seq_cst);

@@ -21,6 +21,8 @@ class Doorbell {
 
   /// Producer: after pushing, wake the consumer if it is (about to be) asleep.
   void ring();
+  /// Wakes the consumer whether armed or not (stop requests).
+  void wake();
   /// Consumer: about to check the queue once more and then sleep.
   void arm();
   /// Consumer: blocks until rung or `timeout`; true when rung. Clears the ring.

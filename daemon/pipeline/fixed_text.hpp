@@ -14,6 +14,11 @@ class FixedText {
   FixedText() = default;
   FixedText(std::string_view s) { assign(s); }  // NOLINT: implicit on purpose
 
+  FixedText& operator=(std::string_view s) {
+    assign(s);
+    return *this;
+  }
+
   void assign(std::string_view s) {
     std::size_t n = s.size() < N ? s.size() : N;
     if (n < s.size()) {

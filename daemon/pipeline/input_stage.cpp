@@ -62,7 +62,7 @@ void InputStage::push(const InputEvent& e) {
 }
 
 void InputStage::link_up(std::string_view description) {
-  decoder_ = std::make_unique<xbus::StreamDecoder>(*this, options_.stream);
+  decoder_ = std::make_unique<xbus::StreamDecoder>(static_cast<xbus::StreamSink&>(*this), options_.stream);
   clock_.reset();
   have_sample_ = false;
   outer_.reset();
@@ -93,6 +93,8 @@ void InputStage::link_down(std::string_view reason) {
   l.text = reason;
   push(l);
 }
+
+void InputStage::link_note(const LinkIn& note) { push(note); }
 
 void InputStage::link_note(LinkChange change, std::string_view text) {
   LinkIn l;
@@ -176,8 +178,7 @@ void InputStage::feed_spliced(std::span<const std::uint8_t> bytes) {
   // Everything before the parser's first undecided byte can go; the rest waits.
   const std::uint64_t decided = outer_.offset() - outer_.pending();
   emit_upto(decided);
-  // Keep input [decided, end) for the next read.
-  const std::uint64_t end = chunk_offset_ + chunk_.size();
+  // Keep input [decided, end of this read) for the next read.
   if (decided >= chunk_offset_) {
     carry_.assign(chunk_.begin() + static_cast<std::ptrdiff_t>(decided - chunk_offset_), chunk_.end());
   } else {
@@ -185,7 +186,6 @@ void InputStage::feed_spliced(std::span<const std::uint8_t> bytes) {
     carry_.insert(carry_.end(), chunk_.begin(), chunk_.end());
   }
   carry_offset_ = decided;
-  (void)end;
   chunk_ = {};
 }
 

@@ -71,6 +71,8 @@ class InputStage final : private xbus::StreamSink {
   void link_down(std::string_view reason);
   /// configuring / configured / configure_failed, passed on in order.
   void link_note(LinkChange change, std::string_view text);
+  /// A link note with the device's identity (configured).
+  void link_note(const LinkIn& note);
 
   /// Bytes read from the link at `at`.
   void feed(std::span<const std::uint8_t> bytes, ArrivalTime at);

@@ -37,7 +37,10 @@ const char* to_string(LinkChange c);
 
 struct LinkIn {
   LinkChange change = LinkChange::up;
-  ReasonText text;  ///< up: the link's description; down/failed: why; configured: device id
+  ReasonText text;  ///< up: the link's description; down/failed: why; configured: a summary
+  FixedText<24> device_id;     ///< configured: "0E300123"
+  FixedText<40> product_code;  ///< configured: "MTi-1-8A7G6"
+  FixedText<40> firmware;      ///< configured: "1.2.3"
 };
 
 /// The I/O thread's counters, periodically (paces the `status` messages).

@@ -137,6 +137,13 @@ void Publisher::send_to(udp::socket& s, const udp::endpoint& to, std::string_vie
   }
 }
 
+bool Publisher::has_receivers(Stream stream) const {
+  if (destination_streams_.has(stream) && !destinations_.empty()) return true;
+  for (const Subscriber& s : table_.subscribers())
+    if (s.streams.has(stream)) return true;
+  return false;
+}
+
 void Publisher::send(Stream stream, std::string_view message) {
   if (stopped_) return;
   table_.for_each(stream, [&](const udp::endpoint& to) { send_to(control_, to, message); });

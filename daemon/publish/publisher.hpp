@@ -52,6 +52,9 @@ class Publisher {
   /// Called when the subscriber count changes (e.g. for STATUS= and logs).
   void on_subscribers_changed(std::function<void(std::size_t)> fn) { subscribers_changed_ = std::move(fn); }
 
+  /// Whether a message of `stream` would go anywhere (skip formatting it otherwise).
+  bool has_receivers(Stream stream) const;
+
   std::size_t subscribers() const { return table_.size(); }
   const ControlCounters& control_counters() const { return handler_.counters(); }
   const SendCounters& send_counters() const { return counters_; }

@@ -85,7 +85,9 @@ TEST(RimudCli, BadConfigsExit78WithThePointer) {
          {std::vector<std::string>{"--check-config", path}, {"--config", path, "--replay", "-"}}) {
       const ProcessResult r = run_process(bin("rimud"), args);
       EXPECT_EQ(r.exit_code, 78) << b.text << "\n" << r.err;
-      if (*b.pointer) EXPECT_NE(r.err.find(b.pointer), std::string::npos) << b.text << "\n" << r.err;
+      if (*b.pointer) {
+        EXPECT_NE(r.err.find(b.pointer), std::string::npos) << b.text << "\n" << r.err;
+      }
       EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line, please: " << r.err;
     }
   }

@@ -13,9 +13,18 @@ struct CommandLine {
   std::optional<std::string> out;     ///< --out FILE ("-": stdout)
   std::optional<std::string> truth;   ///< --truth FILE ("-": stdout)
   std::optional<std::uint64_t> seed;  ///< --seed N
+  std::optional<std::string> pty;     ///< --pty PATH: real time on a pseudo-terminal linked at PATH
+  std::optional<std::string> tcp;     ///< --tcp HOST:PORT: real time to one TCP client at a time
+  double speed = 1.0;                 ///< --speed X: real time × X (--pty/--tcp)
+  std::optional<std::string> port_file;  ///< --port-file FILE: the bound TCP port, written once listening
+  bool loop = false;                  ///< --loop: restart the stream at its end (--pty/--tcp)
+  std::uint32_t baud = 115200;        ///< --baud N: the emulated device's line rate at start
   bool print_config = false;          ///< --print-config: effective config to stdout, exit
   bool help = false;
   bool version = false;
+
+  /// --pty or --tcp: real-time play with the MTi config protocol.
+  bool live() const { return pty.has_value() || tcp.has_value(); }
 };
 
 /// Parses argv; on error returns nullopt and sets `error`.

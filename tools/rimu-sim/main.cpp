@@ -8,6 +8,7 @@
 #include "config/sim_config.hpp"
 #include "core/sim/simulator.hpp"
 #include "tools/rimu-sim/cli.hpp"
+#include "tools/rimu-sim/live_run.hpp"
 #include "tools/rimu-sim/stream_encoder.hpp"
 #include "tools/rimu-sim/truth_writer.hpp"
 
@@ -66,6 +67,8 @@ int run(const rimu::sim::CommandLine& cl) {
     std::printf("%s\n", effective.dump(2).c_str());
     return 0;
   }
+
+  if (cl.live()) return sim::run_live(cl, options, effective);
 
   File out = open_output(*cl.out);
   if (!out) {

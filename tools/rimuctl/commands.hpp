@@ -10,5 +10,7 @@ using Args = std::vector<std::string>;
 
 int run_decode(const Args& args);  // rimuctl decode IN            (decode_cmd.cpp)
 int run_eval(const Args& args);    // rimuctl eval --jsonl FILE …  (eval_cmd.cpp)
+int run_watch(const Args& args);   // rimuctl watch [--daemon …]   (watch_cmd.cpp)
+int run_status(const Args& args);  // rimuctl status [--daemon …]  (status_cmd.cpp)
 
 }  // namespace rimu::ctl

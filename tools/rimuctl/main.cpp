@@ -11,6 +11,10 @@ void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: rimuctl <command> [options]\n"
                "commands:\n"
+               "  watch [--daemon HOST:PORT] [--streams imu,status,event] [--json] [--count N]\n"
+               "                   subscribe to rimud and print what it publishes\n"
+               "  status [--daemon HOST:PORT]\n"
+               "                   one status of rimud, pretty-printed\n"
                "  decode IN        every Xbus message of a byte stream as one JSON line\n"
                "  eval --jsonl FILE (--truth FILE | --static) [--at 300] [--from S]\n"
                "       [--baseline FILE] [--plot OUT.png] [--json]\n"
@@ -35,6 +39,8 @@ int main(int argc, char** argv) {
     usage(stdout);
     return 0;
   }
+  if (cmd == "watch") return rimu::ctl::run_watch(args);
+  if (cmd == "status") return rimu::ctl::run_status(args);
   if (cmd == "decode") return rimu::ctl::run_decode(args);
   if (cmd == "eval") return rimu::ctl::run_eval(args);
   std::fprintf(stderr, "rimuctl: unknown command '%s'\n", cmd.c_str());

@@ -1,0 +1,220 @@
+#include "daemon/device_link.hpp"
+
+#include <boost/asio/post.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <stdexcept>
+
+#include "drivers/transport/transport_options.hpp"
+
+namespace rimu {
+
+namespace asio = boost::asio;
+
+namespace {
+
+transport::ReconnectOptions reconnect_options(const config::DeviceOptions& d) {
+  transport::ReconnectOptions o;
+  o.backoff.initial = std::chrono::milliseconds(static_cast<long>(d.backoff_initial_s * 1000.0));
+  o.backoff.max = std::chrono::milliseconds(static_cast<long>(d.backoff_max_s * 1000.0));
+  if (d.retries > 0) o.backoff.max_retries = static_cast<std::uint32_t>(d.retries);
+  return o;
+}
+
+double mono_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config, pipeline::InputStage& stage,
+                       std::function<void(const std::string&)> on_give_up)
+    : io_(io),
+      config_(config),
+      stage_(stage),
+      on_give_up_(std::move(on_give_up)),
+      timer_(io),
+      status_period_s_(config.publish.status_period_s),
+      edge_bell_(io) {
+  transport::LinkCallbacks cb;
+  cb.on_up = [this](transport::Transport& t) { on_up(t); };
+  cb.on_down = [this](const std::string& reason) { on_down(reason); };
+  cb.on_data = [this](std::span<const std::byte> data) { on_data(data); };
+  cb.on_give_up = [this](const std::string& reason) {
+    if (on_give_up_) on_give_up_(reason);
+  };
+  reconnector_ = std::make_unique<transport::Reconnector>(io_, transport::make_opener(io_, config_.device.link),
+                                                          reconnect_options(config_.device), std::move(cb));
+  const config::DeviceOptions& d = config_.device;
+  session_options_.configure = d.configure;
+  if (d.configure) {
+    const std::string bad_rate = session::validate_rate(d.high_rate ? d.high_rate_hz : d.output_rate_hz);
+    if (!bad_rate.empty())
+      throw std::invalid_argument((d.high_rate ? "/device/high_rate_hz: " : "/device/output_rate_hz: ") + bad_rate);
+    session_options_.output = session::output_settings(d.output_rate_hz, d.high_rate, d.high_rate_hz);
+  }
+  session_options_.line_baud = d.link.kind == transport::TransportKind::serial ? d.link.serial.baud : 0;
+  session_options_.set_baud = d.set_baud;
+  session_options_.step_timeout = std::chrono::milliseconds(std::llround(d.step_timeout_s * 1000.0));
+  session_options_.step_tries = std::max(1, d.step_retries);
+  const std::string bad = session::validate(session_options_);
+  if (!bad.empty()) throw std::invalid_argument("/device/" + bad);
+}
+
+DeviceLink::~DeviceLink() { stop(); }
+
+std::string DeviceLink::description() const { return reconnector_->description(); }
+
+void DeviceLink::start() {
+  start_reed_source();
+  reconnector_->start();
+  tick();
+}
+
+void DeviceLink::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  if (gpio_) gpio_->stop();
+  if (modem_) modem_->stop();
+  if (session_) session_->cancel();
+  reconnector_->stop();
+  timer_.cancel();
+  if (edge_bell_.is_open()) edge_bell_.release();  // the fd belongs to the queue's doorbell
+}
+
+void DeviceLink::reconnect_now() { reconnector_->reconnect_now(); }
+
+void DeviceLink::set_status_period(double seconds) {
+  status_period_s_ = seconds;
+  timer_.cancel();  // tick() re-arms with the new period
+}
+
+void DeviceLink::on_up(transport::Transport& t) {
+  stage_.link_up(t.description());
+  session_.reset();
+  if (!config_.device.configure) return;  // passive: the device must already stream
+  configuring_ = true;
+  stage_.link_note(pipeline::LinkChange::configuring,
+                   "MTi config handshake: " + session::describe(session_options_.output));
+  session_ = std::make_unique<session::DeviceSession>(io_, t, session_options_);
+  session_->start([this](const session::SessionResult& r, std::span<const std::byte> rest) { session_done(r, rest); },
+                  session::DeviceSession::Reads::fed);
+}
+
+void DeviceLink::session_done(const session::SessionResult& r, std::span<const std::byte> rest) {
+  configuring_ = false;
+  switch (r.outcome) {
+    case session::Outcome::measuring:
+    case session::Outcome::passive: {
+      pipeline::LinkIn note;
+      note.change = pipeline::LinkChange::configured;
+      note.text = r.device.summary();
+      note.device_id = r.device.device_id_hex();
+      note.product_code = r.device.product_code;
+      note.firmware = r.device.firmware_text();
+      spdlog::info("device configured: {}", r.device.summary());
+      stage_.link_note(note);
+      on_data(rest);  // the bytes after the last reply belong to the stream
+      break;
+    }
+    case session::Outcome::reopen_needed: {
+      const std::string why = "the device switched to " + std::to_string(r.reopen_baud) +
+                              " baud (device.set_baud), but this rimud does not reopen the line at a new rate: "
+                              "set device.set_baud to 0 and the serial baud to the device's rate";
+      stage_.link_note(pipeline::LinkChange::configure_failed, why);
+      reconnector_->link_failed(why);
+      break;
+    }
+    case session::Outcome::failed:
+    case session::Outcome::running: {
+      const std::string why = r.error ? r.error->message : std::string("config handshake failed");
+      stage_.link_note(pipeline::LinkChange::configure_failed, why);
+      reconnector_->link_failed("config handshake failed: " + why);
+      break;
+    }
+  }
+}
+
+void DeviceLink::on_data(std::span<const std::byte> data) {
+  if (session_ && session_->running()) {
+    session_->feed(data);  // may end the session and pass the rest on (session_done)
+    return;
+  }
+  const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(data.data()), data.size());
+  stage_.feed(bytes, pipeline::ArrivalTime::now());
+}
+
+void DeviceLink::on_down(const std::string& reason) {
+  if (session_) session_->cancel();
+  configuring_ = false;
+  stage_.link_down(reason);
+}
+
+void DeviceLink::start_reed_source() {
+  const config::ReedSourceOptions& r = config_.reed;
+  if (r.source == config::ReedSource::bridge) return;
+  reed::ReedCallbacks cb;
+  cb.on_edge = [this](const reed::HostEdge& e) { edges_.push(e); };  // the source's thread
+  cb.on_error = [](const std::string& reason) { spdlog::error("reed source stopped: {}", reason); };
+  try {
+    if (r.source == config::ReedSource::gpio) {
+      reed::GpioOptions g;
+      g.chip = r.gpio_chip;
+      g.line = r.gpio_line;
+      g.active_low = r.gpio_active_low;
+      g.debounce_us = r.gpio_debounce_us;
+      gpio_ = std::make_unique<reed::GpioReedSource>(g, std::move(cb));
+    } else {
+      reed::ModemOptions m;
+      m.path = r.modem_path;
+      m.line = reed::parse_modem_line(r.modem_line).value_or(reed::ModemLine::cts);
+      m.invert = r.modem_active_low;
+      modem_ = std::make_unique<reed::ModemReedSource>(m, std::move(cb));
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("reed source {}: {} — running without reed edges (no rotation compensation)",
+                  config::to_string(r.source), e.what());
+    return;
+  }
+  edge_bell_.assign(edges_.bell().fd());
+  wait_edges();
+}
+
+void DeviceLink::wait_edges() {
+  if (stopped_) return;
+  edges_.bell().arm();
+  if (!edges_.empty()) {
+    asio::post(io_, [this] {
+      edges_.bell().drain();
+      edges_.consume_all([this](const reed::HostEdge& e) { stage_.host_edge(e); });
+      wait_edges();
+    });
+    return;
+  }
+  edge_bell_.async_wait(asio::posix::stream_descriptor::wait_read, [this](const boost::system::error_code& ec) {
+    if (ec || stopped_) return;
+    edges_.bell().drain();
+    edges_.consume_all([this](const reed::HostEdge& e) { stage_.host_edge(e); });
+    wait_edges();
+  });
+}
+
+void DeviceLink::tick() {
+  if (stopped_) return;
+  stage_.publish_counters(mono_s(), configuring_);
+  timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(status_period_s_)));
+  timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec == asio::error::operation_aborted && !stopped_) {
+      tick();  // the period changed
+      return;
+    }
+    if (!ec) tick();
+  });
+}
+
+}  // namespace rimu

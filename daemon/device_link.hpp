@@ -1,0 +1,74 @@
+#pragma once
+// The I/O thread's side of the device: the Reconnector keeping the link up (capped
+// backoff, reconnect_now on USB arrival, give-up after bounded retries), the MTi config
+// handshake (drivers/session DeviceSession, device.configure) on each new link, the
+// host-timed reed source, and the timer that pushes the counters (pacing `status`).
+// Everything runs on the I/O io_context.
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "config/daemon_config.hpp"
+#include "daemon/pipeline/event_queue.hpp"
+#include "daemon/pipeline/input_stage.hpp"
+#include "drivers/reed/gpio_reed_source.hpp"
+#include "drivers/reed/modem_reed_source.hpp"
+#include "drivers/session/device_session.hpp"
+#include "drivers/transport/reconnector.hpp"
+
+namespace rimu {
+
+class DeviceLink {
+ public:
+  /// `on_give_up(reason)` runs on the I/O thread when bounded retries are exhausted.
+  /// Throws std::invalid_argument ("/device/…: …") for unusable device options.
+  DeviceLink(boost::asio::io_context& io, const config::DaemonConfig& config, pipeline::InputStage& stage,
+             std::function<void(const std::string&)> on_give_up);
+  ~DeviceLink();
+  DeviceLink(const DeviceLink&) = delete;
+  DeviceLink& operator=(const DeviceLink&) = delete;
+
+  /// Opens the link, starts the reed source and the counters timer (I/O thread).
+  void start();
+  /// Closes everything; no callback after it returns (I/O thread).
+  void stop();
+  /// The device re-appeared (any thread).
+  void reconnect_now();
+  /// Period of the counters / status (I/O thread).
+  void set_status_period(double seconds);
+
+  /// The link's description ("tcp:127.0.0.1:4001").
+  std::string description() const;
+
+ private:
+  void on_up(transport::Transport& t);
+  void on_data(std::span<const std::byte> data);
+  void on_down(const std::string& reason);
+  void session_done(const session::SessionResult& r, std::span<const std::byte> rest);
+  void start_reed_source();
+  void wait_edges();
+  void tick();
+
+  boost::asio::io_context& io_;
+  config::DaemonConfig config_;
+  pipeline::InputStage& stage_;
+  std::function<void(const std::string&)> on_give_up_;
+  std::unique_ptr<transport::Reconnector> reconnector_;
+  session::SessionOptions session_options_;
+  std::unique_ptr<session::DeviceSession> session_;  ///< while configuring (device.configure)
+  bool configuring_ = false;
+  boost::asio::steady_timer timer_;
+  double status_period_s_;
+  // Host-timed reed edges: the source's thread → queue → this thread.
+  pipeline::EventQueue<reed::HostEdge> edges_{256};
+  boost::asio::posix::stream_descriptor edge_bell_;
+  std::unique_ptr<reed::GpioReedSource> gpio_;
+  std::unique_ptr<reed::ModemReedSource> modem_;
+  bool stopped_ = false;
+};
+
+}  // namespace rimu

@@ -1,0 +1,412 @@
+#include "daemon/live_daemon.hpp"
+
+#include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <optional>
+#include <system_error>
+#include <thread>
+
+#include "config/json_reader.hpp"
+#include "daemon/device_link.hpp"
+#include "daemon/live_summary.hpp"
+#include "daemon/log_setup.hpp"
+#include "daemon/output_pump.hpp"
+#include "daemon/pipeline/core_stage.hpp"
+#include "daemon/pipeline/event_queue.hpp"
+#include "daemon/pipeline/input_stage.hpp"
+#include "daemon/publish/host_port.hpp"
+#include "daemon/publish/publisher.hpp"
+#include "daemon/record/recorder.hpp"
+#include "daemon/reload_plan.hpp"
+#include "daemon/reply_format_json.hpp"
+#include "daemon/service/realtime.hpp"
+#include "daemon/service/sd_notify.hpp"
+#include "daemon/service/watchdog.hpp"
+#include "drivers/hotplug/hotplug_watcher.hpp"
+
+namespace rimu {
+
+namespace asio = boost::asio;
+
+namespace {
+
+constexpr std::size_t input_queue_capacity = 8192;   // ≥ 8 s at 1 kHz
+constexpr std::size_t output_queue_capacity = 4096;
+constexpr std::size_t record_queue_chunks = 256;     // 1 MiB
+constexpr int exit_config = 78;
+constexpr int exit_os = 71;
+
+/// A queue as the stages' sink.
+template <class Event, class Sink>
+class QueueSink final : public Sink {
+ public:
+  explicit QueueSink(pipeline::EventQueue<Event>& q) : q_(q) {}
+  bool push(const Event& e) override { return q_.push(e); }
+
+ private:
+  pipeline::EventQueue<Event>& q_;
+};
+
+}  // namespace
+
+struct LiveDaemon::Impl {
+  Impl(const config::DaemonConfig& c, std::string p, service::SignalFd& s)
+      : cfg(c), path(std::move(p)), signals(s), notifier(service::SdNotifier::from_environment()) {}
+
+  int run();
+
+  // ---- threads ------------------------------------------------------------------------
+  void run_io();
+  void run_core();
+  void run_publisher();
+  void wait_outputs();
+  void drain_outputs();
+  void overflow_tick();
+
+  // ---- main thread --------------------------------------------------------------------
+  void watch_signals();
+  void begin_stop();
+  void shutdown();
+  void reload();
+  void watchdog_tick();
+  void status_tick();
+  void start_hotplug();
+
+  config::DaemonConfig cfg;
+  const std::string path;
+  service::SignalFd& signals;
+
+  pipeline::PipelineStats stats;
+  LiveSummary summary;
+  pipeline::EventQueue<pipeline::InputEvent> input_q{input_queue_capacity};
+  pipeline::EventQueue<pipeline::OutputEvent> output_q{output_queue_capacity};
+  std::atomic<bool> input_closed{false};
+  std::atomic<bool> output_closed{false};
+
+  // main thread
+  asio::io_context main_io;
+  service::SdNotifier notifier;
+  asio::posix::stream_descriptor signal_desc{main_io};
+  asio::steady_timer watchdog_timer{main_io};
+  asio::steady_timer status_timer{main_io};
+  std::optional<service::WatchdogGate> watchdog;
+  std::uint64_t watchdog_samples = 0;
+  std::string last_status;
+  int exit_code = 0;
+  bool stopping = false;
+  std::unique_ptr<hotplug::HotplugWatcher> hotplug;
+
+  std::unique_ptr<record::Recorder> recorder;
+
+  // I/O thread
+  asio::io_context io;
+  QueueSink<pipeline::InputEvent, pipeline::InputSink> input_sink{input_q};
+  std::unique_ptr<pipeline::InputStage> stage;
+  std::unique_ptr<DeviceLink> link;
+  std::thread io_thread;
+
+  // core thread
+  QueueSink<pipeline::OutputEvent, pipeline::OutputSink> output_sink{output_q};
+  std::unique_ptr<pipeline::CoreStage> core;
+  std::thread core_thread;
+
+  // publisher thread
+  asio::io_context pub_io;
+  std::unique_ptr<JsonReplyFormat> reply_format;
+  std::unique_ptr<publish::Publisher> publisher;
+  std::unique_ptr<OutputPump> pump;
+  asio::posix::stream_descriptor out_bell{pub_io};
+  asio::steady_timer overflow_timer{pub_io};
+  std::thread pub_thread;
+};
+
+// ---- start and stop ---------------------------------------------------------------------
+
+int LiveDaemon::Impl::run() {
+  publish::PublishSettings settings;
+  try {
+    settings = publish::PublishSettings::from_options(cfg.publish);
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("{}: {}", path, e.what());
+    return exit_config;
+  }
+  reply_format = std::make_unique<JsonReplyFormat>([this] { return pump ? pump->status_text() : std::string(); });
+  try {
+    publisher = std::make_unique<publish::Publisher>(pub_io, settings, *reply_format);
+  } catch (const std::system_error& e) {
+    spdlog::error("{} — is another rimud running? check publish.control", e.what());
+    return exit_os;
+  }
+
+  if (!cfg.record.directory.empty()) {
+    record::RotatingFileOptions f;
+    f.directory = cfg.record.directory;
+    f.rotate_bytes = static_cast<std::uint64_t>(cfg.record.rotate_mb * 1024.0 * 1024.0);
+    f.max_files = cfg.record.max_files;
+    recorder = std::make_unique<record::Recorder>(std::move(f), record_queue_chunks, stats);
+  }
+
+  pipeline::InputStageOptions in;
+  in.stream = cfg.stream;
+  in.host_edges = cfg.reed.source != config::ReedSource::bridge;
+  stage = std::make_unique<pipeline::InputStage>(in, input_sink, stats, recorder.get());
+  core = std::make_unique<pipeline::CoreStage>(cfg.rm, output_sink, stats);
+  try {
+    link = std::make_unique<DeviceLink>(io, cfg, *stage, [this](const std::string& reason) {
+      asio::post(main_io, [this, reason] {
+        spdlog::error("device unavailable after {} attempts: {}", cfg.device.retries, reason);
+        exit_code = transport::exit_device_unavailable;
+        begin_stop();
+      });
+    });
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("{}: /device: {}", path, e.what());
+    return exit_config;
+  }
+  pump = std::make_unique<OutputPump>(*publisher, stats, summary, link->description());
+  publisher->on_subscribers_changed([this](std::size_t n) {
+    summary.subscribers.store(n, std::memory_order_relaxed);
+    spdlog::info("{} subscriber{}", n, n == 1 ? "" : "s");
+  });
+
+  spdlog::info("rimud {} starting: device {}, control {}, reed {}, rm {}{}", RIMU_VERSION, link->description(),
+               publish::to_string(publisher->local_endpoint()), config::to_string(cfg.reed.source),
+               to_string(cfg.rm.mode), cfg.record.directory.empty() ? "" : ", recording to " + cfg.record.directory);
+
+  core_thread = std::thread([this] { run_core(); });
+  pub_thread = std::thread([this] { run_publisher(); });
+  io_thread = std::thread([this] { run_io(); });
+  start_hotplug();
+
+  watch_signals();
+  if (const auto interval = service::watchdog_interval_from_environment()) {
+    watchdog.emplace(*interval);
+    spdlog::info("systemd watchdog every {} ms (pinged only while data flows)", interval->count() / 1000);
+    watchdog_tick();
+  }
+  notifier.ready(summary.describe());
+  status_tick();
+  main_io.run();
+  shutdown();
+  spdlog::info("stopped (exit {})", exit_code);
+  return exit_code;
+}
+
+void LiveDaemon::Impl::start_hotplug() {
+  if (!cfg.device.usb_hotplug || cfg.device.link.kind != transport::TransportKind::serial) return;
+  hotplug::HotplugOptions o;
+  try {
+    o.ids = {hotplug::parse_usb_id(cfg.device.usb_id)};
+  } catch (const std::invalid_argument& e) {
+    spdlog::warn("/device/usb_id: {} — USB hotplug off", e.what());
+    return;
+  }
+  hotplug::HotplugCallbacks cb;
+  cb.on_arrival = [this](const hotplug::UsbId& id) {
+    spdlog::info("USB device {} arrived: reconnecting now", hotplug::to_string(id));
+    link->reconnect_now();
+  };
+  hotplug = std::make_unique<hotplug::HotplugWatcher>(std::move(o), std::move(cb));
+}
+
+void LiveDaemon::Impl::begin_stop() {
+  if (stopping) return;
+  stopping = true;
+  spdlog::info("stopping");
+  notifier.stopping();
+  main_io.stop();
+}
+
+void LiveDaemon::Impl::shutdown() {
+  if (hotplug) hotplug->stop();
+  // 1. No more input: close the link (the I/O thread ends).
+  if (io_thread.joinable()) {
+    asio::post(io, [this] {
+      link->stop();
+      io.stop();
+    });
+    io_thread.join();
+  }
+  // 2. The recording is complete: flush, fsync, close.
+  if (recorder) recorder->stop();
+  // 3. The core drains its queue and finishes the engine; 4. the publisher sends the rest.
+  input_closed.store(true, std::memory_order_release);
+  input_q.bell().wake();
+  if (core_thread.joinable()) core_thread.join();
+  output_closed.store(true, std::memory_order_release);
+  output_q.bell().wake();
+  if (pub_thread.joinable()) pub_thread.join();
+  if (signal_desc.is_open()) signal_desc.release();  // the fd is SignalFd's
+}
+
+// ---- the I/O thread ---------------------------------------------------------------------
+
+void LiveDaemon::Impl::run_io() {
+  auto guard = asio::make_work_guard(io);
+  asio::post(io, [this] { link->start(); });
+  io.run();
+}
+
+// ---- the core thread --------------------------------------------------------------------
+
+void LiveDaemon::Impl::run_core() {
+  service::RealtimeOptions rt;
+  rt.fifo_priority = cfg.realtime.priority;
+  rt.cpus = cfg.realtime.cpus;
+  rt.lock_memory = cfg.realtime.mlockall;
+  if (rt.fifo_priority > 0 || !rt.cpus.empty() || rt.lock_memory) {
+    const service::RealtimeReport r = service::apply_realtime(rt);
+    for (const std::string& a : r.applied) spdlog::info("core thread: {}", a);
+    for (const std::string& e : r.errors) spdlog::warn("core thread: {}", e);
+  }
+  const auto handle = [this](const pipeline::InputEvent& e) { core->handle(e); };
+  for (;;) {
+    input_q.consume_all(handle);
+    if (input_closed.load(std::memory_order_acquire)) {
+      input_q.consume_all(handle);
+      core->finish();
+      break;
+    }
+    input_q.bell().arm();
+    if (input_q.empty() && !input_closed.load(std::memory_order_acquire))
+      input_q.bell().wait(std::chrono::milliseconds(200));
+  }
+  output_closed.store(true, std::memory_order_release);
+  output_q.bell().wake();
+}
+
+// ---- the publisher thread ---------------------------------------------------------------
+
+void LiveDaemon::Impl::run_publisher() {
+  publisher->start();
+  out_bell.assign(output_q.bell().fd());
+  wait_outputs();
+  overflow_tick();
+  pub_io.run();
+}
+
+void LiveDaemon::Impl::wait_outputs() {
+  output_q.bell().arm();
+  if (!output_q.empty() || output_closed.load(std::memory_order_acquire)) {
+    asio::post(pub_io, [this] { drain_outputs(); });
+    return;
+  }
+  out_bell.async_wait(asio::posix::stream_descriptor::wait_read, [this](const boost::system::error_code& ec) {
+    if (!ec) drain_outputs();
+  });
+}
+
+void LiveDaemon::Impl::drain_outputs() {
+  output_q.bell().drain();
+  const auto handle = [this](const pipeline::OutputEvent& e) { pump->handle(e); };
+  output_q.consume_all(handle);
+  if (output_closed.load(std::memory_order_acquire)) {
+    output_q.consume_all(handle);
+    overflow_timer.cancel();
+    publisher->stop();
+    if (out_bell.is_open()) out_bell.release();  // the fd is the doorbell's
+    pub_io.stop();
+    return;
+  }
+  wait_outputs();
+}
+
+void LiveDaemon::Impl::overflow_tick() {
+  pump->check_overflow();
+  overflow_timer.expires_after(std::chrono::seconds(1));
+  overflow_timer.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) overflow_tick();
+  });
+}
+
+// ---- the main thread --------------------------------------------------------------------
+
+void LiveDaemon::Impl::watch_signals() {
+  if (!signal_desc.is_open()) signal_desc.assign(signals.fd());
+  signal_desc.async_wait(asio::posix::stream_descriptor::wait_read, [this](const boost::system::error_code& ec) {
+    if (ec) return;
+    while (const std::optional<int> s = signals.read()) {
+      const auto what = service::classify(*s);
+      if (what == service::ServiceSignal::stop) {
+        spdlog::info("signal {}: stopping", *s);
+        begin_stop();
+        return;
+      }
+      if (what == service::ServiceSignal::reload) reload();
+    }
+    watch_signals();
+  });
+}
+
+void LiveDaemon::Impl::reload() {
+  notifier.reloading();
+  spdlog::info("SIGHUP: re-reading {}", path);
+  ReloadPlan plan;
+  try {
+    plan = plan_reload(cfg, config::load_daemon_config_file(path));
+  } catch (const std::exception& e) {
+    const std::string why = e.what();
+    spdlog::error("reload failed, keeping the running config: {}", why);
+    asio::post(pub_io, [this, why] { pump->daemon_event("reload_failed", why); });
+    notifier.ready(summary.describe());
+    return;
+  }
+  // Everything is validated: apply the live settings on their threads.
+  const std::string applied = join_pointers(plan.applied);
+  const std::string restart = plan.restart_needed.empty() ? std::string() : join_pointers(plan.restart_needed);
+  asio::post(pub_io, [this, settings = plan.publish, applied, restart] {
+    publisher->reconfigure(settings);
+    pump->daemon_event("config_reloaded", "applied: " + applied);
+    if (!restart.empty()) pump->daemon_event("reload_needs_restart", restart + ": restart rimud to apply");
+  });
+  asio::post(io, [this, period = plan.publish.status_period_s] { link->set_status_period(period); });
+  if (plan.log_level_changed) set_log_level(plan.next_running.log.level);
+  cfg = plan.next_running;
+  spdlog::info("reloaded: applied {}", applied);
+  if (!restart.empty()) spdlog::warn("reload: {} changed, but need a restart: not applied", restart);
+  notifier.ready(summary.describe());
+}
+
+void LiveDaemon::Impl::watchdog_tick() {
+  const auto now = std::chrono::steady_clock::now();
+  const std::uint64_t n = pipeline::PipelineStats::get(stats.samples_in);
+  if (n != watchdog_samples) {
+    watchdog_samples = n;
+    watchdog->data_seen(now);
+  }
+  if (watchdog->should_ping(now)) notifier.watchdog();
+  watchdog_timer.expires_after(watchdog->poll_period());
+  watchdog_timer.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) watchdog_tick();
+  });
+}
+
+void LiveDaemon::Impl::status_tick() {
+  const std::string s = summary.describe();
+  if (s != last_status) {
+    notifier.status(s);
+    last_status = s;
+  }
+  status_timer.expires_after(std::chrono::seconds(1));
+  status_timer.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) status_tick();
+  });
+}
+
+// ---- LiveDaemon -------------------------------------------------------------------------
+
+LiveDaemon::LiveDaemon(const config::DaemonConfig& config, std::string config_path, service::SignalFd& signals)
+    : impl_(std::make_unique<Impl>(config, std::move(config_path), signals)) {}
+
+LiveDaemon::~LiveDaemon() = default;
+
+int LiveDaemon::run() { return impl_->run(); }
+
+}  // namespace rimu

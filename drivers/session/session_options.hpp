@@ -1,0 +1,62 @@
+#pragma once
+// What the device session does on connect: the output configuration it asks for, the baud
+// rate change, and the per-step timeout and tries (from rimud's config section `device`).
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "drivers/xbus/messages.hpp"
+
+namespace rimu::session {
+
+/**
+ * @brief Options of one device session (one handshake on one open link).
+ *
+ * The daemon fills them from config::DeviceOptions:
+ * @code
+ * SessionOptions s;
+ * s.configure = device.configure;
+ * s.output = output_settings(device.output_rate_hz, device.high_rate, device.high_rate_hz);
+ * s.line_baud = <the rate the serial line is open at>;   // 0 for tcp / rfcomm
+ * s.set_baud = device.set_baud;
+ * s.step_timeout = std::chrono::milliseconds(llround(device.step_timeout_s * 1000));
+ * s.step_tries = device.step_retries;
+ * @endcode
+ */
+struct SessionOptions {
+  /// false: passive listening, the session sends nothing and ends at once.
+  bool configure = true;
+  /// SetOutputConfiguration payload; empty: the output configuration is left alone.
+  std::vector<xbus::OutputSetting> output;
+  /// The rate the line is open at now; 0 when the link is not a serial line the host can
+  /// re-open at another rate (tcp, rfcomm). Used in hints and to decide on SetBaudrate.
+  std::uint32_t line_baud = 115200;
+  /// Baud rate to switch the device to after configuring; 0 keeps the current one. Only
+  /// applied when line_baud is known (non-zero) and differs (see Handshake).
+  std::uint32_t set_baud = 0;
+  /// How long each step waits for its reply before it sends the request again.
+  std::chrono::milliseconds step_timeout{1000};
+  /// Requests sent per step before the step fails (at least 1).
+  int step_tries = 3;
+};
+
+/**
+ * @brief The output rimud asks for (ARCHITECTURE.md "The way of one sample").
+ *
+ * PacketCounter, SampleTimeFine in every packet; Acceleration and RateOfTurn at
+ * `output_rate_hz` — or, with `high_rate`, AccelerationHR and RateOfTurnHR at `high_rate_hz`;
+ * StatusWord in every packet. Rates are rounded to whole Hz (validate_rate() first).
+ */
+std::vector<xbus::OutputSetting> output_settings(double output_rate_hz, bool high_rate, double high_rate_hz);
+
+/// Empty when `hz` is a whole number of Hz the protocol can carry (1 … 65534), else why not.
+std::string validate_rate(double hz);
+
+/// Empty when usable, else what is wrong ("set_baud: 12345 has no MTi baud code").
+std::string validate(const SessionOptions& options);
+
+/// "PacketCounter@every, Acceleration@100Hz, …" (for logs and errors).
+std::string describe(const std::vector<xbus::OutputSetting>& settings);
+
+}  // namespace rimu::session

@@ -1,0 +1,63 @@
+// The CIDR allow-list: prefixes of both families, bare addresses, IPv4-mapped sources,
+// bad entries named by their index.
+#include <gtest/gtest.h>
+
+#include "daemon/publish/allow_list.hpp"
+
+namespace rimu::publish {
+namespace {
+
+using boost::asio::ip::make_address;
+
+TEST(AllowList, DefaultLoopback) {
+  const AllowList a = AllowList::parse({"127.0.0.0/8", "::1/128"});
+  EXPECT_TRUE(a.allows(make_address("127.0.0.1")));
+  EXPECT_TRUE(a.allows(make_address("127.255.1.2")));
+  EXPECT_TRUE(a.allows(make_address("::1")));
+  EXPECT_TRUE(a.allows(make_address("::ffff:127.0.0.1")));  // a dual-stack socket's view of IPv4
+  EXPECT_FALSE(a.allows(make_address("128.0.0.1")));
+  EXPECT_FALSE(a.allows(make_address("10.0.0.1")));
+  EXPECT_FALSE(a.allows(make_address("::2")));
+  EXPECT_FALSE(a.allows(make_address("fe80::1")));
+}
+
+TEST(AllowList, PrefixLengths) {
+  const AllowList a = AllowList::parse({"192.168.1.0/24", "10.1.2.3", "fd00::/8", "172.16.0.0/12"});
+  EXPECT_TRUE(a.allows(make_address("192.168.1.255")));
+  EXPECT_FALSE(a.allows(make_address("192.168.2.0")));
+  EXPECT_TRUE(a.allows(make_address("10.1.2.3")));
+  EXPECT_FALSE(a.allows(make_address("10.1.2.4")));
+  EXPECT_TRUE(a.allows(make_address("fdab::1")));
+  EXPECT_FALSE(a.allows(make_address("fe00::1")));
+  EXPECT_TRUE(a.allows(make_address("172.31.255.255")));
+  EXPECT_FALSE(a.allows(make_address("172.32.0.0")));
+}
+
+TEST(AllowList, EverythingAndNothing) {
+  const AllowList all = AllowList::parse({"0.0.0.0/0", "::/0"});
+  EXPECT_TRUE(all.allows(make_address("8.8.8.8")));
+  EXPECT_TRUE(all.allows(make_address("2001:db8::1")));
+  const AllowList none = AllowList::parse({});
+  EXPECT_FALSE(none.allows(make_address("127.0.0.1")));
+}
+
+TEST(AllowList, HostBitsAreIgnored) {
+  const Cidr c = Cidr::parse("192.168.1.77/24");
+  EXPECT_EQ(c.to_string(), "192.168.1.0/24");
+  EXPECT_TRUE(c.contains(make_address("192.168.1.1")));
+  EXPECT_EQ(Cidr::parse("2001:db8::ff/120").to_string(), "2001:db8::/120");
+}
+
+TEST(AllowList, BadEntriesNameTheirIndex) {
+  for (const char* bad : {"localhost", "127.0.0.1/33", "::1/129", "10.0.0.0/", "10.0.0.0/x", "", "1.2.3.4/8/8"}) {
+    try {
+      AllowList::parse({"127.0.0.0/8", bad});
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("/publish/allow/1: ", 0), 0u) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rimu::publish

@@ -1,0 +1,125 @@
+// CoreStage: seq numbering, host_time from the sample's mapping, status from counters,
+// link changes in order, and a fresh engine when the device restarted on a new link.
+#include <gtest/gtest.h>
+
+#include "daemon/pipeline/core_stage.hpp"
+#include "tests/daemon/pipeline_test_support.hpp"
+
+namespace rimu::pipeline {
+namespace {
+
+using test::CaptureOutput;
+
+RmOptions continuous() {
+  RmOptions o;
+  o.mode = RmMode::continuous;
+  return o;
+}
+
+SampleIn sample(double t, double unix_offset = 0, bool mapped = false) {
+  SampleIn s;
+  s.sample.t = t;
+  s.sample.acc = Eigen::Vector3d(0, 0, 9.81);
+  s.has_time_map = mapped;
+  s.unix_offset = unix_offset;
+  return s;
+}
+
+TEST(CoreStage, NumbersOutputsAndStampsHostTime) {
+  CaptureOutput out;
+  PipelineStats stats;
+  CoreStage core(continuous(), out, stats);
+  for (int k = 0; k < 50; ++k) core.handle(sample(10.0 + 0.01 * k, 1.7e9, true));
+  const auto imu = out.all<ImuOut>();
+  ASSERT_FALSE(imu.empty());
+  for (std::size_t i = 0; i < imu.size(); ++i) {
+    EXPECT_EQ(imu[i].seq, i);
+    ASSERT_TRUE(imu[i].has_host_time);
+    EXPECT_DOUBLE_EQ(imu[i].host_time, imu[i].out.t + 1.7e9);
+  }
+  EXPECT_EQ(PipelineStats::get(stats.samples_in), 50u);
+  EXPECT_NE(stats.last_sample_ns.load(), 0);
+}
+
+TEST(CoreStage, NoMappingNoHostTime) {
+  CaptureOutput out;
+  PipelineStats stats;
+  CoreStage core(continuous(), out, stats);
+  for (int k = 0; k < 10; ++k) core.handle(sample(0.01 * k));
+  for (const ImuOut& o : out.all<ImuOut>()) EXPECT_FALSE(o.has_host_time);
+}
+
+TEST(CoreStage, CountersBecomeStatusAndLinksPassInOrder) {
+  CaptureOutput out;
+  PipelineStats stats;
+  CoreStage core(continuous(), out, stats);
+  LinkIn up;
+  up.change = LinkChange::up;
+  up.text = "tcp:1.2.3.4:5";
+  core.handle(up);
+  core.handle(sample(1.0));
+  CountersIn c;
+  c.stream.samples = 1;
+  c.link_up = true;
+  core.handle(c);
+  ASSERT_GE(out.events.size(), 3u);
+  const auto links = out.all<LinkOut>();
+  ASSERT_EQ(links.size(), 1u);
+  EXPECT_EQ(links[0].link.text.view(), "tcp:1.2.3.4:5");
+  EXPECT_TRUE(std::isnan(links[0].t));
+  const auto st = out.all<StatusOut>();
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_DOUBLE_EQ(st[0].t, 1.0);
+  EXPECT_EQ(st[0].rm.counters.samples, 1u);
+  EXPECT_EQ(st[0].input.stream.samples, 1u);
+}
+
+TEST(CoreStage, ADeviceRestartOnANewLinkStartsTheEngineAfresh) {
+  CaptureOutput out;
+  PipelineStats stats;
+  CoreStage core(continuous(), out, stats);
+  for (int k = 0; k < 100; ++k) core.handle(sample(50.0 + 0.01 * k));
+  EXPECT_EQ(core.status().counters.samples, 100u);
+  // Time going back without a new link: the engine drops it (counted), no restart.
+  core.handle(sample(1.0));
+  EXPECT_EQ(core.status().counters.samples_out_of_order, 1u);
+  LinkIn up;
+  up.change = LinkChange::up;
+  core.handle(up);
+  core.handle(sample(0.5));
+  EXPECT_EQ(core.status().counters.samples, 1u);
+  bool restarted = false;
+  for (const EventOut& e : out.all<EventOut>()) restarted |= e.event.view() == "stream_restarted";
+  EXPECT_TRUE(restarted);
+  // seq continues across the restart.
+  const auto imu = out.all<ImuOut>();
+  for (std::size_t i = 1; i < imu.size(); ++i) EXPECT_EQ(imu[i].seq, imu[i - 1].seq + 1);
+  // A new link whose device time continues: same engine.
+  core.handle(up);
+  core.handle(sample(0.51));
+  EXPECT_EQ(core.status().counters.samples, 2u);
+}
+
+TEST(CoreStage, AFullQueueCountsOutputDrops) {
+  struct Refuse final : OutputSink {
+    bool push(const OutputEvent&) override { return false; }
+  } refuse;
+  PipelineStats stats;
+  CoreStage core(continuous(), refuse, stats);
+  for (int k = 0; k < 20; ++k) core.handle(sample(0.01 * k));
+  EXPECT_GT(PipelineStats::get(stats.output_drops), 0u);
+}
+
+TEST(FixedText, CutsAtACharacterBoundary) {
+  FixedText<5> t("ab\xe2\x80\x94" "cd");  // "ab—cd": the dash is 3 bytes (2..4)
+  EXPECT_EQ(t.view(), "ab\xe2\x80\x94");
+  FixedText<4> u("ab\xe2\x80\x94");
+  EXPECT_EQ(u.view(), "ab");
+  FixedText<8> v("short");
+  EXPECT_EQ(v.view(), "short");
+  v = std::string("x");
+  EXPECT_EQ(v.view(), "x");
+}
+
+}  // namespace
+}  // namespace rimu::pipeline

@@ -1,0 +1,89 @@
+// The hot path allocates nothing per sample: bytes → InputStage → queue → CoreStage →
+// queue → imu formatting, counted with a replaced global operator new over a steady
+// stretch of the stream (after the first samples have sized every buffer).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "daemon/message_format.hpp"
+#include "daemon/pipeline/core_stage.hpp"
+#include "daemon/pipeline/event_queue.hpp"
+#include "daemon/pipeline/input_stage.hpp"
+#include "tests/daemon/pipeline_test_support.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// Counting replacements of the global allocation functions (GCC cannot tell that free()
+// matches the malloc() of the replaced operator new).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace rimu::pipeline {
+namespace {
+
+template <class Event, class Sink>
+struct QueueSink final : Sink {
+  explicit QueueSink(EventQueue<Event>& queue) : q(queue) {}
+  bool push(const Event& e) override { return q.push(e); }
+  EventQueue<Event>& q;
+};
+
+struct NullTap final : ByteSink {
+  std::size_t n = 0;
+  void write(std::span<const std::uint8_t> b) override { n += b.size(); }
+};
+
+TEST(HotPath, NoAllocationPerSampleInSteadyState) {
+  const std::vector<std::uint8_t> stream = test::synthetic_stream(3000, 100.0, 0, true);
+  EventQueue<InputEvent> in_q(8192);
+  EventQueue<OutputEvent> out_q(8192);
+  QueueSink<InputEvent, InputSink> in_sink(in_q);
+  QueueSink<OutputEvent, OutputSink> out_sink(out_q);
+  PipelineStats stats;
+  NullTap tap;
+  RmOptions rm;
+  rm.mode = RmMode::continuous;
+  InputStage input({}, in_sink, stats, &tap);
+  CoreStage core(rm, out_sink, stats);
+  ImuFormatter imu;
+  std::size_t formatted = 0, bytes = 0;
+  const auto run = [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; i += 97) {
+      const std::size_t n = std::min<std::size_t>(97, to - i);
+      input.feed(std::span<const std::uint8_t>(stream.data() + i, n), ArrivalTime::now());
+      in_q.consume_all([&](const InputEvent& e) { core.handle(e); });
+      out_q.consume_all([&](const OutputEvent& e) {
+        if (const auto* o = std::get_if<ImuOut>(&e)) {
+          bytes += imu.format(o->out, o->seq, o->host_time).size();
+          ++formatted;
+        }
+      });
+    }
+  };
+  input.link_up("test");
+  const std::size_t warm = stream.size() / 3;
+  run(0, warm);
+  const long before = g_allocations.load();
+  ASSERT_GT(before, 0) << "the counting operator new is not in use";
+  const std::size_t formatted_before = formatted;
+  run(warm, stream.size());
+  const long during = g_allocations.load() - before;
+  EXPECT_GT(formatted - formatted_before, 1500u);
+  EXPECT_EQ(during, 0) << "allocations in the steady state of " << (formatted - formatted_before) << " samples";
+  EXPECT_GT(bytes, 0u);
+}
+
+}  // namespace
+}  // namespace rimu::pipeline

@@ -1,0 +1,194 @@
+// The control socket of the real rimud: every bad request kind gets its error code, tiny
+// requests get no reply bigger than 4× their size, a flood of bad requests does not slow
+// publication, sources outside the allow-list get nothing at all.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <csignal>
+#include <thread>
+
+#include "tests/integration/live_harness.hpp"
+
+namespace rimu::test {
+namespace {
+
+struct Case {
+  std::string request;
+  std::string code;
+};
+
+TEST(LiveControl, EveryBadRequestGetsItsError) {
+  TempDir dir;
+  StreamServer server(test_stream(), 1e6);
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  cfg["publish"]["error_rate_per_s"] = 1000;  // this test is about the codes, not the limit
+  Daemon d(dir, cfg);
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  UdpClient c;
+  const std::vector<Case> cases = {
+      {"this is not json at all", "bad_json"},
+      {R"({"cmd":"subscribe",)", "bad_json"},
+      {std::string(1500, ' ') + R"({"cmd":"status"})", "too_large"},
+      {R"(["subscribe", "imu"])", "bad_request"},
+      {R"({"streams":["imu"],"lease_s":10})", "bad_request"},
+      {R"({"cmd":42,"padding":"........"})", "bad_request"},
+      {R"({"cmd":"subscribe","streams":"imu"})", "bad_request"},
+      {R"({"cmd":"subscribe","streams":[1,2]})", "bad_request"},
+      {R"({"cmd":"subscribe","lease_s":"10"})", "bad_request"},
+      {R"({"cmd":"subscribe","colour":"blue"})", "bad_request"},
+      {R"({"cmd":"status","extra":true})", "bad_request"},
+      {R"({"cmd":"reboot","padding":"....."})", "unknown_cmd"},
+      {R"({"cmd":"subscribe","streams":["imu","gossip"]})", "bad_stream"},
+      {R"({"cmd":"subscribe","streams":[]})", "bad_stream"},
+      {R"({"cmd":"subscribe","lease_s":0})", "bad_lease"},
+      {R"({"cmd":"subscribe","lease_s":61})", "bad_lease"},
+  };
+  for (const Case& k : cases) {
+    const auto reply = c.request(d.control_port(), k.request, 1000ms);
+    ASSERT_TRUE(reply) << "no reply to " << k.request.substr(0, 60);
+    EXPECT_EQ((*reply)["type"], "error") << k.request.substr(0, 60);
+    EXPECT_EQ((*reply)["v"], 1);
+    EXPECT_EQ((*reply)["code"], k.code) << k.request.substr(0, 60);
+  }
+  // The good ones.
+  const auto v = c.request(d.control_port(), R"({"cmd":"version"})");
+  ASSERT_TRUE(v);
+  EXPECT_EQ((*v)["type"], "version");
+  EXPECT_EQ((*v)["proto"], 1);
+  const auto st = c.request(d.control_port(), R"({"cmd":"status"})");
+  ASSERT_TRUE(st);
+  EXPECT_EQ((*st)["type"], "status");
+  EXPECT_TRUE(st->contains("counters"));
+  EXPECT_GE((*st)["counters"]["request_errors"].get<int>(), static_cast<int>(cases.size()));
+  EXPECT_TRUE(d.running());
+}
+
+TEST(LiveControl, NoReplyIsLargerThanFourTimesItsRequest) {
+  TempDir dir;
+  StreamServer server(test_stream(), 1e6);
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  cfg["publish"]["error_rate_per_s"] = 1000;
+  Daemon d(dir, cfg);
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  UdpClient c;
+  for (const std::string req : {"x", "{}", "[1]", "{\"a\":1}", "nonsense!", "0123456789", "not json, but longer",
+                                R"({"cmd":"x"})", R"({"cmd":"unsubscribe"})", R"({"cmd":"subscribe"})"}) {
+    c.send_to(d.control_port(), req);
+    const auto reply = c.receive(300ms);
+    if (reply) {
+      EXPECT_LE(reply->size(), 4 * req.size()) << req << " → " << *reply;
+      EXPECT_EQ(nlohmann::json::parse(*reply)["v"], 1);
+    }
+  }
+  c.request(d.control_port(), R"({"cmd":"unsubscribe"})");  // the subscribe above
+  while (c.receive(100ms)) {
+  }
+  // A 10-byte request is enough for the minimal error (code, no msg).
+  c.send_to(d.control_port(), "0123456789");
+  const auto r = c.receive(500ms);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(nlohmann::json::parse(*r)["code"], "bad_json");
+  // An empty datagram gets nothing.
+  c.send_to(d.control_port(), "");
+  EXPECT_FALSE(c.receive(300ms));
+  EXPECT_TRUE(d.running());
+}
+
+TEST(LiveControl, ErrorRepliesAreRateLimited) {
+  TempDir dir;
+  StreamServer server(test_stream(), 1e6);
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  cfg["publish"]["error_rate_per_s"] = 8;  // per source: 2/s
+  Daemon d(dir, cfg);
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  UdpClient c;
+  for (int i = 0; i < 200; ++i) c.send_to(d.control_port(), R"({"cmd":"nonsense"})");
+  int replies = 0;
+  while (c.receive(400ms)) ++replies;
+  EXPECT_GE(replies, 1);
+  EXPECT_LE(replies, 4);
+  // Another source address still gets its errors: the per-source bucket protects it.
+  UdpClient other(0, "127.0.0.2");
+  const auto r = other.request(d.control_port(), R"({"cmd":"nonsense"})");
+  ASSERT_TRUE(r);
+  EXPECT_EQ((*r)["code"], "unknown_cmd");
+}
+
+TEST(LiveControl, SourcesOutsideTheAllowListGetNothing) {
+  TempDir dir;
+  StreamServer server(test_stream(), 1e6);
+  UdpClient dest;
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  cfg["publish"]["allow"] = {"10.0.0.0/8", "::1/128"};
+  Daemon d(dir, cfg);
+  // Ready: the log says the control socket is up; requests from 127.0.0.1 are ignored.
+  const auto end = Clock::now() + 5s;
+  while (d.log().find("control 127.0.0.1:") == std::string::npos && Clock::now() < end) std::this_thread::sleep_for(20ms);
+  ASSERT_NE(d.log().find("starting"), std::string::npos) << d.log();
+  UdpClient c;
+  const std::vector<std::string> requests = {R"({"cmd":"status"})", R"({"cmd":"version"})", "garbage",
+                                             subscribe_request({"imu", "status", "event"})};
+  for (const std::string& req : requests) {
+    EXPECT_FALSE(c.request(d.control_port(), req, 300ms)) << req;
+  }
+  server.go();
+  EXPECT_FALSE(c.receive(500ms)) << "a refused subscribe must not subscribe";
+  EXPECT_TRUE(d.running());
+}
+
+/// imu messages a subscriber receives over the whole test stream, with or without a flood
+/// of bad requests from another socket during the playback.
+std::size_t imu_over_the_stream(bool flood, std::uint64_t* flood_sent, std::size_t* flood_replies) {
+  TempDir dir;
+  StreamServer server(test_stream(), 110000.0);
+  Daemon d(dir, live_config(server.port(), free_udp_port()));
+  if (!d.wait_ready(5s)) return 0;
+  UdpClient sub;
+  if (!sub.request(d.control_port(), subscribe_request({"imu", "event"}))) return 0;
+  Collector c(sub);
+  UdpClient flooder;
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> sent{0};
+  std::atomic<std::size_t> replies{0};
+  std::thread flood_thread, drain_thread;
+  if (flood) {
+    flood_thread = std::thread([&] {
+      const std::string bad[] = {"{\"cmd\":\"nonsense\"}", "not json at all", std::string(2000, '{'),
+                                 R"({"cmd":"subscribe","lease_s":"x"})"};
+      std::size_t i = 0;
+      while (!stop) {
+        flooder.send_to(d.control_port(), bad[i++ % 4]);
+        ++sent;
+        if (i % 64 == 0) std::this_thread::yield();
+      }
+    });
+    drain_thread = std::thread([&] {
+      while (!stop)
+        if (flooder.receive(20ms)) ++replies;
+    });
+  }
+  server.go();
+  server.wait_played(15s);
+  c.wait_event("link_down", 5s);
+  c.wait_quiet("imu", 300ms, 3s);
+  stop = true;
+  if (flood_thread.joinable()) flood_thread.join();
+  if (drain_thread.joinable()) drain_thread.join();
+  if (flood_sent) *flood_sent = sent;
+  if (flood_replies) *flood_replies = replies;
+  return c.count("imu");
+}
+
+TEST(LiveControl, AFloodOfBadRequestsDoesNotSlowPublication) {
+  const std::size_t quiet = imu_over_the_stream(false, nullptr, nullptr);
+  std::uint64_t sent = 0;
+  std::size_t replies = 0;
+  const std::size_t flooded = imu_over_the_stream(true, &sent, &replies);
+  EXPECT_GT(quiet, 3900u);
+  EXPECT_GT(sent, 10000u) << "the flood was no flood";
+  EXPECT_EQ(flooded, quiet) << sent << " bad requests sent";
+  EXPECT_LT(replies, 100u) << "error replies must be rate limited";
+}
+
+}  // namespace
+}  // namespace rimu::test

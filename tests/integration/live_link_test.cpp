@@ -1,0 +1,67 @@
+// The link of the real rimud: the stream source goes away and comes back — rimud
+// reconnects without restarting, says link_down / link_up, and output resumes; with
+// bounded retries and nothing to connect to it exits 69.
+#include <gtest/gtest.h>
+
+#include <csignal>
+
+#include "tests/integration/live_harness.hpp"
+
+namespace rimu::test {
+namespace {
+
+TEST(LiveLink, ReconnectsAfterTheSourceIsKilledAndRestarted) {
+  TempDir dir;
+  auto server = std::make_unique<StreamServer>(test_stream(), 110000.0);
+  const std::uint16_t port = server->port();
+  Daemon d(dir, live_config(port, free_udp_port()));
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  UdpClient sub;
+  ASSERT_TRUE(sub.request(d.control_port(), subscribe_request({"imu", "event"})));
+  Collector c(sub);
+  server->go();
+  ASSERT_TRUE(c.wait_count("imu", 1000, 5s)) << d.log();
+  server.reset();  // killed mid-stream
+  ASSERT_TRUE(c.wait_event("link_down", 3s)) << d.log();
+  c.wait_quiet("imu", 200ms, 2s);
+  const std::size_t before = c.count("imu");
+  const std::uint64_t last_seq = c.messages("imu").back()["seq"].get<std::uint64_t>();
+  std::this_thread::sleep_for(500ms);  // a few failed reconnects
+  // The source restarts on the same port, playing from the start (the device restarted).
+  server = std::make_unique<StreamServer>(test_stream(), 110000.0, port);
+  server->go();
+  ASSERT_TRUE(c.wait_count("imu", before + 1000, 8s)) << d.log();
+  EXPECT_TRUE(d.running());
+  const auto names = c.event_names();
+  const auto down = std::find(names.begin(), names.end(), "link_down");
+  ASSERT_NE(down, names.end());
+  const auto up = std::find(down, names.end(), "link_up");
+  EXPECT_NE(up, names.end()) << "no link_up after link_down";
+  EXPECT_NE(std::find(down, names.end(), "stream_restarted"), names.end());
+  // seq keeps counting across the reconnect.
+  const auto imu = c.messages("imu");
+  EXPECT_GT(imu[before]["seq"].get<std::uint64_t>(), last_seq);
+  const auto down_ev = c.wait_event("link_down", 0ms);
+  EXPECT_NE(down_ev->value("detail", "").find("tcp:127.0.0.1:"), std::string::npos);
+  d.signal(SIGTERM);
+  EXPECT_EQ(d.wait(3s), 0);
+}
+
+TEST(LiveLink, BoundedRetriesExhaustedExit69) {
+  TempDir dir;
+  std::uint16_t dead = 0;
+  {
+    StreamServer s("", 1);  // a port nobody listens on once this closes
+    dead = s.port();
+  }
+  nlohmann::json cfg = live_config(dead, free_udp_port());
+  cfg["device"]["retries"] = 2;
+  Daemon d(dir, cfg);
+  const auto code = d.wait(10s);
+  ASSERT_TRUE(code) << d.log();
+  EXPECT_EQ(*code, 69) << d.log();
+  EXPECT_NE(d.log().find("device unavailable"), std::string::npos) << d.log();
+}
+
+}  // namespace
+}  // namespace rimu::test

@@ -1,0 +1,206 @@
+// The live daemon's publishing through the real rimud, real UDP on loopback, fed by a
+// TCP server playing a rimu-sim stream: imu messages flow with increasing seq to every
+// subscriber, leases expire and renew, unsubscribe stops, static destinations receive
+// without subscribing.
+#include <gtest/gtest.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+
+#include "tests/integration/live_harness.hpp"
+
+namespace rimu::test {
+namespace {
+
+constexpr double fast = 110000.0;  // bytes/s: ~2000 samples/s, the 40 s stream in ~2 s
+constexpr double slow = 43000.0;   // ~800 samples/s, ~5 s
+
+void expect_increasing_seq(const std::vector<nlohmann::json>& imu) {
+  for (std::size_t i = 1; i < imu.size(); ++i)
+    ASSERT_GT(imu[i]["seq"].get<std::uint64_t>(), imu[i - 1]["seq"].get<std::uint64_t>()) << "at " << i;
+}
+
+TEST(LivePublish, ImuFlowsToTwoSubscribersWithIncreasingSeq) {
+  std::size_t expected = 0;
+  for (const nlohmann::json& j : replay(test_stream(), R"({"rm":{"mode":"continuous"}})"))
+    if (j["type"] == "imu") ++expected;
+  TempDir dir;
+  StreamServer server(test_stream(), fast);
+  Daemon d(dir, live_config(server.port(), free_udp_port()));
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  UdpClient a, b;
+  ASSERT_EQ(a.request(d.control_port(), subscribe_request({"imu", "status", "event"}))->value("type", ""), "ack");
+  ASSERT_EQ(b.request(d.control_port(), subscribe_request({"imu"}))->value("type", ""), "ack");
+  Collector ca(a), cb(b);
+  server.go();
+  ASSERT_TRUE(server.wait_played(10s)) << d.log();
+  ASSERT_TRUE(ca.wait_event("link_down", 5s)) << d.log();  // the server closed: all data is in
+  ca.wait_quiet("imu", 300ms, 3s);
+  cb.wait_quiet("imu", 300ms, 3s);
+  const auto imu_a = ca.messages("imu"), imu_b = cb.messages("imu");
+  EXPECT_GT(imu_a.size(), 3900u);
+  EXPECT_EQ(imu_a.size(), imu_b.size());
+  EXPECT_LE(imu_a.size(), expected);
+  expect_increasing_seq(imu_a);
+  expect_increasing_seq(imu_b);
+  ASSERT_FALSE(imu_a.empty());
+  EXPECT_EQ(imu_a.front()["seq"], 0);
+  EXPECT_TRUE(imu_a.front().contains("host_time"));
+  EXPECT_EQ(cb.count("status"), 0u);  // b asked for imu only
+  EXPECT_GE(ca.count("status"), 2u);
+  const auto events = ca.event_names();
+  EXPECT_NE(std::find(events.begin(), events.end(), "rotation_started"), events.end());
+  EXPECT_NE(std::find(events.begin(), events.end(), "link_down"), events.end());
+  const nlohmann::json st = ca.messages("status").back();
+  EXPECT_EQ(st["link"]["transport"], "tcp:127.0.0.1:" + std::to_string(server.port()));
+  EXPECT_EQ(st["counters"]["bad_checksum"], 0);
+  EXPECT_EQ(st["counters"]["queue_drops"], 0);
+  d.signal(SIGTERM);
+  EXPECT_EQ(d.wait(3s), 0);
+}
+
+TEST(LivePublish, UnsubscribeStopsTheFlow) {
+  TempDir dir;
+  StreamServer server(test_stream(), slow);
+  Daemon d(dir, live_config(server.port(), free_udp_port()));
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  UdpClient a, witness;
+  ASSERT_EQ(a.request(d.control_port(), subscribe_request({"imu"}))->value("type", ""), "ack");
+  ASSERT_EQ(witness.request(d.control_port(), subscribe_request({"imu"}))->value("type", ""), "ack");
+  server.go();
+  ASSERT_TRUE(a.receive_type("imu", 5s)) << d.log();
+  const auto ack = a.request(d.control_port(), R"({"cmd":"unsubscribe"})");
+  ASSERT_TRUE(ack);
+  EXPECT_EQ((*ack)["type"], "ack");
+  EXPECT_EQ((*ack)["cmd"], "unsubscribe");
+  while (a.receive(50ms)) {
+  }  // what was already on its way
+  Collector w(witness);
+  EXPECT_FALSE(a.receive_type("imu", 700ms));
+  EXPECT_GT(w.count("imu"), 100u);  // … while the stream still flows
+}
+
+TEST(LivePublish, LeaseExpiresAndRenewalKeepsItAlive) {
+  TempDir dir;
+  StreamServer server(test_stream(), slow);
+  Daemon d(dir, live_config(server.port(), free_udp_port()));
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  UdpClient lapsing, renewing;
+  ASSERT_EQ(lapsing.request(d.control_port(), subscribe_request({"imu"}, 1))->value("type", ""), "ack");
+  const auto ack = renewing.request(d.control_port(), subscribe_request({"imu"}, 1));
+  ASSERT_TRUE(ack);
+  EXPECT_EQ((*ack)["lease_s"], 1.0);
+  server.go();
+  ASSERT_TRUE(lapsing.receive_type("imu", 3s)) << d.log();
+  const auto start = Clock::now();
+  std::size_t renewing_late = 0;
+  // Renew every 0.4 s for 2.5 s; the other lease (1 s) runs out.
+  while (Clock::now() - start < 2500ms) {
+    renewing.send_to(d.control_port(), subscribe_request({"imu"}, 1));
+    const auto until = Clock::now() + 400ms;
+    while (Clock::now() < until) {
+      const auto m = renewing.receive(50ms);
+      if (m && Clock::now() - start > 1800ms && m->find("\"imu\"") != std::string::npos) ++renewing_late;
+    }
+  }
+  while (lapsing.receive(20ms)) {
+  }
+  EXPECT_FALSE(lapsing.receive_type("imu", 500ms)) << "the 1 s lease did not expire";
+  EXPECT_GT(renewing_late, 100u) << "renewal did not keep the subscription";
+}
+
+TEST(LivePublish, StaticDestinationsReceiveWithoutSubscribing) {
+  TempDir dir;
+  StreamServer server(test_stream(), fast);
+  UdpClient dest;
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  cfg["publish"]["destinations"] = {"127.0.0.1:" + std::to_string(dest.port())};
+  cfg["publish"]["destination_streams"] = {"imu", "event"};
+  Daemon d(dir, cfg);
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  Collector c(dest);
+  server.go();
+  ASSERT_TRUE(server.wait_played(10s));
+  ASSERT_TRUE(c.wait_event("link_down", 5s)) << d.log();
+  c.wait_quiet("imu", 300ms, 3s);
+  EXPECT_GT(c.count("imu"), 3900u);
+  expect_increasing_seq(c.messages("imu"));
+  EXPECT_EQ(c.count("status"), 0u);  // not among the destination streams
+  EXPECT_GT(c.count("event"), 0u);
+}
+
+TEST(LivePublish, MulticastDestinationReceivesWithItsTtl) {
+  // Join a group on this host (multicast loops back to local members by default).
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  const int one = 1;
+  ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = 0;
+  a.sin_addr.s_addr = htonl(INADDR_ANY);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  socklen_t len = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  const std::uint16_t port = ntohs(a.sin_port);
+  ip_mreq m{};
+  ::inet_pton(AF_INET, "239.255.42.42", &m.imr_multiaddr);
+  m.imr_interface.s_addr = htonl(INADDR_ANY);
+  if (::setsockopt(fd, IPPROTO_IP, IP_ADD_MEMBERSHIP, &m, sizeof m) != 0) {
+    ::close(fd);
+    GTEST_SKIP() << "this host cannot join a multicast group: " << std::strerror(errno);
+  }
+  sockaddr_in group{};
+  group.sin_family = AF_INET;
+  group.sin_port = htons(port);
+  group.sin_addr = m.imr_multiaddr;
+  if (::sendto(fd, "probe", 5, 0, reinterpret_cast<sockaddr*>(&group), sizeof group) < 0) {
+    ::close(fd);
+    GTEST_SKIP() << "no route for multicast on this host: " << std::strerror(errno);
+  }
+  TempDir dir;
+  StreamServer server(test_stream(), 110000.0);
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  cfg["publish"]["destinations"] = {"239.255.42.42:" + std::to_string(port)};
+  cfg["publish"]["multicast_ttl"] = 0;  // never leaves this host
+  Daemon d(dir, cfg);
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  server.go();
+  std::size_t imu = 0;
+  const auto end = Clock::now() + 5s;
+  char buf[65536];
+  while (Clock::now() < end && imu < 1000) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 200) <= 0) continue;
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n > 0 && std::string_view(buf, static_cast<std::size_t>(n)).find("\"type\":\"imu\"") != std::string_view::npos) ++imu;
+  }
+  ::close(fd);
+  EXPECT_GE(imu, 1000u) << d.log();
+}
+
+TEST(LivePublish, MaxSubscribersRefusesTheNextWithFull) {
+  TempDir dir;
+  StreamServer server(test_stream(), fast);
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  cfg["publish"]["max_subscribers"] = 1;
+  Daemon d(dir, cfg);
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  UdpClient a, b;
+  EXPECT_EQ(a.request(d.control_port(), subscribe_request({"event"}))->value("type", ""), "ack");
+  const auto refused = b.request(d.control_port(), subscribe_request({"event"}));
+  ASSERT_TRUE(refused);
+  EXPECT_EQ((*refused)["type"], "error");
+  EXPECT_EQ((*refused)["code"], "full");
+  EXPECT_EQ(a.request(d.control_port(), subscribe_request({"event"}))->value("type", ""), "ack") << "renewal when full";
+}
+
+}  // namespace
+}  // namespace rimu::test

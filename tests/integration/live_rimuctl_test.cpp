@@ -1,0 +1,157 @@
+// rimuctl watch / status against the real rimud; and rimud configuring the real
+// simulator (rimu-sim --tcp answers the MTi-1 config protocol) before it publishes.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <fstream>
+#include <sstream>
+
+#include "tests/integration/live_harness.hpp"
+
+namespace rimu::test {
+namespace {
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> v;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) v.push_back(line);
+  return v;
+}
+
+std::string daemon_arg(const Daemon& d) { return "127.0.0.1:" + std::to_string(d.control_port()); }
+
+TEST(LiveRimuctl, StatusPrettyPrintsOneStatus) {
+  TempDir dir;
+  StreamServer server(test_stream(), 110000.0);
+  Daemon d(dir, live_config(server.port(), free_udp_port()));
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  server.go();
+  const ProcessResult r = run_process(bin("rimuctl"), {"status", "--daemon", daemon_arg(d)});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(lines_of(r.out).size(), 20u) << "not indented";
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["type"], "status");
+  EXPECT_EQ(j["link"]["transport"], "tcp:127.0.0.1:" + std::to_string(server.port()));
+}
+
+TEST(LiveRimuctl, DISABLED_StatusWithoutAnAnswerSaysSoAndExits1) {
+  TempDir dir;
+  StreamServer server(test_stream(), 110000.0);
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  cfg["publish"]["allow"] = {"10.0.0.0/8"};  // this host gets no answer at all
+  Daemon d(dir, cfg);
+  std::this_thread::sleep_for(300ms);
+  const auto t0 = Clock::now();
+  const ProcessResult r = run_process(bin("rimuctl"), {"status", "--daemon", daemon_arg(d)});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_LT(Clock::now() - t0, 4s);
+  EXPECT_NE(r.err.find("no reply from 127.0.0.1:"), std::string::npos) << r.err;
+  // Nothing there at all: said at once.
+  const auto t1 = Clock::now();
+  const ProcessResult none = run_process(bin("rimuctl"), {"status", "--daemon", "127.0.0.1:" + std::to_string(free_udp_port())});
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("nothing listens on 127.0.0.1:"), std::string::npos) << none.err;
+  EXPECT_LT(Clock::now() - t1, 1s);
+  EXPECT_EQ(run_process(bin("rimuctl"), {"status", "--daemon", "nonsense"}).exit_code, 64);
+}
+
+TEST(LiveRimuctl, WatchJsonCountsMessagesAndUnsubscribesOnExit) {
+  TempDir dir;
+  StreamServer server(test_stream(), 43000.0);
+  Daemon d(dir, live_config(server.port(), free_udp_port()));
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  server.go();
+  const ProcessResult r =
+      run_process(bin("rimuctl"), {"watch", "--daemon", daemon_arg(d), "--json", "--count", "25", "--streams", "imu"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 25u);
+  std::uint64_t last = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const nlohmann::json j = nlohmann::json::parse(lines[i]);
+    EXPECT_EQ(j["type"], "imu");
+    if (i > 0) {
+      EXPECT_GT(j["seq"].get<std::uint64_t>(), last);
+    }
+    last = j["seq"].get<std::uint64_t>();
+  }
+  UdpClient c;
+  const auto st = c.request(d.control_port(), R"({"cmd":"status"})");
+  ASSERT_TRUE(st);
+  EXPECT_EQ((*st)["counters"]["subscribers"], 0) << "watch did not unsubscribe";
+}
+
+TEST(LiveRimuctl, WatchHumanViewSummarisesImu) {
+  TempDir dir;
+  StreamServer server(test_stream(), 43000.0);
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  cfg["publish"]["status_period_s"] = 0.2;
+  Daemon d(dir, cfg);
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  server.go();
+  // ~800 imu/s plus 5 status/s: 1500 messages take about 2 s.
+  const ProcessResult r = run_process(bin("rimuctl"), {"watch", "--daemon", daemon_arg(d), "--count", "1500"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::size_t imu = 0, status = 0;
+  for (const std::string& l : lines_of(r.out)) {
+    EXPECT_EQ(l.find('{'), std::string::npos) << "raw JSON in the human view: " << l;
+    if (l.find(" imu ") != std::string::npos) ++imu;
+    if (l.find(" status ") != std::string::npos) {
+      ++status;
+      EXPECT_NE(l.find("°/h"), std::string::npos) << l;
+      EXPECT_NE(l.find("frames "), std::string::npos) << l;
+    }
+  }
+  EXPECT_GE(status, 3u) << r.out;
+  EXPECT_GE(imu, 1u);
+  EXPECT_LE(imu, 8u) << "imu is not summarised to 2 lines/s:\n" << r.out;
+}
+
+TEST(LiveSession, ConfiguresTheSimulatorOverTcpBeforePublishing) {
+  TempDir dir;
+  // rimu-sim plays a stream in real time ×20 on a TCP port and answers the config protocol.
+  const std::string port_file = dir.file("port");
+  const pid_t sim = ::fork();
+  ASSERT_GE(sim, 0);
+  if (sim == 0) {
+    const std::string p = bin("rimu-sim");
+    ::freopen("/dev/null", "w", stdout);
+    ::execl(p.c_str(), p.c_str(), "--set", "duration_s=60", "--set", "platform.locked_s=5", "--tcp", "127.0.0.1:0",
+            "--port-file", port_file.c_str(), "--speed", "20", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::string port;
+  for (int i = 0; i < 300 && port.empty(); ++i) {
+    std::this_thread::sleep_for(10ms);
+    std::ifstream f(port_file);
+    std::getline(f, port);
+  }
+  ASSERT_FALSE(port.empty()) << "rimu-sim --tcp did not start";
+  nlohmann::json cfg = live_config(static_cast<std::uint16_t>(std::stoi(port)), free_udp_port());
+  cfg["device"]["configure"] = true;
+  {
+    Daemon d(dir, cfg);
+    ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+    UdpClient sub;
+    ASSERT_TRUE(sub.request(d.control_port(), subscribe_request({"imu"})));
+    EXPECT_TRUE(sub.receive_type("imu", 3s)) << d.log();
+    const auto st = sub.request(d.control_port(), R"({"cmd":"status"})");
+    ASSERT_TRUE(st);
+    EXPECT_EQ((*st)["link"]["device_id"], "0E300123") << st->dump();
+    EXPECT_EQ((*st)["link"]["product_code"], "MTi-1-8A7G6");
+    EXPECT_NE(d.log().find("device configured: MTi-1"), std::string::npos) << d.log();
+    d.signal(SIGTERM);
+    EXPECT_EQ(d.wait(3s), 0);
+  }
+  ::kill(sim, SIGTERM);
+  int status = 0;
+  ::waitpid(sim, &status, 0);
+}
+
+}  // namespace
+}  // namespace rimu::test

@@ -1,0 +1,213 @@
+// rimud as a service: SIGTERM stops it cleanly within 2 s with the recording flushed; a
+// recorded session replays to the same imu messages; SIGHUP applies live settings and
+// reports the ones needing a restart; sd_notify messages arrive in the right order.
+#include <gtest/gtest.h>
+
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tests/integration/live_harness.hpp"
+
+namespace rimu::test {
+namespace {
+
+std::string concatenated_recording(const std::string& dir, std::size_t* files = nullptr) {
+  std::vector<std::filesystem::path> paths;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) paths.push_back(e.path());
+  std::sort(paths.begin(), paths.end());
+  std::string all;
+  for (const auto& p : paths) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    all += ss.str();
+  }
+  if (files) *files = paths.size();
+  return all;
+}
+
+TEST(LiveService, SigtermExitsZeroWithinTwoSecondsWithTheRecordingFlushed) {
+  TempDir dir;
+  StreamServer server(test_stream(), 200000.0);
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  cfg["record"] = {{"directory", dir.file("rec")}};
+  Daemon d(dir, cfg);
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  server.go();
+  ASSERT_TRUE(server.wait_played(10s));
+  std::this_thread::sleep_for(100ms);
+  const auto t0 = Clock::now();
+  d.signal(SIGTERM);
+  const auto code = d.wait(2s);
+  const auto took = Clock::now() - t0;
+  ASSERT_TRUE(code) << "still running 2 s after SIGTERM\n" << d.log();
+  EXPECT_EQ(*code, 0) << d.log();
+  EXPECT_LT(took, 2s);
+  const std::string recorded = concatenated_recording(dir.file("rec"));
+  EXPECT_EQ(recorded.size(), test_stream().size());
+  EXPECT_TRUE(recorded == test_stream()) << "the recording is not the stream";
+}
+
+TEST(LiveService, ARecordedSessionReplaysToTheSameImuMessages) {
+  TempDir dir;
+  StreamServer server(test_stream(), 110000.0);
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  cfg["rm"]["mode"] = "increment";
+  cfg["record"] = {{"directory", dir.file("rec")}, {"rotate_mb", 0.05}};  // ~50 kB files
+  Daemon d(dir, cfg);
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  UdpClient sub;
+  ASSERT_TRUE(sub.request(d.control_port(), subscribe_request({"imu", "event"})));
+  Collector c(sub);
+  server.go();
+  ASSERT_TRUE(server.wait_played(10s));
+  ASSERT_TRUE(c.wait_event("link_down", 5s));
+  d.signal(SIGTERM);  // the engine finishes: what it still holds is published too
+  ASSERT_EQ(d.wait(3s), 0) << d.log();
+  c.wait_quiet("imu", 300ms, 2s);
+  std::size_t files = 0;
+  const std::string recorded = concatenated_recording(dir.file("rec"), &files);
+  EXPECT_GE(files, 4u) << "rotation";
+  std::vector<nlohmann::json> replayed;
+  for (nlohmann::json& j : replay(recorded, R"({"rm":{"mode":"increment"}})"))
+    if (j["type"] == "imu") replayed.push_back(std::move(j));
+  const auto live = without_host_time(c.messages("imu"));
+  ASSERT_GT(replayed.size(), 50u);
+  ASSERT_EQ(live.size(), replayed.size());
+  for (std::size_t i = 0; i < live.size(); ++i) ASSERT_EQ(live[i], replayed[i]) << "message " << i;
+}
+
+TEST(LiveService, SighupAppliesLiveSettingsAndReportsTheOthers) {
+  TempDir dir;
+  StreamServer server(test_stream(), 43000.0);
+  UdpClient dest;
+  nlohmann::json cfg = live_config(server.port(), free_udp_port());
+  Daemon d(dir, cfg);
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  UdpClient sub;
+  ASSERT_TRUE(sub.request(d.control_port(), subscribe_request({"event"})));
+  Collector events(sub);
+  Collector at_dest(dest);
+  server.go();
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(at_dest.count("imu"), 0u);
+  // A live change (a destination) and a restart-only one (rm.mode, device.tcp.port).
+  nlohmann::json next = cfg;
+  next["publish"]["destinations"] = {"127.0.0.1:" + std::to_string(dest.port())};
+  next["rm"]["mode"] = "paper";
+  next["device"]["tcp"]["port"] = 1;
+  d.rewrite_config(next);
+  d.signal(SIGHUP);
+  const auto reloaded = events.wait_event("config_reloaded", 3s);
+  ASSERT_TRUE(reloaded) << d.log();
+  EXPECT_NE(reloaded->value("detail", "").find("/publish/destinations"), std::string::npos) << reloaded->dump();
+  const auto restart = events.wait_event("reload_needs_restart", 1s);
+  ASSERT_TRUE(restart);
+  EXPECT_NE(restart->value("detail", "").find("/rm/mode"), std::string::npos) << restart->dump();
+  EXPECT_NE(restart->value("detail", "").find("/device/tcp/port"), std::string::npos) << restart->dump();
+  ASSERT_TRUE(at_dest.wait_count("imu", 50, 3s)) << "the new destination receives nothing";
+  // Still continuous (one imu per sample) and still on the old port: not half-applied.
+  const auto imu = at_dest.messages("imu");
+  EXPECT_EQ(imu.back()["mode"], "continuous");
+  // A config that does not parse changes nothing.
+  {
+    std::ofstream f(d.config_path());
+    f << "{ this is not json";
+  }
+  d.signal(SIGHUP);
+  const auto failed = events.wait_event("reload_failed", 3s);
+  ASSERT_TRUE(failed) << d.log();
+  const std::size_t n = at_dest.count("imu");
+  EXPECT_TRUE(at_dest.wait_count("imu", n + 20, 3s)) << "the destination stopped after a failed reload";
+  EXPECT_TRUE(d.running());
+  d.signal(SIGTERM);
+  EXPECT_EQ(d.wait(3s), 0);
+}
+
+/// An AF_UNIX datagram socket standing in for systemd's notify socket.
+class NotifySocket {
+ public:
+  explicit NotifySocket(std::string path) : path_(std::move(path)) {
+    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_un a{};
+    a.sun_family = AF_UNIX;
+    std::strncpy(a.sun_path, path_.c_str(), sizeof a.sun_path - 1);
+    ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  }
+  ~NotifySocket() { ::close(fd_); }
+  /// Every message received during the next `duration`.
+  std::vector<std::string> drain(std::chrono::milliseconds duration) {
+    std::vector<std::string> out;
+    const auto end = Clock::now() + duration;
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
+      if (left.count() <= 0) return out;
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) return out;
+      char buf[4096];
+      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n > 0) out.emplace_back(buf, static_cast<std::size_t>(n));
+    }
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+bool has(const std::vector<std::string>& v, const std::string& what) {
+  for (const std::string& m : v)
+    if (m.find(what) != std::string::npos) return true;
+  return false;
+}
+
+TEST(LiveService, SdNotifyReadyWatchdogOnlyWithDataStopping) {
+  TempDir dir;
+  NotifySocket notify(dir.file("notify.sock"));
+  StreamServer server(test_stream(), 43000.0);
+  Daemon d(dir, live_config(server.port(), free_udp_port()),
+           {{"NOTIFY_SOCKET", notify.path()}, {"WATCHDOG_USEC", "200000"}});
+  // Before data: READY (and STATUS), but no WATCHDOG=1.
+  std::vector<std::string> before = notify.drain(1000ms);
+  ASSERT_FALSE(before.empty()) << d.log();
+  EXPECT_NE(before.front().find("READY=1"), std::string::npos) << before.front();
+  EXPECT_FALSE(has(before, "WATCHDOG=1")) << "watchdog pinged without data";
+  EXPECT_FALSE(has(before, "STOPPING=1"));
+  // Data flows: WATCHDOG=1 at most every 100 ms.
+  server.go();
+  std::vector<std::string> during = notify.drain(1200ms);
+  EXPECT_TRUE(has(during, "WATCHDOG=1")) << d.log();
+  EXPECT_TRUE(has(during, "STATUS=")) << "no STATUS= update";
+  // Reload: RELOADING=1 then READY=1.
+  d.signal(SIGHUP);
+  std::vector<std::string> reload = notify.drain(500ms);
+  ASSERT_TRUE(has(reload, "RELOADING=1")) << d.log();
+  std::size_t i_reloading = 0, i_ready = 0;
+  for (std::size_t i = 0; i < reload.size(); ++i) {
+    if (reload[i].find("RELOADING=1") != std::string::npos) i_reloading = i;
+    if (reload[i].find("READY=1") != std::string::npos) i_ready = i;
+  }
+  EXPECT_GT(i_ready, i_reloading);
+  // The data ends: the pings stop.
+  ASSERT_TRUE(server.wait_played(10s));
+  notify.drain(400ms);
+  EXPECT_FALSE(has(notify.drain(800ms), "WATCHDOG=1")) << "watchdog pinged without data";
+  // Stop: STOPPING=1 and no READY after it.
+  d.signal(SIGTERM);
+  ASSERT_EQ(d.wait(3s), 0) << d.log();
+  std::vector<std::string> after = notify.drain(200ms);
+  ASSERT_TRUE(has(after, "STOPPING=1"));
+  EXPECT_FALSE(has(after, "READY=1"));
+}
+
+}  // namespace
+}  // namespace rimu::test

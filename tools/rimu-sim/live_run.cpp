@@ -1,0 +1,124 @@
+#include "tools/rimu-sim/live_run.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "tools/rimu-sim/pty_endpoint.hpp"
+#include "tools/rimu-sim/realtime_player.hpp"
+#include "tools/rimu-sim/tcp_endpoint.hpp"
+#include "tools/rimu-sim/truth_writer.hpp"
+
+namespace rimu::sim {
+namespace {
+
+constexpr int exit_cant_create = 73;
+constexpr int exit_io = 74;
+
+volatile std::sig_atomic_t stop_requested = 0;
+
+extern "C" void on_stop_signal(int) { stop_requested = 1; }
+
+/// Blocks SIGTERM/SIGINT (they are taken only inside ppoll) and installs their handler;
+/// `wait_mask` gets the mask to wait with.
+void install_signals(sigset_t& wait_mask) {
+  struct sigaction sa{};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGTERM, &sa, nullptr);
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::signal(SIGPIPE, SIG_IGN);
+  sigset_t block;
+  sigemptyset(&block);
+  sigaddset(&block, SIGTERM);
+  sigaddset(&block, SIGINT);
+  ::sigprocmask(SIG_BLOCK, &block, &wait_mask);
+  sigdelset(&wait_mask, SIGTERM);
+  sigdelset(&wait_mask, SIGINT);
+}
+
+/// Writes the port number to `path` atomically (a reader never sees a partial file).
+bool write_port_file(const std::string& path, unsigned port) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (f == nullptr) return false;
+  const bool ok = std::fprintf(f, "%u\n", port) > 0;
+  if (std::fclose(f) != 0 || !ok) return false;
+  return std::rename(tmp.c_str(), path.c_str()) == 0;
+}
+
+struct FileCloser {
+  void operator()(std::FILE* f) const {
+    if (f != nullptr && f != stdout) std::fclose(f);
+  }
+};
+
+}  // namespace
+
+int run_live(const CommandLine& cl, const SimOptions& options, const nlohmann::json& effective_config) {
+  sigset_t wait_mask;
+  install_signals(wait_mask);
+
+  std::string error;
+  std::unique_ptr<Endpoint> endpoint;
+  if (cl.pty) {
+    std::unique_ptr<PtyEndpoint> pty = PtyEndpoint::create(*cl.pty, error);
+    if (pty) std::fprintf(stderr, "rimu-sim: %s\n", pty->describe().c_str());
+    endpoint = std::move(pty);
+  } else {
+    std::unique_ptr<TcpEndpoint> tcp = TcpEndpoint::create(*cl.tcp, error);
+    if (tcp) {
+      std::fprintf(stderr, "rimu-sim: listening on %s\n", tcp->describe().c_str());
+      if (cl.port_file && !write_port_file(*cl.port_file, tcp->port())) {
+        std::fprintf(stderr, "rimu-sim: cannot write %s\n", cl.port_file->c_str());
+        return exit_cant_create;
+      }
+    }
+    endpoint = std::move(tcp);
+  }
+  if (!endpoint) {
+    std::fprintf(stderr, "rimu-sim: %s\n", error.c_str());
+    return exit_os_error;
+  }
+
+  std::unique_ptr<std::FILE, FileCloser> truth_file;
+  if (cl.truth) {
+    truth_file.reset(*cl.truth == "-" ? stdout : std::fopen(cl.truth->c_str(), "wb"));
+    if (!truth_file) {
+      std::fprintf(stderr, "rimu-sim: cannot create %s\n", cl.truth->c_str());
+      return exit_cant_create;
+    }
+  }
+
+  PlayOptions play;
+  play.speed = cl.speed;
+  play.loop = cl.loop;
+  play.baud = cl.baud;
+  RealtimePlayer player(options, *endpoint, play);
+  std::unique_ptr<TruthWriter> truth;
+  if (truth_file) {
+    truth = std::make_unique<TruthWriter>(truth_file.get(), player.simulator(), effective_config);
+    player.set_truth(truth.get());
+  }
+  const bool ok = player.run(stop_requested, wait_mask);
+  const PlayStats& s = player.stats();
+  std::fprintf(stderr,
+               "rimu-sim: %s after %llu samples: %llu MTData2 packets, %llu sent, %llu dropped (reader not "
+               "reading), %llu unsent (no reader); %llu edges sent, %llu lost; %llu readers, %llu requests\n",
+               stop_requested != 0 ? "stopped" : "stream ended", static_cast<unsigned long long>(s.samples),
+               static_cast<unsigned long long>(s.packets), static_cast<unsigned long long>(s.sent),
+               static_cast<unsigned long long>(s.dropped), static_cast<unsigned long long>(s.unsent),
+               static_cast<unsigned long long>(s.edges_sent), static_cast<unsigned long long>(s.edges_lost),
+               static_cast<unsigned long long>(s.connections), static_cast<unsigned long long>(s.requests));
+  if (!ok) {
+    std::fprintf(stderr, "rimu-sim: truth write error\n");
+    return exit_io;
+  }
+  return 0;
+}
+
+}  // namespace rimu::sim

@@ -1,0 +1,82 @@
+#include "tools/rimuctl/daemon_client.hpp"
+
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "daemon/publish/host_port.hpp"
+
+namespace rimu::ctl {
+
+namespace {
+boost::asio::ip::udp::endpoint target_of(const std::string& address) {
+  return publish::resolve_udp_endpoint(address);
+}
+}  // namespace
+
+DaemonClient::DaemonClient(const std::string& address) : address_(address) {
+  const boost::asio::ip::udp::endpoint ep = target_of(address);
+  fd_ = ::socket(ep.address().is_v6() ? AF_INET6 : AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) throw std::system_error(errno, std::generic_category(), "socket");
+  // connect(): replies only from the daemon, and ICMP "port unreachable" becomes an error.
+  if (::connect(fd_, ep.data(), static_cast<socklen_t>(ep.size())) != 0)
+    throw std::system_error(errno, std::generic_category(), "connect to " + address);
+}
+
+DaemonClient::~DaemonClient() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool DaemonClient::send(const std::string& request) { return ::send(fd_, request.data(), request.size(), 0) >= 0; }
+
+std::optional<std::string> DaemonClient::receive(std::chrono::milliseconds timeout) {
+  pollfd p{fd_, POLLIN, 0};
+  if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return std::nullopt;
+  std::string buf(65536, '\0');
+  const ssize_t n = ::recv(fd_, buf.data(), buf.size(), MSG_DONTWAIT);
+  if (n < 0) {
+    if (errno == ECONNREFUSED) refused_ = true;  // nobody listens there
+    return std::nullopt;
+  }
+  buf.resize(static_cast<std::size_t>(n));
+  return buf;
+}
+
+std::optional<nlohmann::json> DaemonClient::request(const std::string& request, std::chrono::milliseconds timeout) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  bool resent = false;
+  send(request);
+  for (;;) {
+    const auto elapsed = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
+    if (elapsed >= timeout) return std::nullopt;
+    if (!resent && elapsed >= timeout / 2) {
+      send(request);
+      resent = true;
+    }
+    const auto wait = (resent ? timeout : timeout / 2) - elapsed;
+    const auto d = receive(std::max(std::chrono::milliseconds(1), wait));
+    if (!d && refused_) return std::nullopt;  // "port unreachable": nobody will answer
+    if (!d) continue;
+    const nlohmann::json j = nlohmann::json::parse(*d, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) continue;
+    const std::string type = j.value("type", "");
+    if (type == "ack" || type == "error" || type == "status" || type == "version") return j;
+  }
+}
+
+std::string no_reply_message(const DaemonClient& client, std::chrono::milliseconds timeout) {
+  if (client.refused())
+    return fmt::format("nothing listens on {} (port unreachable) — is rimud running, and is that its publish.control?",
+                       client.address());
+  return fmt::format("no reply from {} within {:g} s — is rimud running there, and is this host in publish.allow?",
+                     client.address(), static_cast<double>(timeout.count()) / 1000.0);
+}
+
+}  // namespace rimu::ctl

@@ -1,0 +1,46 @@
+#pragma once
+// rimuctl's side of rimud's control socket (INTERFACES.md "Subscription protocol"): one UDP
+// socket to the daemon's control address, requests out, datagrams in with a timeout.
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace rimu::ctl {
+
+inline constexpr const char* default_daemon = "127.0.0.1:47830";
+
+class DaemonClient {
+ public:
+  /// `address` is HOST:PORT ("[::1]:47830" for IPv6). Throws std::invalid_argument for a
+  /// bad address, std::system_error when no socket can be opened.
+  explicit DaemonClient(const std::string& address);
+  ~DaemonClient();
+  DaemonClient(const DaemonClient&) = delete;
+  DaemonClient& operator=(const DaemonClient&) = delete;
+
+  /// Sends one request datagram.
+  bool send(const std::string& request);
+  /// The next datagram within `timeout`; nullopt on timeout or when interrupted (EINTR).
+  std::optional<std::string> receive(std::chrono::milliseconds timeout);
+  /// Sends `request` and waits for a reply (ack, error, status or version) for up to
+  /// `timeout`, sending it once more half way (UDP may lose it). Other datagrams (stream
+  /// messages of an earlier subscription) are skipped.
+  std::optional<nlohmann::json> request(const std::string& request, std::chrono::milliseconds timeout);
+
+  const std::string& address() const { return address_; }
+  /// The host answered "port unreachable": nothing listens at the address.
+  bool refused() const { return refused_; }
+
+ private:
+  std::string address_;
+  int fd_ = -1;
+  bool refused_ = false;
+};
+
+/// "no reply from ADDR within 2 s — is rimud running there, and is this host in publish.allow?"
+/// (or, when the port was refused, that nothing listens there).
+std::string no_reply_message(const DaemonClient& client, std::chrono::milliseconds timeout);
+
+}  // namespace rimu::ctl
