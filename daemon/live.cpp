@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <optional>
 #include <system_error>
 
 #include "daemon/live_daemon.hpp"

@@ -13,7 +13,6 @@
 #include <system_error>
 #include <thread>
 
-#include "config/json_reader.hpp"
 #include "daemon/device_link.hpp"
 #include "daemon/live_summary.hpp"
 #include "daemon/log_setup.hpp"
@@ -161,7 +160,7 @@ int LiveDaemon::Impl::run() {
   try {
     link = std::make_unique<DeviceLink>(io, cfg, *stage, [this](const std::string& reason) {
       asio::post(main_io, [this, reason] {
-        spdlog::error("device unavailable after {} attempts: {}", cfg.device.retries, reason);
+        spdlog::error("device unavailable, device.retries ({}) exhausted: {}", cfg.device.retries, reason);
         exit_code = transport::exit_device_unavailable;
         begin_stop();
       });

@@ -4,6 +4,7 @@
 // nlohmann::json) and goes to the Publisher's fan-out. Keeps what `status` needs that
 // the core does not know (link, pipeline counters, subscribers) and raises the daemon's
 // own events (link_up/link_down, configured, overflow, reload results).
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <string_view>

@@ -8,7 +8,6 @@
 // not older than the edge. The decoder and the recorder both see that one stream, so the
 // edge reaches the RM core in time order, and `rimud --replay` of the recording
 // reproduces exactly what the live daemon computed.
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
