@@ -1,14 +1,14 @@
-// rimuctl watch [--daemon HOST:PORT] [--streams imu,status,event] [--json] [--count N]:
-// subscribe and print live — a compact human view by default, the raw JSON lines with
-// --json. The lease is renewed before it runs out; SIGINT/SIGTERM (or N messages)
-// unsubscribe and exit.
-#include <fmt/format.h>
+// rimuctl watch [--daemon HOST:PORT] [--streams imu,status,event] [--json] [--count N] [--lines]:
+// subscribe and print live — a compact human view by default (watch_view.hpp: a live line
+// refreshed in place on a terminal, plain lines otherwise or with --lines), the raw JSON
+// lines with --json. The lease is renewed before it runs out; SIGINT/SIGTERM (or N
+// messages) unsubscribe and exit.
+#include <sys/ioctl.h>
+#include <unistd.h>
 
 #include <chrono>
-#include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <ctime>
 #include <exception>
 #include <optional>
 #include <sstream>
@@ -17,6 +17,7 @@
 
 #include "tools/rimuctl/commands.hpp"
 #include "tools/rimuctl/daemon_client.hpp"
+#include "tools/rimuctl/watch_view.hpp"
 
 namespace rimu::ctl {
 namespace {
@@ -27,9 +28,6 @@ using namespace std::chrono_literals;
 constexpr double lease_s = 10.0;
 constexpr auto renew_every = 3s;        // well inside the lease, so a lost renewal does not matter
 constexpr auto reply_timeout = 2000ms;
-constexpr auto imu_line_every = 500ms;  // the human view shows at most 2 imu lines per second
-constexpr double rad_to_deg = 180.0 / 3.14159265358979323846;
-constexpr double g0 = 9.80665;
 
 volatile std::sig_atomic_t interrupted = 0;
 extern "C" void on_signal(int) { interrupted = 1; }
@@ -37,90 +35,15 @@ extern "C" void on_signal(int) { interrupted = 1; }
 void watch_usage(std::FILE* to) {
   std::fprintf(to,
                "usage: rimuctl watch [--daemon HOST:PORT] [--streams imu,status,event] [--json] [--count N]\n"
-               "  subscribes to rimud (default %s) and prints what it publishes: one line per\n"
-               "  status and event, imu summarised to 2 lines/s (--json: every message as it came);\n"
-               "  --count N exits after N messages; Ctrl-C unsubscribes and exits\n",
+               "                     [--lines]\n"
+               "  subscribes to rimud (default %s) and prints what it publishes. On a terminal:\n"
+               "  a live line refreshed in place (state, device time, revolution, period, bias\n"
+               "  estimates, imu rate) under permanent lines for events, state changes and a\n"
+               "  status every 10 s of device time. Otherwise, or with --lines: one line per\n"
+               "  status and per event, imu summarised to one line per 5 s. --json: every\n"
+               "  message as it came. --count N exits after N messages; Ctrl-C unsubscribes and exits\n",
                default_daemon);
 }
-
-std::string now_hms() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  ::localtime_r(&t, &tm);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%H:%M:%S", &tm);
-  return buf;
-}
-
-/// A number field as text, or "-" when absent.
-std::string num(const nlohmann::json& j, const char* key, const char* format, double scale = 1.0) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_number()) return "-";
-  return fmt::format(fmt::runtime(format), it->get<double>() * scale);
-}
-
-std::string vec(const nlohmann::json& j, const char* key, const char* format, double scale = 1.0) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_array()) return "-";
-  std::string s;
-  for (const nlohmann::json& x : *it) {
-    if (!s.empty()) s += ' ';
-    s += x.is_number() ? fmt::format(fmt::runtime(format), x.get<double>() * scale) : "?";
-  }
-  return s;
-}
-
-/// The compact human view of the three streams.
-class HumanView {
- public:
-  void show(const nlohmann::json& m) {
-    const std::string type = m.value("type", "");
-    if (type == "status") {
-      status(m);
-    } else if (type == "event") {
-      std::printf("%s event   %-22s %s%s\n", now_hms().c_str(), m.value("event", "?").c_str(),
-                  m.value("detail", "").c_str(), m.contains("t") ? fmt::format("  (t {})", num(m, "t", "{:.3f}")).c_str() : "");
-    } else if (type == "imu") {
-      imu(m);
-    }
-    std::fflush(stdout);
-  }
-
- private:
-  void status(const nlohmann::json& s) {
-    const nlohmann::json bias = s.value("bias", nlohmann::json::object());
-    const nlohmann::json c = s.value("counters", nlohmann::json::object());
-    const nlohmann::json link = s.value("link", nlohmann::json::object());
-    const auto count = [&](const char* k) { return c.contains(k) ? c[k].dump() : std::string("-"); };
-    std::printf(
-        "%s status  %-11s rev %-5s period %s s  gyr bias [%s] °/h  acc bias [%s] mg  axial %s °/h  "
-        "frames %s bad %s drops %s subs %s  link %s\n",
-        now_hms().c_str(), s.value("state", "?").c_str(), s.contains("rev") ? s["rev"].dump().c_str() : "-",
-        num(s, "period_s", "{:.3f}").c_str(), vec(bias, "gyr", "{:+.1f}", rad_to_deg * 3600.0).c_str(),
-        vec(bias, "acc", "{:+.2f}", 1000.0 / g0).c_str(), num(bias, "axial_bias", "{:+.1f}", rad_to_deg * 3600.0).c_str(),
-        count("frames").c_str(), count("bad_checksum").c_str(), count("queue_drops").c_str(), count("subscribers").c_str(),
-        link.value("connected", false) ? link.value("transport", "?").c_str() : "down");
-  }
-
-  void imu(const nlohmann::json& m) {
-    ++imu_since_;
-    const auto now = Clock::now();
-    if (shown_once_ && now - last_imu_line_ < imu_line_every) return;
-    std::printf("%s imu     seq %s t %s dt %s %s rev %s%s  acc [%s] m/s²  gyr [%s] °/s%s\n", now_hms().c_str(),
-                m.contains("seq") ? m["seq"].dump().c_str() : "-", num(m, "t", "{:.3f}").c_str(),
-                num(m, "dt", "{:.3f}").c_str(), m.value("rm", false) ? "rm" : "pass", m.contains("rev") ? m["rev"].dump().c_str() : "-",
-                m.contains("cp") ? (" cp " + m["cp"].dump()).c_str() : "", vec(m, "acc", "{:+.3f}").c_str(),
-                vec(m, "gyr", "{:+.3f}", rad_to_deg).c_str(),
-                imu_since_ > 1 ? fmt::format("  ({} imu)", imu_since_).c_str() : "");
-    imu_since_ = 0;
-    last_imu_line_ = now;
-    shown_once_ = true;
-  }
-
-  Clock::time_point last_imu_line_{};
-  std::size_t imu_since_ = 0;
-  bool shown_once_ = false;
-};
 
 std::optional<std::vector<std::string>> parse_streams(const std::string& text) {
   std::vector<std::string> out;
@@ -140,6 +63,7 @@ int run_watch(const Args& args) {
   std::string daemon = default_daemon;
   std::vector<std::string> streams = {"imu", "status", "event"};
   bool json = false;
+  bool lines = false;
   std::optional<unsigned long> count;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -149,6 +73,8 @@ int run_watch(const Args& args) {
       return 0;
     } else if (a == "--json") {
       json = true;
+    } else if (a == "--lines") {
+      lines = true;
     } else if (a == "--daemon" && has_value) {
       daemon = args[++i];
     } else if (a == "--streams" && has_value) {
@@ -188,7 +114,13 @@ int run_watch(const Args& args) {
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    HumanView view;
+    const bool tty = !lines && ::isatty(STDOUT_FILENO) == 1;
+    int width = 0;
+    if (tty) {
+      winsize ws{};
+      if (::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0) width = ws.ws_col;
+    }
+    WatchView view(stdout, tty, width);
     unsigned long seen = 0;
     auto last_renewal = Clock::now();
     while (!interrupted && (!count || seen < *count)) {
@@ -208,9 +140,10 @@ int run_watch(const Args& args) {
         std::fputc('\n', stdout);
         std::fflush(stdout);
       } else {
-        view.show(m);
+        view.show(m, Clock::now());
       }
     }
+    view.finish();
     client.request(R"({"cmd":"unsubscribe"})", 300ms);
     return 0;
   } catch (const std::invalid_argument& e) {
