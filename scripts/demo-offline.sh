@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The main job on the built-in simulator, no hardware: builds rimu (Release), simulates a
-# rotating MTi-1 (the paper's static, vertical-axis and horizontal-axis cases, 150 °/s,
-# 100 Hz), replays each stream through `rimud --replay` and prints the paper's Table-2
-# comparison of what rimu computed, with the plot in demo-out/.
-#   scripts/demo.sh [OUT_DIR]
+# The offline demo (also `scripts/demo.sh --offline`): builds rimu (Release), simulates a
+# rotating MTi-1 to files (the paper's static, vertical-axis and horizontal-axis cases,
+# 150 °/s, 100 Hz), replays each stream through `rimud --replay` and prints the paper's
+# Table-2 comparison of what rimu computed, with the plot in demo-out/. No daemon, no
+# pseudo-terminal, no sockets; scripts/demo.sh is the live version.
+#   scripts/demo-offline.sh [OUT_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-demo-out}

@@ -1,0 +1,204 @@
+#!/usr/bin/env bash
+# The main job, live, on the built-in simulator (no hardware): builds rimu (Release), starts
+# a simulated rotating MTi-1 on a pseudo-terminal (`rimu-sim --pty`, the paper's vertical-
+# axis case: 150 °/s, 100 Hz, locked for 30 s, then spin-up), the daemon `rimud` reading it
+# over the serial transport (with the MTi-1 config handshake) and `rimuctl watch`, which
+# shows the state going locked → spinup → rotating and the bias estimates converging. The
+# stream plays --speed times faster than real time (timestamps are device time, so the
+# results do not depend on it). At the end: the paper's Table-2 comparison of what rimud
+# published (its vertical column is the live run, evaluated against the simulator's truth;
+# the static and horizontal columns are offline `rimud --replay` runs of the same sensor),
+# and the plot, in OUT_DIR (default demo-out/).
+#   scripts/demo.sh [--speed X] [OUT_DIR]    live (default --speed 5: 360 s of device time
+#                                            in ≈ 75 s)
+#   scripts/demo.sh --offline [OUT_DIR]      files only: scripts/demo-offline.sh
+# Ctrl-C stops it; every process it started is stopped and its pseudo-terminal removed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+speed=5
+out=demo-out
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --offline) shift; exec scripts/demo-offline.sh "$@" ;;
+    --speed) speed=${2:?--speed needs a value}; shift 2 ;;
+    -h|--help) sed -n '2,/^set -euo/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;;
+    -*) echo "demo.sh: unknown option $1 (see --help)" >&2; exit 64 ;;
+    *) out=$1; shift ;;
+  esac
+done
+duration=360   # Table 2 is at T = 300 s from t = 52 s (past the spin-up)
+mkdir -p "$out"
+
+echo "==> building rimu (Release: rimud rimu-sim rimuctl) ..."
+scripts/deps.sh
+cmake --preset release >/dev/null
+cmake --build --preset release --target rimud rimu-sim rimuctl -j2 >/dev/null
+bin=build/release/bin
+
+# Every child is started here, remembered by PID and stopped by the trap (never by name).
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/rimu-demo.XXXXXX")
+sim_pid="" rimud_pid="" rec_pid="" watch_pid=""
+stop_pid() {  # PID SIGNAL: signal it, give it 3 s, then SIGKILL; reap it
+  local pid=$1 sig=$2
+  [ -n "$pid" ] || return 0
+  if kill -0 "$pid" 2>/dev/null; then
+    kill "-$sig" "$pid" 2>/dev/null || true
+    for _ in $(seq 30); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null || true
+  fi
+  wait "$pid" 2>/dev/null || true
+}
+cleanup() {
+  trap - EXIT INT TERM
+  stop_pid "$watch_pid" TERM
+  stop_pid "$rec_pid" TERM
+  stop_pid "$rimud_pid" TERM
+  stop_pid "$sim_pid" TERM   # removes its pty link itself; the rm below catches a SIGKILL
+  watch_pid="" rec_pid="" rimud_pid="" sim_pid=""
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+trap 'echo; echo "demo.sh: interrupted" >&2; exit 130' INT TERM
+
+# A control port of our own (another rimud may be on the default 47830).
+port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+daemon=127.0.0.1:$port
+cat > "$out/live.rimud.json" <<EOF
+{
+  "device": { "transport": "serial", "serial": { "path": "$tmp/mti", "baud": 115200 },
+              "configure": true, "usb_hotplug": false,
+              "backoff_initial_s": 0.1, "backoff_max_s": 0.2 },
+  "publish": { "control": "$daemon" },
+  "site": { "latitude_deg": 50.45 }
+}
+EOF
+
+status_has() {  # PATTERN: rimud's status reply contains it
+  "$bin/rimuctl" status --daemon "$daemon" 2>/dev/null | grep -q "$1"
+}
+wait_for() {  # WHAT CMD...: up to 10 s
+  local what=$1; shift
+  for _ in $(seq 100); do "$@" && return 0; sleep 0.1; done
+  echo "demo.sh: $what did not happen within 10 s" >&2
+  exit 1
+}
+
+echo "==> rimud (control $daemon) waits for the device on $tmp/mti"
+"$bin/rimud" --config "$out/live.rimud.json" 2> "$out/live.rimud.log" &
+rimud_pid=$!
+wait_for "rimud answering on $daemon" status_has '"type": "status"'
+# One subscriber records everything rimud publishes; the other is the view you read.
+"$bin/rimuctl" watch --daemon "$daemon" --json > "$out/live.jsonl" &
+rec_pid=$!
+"$bin/rimuctl" watch --daemon "$daemon" &
+watch_pid=$!
+wait_for "the two subscriptions" status_has '"subscribers": 2'
+
+wall_speed=$(/usr/bin/python3 -c "print(f'{$duration / $speed:.0f}')")
+echo "==> rimu-sim --pty: the vertical-axis case, ${duration} s of device time at ${speed}× (≈ ${wall_speed} s)"
+t0=$(date +%s.%N)
+"$bin/rimu-sim" --config config/examples/sim-vertical.json --set "duration_s=$duration" --seed 1 \
+  --pty "$tmp/mti" --truth "$out/live.truth.jsonl" --speed "$speed" 2> "$out/live.rimu-sim.log" &
+sim_pid=$!
+wait "$sim_pid" || { echo "demo.sh: rimu-sim failed:" >&2; cat "$out/live.rimu-sim.log" >&2; exit 1; }
+sim_pid=""
+sleep 1.5   # the last messages, and rimud noticing the device is gone
+stop_pid "$watch_pid" TERM; watch_pid=""
+stop_pid "$rec_pid" TERM; rec_pid=""
+stop_pid "$rimud_pid" TERM; rimud_pid=""
+t1=$(date +%s.%N)
+echo "==> live run done in $(/usr/bin/python3 -c "print(f'{$t1 - $t0:.0f}')") s; rimu-sim said: $(grep -h 'stream ended\|stopped after' "$out/live.rimu-sim.log" | sed 's/^rimu-sim: //')"
+
+# The other two columns of Table 2, offline (same sensor and seed; seconds each).
+echo '{"site": {"latitude_deg": 50.45}}' > "$out/offline.rimud.json"
+for case in static horizontal; do
+  extra=()
+  [ "$case" = static ] && extra=(--set "platform.locked_s=$duration")
+  echo "==> offline: rimu-sim --out + rimud --replay, the $case case"
+  "$bin/rimu-sim" --config "config/examples/sim-$case.json" --set "duration_s=$duration" --seed 1 \
+    "${extra[@]}" --out "$tmp/$case.bin" --truth "$out/$case.truth.jsonl"
+  "$bin/rimud" --config "$out/offline.rimud.json" --replay "$tmp/$case.bin" --jsonl "$out/$case.jsonl"
+done
+for case in live static horizontal; do
+  "$bin/rimuctl" eval --jsonl "$out/$case.jsonl" --truth "$out/$case.truth.jsonl" --from 52 --json \
+    > "$out/$case.eval.json"
+done
+"$bin/rimuctl" eval --jsonl "$out/live.jsonl" --truth "$out/live.truth.jsonl" --from 52 \
+  --baseline "$out/static.jsonl" --plot "$out/live-vs-static.png" > "$out/live.eval.txt"
+
+/usr/bin/python3 - "$out" "$speed" <<'PY'
+import json, sys
+out, speed = sys.argv[1], sys.argv[2]
+
+def lines(path):
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if line:
+                yield json.loads(line)
+
+msgs = list(lines(f"{out}/live.jsonl"))
+imu = [m for m in msgs if m.get("type") == "imu"]
+status = [m for m in msgs if m.get("type") == "status"]
+events = [m for m in msgs if m.get("type") == "event"]
+seqs = [m["seq"] for m in imu]
+gaps = sum(b - a - 1 for a, b in zip(seqs, seqs[1:]) if b > a + 1)
+print(f"\nreceived from rimud: {len(imu)} imu ({gaps} missing by seq), {len(status)} status, "
+      f"{len(events)} events: " + " → ".join(e["event"] for e in events))
+
+# Convergence of the bias estimates. rimud's "bias" is the constant part of the in-plane
+# (x, y) signals in the sensor frame: the sensor's turn-on bias (+ its Gauss–Markov drift,
+# ≈ 10 °/h, 0.03 mg) plus what the mounting puts there on a vertical axis: the 0.25° tilt
+# couples the platform rate (ω sin tilt) and gravity (g sin tilt) into x/y, and the 4 mm
+# lever arm adds the centripetal −ω² r. "expected" is that sum, from the truth's header.
+import math
+hdr = next(lines(f"{out}/live.truth.jsonl"))
+cfg = hdr["config"]
+plat, sensor = cfg["platform"], cfg["sensor"]
+tilt, az = math.radians(plat["mount_tilt_deg"]), math.radians(plat.get("mount_tilt_azimuth_deg", 0.0))
+w = math.radians(plat["rate_dps"])
+axis = [math.sin(tilt) * math.cos(az), math.sin(tilt) * math.sin(az)]
+lever = plat.get("lever_arm_m", [0, 0, 0])
+deg_h, mg = 180 / math.pi * 3600, 1000 / 9.80665
+exp_gyr = [sensor["gyro"]["turn_on_bias_dps"][k] * 3600 + w * axis[k] * deg_h for k in range(2)]
+exp_acc = [sensor["acc"]["turn_on_bias_mg"][k] + (9.80665 * axis[k] - w * w * lever[k]) * mg for k in range(2)]
+print("\nbias estimates (sensor frame) as rimud published them, against what the simulator put there")
+print(f"{'t [s]':>7s}  {'state':9s} {'gyr x':>8s} {'gyr y':>8s} [°/h]  {'acc x':>6s} {'acc y':>6s} [mg]")
+marks, shown = [35, 40, 60, 90, 120, 180, 240, 300, 360], set()
+rotating = [s for s in status if s.get("state") == "rotating" and "gyr" in s.get("bias", {})]
+for s in status:
+    t = s.get("t", 0) - hdr["t0"]
+    due = [m for m in marks if t >= m and m not in shown]
+    if not due and not (rotating and s is rotating[-1]):
+        continue
+    shown.update(m for m in marks if m <= t)
+    b = s.get("bias", {})
+    gyr = [f"{v * deg_h:+8.1f}" for v in b["gyr"]] if "gyr" in b else ["       -"] * 2
+    acc = [f"{v * mg:+6.2f}" for v in b["acc"]] if "acc" in b else ["     -"] * 2
+    print(f"{t:7.1f}  {s.get('state', '?'):9s} {gyr[0]} {gyr[1]}        {acc[0]} {acc[1]}")
+    if rotating and s is rotating[-1]:
+        break
+print(f"{'expected':>7s}  {'':9s} {exp_gyr[0]:+8.1f} {exp_gyr[1]:+8.1f}        {exp_acc[0]:+6.2f} {exp_acc[1]:+6.2f}"
+      "   (turn-on bias + mount tilt and lever arm; ± the drift)")
+
+paper = {"static": [16.35, -53.11, 5.62, 415.37, -332.5, 137.26, 41.46, -33.29, 6.67],
+         "vertical": [-0.95, 0.9, 14.07, -33.66, 15.62, 95.76, -3.75, 4.2, 8.79],
+         "horizontal": [1.08, 0.86, 9.2, 30.83, 32.96, 117.3, 3.3, 6.08, 23.16]}
+ours = {"static": json.load(open(f"{out}/static.eval.json")),
+        "vertical": json.load(open(f"{out}/live.eval.json")),
+        "horizontal": json.load(open(f"{out}/horizontal.eval.json"))}
+print(f"\nTable 2 at T = 300 s: the paper's figures | rimu on the simulator (increment mode, seed 1);"
+      f"\nvertical = the live run above (rimu-sim --pty ×{speed} → rimud → UDP), static and horizontal ="
+      " offline rimud --replay")
+print(f"{'':10s}{'':3s}" + "".join(f"{c:>26s}" for c in paper))
+rows = [("eps [deg]", "eps_deg", 0), ("dV [m/s]", "dv_m_s", 3), ("dS [km]", "ds_km", 6)]
+for label, key, base in rows:
+    for k, axis in enumerate("xyz"):
+        cells = "".join(f"{paper[c][base + k]:>12.2f} | {ours[c]['axes'][axis][key]:>10.3f} " for c in paper)
+        print(f"{label:10s} {axis.upper()} {cells}")
+f = ours["vertical"]["floor"]
+print(f"\nwhite-noise floor: eps {f['eps_deg']:.3f} deg, dV {f['dv_m_s']:.2f} m/s, dS {f['ds_km']:.3f} km")
+PY
+echo "plot: $out/live-vs-static.png (rimuctl eval --plot); the live run's files: $out/live.*"
+echo "offline version: scripts/demo.sh --offline; full experiments: scripts/experiments.sh"
