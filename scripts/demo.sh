@@ -27,6 +27,8 @@ while [ $# -gt 0 ]; do
     *) out=$1; shift ;;
   esac
 done
+[[ $speed =~ ^[0-9]*\.?[0-9]+$ ]] && [[ ! $speed =~ ^0*\.?0*$ ]] ||
+  { echo "demo.sh: --speed takes a positive number, got '$speed'" >&2; exit 64; }
 duration=360   # Table 2 is at T = 300 s from t = 52 s (past the spin-up)
 mkdir -p "$out"
 

@@ -60,6 +60,17 @@ std::string vec(const nlohmann::json& j, const char* key, const char* format, in
   return s;
 }
 
+/// A string field, or `absent` when missing or not a string (never throws).
+std::string text_of(const nlohmann::json& j, const char* key, const char* absent) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string(absent);
+}
+
+bool flag(const nlohmann::json& j, const char* key, bool absent) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_boolean() ? it->get<bool>() : absent;
+}
+
 std::string integer(const nlohmann::json& j, const char* key) {
   const auto it = j.find(key);
   return it != j.end() && it->is_number() ? it->dump() : std::string("-");
@@ -84,24 +95,24 @@ std::string WatchView::status_text(const nlohmann::json& s) {
   std::string text = fmt::format(
       "t {} s  {:<10} rev {:>4}  period {} s  gyr bias {} °/h  acc bias {} mg  axial {} °/h  frames {} bad {} "
       "drops {}",
-      num(s, "t", "{:.1f}", 7), s.value("state", "?"), integer(s, "rev"), num(s, "period_s", "{:.3f}", 5),
+      num(s, "t", "{:.1f}", 7), text_of(s, "state", "?"), integer(s, "rev"), num(s, "period_s", "{:.3f}", 5),
       vec(bias, "gyr", "{:+.1f}", 7, 2, rad_s_to_deg_h), vec(bias, "acc", "{:+.2f}", 6, 2, m_s2_to_mg),
       num(bias, "axial_bias", "{:+.1f}", 7, rad_s_to_deg_h), integer(c, "frames"), integer(c, "bad_checksum"),
       integer(c, "queue_drops"));
-  if (link.is_object() && !link.value("connected", true)) text += "  link down";
+  if (link.is_object() && !flag(link, "connected", true)) text += "  link down";
   return text;
 }
 
 std::string WatchView::event_text(const nlohmann::json& e) {
-  std::string text = fmt::format("{:<20}", e.value("event", "?"));
+  std::string text = fmt::format("{:<20}", text_of(e, "event", "?"));
   if (const auto t = number(e, "t")) text += fmt::format("  t {:.2f} s", *t);
-  const std::string detail = e.value("detail", "");
+  const std::string detail = text_of(e, "detail", "");
   if (!detail.empty()) text += "  " + detail;
   return text;
 }
 
 std::string WatchView::imu_text(const nlohmann::json& m, std::size_t count, std::optional<double> per_s) {
-  std::string where = fmt::format("{:<4} rev {:>4}", m.value("rm", false) ? "rm" : "pass", integer(m, "rev"));
+  std::string where = fmt::format("{:<4} rev {:>4}", flag(m, "rm", false) ? "rm" : "pass", integer(m, "rev"));
   if (m.contains("cp")) where += " cp " + integer(m, "cp");
   std::string text = fmt::format("t {} s  dt {} s  {}  acc {} m/s²  gyr {} °/s", num(m, "t", "{:.1f}", 7),
                                  num(m, "dt", "{:.3f}", 5), where, vec(m, "acc", "{:+.3f}", 6, 3),
@@ -115,7 +126,7 @@ std::string WatchView::imu_text(const nlohmann::json& m, std::size_t count, std:
 }
 
 void WatchView::show(const nlohmann::json& m, Clock::time_point now) {
-  const std::string type = m.value("type", "");
+  const std::string type = text_of(m, "type", "");
   if (type == "status") {
     on_status(m, now);
   } else if (type == "event") {
@@ -135,7 +146,7 @@ void WatchView::finish() {
 }
 
 void WatchView::on_status(const nlohmann::json& s, Clock::time_point now) {
-  const std::string state = s.value("state", "?");
+  const std::string state = text_of(s, "state", "?");
   const bool changed = state != last_state_;
   last_state_ = state;
   const std::string text = status_text(s);
