@@ -137,6 +137,9 @@ struct CountingSink final : rimu::xbus::StreamSink {
     acc_sum += x.acc.z() + x.gyr.z();
     ++samples;
   }
+  void on_samples(std::span<const rimu::ImuSample> xs) override {
+    for (const rimu::ImuSample& x : xs) on_sample(x);
+  }
   void on_edge(const rimu::ReedEdge& e) override {
     t_sum += e.t;
     ++edges;

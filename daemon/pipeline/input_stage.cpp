@@ -196,7 +196,7 @@ void InputStage::on_outer_frame(const xbus::Frame& f) {
   emit_upto(f.offset);  // the decoder now knows every frame before this one
   double t = static_cast<double>(*stf) / 10000.0;
   if (have_sample_) {
-    const std::optional<std::uint32_t>& last = decoder_->last_mtdata2().sample_time_fine;
+    const std::optional<std::uint32_t> last = decoder_->last_sample_time_fine();
     if (last) {
       const std::uint32_t forward = *stf - *last;  // mod 2^32, like the decoder's unwrap
       t = forward < 0x80000000u ? last_t_ + forward / 10000.0 : last_t_ - (*last - *stf) / 10000.0;

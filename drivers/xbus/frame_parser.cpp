@@ -15,6 +15,20 @@ void FrameParser::reset() {
   counters_ = {};
 }
 
+std::size_t FrameParser::bytes_wanted() const {
+  if (pending_ == 0) return 0;
+  const Candidate c = inspect(buf_.data(), pending_, max_payload_);
+  return c.verdict == Verdict::need_more ? c.total - pending_ : 1;
+}
+
+void FrameParser::note_consumed(std::size_t bytes, std::size_t frames) {
+  if (frames == 0) return;
+  counters_.bytes += bytes;
+  counters_.frames += frames;
+  offset_ += bytes;
+  skipping_ = false;
+}
+
 void FrameParser::stash(const std::uint8_t* p, std::size_t n, std::uint64_t offset) {
   // n < the candidate's size <= buf_.size(): inspect() said need_more.
   std::memcpy(buf_.data(), p, n);

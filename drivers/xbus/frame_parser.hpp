@@ -81,6 +81,18 @@ class FrameParser {
   /// Bytes held back because they may start a frame not yet complete.
   std::size_t pending() const { return pending_; }
 
+  /// How many more bytes decide the held-back candidate (0 when nothing is pending).
+  std::size_t bytes_wanted() const;
+
+  /**
+   * @brief Accounts for `frames` valid frames, `bytes` in all, that a caller checked and
+   * consumed itself in place of feeding them (a fast path for a known frame layout).
+   *
+   * Only allowed while nothing is pending; the counters and offset() move as if the bytes
+   * had been fed.
+   */
+  void note_consumed(std::size_t bytes, std::size_t frames);
+
   /// Stream offset of the next byte to be fed.
   std::uint64_t offset() const { return offset_; }
 

@@ -1,5 +1,8 @@
 #include "drivers/xbus/stream_decoder.hpp"
 
+#include <algorithm>
+#include <cstring>
+
 #include "drivers/xbus/mtdata2_writer.hpp"
 
 namespace rimu::xbus {
@@ -8,7 +11,76 @@ StreamDecoder::StreamDecoder(StreamSink& sink, StreamDecoderOptions options)
     : sink_(sink), options_(options), parser_(FrameParserOptions{options.max_payload}) {}
 
 void StreamDecoder::feed(std::span<const std::uint8_t> chunk) {
-  parser_.feed(chunk, [this](const Frame& f) { handle(f); });
+  const std::uint8_t* const data = chunk.data();
+  const std::size_t n = chunk.size();
+  std::size_t pos = 0;
+  while (pos < n) {
+    if (parser_.pending() == 0 && fast_.active()) {
+      pos += fast_run(data + pos, n - pos);
+      if (pos == n) break;
+    }
+    const std::size_t take = parser_.pending() != 0 ? std::min(parser_.bytes_wanted(), n - pos)
+                                                    : parser_step(data + pos, n - pos);
+    parser_.feed(std::span(data + pos, take), [this](const Frame& f) { handle(f); });
+    pos += take;
+  }
+}
+
+std::size_t StreamDecoder::fast_run(const std::uint8_t* p, std::size_t n) {
+  switch (fast_.block_count()) {  // the common MTi-1 layouts are 2 to 4 blocks long
+    case 2: return fast_run_blocks<2>(p, n);
+    case 3: return fast_run_blocks<3>(p, n);
+    case 4: return fast_run_blocks<4>(p, n);
+    default: return fast_run_blocks<0>(p, n);
+  }
+}
+
+template <std::size_t Blocks>
+std::size_t StreamDecoder::fast_run_blocks(const std::uint8_t* p, std::size_t n) {
+  // Locals, so the compiler keeps them in registers over the run (the stores into batch_
+  // could otherwise alias them).
+  const std::size_t size = fast_.frame_size();
+  const bool counted = fast_.has_counter();
+  const ItemOffsets at = fast_.offsets();
+  std::array<FrameBlock, Blocks != 0 ? Blocks : 1> fixed;
+  const FrameBlock* blocks = fast_.blocks();
+  if constexpr (Blocks != 0) {
+    std::copy_n(fast_.blocks(), Blocks, fixed.begin());
+    blocks = fixed.data();
+  }
+  const std::size_t block_count = fast_.block_count();
+  SampleSequence seq = sequence_;
+  std::size_t pos = 0;
+  std::size_t batched = 0;
+  // The decoder's state is brought up to date before the sink sees the samples.
+  const auto hand_over = [&] {
+    sequence_ = seq;
+    counters_.mtdata2 += batched;
+    counters_.samples += batched;
+    parser_.note_consumed(batched * size, batched);
+    sink_.on_samples(std::span<const ImuSample>(batch_.data(), batched));
+    batched = 0;
+  };
+  while (pos + size <= n && frame_matches<Blocks>(blocks, block_count, size, p + pos)) {
+    ImuSample& s = batch_[batched];
+    const std::uint32_t stf = at.decode(p + pos, s);
+    if (counted) seq.note_counter(s.counter);
+    s.t = seq.note_time(stf);
+    pos += size;
+    if (++batched == batch_.size()) hand_over();
+  }
+  if (batched != 0) hand_over();
+  return pos;
+}
+
+std::size_t StreamDecoder::parser_step(const std::uint8_t* p, std::size_t n) const {
+  if (p[0] != preamble) {
+    const void* fa = std::memchr(p, preamble, n);
+    return fa != nullptr ? static_cast<std::size_t>(static_cast<const std::uint8_t*>(fa) - p) : n;
+  }
+  if (n < standard_header_size || p[3] == extended_length) return n;
+  const std::size_t total = standard_header_size + p[3] + 1;
+  return total <= n ? total : n;
 }
 
 void StreamDecoder::finish() {
@@ -28,43 +100,31 @@ void StreamDecoder::handle(const Frame& f) {
 
 void StreamDecoder::handle_mtdata2(const Frame& f) {
   ++counters_.mtdata2;
-  if (!fast_.decode(f.payload, mtdata2_)) {
-    const Expected<std::size_t> decoded = decode_mtdata2(f.payload, mtdata2_);
-    if (!decoded) {
-      fast_.reset();
-      ++counters_.mtdata2_errors;
-      sink_.on_rejected(f, decoded.error().what());
-      return;
-    }
-    fast_.learn(f.payload, mtdata2_);
+  ImuSample fast;
+  std::uint32_t stf = 0;
+  if (fast_.decode(f.bytes, fast, stf)) {
+    if (fast_.has_counter()) note_counter(fast.counter);
+    fast.t = note_time(stf);
+    ++counters_.samples;
+    sink_.on_sample(fast);
+    return;
   }
+  const Expected<std::size_t> decoded = decode_mtdata2(f.payload, mtdata2_);
+  if (!decoded) {
+    fast_.reset();
+    ++counters_.mtdata2_errors;
+    sink_.on_rejected(f, decoded.error().what());
+    return;
+  }
+  fast_.learn(f, mtdata2_);
   const Mtdata2Sample& m = mtdata2_;
-  if (m.packet_counter) {
-    const std::uint16_t c = *m.packet_counter;
-    if (have_counter_) {
-      counters_.lost_samples += static_cast<std::uint16_t>(c - last_counter_ - 1);
-    }
-    have_counter_ = true;
-    last_counter_ = c;
-  }
+  if (m.packet_counter) note_counter(*m.packet_counter);
   if (!m.sample_time_fine) {
     ++counters_.no_time;
     sink_.on_rejected(f, "MTData2 without SampleTimeFine");
     return;
   }
-  const std::uint32_t stf = *m.sample_time_fine;
-  if (have_time_ && stf < last_stf_) {
-    if (last_stf_ - stf > 0x80000000u) {
-      stf_epoch_ += std::uint64_t{1} << 32;
-      ++counters_.time_wraps;
-    } else {
-      ++counters_.time_regressions;
-    }
-  }
-  have_time_ = true;
-  last_stf_ = stf;
-  last_t_ = static_cast<double>(stf_epoch_ + stf) / 10000.0;
-
+  const double t = note_time(*m.sample_time_fine);
   const std::optional<Eigen::Vector3d>& acc = m.acceleration_hr ? m.acceleration_hr : m.acceleration;
   const std::optional<Eigen::Vector3d>& gyr = m.rate_of_turn_hr ? m.rate_of_turn_hr : m.rate_of_turn;
   if (!acc || !gyr) {
@@ -73,7 +133,7 @@ void StreamDecoder::handle_mtdata2(const Frame& f) {
     return;
   }
   ImuSample s;
-  s.t = last_t_;
+  s.t = t;
   s.acc = *acc;
   s.gyr = *gyr;
   s.status = m.status_word ? *m.status_word : (m.status_byte ? *m.status_byte : 0u);
@@ -103,13 +163,13 @@ void StreamDecoder::handle_bridge(const Frame& f) {
   have_seq_ = true;
   last_seq_ = e->seq;
   counters_.lost_edges += lost;
-  if (!have_time_) {
+  if (!sequence_.have_time) {
     ++counters_.edges_without_time;
     sink_.on_rejected(f, "bridge edge before any MTData2 with SampleTimeFine");
     return;
   }
   ReedEdge r;
-  r.t = last_t_ + (options_.frame_delay_us + static_cast<double>(e->elapsed_us)) * 1e-6;
+  r.t = sequence_.last_t + (options_.frame_delay_us + static_cast<double>(e->elapsed_us)) * 1e-6;
   r.closed = e->level == 1;
   r.lost_before = lost;
   ++counters_.edges;

@@ -1,5 +1,6 @@
 #pragma once
 // The ingest stage: an Xbus byte stream -> ImuSample, ReedEdge and other messages.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -11,6 +12,7 @@
 #include "drivers/xbus/frame_parser.hpp"
 #include "drivers/xbus/mtdata2.hpp"
 #include "drivers/xbus/mtdata2_fast_layout.hpp"
+#include "drivers/xbus/sample_sequence.hpp"
 
 namespace rimu::xbus {
 
@@ -49,6 +51,11 @@ class StreamSink {
   virtual ~StreamSink() = default;
   /// One IMU sample (from an MTData2 with time and motion data).
   virtual void on_sample(const ImuSample& sample) = 0;
+  /// Consecutive IMU samples with nothing else between them in the stream (the decoder
+  /// hands a run of identical-layout frames over at once); by default one on_sample() each.
+  virtual void on_samples(std::span<const ImuSample> samples) {
+    for (const ImuSample& s : samples) on_sample(s);
+  }
   /// One reed-switch edge from a bridge frame.
   virtual void on_edge(const ReedEdge& edge) = 0;
   /// Any frame that is neither MTData2 nor a bridge edge (acks, errors, replies).
@@ -73,7 +80,10 @@ class StreamSink {
  * - MTData2 without SampleTimeFine, or without acceleration or rate of turn, is counted and
  *   passed to on_rejected() with a reason, as are payloads that fail to decode.
  *
- * Nothing is allocated per frame or sample.
+ * A run of frames with the layout of the last MTData2 (Mtdata2FastLayout) is checked and
+ * decoded in place, without the general parser, and its samples are handed over together
+ * through StreamSink::on_samples(); anything else goes through the FrameParser. The result
+ * and the counters are the same either way. Nothing is allocated per frame or sample.
  */
 class StreamDecoder {
  public:
@@ -86,30 +96,44 @@ class StreamDecoder {
   void finish();
 
   const FrameParserCounters& frame_counters() const { return parser_.counters(); }
-  const StreamCounters& counters() const { return counters_; }
+  StreamCounters counters() const {
+    StreamCounters c = counters_;
+    c.lost_samples = sequence_.lost_samples;
+    c.time_wraps = sequence_.time_wraps;
+    c.time_regressions = sequence_.time_regressions;
+    return c;
+  }
   const StreamDecoderOptions& options() const { return options_; }
 
-  /// The MTData2 items of the last decoded MTData2 frame.
-  const Mtdata2Sample& last_mtdata2() const { return mtdata2_; }
+  /// SampleTimeFine of the last MTData2 that had one (none before the first).
+  std::optional<std::uint32_t> last_sample_time_fine() const {
+    return sequence_.have_time ? std::optional<std::uint32_t>(sequence_.last_stf) : std::nullopt;
+  }
 
  private:
+  /// Decodes the frames of the learned layout that start p[0..n) back to back; the bytes
+  /// consumed.
+  std::size_t fast_run(const std::uint8_t* p, std::size_t n);
+  template <std::size_t Blocks>
+  std::size_t fast_run_blocks(const std::uint8_t* p, std::size_t n);
+  /// How many bytes at p[0..n) to feed the general parser next: up to the end of the frame
+  /// that starts there, or of the skipped bytes before the next 0xFA, or all of them.
+  std::size_t parser_step(const std::uint8_t* p, std::size_t n) const;
   void handle(const Frame& frame);
   void handle_mtdata2(const Frame& frame);
   void handle_bridge(const Frame& frame);
+  void note_counter(std::uint16_t counter) { sequence_.note_counter(counter); }
+  double note_time(std::uint32_t sample_time_fine) { return sequence_.note_time(sample_time_fine); }
 
   StreamSink& sink_;
   StreamDecoderOptions options_;
   FrameParser parser_;
-  StreamCounters counters_;
-  Mtdata2Sample mtdata2_;
+  StreamCounters counters_;  ///< all but the sequence's counts
+  Mtdata2Sample mtdata2_;   ///< the full decoder's result (frames the fast path declines)
   Mtdata2FastLayout fast_;  ///< the repeated layout, decoded by offsets
+  std::array<ImuSample, 32> batch_{};  ///< samples of the current fast run not yet handed over
 
-  bool have_time_ = false;
-  std::uint32_t last_stf_ = 0;     ///< last SampleTimeFine
-  std::uint64_t stf_epoch_ = 0;    ///< 2^32 * wraps so far
-  double last_t_ = 0.0;            ///< t of the last timed MTData2 [s]
-  bool have_counter_ = false;
-  std::uint16_t last_counter_ = 0;
+  SampleSequence sequence_;  ///< counter and time continuity (its counts feed counters())
   bool have_seq_ = false;
   std::uint16_t last_seq_ = 0;
 };

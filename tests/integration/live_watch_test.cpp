@@ -19,8 +19,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <regex>
+#include <optional>
 #include <sstream>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "tests/integration/background_process.hpp"
 #include "tests/integration/live_harness.hpp"
@@ -115,34 +119,63 @@ struct StatusLine {
   std::optional<std::array<double, 2>> gyr, acc;
 };
 
-/// `line` without the "HH:MM:SS " prefix when it has one, else nullopt.
-std::optional<std::string> after_time(const std::string& line) {
-  static const std::regex re(R"(^\d\d:\d\d:\d\d (.*)$)");
-  std::smatch m;
-  if (!std::regex_match(line, m, re)) return std::nullopt;
-  return m[1].str();
+/// True when `s` is "HH:MM:SS".
+bool is_clock(std::string_view s) {
+  if (s.size() != 8 || s[2] != ':' || s[5] != ':') return false;
+  for (std::size_t i : {0u, 1u, 3u, 4u, 6u, 7u})
+    if (s[i] < '0' || s[i] > '9') return false;
+  return true;
 }
 
+/// `line` without the "HH:MM:SS " prefix when it has one, else nullopt.
+std::optional<std::string> after_time(const std::string& line) {
+  if (line.size() < 9 || !is_clock(std::string_view(line).substr(0, 8)) || line[8] != ' ') {
+    return std::nullopt;
+  }
+  return line.substr(9);
+}
+
+std::vector<std::string> words(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> w;
+  for (std::string x; in >> x;) w.push_back(x);
+  return w;
+}
+
+bool is_count(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+/// A status line: "HH:MM:SS status  t T s  STATE rev R  period P s  gyr bias X Y °/h  acc
+/// bias X Y mg  axial A °/h  frames N bad N drops N[  link down]".
 std::optional<StatusLine> parse_status(const std::string& line) {
-  static const std::regex re(
-      R"(^\d\d:\d\d:\d\d status  t +(\S+) s  (\S+) +rev +\S+  period +\S+ s  gyr bias +(\S+) +(\S+) °/h  )"
-      R"(acc bias +(\S+) +(\S+) mg  axial +\S+ °/h  frames \d+ bad \d+ drops \d+(  link down)?$)");
-  std::smatch m;
-  if (!std::regex_match(line, m, re)) return std::nullopt;
+  const std::optional<std::string> rest = after_time(line);
+  if (!rest || rest->rfind("status  t ", 0) != 0) return std::nullopt;
+  const std::vector<std::string> w = words(*rest);
+  if (w.size() != 29 && w.size() != 31) return std::nullopt;
+  const std::vector<std::pair<std::size_t, const char*>> fixed = {
+      {0, "status"}, {1, "t"},     {3, "s"},     {5, "rev"},    {7, "period"}, {9, "s"},
+      {10, "gyr"},   {11, "bias"}, {14, "°/h"},  {15, "acc"},   {16, "bias"},  {19, "mg"},
+      {20, "axial"}, {22, "°/h"},  {23, "frames"}, {25, "bad"}, {27, "drops"}};
+  for (const auto& [at, text] : fixed)
+    if (w[at] != text) return std::nullopt;
+  if (!is_count(w[24]) || !is_count(w[26]) || !is_count(w[28])) return std::nullopt;
+  if (w.size() == 31 && (w[29] != "link" || w[30] != "down")) return std::nullopt;
   StatusLine s;
-  s.t = m[1];
-  s.state = m[2];
-  if (m[3] != "-") s.gyr = std::array<double, 2>{std::stod(m[3]), std::stod(m[4])};
-  if (m[5] != "-") s.acc = std::array<double, 2>{std::stod(m[5]), std::stod(m[6])};
+  s.t = w[2];
+  s.state = w[4];
+  if (w[12] != "-") s.gyr = std::array<double, 2>{std::stod(w[12]), std::stod(w[13])};
+  if (w[17] != "-") s.acc = std::array<double, 2>{std::stod(w[17]), std::stod(w[18])};
   return s;
 }
 
-/// The event name of a human event line, or nullopt.
+/// The event name of a human event line ("HH:MM:SS event   NAME ..."), or nullopt.
 std::optional<std::string> parse_event(const std::string& line) {
-  static const std::regex re(R"(^\d\d:\d\d:\d\d event   (\S+).*$)");
-  std::smatch m;
-  if (!std::regex_match(line, m, re)) return std::nullopt;
-  return m[1].str();
+  const std::optional<std::string> rest = after_time(line);
+  if (!rest || rest->rfind("event   ", 0) != 0) return std::nullopt;
+  const std::vector<std::string> w = words(*rest);
+  if (w.size() < 2) return std::nullopt;
+  return w[1];
 }
 
 /// The states in order, repeats collapsed.

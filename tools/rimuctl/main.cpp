@@ -11,7 +11,7 @@ void usage(std::FILE* to) {
   std::fprintf(to,
                "usage: rimuctl <command> [options]\n"
                "commands:\n"
-               "  watch [--daemon HOST:PORT] [--streams imu,status,event] [--json] [--count N]\n"
+               "  watch [--daemon HOST:PORT] [--streams imu,status,event] [--json] [--count N] [--lines]\n"
                "                   subscribe to rimud and print what it publishes\n"
                "  status [--daemon HOST:PORT]\n"
                "                   one status of rimud, pretty-printed\n"

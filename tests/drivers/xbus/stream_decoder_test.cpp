@@ -1,6 +1,7 @@
 // The ingest stage: samples, edges, time unwrap, loss counting, rejects.
 #include <gtest/gtest.h>
 
+#include <random>
 #include <string>
 
 #include "drivers/xbus/bridge_edge.hpp"
@@ -239,6 +240,140 @@ TEST(StreamDecoder, OtherFramesPassThroughAndChunkingDoesNotMatter) {
   EXPECT_EQ(bytewise.messages, whole.messages);
   EXPECT_EQ(a.frame_counters().frames, b.frame_counters().frames);
   EXPECT_EQ(a.counters().messages, 2u);
+}
+
+/// The decoder as it reads without any shortcut: every frame through decode_frame() and
+/// decode_mtdata2(), one at a time, with the documented rules.
+struct Reference {
+  std::vector<ImuSample> samples;
+  std::vector<ReedEdge> edges;
+  std::vector<std::uint8_t> messages;
+  std::uint64_t lost = 0;
+
+  explicit Reference(const Bytes& stream) {
+    FrameParser parser;
+    SampleSequence seq;
+    std::optional<std::uint16_t> last_seq;
+    const auto on_frame = [&](const Frame& f) {
+      if (f.mid == mtdata2_mid) {
+        Mtdata2Sample m;
+        if (!decode_mtdata2(f.payload, m)) return;
+        if (m.packet_counter) seq.note_counter(*m.packet_counter);
+        if (!m.sample_time_fine) return;
+        const double t = seq.note_time(*m.sample_time_fine);
+        const auto& acc = m.acceleration_hr ? m.acceleration_hr : m.acceleration;
+        const auto& gyr = m.rate_of_turn_hr ? m.rate_of_turn_hr : m.rate_of_turn;
+        if (!acc || !gyr) return;
+        ImuSample s;
+        s.t = t;
+        s.acc = *acc;
+        s.gyr = *gyr;
+        s.status = m.status_word ? *m.status_word : m.status_byte.value_or(0);
+        s.counter = m.packet_counter.value_or(0);
+        samples.push_back(s);
+      } else if (f.mid == default_bridge_mid) {
+        const Expected<BridgeEdge> e = decode_bridge_edge(f.payload);
+        if (!e || e->level > 1 || (last_seq && *last_seq == e->seq)) return;
+        last_seq = e->seq;
+        if (!seq.have_time) return;
+        edges.push_back(ReedEdge{seq.last_t + e->elapsed_us * 1e-6, e->level == 1, 0});
+      } else {
+        messages.push_back(f.mid);
+      }
+    };
+    parser.feed(stream, on_frame);
+    parser.finish(on_frame);
+    lost = seq.lost_samples;
+  }
+};
+
+TEST(StreamDecoder, TheFastPathDecodesExactlyWhatFrameByFrameDecodingGives) {
+  // Runs of frames in one layout, switches of layout (items, HR, precision), other frames,
+  // bridge edges, garbage, flipped bits and cut-out bytes; fed in random chunks.
+  for (unsigned seed = 1; seed <= 30; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-20.0, 20.0);
+    Bytes stream;
+    std::uint16_t counter = 0;
+    std::uint32_t stf = 0xFFFF0000u;  // wraps inside the stream
+    std::uint16_t edge_seq = 0;
+    int layout = 0;
+    for (int i = 0; i < 600; ++i) {
+      if (rng() % 40 == 0) layout = static_cast<int>(rng() % 4);
+      Mtdata2Writer w;
+      w.add_u16(xdi::packet_counter, counter++);
+      if (rng() % 100 == 0) ++counter;  // a lost sample
+      w.add_u32(xdi::sample_time_fine, stf += 100);
+      const Eigen::Vector3d acc(u(rng), u(rng), u(rng)), gyr(u(rng), u(rng), u(rng));
+      if (layout == 0) {
+        w.add_vector(xdi::acceleration, acc).add_vector(xdi::rate_of_turn, gyr);
+        w.add_u32(xdi::status_word, static_cast<std::uint32_t>(rng()));
+      } else if (layout == 1) {
+        w.add_vector(xdi::acceleration_hr, acc).add_vector(xdi::rate_of_turn_hr, gyr);
+      } else if (layout == 2) {
+        w.add_vector(xdi::acceleration | 0x3, acc, Precision::float64);
+        w.add_vector(xdi::rate_of_turn | 0x3, gyr, Precision::float64);
+      } else {
+        w.add_u32(xdi::status_word, 1).add_vector(xdi::rate_of_turn, gyr);
+        w.add_vector(xdi::acceleration, acc);
+      }
+      w.append_frame_to(stream);
+      const unsigned r = rng() % 50;
+      if (r == 0) {
+        append_bridge_edge_frame(stream, BridgeEdge{edge_seq++, static_cast<std::uint8_t>(i & 1), 700});
+      } else if (r == 1) {
+        const Bytes ack = make_ack(mid::go_to_config);
+        stream.insert(stream.end(), ack.begin(), ack.end());
+      } else if (r == 2) {
+        for (int k = 0; k < 7; ++k) stream.push_back(static_cast<std::uint8_t>(rng()));
+      } else if (r == 3) {
+        stream.push_back(preamble);
+      }
+    }
+    for (int k = 0; k < 25; ++k) {  // damage
+      const std::size_t at = rng() % stream.size();
+      if (k % 2 == 0) {
+        stream[at] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+      } else {
+        stream.erase(stream.begin() + static_cast<std::ptrdiff_t>(at),
+                     stream.begin() + static_cast<std::ptrdiff_t>(std::min(stream.size(), at + rng() % 30)));
+      }
+    }
+    const Reference ref(stream);
+    Recorder got;
+    StreamDecoder decoder(got);
+    for (std::size_t pos = 0; pos < stream.size();) {
+      const std::size_t n = std::min<std::size_t>(stream.size() - pos, 1 + rng() % (seed % 3 == 0 ? 7 : 400));
+      decoder.feed(std::span(stream.data() + pos, n));
+      pos += n;
+    }
+    decoder.finish();
+    ASSERT_EQ(got.samples.size(), ref.samples.size()) << "seed " << seed;
+    for (std::size_t i = 0; i < ref.samples.size(); ++i) {
+      ASSERT_EQ(got.samples[i].t, ref.samples[i].t) << "seed " << seed << " sample " << i;
+      ASSERT_EQ(got.samples[i].acc, ref.samples[i].acc) << "seed " << seed << " sample " << i;
+      ASSERT_EQ(got.samples[i].gyr, ref.samples[i].gyr) << "seed " << seed << " sample " << i;
+      ASSERT_EQ(got.samples[i].status, ref.samples[i].status) << "seed " << seed << " sample " << i;
+      ASSERT_EQ(got.samples[i].counter, ref.samples[i].counter) << "seed " << seed << " sample " << i;
+    }
+    ASSERT_EQ(got.edges.size(), ref.edges.size()) << "seed " << seed;
+    for (std::size_t i = 0; i < ref.edges.size(); ++i) {
+      EXPECT_EQ(got.edges[i].t, ref.edges[i].t) << "seed " << seed;
+      EXPECT_EQ(got.edges[i].closed, ref.edges[i].closed) << "seed " << seed;
+    }
+    EXPECT_EQ(got.messages, ref.messages) << "seed " << seed;
+    EXPECT_EQ(decoder.counters().lost_samples, ref.lost) << "seed " << seed;
+    EXPECT_EQ(decoder.counters().samples, ref.samples.size());
+    // The framing counters are those of a parser fed the whole stream at once.
+    FrameParser one;
+    one.feed(stream, [](const Frame&) {});
+    one.finish([](const Frame&) {});
+    EXPECT_EQ(decoder.frame_counters().frames, one.counters().frames) << "seed " << seed;
+    EXPECT_EQ(decoder.frame_counters().bytes, one.counters().bytes) << "seed " << seed;
+    EXPECT_EQ(decoder.frame_counters().bytes_skipped, one.counters().bytes_skipped) << "seed " << seed;
+    EXPECT_EQ(decoder.frame_counters().bad_checksum, one.counters().bad_checksum) << "seed " << seed;
+    EXPECT_EQ(decoder.frame_counters().resyncs, one.counters().resyncs) << "seed " << seed;
+  }
 }
 
 }  // namespace
