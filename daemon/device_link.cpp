@@ -29,7 +29,67 @@ double mono_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+std::unique_ptr<transport::Opener> make_link_opener(asio::io_context& io, const transport::TransportOptions& link,
+                                                    transport::SerialOpener*& serial) {
+  if (link.kind != transport::TransportKind::serial) return transport::make_opener(io, link);
+  auto opener = std::make_unique<transport::SerialOpener>(io, link.serial);
+  serial = opener.get();
+  return opener;
+}
+
 }  // namespace
+
+// ---- LineRate ------------------------------------------------------------------------
+
+LineRate::LineRate(std::uint32_t configured_baud, std::uint32_t set_baud, bool serial)
+    : configured_(serial ? configured_baud : 0),
+      wanted_(serial ? set_baud : 0),
+      line_baud_(configured_),
+      set_baud_(wanted_) {}
+
+bool LineRate::switched(std::uint32_t baud, std::string& why) {
+  if (line_baud_ == 0) {
+    set_baud_ = 0;
+    why = "the device switched to " + std::to_string(baud) +
+          " baud (device.set_baud), but this link is not a serial line rimud can reopen at another rate: "
+          "set device.set_baud to 0 and the rate on the bridge";
+    return false;
+  }
+  ++switches_;
+  line_baud_ = baud;
+  return true;
+}
+
+std::string LineRate::failed(const session::SessionError& e) {
+  if (configured_ == 0) return {};
+  if (e.step == session::SessionStep::set_baudrate && e.kind == session::FailureKind::device_error) {
+    set_baud_ = 0;
+    return "the device refused SetBaudrate " + std::to_string(wanted_) +
+           " baud: not asking again (device.set_baud ignored until rimud restarts); the line stays at " +
+           std::to_string(line_baud_) + " baud";
+  }
+  if (e.step != session::SessionStep::go_to_config || e.kind != session::FailureKind::timeout) return {};
+  // The device was not heard at all at this rate.
+  if (line_baud_ != configured_) {
+    std::string note = "no answer at " + std::to_string(line_baud_) + " baud: trying the configured " +
+                       std::to_string(configured_) + " baud again";
+    line_baud_ = configured_;
+    if (switches_ >= max_switches) {
+      set_baud_ = 0;
+      note += "; the device acked SetBaudrate " + std::to_string(switches_) + " times without answering at " +
+              std::to_string(wanted_) + " baud: device.set_baud is no longer applied";
+    }
+    return note;
+  }
+  if (set_baud_ != 0 && set_baud_ != configured_) {
+    line_baud_ = set_baud_;
+    return "no answer at " + std::to_string(configured_) + " baud: trying " + std::to_string(set_baud_) +
+           " baud (device.set_baud: an earlier switch may have left the device there)";
+  }
+  return {};
+}
+
+// ---- DeviceLink ----------------------------------------------------------------------
 
 DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config, pipeline::InputStage& stage,
                        std::function<void(const std::string&)> on_give_up)
@@ -38,6 +98,8 @@ DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config,
       stage_(stage),
       on_give_up_(std::move(on_give_up)),
       timer_(io),
+      line_rate_(config.device.link.serial.baud, config.device.set_baud,
+                 config.device.link.kind == transport::TransportKind::serial),
       status_period_s_(config.publish.status_period_s),
       edge_bell_(io) {
   transport::LinkCallbacks cb;
@@ -47,8 +109,8 @@ DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config,
   cb.on_give_up = [this](const std::string& reason) {
     if (on_give_up_) on_give_up_(reason);
   };
-  reconnector_ = std::make_unique<transport::Reconnector>(io_, transport::make_opener(io_, config_.device.link),
-                                                          reconnect_options(config_.device), std::move(cb));
+  reconnector_ = std::make_unique<transport::Reconnector>(
+      io_, make_link_opener(io_, config_.device.link, serial_opener_), reconnect_options(config_.device), std::move(cb));
   const config::DeviceOptions& d = config_.device;
   session_options_.configure = d.configure;
   if (d.configure) {
@@ -57,12 +119,17 @@ DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config,
       throw std::invalid_argument((d.high_rate ? "/device/high_rate_hz: " : "/device/output_rate_hz: ") + bad_rate);
     session_options_.output = session::output_settings(d.output_rate_hz, d.high_rate, d.high_rate_hz);
   }
-  session_options_.line_baud = d.link.kind == transport::TransportKind::serial ? d.link.serial.baud : 0;
+  session_options_.line_baud = line_rate_.line_baud();
   session_options_.set_baud = d.set_baud;
   session_options_.step_timeout = std::chrono::milliseconds(std::llround(d.step_timeout_s * 1000.0));
   session_options_.step_tries = std::max(1, d.step_retries);
   const std::string bad = session::validate(session_options_);
   if (!bad.empty()) throw std::invalid_argument("/device/" + bad);
+  session_options_.set_baud = line_rate_.set_baud();
+  if (d.configure && d.set_baud != 0 && serial_opener_ == nullptr) {
+    spdlog::warn("device.set_baud {} ignored: a {} link has no line rate rimud could switch (set it on the bridge)",
+                 d.set_baud, transport::to_string(d.link.kind));
+  }
 }
 
 DeviceLink::~DeviceLink() { stop(); }
@@ -98,6 +165,8 @@ void DeviceLink::on_up(transport::Transport& t) {
   session_.reset();
   if (!config_.device.configure) return;  // passive: the device must already stream
   configuring_ = true;
+  session_options_.line_baud = line_rate_.line_baud();
+  session_options_.set_baud = line_rate_.set_baud();
   stage_.link_note(pipeline::LinkChange::configuring,
                    "MTi config handshake: " + session::describe(session_options_.output));
   session_ = std::make_unique<session::DeviceSession>(io_, t, session_options_);
@@ -117,22 +186,36 @@ void DeviceLink::session_done(const session::SessionResult& r, std::span<const s
       note.product_code = r.device.product_code;
       note.firmware = r.device.firmware_text();
       spdlog::info("device configured: {}", r.device.summary());
+      line_rate_.measuring();
       stage_.link_note(note);
       on_data(rest);  // the bytes after the last reply belong to the stream
       break;
     }
     case session::Outcome::reopen_needed: {
-      const std::string why = "the device switched to " + std::to_string(r.reopen_baud) +
-                              " baud (device.set_baud), but this rimud does not reopen the line at a new rate: "
-                              "set device.set_baud to 0 and the serial baud to the device's rate";
-      stage_.link_note(pipeline::LinkChange::configure_failed, why);
-      reconnector_->link_failed(why);
+      std::string why;
+      if (!line_rate_.switched(r.reopen_baud, why) || serial_opener_ == nullptr) {
+        spdlog::error("{}", why);
+        stage_.link_note(pipeline::LinkChange::configure_failed, why);
+        reconnector_->link_failed(why);
+        break;
+      }
+      serial_opener_->set_baud(line_rate_.line_baud());
+      why = "the device switched to " + std::to_string(r.reopen_baud) +
+            " baud (device.set_baud): reopening the line at that rate";
+      spdlog::info("{}", why);
+      stage_.link_note(pipeline::LinkChange::configuring, why);
+      reconnector_->link_failed(why);  // down, then up at the new rate after backoff_initial_s
       break;
     }
     case session::Outcome::failed:
     case session::Outcome::running: {
       const std::string why = r.error ? r.error->message : std::string("config handshake failed");
       stage_.link_note(pipeline::LinkChange::configure_failed, why);
+      if (r.error) {
+        const std::string change = line_rate_.failed(*r.error);
+        if (!change.empty()) spdlog::warn("{}", change);
+        if (serial_opener_ != nullptr) serial_opener_->set_baud(line_rate_.line_baud());
+      }
       reconnector_->link_failed("config handshake failed: " + why);
       break;
     }

@@ -62,6 +62,9 @@ class SerialOpener : public Opener {
   void async_open(OpenHandler handler) override;
   void cancel() override {}
   std::string description() const override { return describe(options_); }
+  /// The rate the next opens use (after the device was switched with SetBaudrate).
+  void set_baud(unsigned baud) { options_.baud = baud; }
+  unsigned baud() const { return options_.baud; }
 
  private:
   boost::asio::io_context& io_;
