@@ -6,9 +6,11 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "tests/integration/background_process.hpp"
 #include "tests/integration/live_harness.hpp"
 
 namespace rimu::test {
@@ -25,6 +27,23 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 std::string daemon_arg(const Daemon& d) { return "127.0.0.1:" + std::to_string(d.control_port()); }
 
+/// Whether a UDP socket is bound to 127.0.0.1:`port` (/proc/net/udp) — for a daemon that
+/// answers nobody here, so wait_ready() cannot tell.
+bool udp_bound(std::uint16_t port) {
+  std::ifstream f("/proc/net/udp");
+  std::string line;
+  std::getline(f, line);  // header
+  char want[32];
+  std::snprintf(want, sizeof want, "0100007F:%04X", static_cast<unsigned>(port));
+  while (std::getline(f, line)) {
+    std::istringstream in(line);
+    std::string slot, local;
+    in >> slot >> local;
+    if (local == want) return true;
+  }
+  return false;
+}
+
 TEST(LiveRimuctl, StatusPrettyPrintsOneStatus) {
   TempDir dir;
   StreamServer server(test_stream(), 110000.0);
@@ -39,24 +58,28 @@ TEST(LiveRimuctl, StatusPrettyPrintsOneStatus) {
   EXPECT_EQ(j["link"]["transport"], "tcp:127.0.0.1:" + std::to_string(server.port()));
 }
 
-TEST(LiveRimuctl, DISABLED_StatusWithoutAnAnswerSaysSoAndExits1) {
+TEST(LiveRimuctl, StatusWithoutAnAnswerSaysSoAndExits1) {
   TempDir dir;
   StreamServer server(test_stream(), 110000.0);
   nlohmann::json cfg = live_config(server.port(), free_udp_port());
   cfg["publish"]["allow"] = {"10.0.0.0/8"};  // this host gets no answer at all
   Daemon d(dir, cfg);
-  std::this_thread::sleep_for(300ms);
+  // The control socket must be bound, or rimuctl rightly says nothing listens there.
+  ASSERT_TRUE(wait_until([&] { return udp_bound(d.control_port()) || !d.running(); }, 20s)) << d.log();
+  ASSERT_TRUE(d.running()) << d.log();
+  constexpr auto status_timeout = 2s;  // rimuctl status's
   const auto t0 = Clock::now();
   const ProcessResult r = run_process(bin("rimuctl"), {"status", "--daemon", daemon_arg(d)});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_LT(Clock::now() - t0, 4s);
+  EXPECT_GE(Clock::now() - t0, status_timeout) << "gave up before its timeout";
+  EXPECT_LT(Clock::now() - t0, 20s) << "did not give up";
   EXPECT_NE(r.err.find("no reply from 127.0.0.1:"), std::string::npos) << r.err;
-  // Nothing there at all: said at once.
+  // Nothing there at all: said without waiting for the timeout.
   const auto t1 = Clock::now();
   const ProcessResult none = run_process(bin("rimuctl"), {"status", "--daemon", "127.0.0.1:" + std::to_string(free_udp_port())});
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_NE(none.err.find("nothing listens on 127.0.0.1:"), std::string::npos) << none.err;
-  EXPECT_LT(Clock::now() - t1, 1s);
+  EXPECT_LT(Clock::now() - t1, status_timeout) << "waited for the timeout although the port is unreachable";
   EXPECT_EQ(run_process(bin("rimuctl"), {"status", "--daemon", "nonsense"}).exit_code, 64);
 }
 

@@ -47,7 +47,12 @@ struct PtySim {
   }
 };
 
-/// One open of the line, one session on it, then (when it measures) the stream for a while.
+/// How long a session or the samples after it may take on a loaded machine with ASan
+/// builds: a bound against hanging, not an expectation of speed.
+constexpr auto patience = 20s;
+
+/// One open of the line, one session on it, then (when it measures) the stream until
+/// `want_samples` MTData2 samples arrived (or `patience` passed).
 struct SessionRun {
   std::optional<session::SessionResult> result;
   std::vector<xbus::Mtdata2Sample> samples;
@@ -56,7 +61,7 @@ struct SessionRun {
 };
 
 SessionRun configure(const std::string& path, unsigned baud, const session::SessionOptions& options,
-              std::chrono::milliseconds listen = 800ms) {
+                     std::size_t want_samples = 50) {
   SessionRun run;
   boost::asio::io_context io;
   transport::SerialOptions serial;
@@ -95,11 +100,12 @@ SessionRun configure(const std::string& path, unsigned baud, const session::Sess
     take(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(rest.data()), rest.size()));
     read();  // the daemon's read loop starts here
   });
-  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  const auto deadline = std::chrono::steady_clock::now() + patience;
   while (!run.result && std::chrono::steady_clock::now() < deadline) io.run_for(10ms);
   if (run.result && (run.result->outcome == session::Outcome::measuring ||
                      run.result->outcome == session::Outcome::passive)) {
-    io.run_for(listen);
+    const auto end = std::chrono::steady_clock::now() + patience;
+    while (run.samples.size() < want_samples && std::chrono::steady_clock::now() < end) io.run_for(10ms);
   }
   link->close();
   io.run_for(10ms);
@@ -166,7 +172,7 @@ TEST(SessionPty, HighRateNeedsTheBaudChangeAndThenMeasures) {
   ASSERT_EQ(switched.result->reopen_baud, 921600u);
   // … the second, at the new rate, goes to measurement.
   o.line_baud = switched.result->reopen_baud;
-  const SessionRun run = configure(sim.link, switched.result->reopen_baud, o, 500ms);
+  const SessionRun run = configure(sim.link, switched.result->reopen_baud, o, 200);
   ASSERT_TRUE(run.result) << failure_text(run);
   ASSERT_EQ(run.result->outcome, session::Outcome::measuring) << failure_text(run) << "\n" << sim.process->log();
   ASSERT_GE(run.samples.size(), 100u);
@@ -179,11 +185,11 @@ TEST(SessionPty, HighRateNeedsTheBaudChangeAndThenMeasures) {
   }
 }
 
-TEST(SessionPty, DISABLED_PassiveSessionLeavesTheDeviceAlone) {
+TEST(SessionPty, PassiveSessionLeavesTheDeviceAlone) {
   PtySim sim({});
   session::SessionOptions o = options_for(50.0, false, 1000.0);
   o.configure = false;
-  const SessionRun run = configure(sim.link, 115200, o, 500ms);
+  const SessionRun run = configure(sim.link, 115200, o, 20);
   ASSERT_TRUE(run.result) << failure_text(run);
   EXPECT_EQ(run.result->outcome, session::Outcome::passive);
   ASSERT_GE(run.samples.size(), 10u);

@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -35,6 +36,10 @@ namespace {
 
 using namespace std::chrono_literals;
 using Frames = std::vector<ReceivedFrame>;
+
+/// How long an awaited frame or condition may take on a loaded machine running ASan
+/// builds: a bound against hanging, not an expectation of speed.
+constexpr auto patience = 20s;
 
 enum class Mode { pty, tcp };
 
@@ -56,10 +61,10 @@ struct LiveSim {
     if (with_truth) args.insert(args.end(), {"--truth", truth});
     process = std::make_unique<BackgroundProcess>(bin("rimu-sim"), args, dir.file("sim.log"));
     const std::string& ready = mode == Mode::pty ? link : port_file;
-    wait_until([&] { return std::filesystem::exists(ready) || !process->running(); }, 10s);
+    wait_until([&] { return std::filesystem::exists(ready) || !process->running(); }, patience);
     // The device boots first: WakeUp, 0.5 s without output, then measurement.
     wait_until([&] { return process->log().find("measurement state") != std::string::npos || !process->running(); },
-               10s);
+               patience);
   }
   ~LiveSim() {
     process->signal(SIGTERM);
@@ -90,9 +95,12 @@ std::vector<Decoded> mtdata2_of(const Frames& frames) {
   return out;
 }
 
-std::size_t count_mid(const Frames& frames, std::uint8_t mid) {
-  return static_cast<std::size_t>(
-      std::count_if(frames.begin(), frames.end(), [&](const ReceivedFrame& f) { return f.mid == mid; }));
+std::size_t count_mid(const Frames& frames, std::uint8_t mid) { return count_of(frames, mid); }
+
+/// Waits until the simulator's log contains `text`.
+bool wait_for_log(BackgroundProcess& p, const std::string& text) {
+  return wait_until([&] { return p.log().find(text) != std::string::npos || !p.running(); }, patience) &&
+         p.log().find(text) != std::string::npos;
 }
 
 /// Every step between consecutive MTData2 frames is `ticks` of SampleTimeFine; returns the
@@ -109,7 +117,7 @@ double expect_uniform_stream(const std::vector<Decoded>& d, std::uint32_t ticks)
 
 /// Goes to config state, reading past the MTData2 frames queued ahead of the ack.
 void go_to_config(XbusPeer& peer) {
-  const auto ack = peer.request(xbus::make_go_to_config(), xbus::mid::go_to_config_ack);
+  const auto ack = peer.request(xbus::make_go_to_config(), xbus::mid::go_to_config_ack, patience);
   ASSERT_TRUE(ack);
   ASSERT_EQ(ack->mid, xbus::mid::go_to_config_ack);
 }
@@ -134,19 +142,18 @@ TEST(SimPty, StreamsMtdata2AtTheConfiguredRateInRealTime) {
   EXPECT_EQ(d.front().xdis, defaults);
 }
 
-TEST(SimPty, DISABLED_GoToConfigIsAckedBehindQueuedMtdata2AndStopsTheStream) {
+TEST(SimPty, GoToConfigIsAckedBehindQueuedMtdata2AndStopsTheStream) {
   LiveSim sim({"--set", "duration_s=3600", "--speed", "2"});
   auto peer = XbusPeer::open_pty(sim.link);
   ASSERT_TRUE(peer) << sim.process->log();
-  std::this_thread::sleep_for(400ms);  // not reading: frames pile up in the line
+  // Not reading: frames pile up in the line (the default MTData2 frame has 54 bytes).
+  ASSERT_TRUE(wait_until([&] { return peer->pending_bytes() >= 25 * 60; }, patience)) << sim.process->log();
   Frames before;
-  const auto sent = std::chrono::steady_clock::now();
   peer->send(xbus::make_go_to_config());
-  const auto ack = peer->read_until(xbus::mid::go_to_config_ack, 2s, &before);
+  const auto ack = peer->read_until(xbus::mid::go_to_config_ack, patience, &before);
   ASSERT_TRUE(ack) << sim.process->log();
   EXPECT_EQ(ack->mid, xbus::mid::go_to_config_ack);
-  EXPECT_LT(std::chrono::steady_clock::now() - sent, 2s);
-  EXPECT_GE(count_mid(before, xbus::mid::mtdata2), 20u);  // 400 ms at 200 Hz of stream
+  EXPECT_GE(count_mid(before, xbus::mid::mtdata2), 20u);  // what was queued came first
 
   // Config state: no MTData2 at all.
   EXPECT_EQ(count_mid(peer->read_for(600ms), xbus::mid::mtdata2), 0u);
@@ -171,18 +178,19 @@ TEST(SimPty, DISABLED_GoToConfigIsAckedBehindQueuedMtdata2AndStopsTheStream) {
   const auto meas = peer->request(xbus::make_go_to_measurement(), xbus::mid::go_to_measurement_ack);
   ASSERT_TRUE(meas);
   EXPECT_EQ(meas->mid, xbus::mid::go_to_measurement_ack);
-  EXPECT_GE(count_mid(peer->read_for(500ms), xbus::mid::mtdata2), 20u);
+  EXPECT_GE(count_mid(peer->read_until_count(xbus::mid::mtdata2, 20, patience), xbus::mid::mtdata2), 20u)
+      << sim.process->log();
 }
 
-TEST(SimPty, DISABLED_SetOutputConfigurationChangesItemsAndRate) {
+TEST(SimPty, SetOutputConfigurationChangesItemsAndRate) {
   LiveSim sim({"--set", "duration_s=3600", "--speed", "4"});
   auto peer = XbusPeer::open_pty(sim.link);
   ASSERT_TRUE(peer) << sim.process->log();
   go_to_config(*peer);
   const std::vector<xbus::OutputSetting> wanted{{0x1020, 0xFFFF}, {0x1060, 0xFFFF}, {0x8020, 25}};
   const auto echo = peer->request(xbus::make_set_output_configuration(wanted), xbus::mid::output_configuration);
-  ASSERT_TRUE(echo);
-  ASSERT_EQ(echo->mid, xbus::mid::output_configuration);
+  ASSERT_TRUE(echo) << sim.process->log();
+  ASSERT_EQ(echo->mid, xbus::mid::output_configuration) << sim.process->log();
   const auto echoed = xbus::decode_output_configuration(echo->payload);
   ASSERT_TRUE(echoed);
   EXPECT_EQ(*echoed, wanted);
@@ -191,7 +199,8 @@ TEST(SimPty, DISABLED_SetOutputConfigurationChangesItemsAndRate) {
   EXPECT_EQ(*xbus::decode_output_configuration(asked->payload), wanted);
 
   ASSERT_TRUE(peer->request(xbus::make_go_to_measurement(), xbus::mid::go_to_measurement_ack));
-  const std::vector<Decoded> d = mtdata2_of(peer->read_for(1500ms));
+  const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 30, patience));
+  ASSERT_EQ(d.size(), 30u) << sim.process->log();
   expect_uniform_stream(d, 400);  // 25 Hz: every 4th simulated sample
   const std::vector<std::uint16_t> items{0x1020, 0x1060, 0x8020};
   for (const Decoded& x : d) {
@@ -201,7 +210,7 @@ TEST(SimPty, DISABLED_SetOutputConfigurationChangesItemsAndRate) {
   }
 }
 
-TEST(SimPty, DISABLED_InvalidOutputConfigurationsGetError53AndChangeNothing) {
+TEST(SimPty, InvalidOutputConfigurationsGetError53AndChangeNothing) {
   LiveSim sim({"--set", "duration_s=3600"});
   auto peer = XbusPeer::open_pty(sim.link);
   ASSERT_TRUE(peer) << sim.process->log();
@@ -215,8 +224,8 @@ TEST(SimPty, DISABLED_InvalidOutputConfigurationsGetError53AndChangeNothing) {
   };
   for (const auto& settings : invalid) {
     const auto r = peer->request(xbus::make_set_output_configuration(settings), xbus::mid::output_configuration);
-    ASSERT_TRUE(r);
-    ASSERT_EQ(r->mid, xbus::mid::error) << "0x" << std::hex << settings[1].xdi;
+    ASSERT_TRUE(r) << sim.process->log();
+    ASSERT_EQ(r->mid, xbus::mid::error) << "0x" << std::hex << settings[1].xdi << "\n" << sim.process->log();
     ASSERT_EQ(r->payload.size(), 1u);
     EXPECT_EQ(r->payload[0], 53);
   }
@@ -235,7 +244,7 @@ TEST(SimPty, DISABLED_InvalidOutputConfigurationsGetError53AndChangeNothing) {
   EXPECT_EQ(refused->payload.at(0), 4);
 }
 
-TEST(SimPty, DISABLED_BaudTooLowForTheOutputIsError41UntilSetBaudrate) {
+TEST(SimPty, BaudTooLowForTheOutputIsError41UntilSetBaudrate) {
   LiveSim sim({"--set", "duration_s=3600", "--set", "sensor.rate_hz=1000"});
   auto peer = XbusPeer::open_pty(sim.link);
   ASSERT_TRUE(peer) << sim.process->log();
@@ -251,17 +260,26 @@ TEST(SimPty, DISABLED_BaudTooLowForTheOutputIsError41UntilSetBaudrate) {
   const auto baud = peer->request(*xbus::make_set_baudrate(921600), xbus::mid::set_baudrate_ack);
   ASSERT_TRUE(baud);
   EXPECT_EQ(baud->mid, xbus::mid::set_baudrate_ack);
+  // The device talks at 921600 now: a host still at 115200 gets nothing through …
+  EXPECT_FALSE(peer->request(xbus::make_req_baudrate(), xbus::mid::set_baudrate_ack, 1s));
+  ASSERT_TRUE(wait_for_log(*sim.process, "the reader's line is at 115200 baud, the device talks at 921600"))
+      << sim.process->log();
+  // … until it switches its end of the line too.
+  ASSERT_TRUE(peer->set_baud(921600));
   const auto asked = peer->request(xbus::make_req_baudrate(), xbus::mid::set_baudrate_ack);
-  ASSERT_TRUE(asked);
+  ASSERT_TRUE(asked) << sim.process->log();
   EXPECT_EQ(asked->payload, std::vector<std::uint8_t>{0x0A});
   const auto meas = peer->request(xbus::make_go_to_measurement(), xbus::mid::go_to_measurement_ack);
   ASSERT_TRUE(meas);
   EXPECT_EQ(meas->mid, xbus::mid::go_to_measurement_ack);
-  expect_uniform_stream(mtdata2_of(peer->read_for(500ms)), 10);
+  const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 50, patience));
+  ASSERT_EQ(d.size(), 50u) << sim.process->log();
+  expect_uniform_stream(d, 10);
 }
 
-TEST(SimPty, DISABLED_ResetRestoresTheDefaultsAfterAWakeUpAndWakeUpAckKeepsConfigState) {
-  LiveSim sim({"--set", "duration_s=3600"});
+TEST(SimPty, ResetRestoresTheDefaultsAfterAWakeUpAndWakeUpAckKeepsConfigState) {
+  // A WakeUpAck must come within the wake window: 2 s, so a loaded machine makes it in time.
+  LiveSim sim({"--set", "duration_s=3600", "--wake-window", "2"});
   auto peer = XbusPeer::open_pty(sim.link);
   ASSERT_TRUE(peer) << sim.process->log();
   go_to_config(*peer);
@@ -269,16 +287,20 @@ TEST(SimPty, DISABLED_ResetRestoresTheDefaultsAfterAWakeUpAndWakeUpAckKeepsConfi
   ASSERT_TRUE(peer->request(xbus::make_set_output_configuration(slow), xbus::mid::output_configuration));
   // Reset, no WakeUpAck: back to measurement with the default configuration.
   ASSERT_TRUE(peer->request(xbus::make_reset(), xbus::mid::reset_ack));
-  ASSERT_TRUE(peer->read_until(xbus::mid::wake_up, 1s));
-  const std::vector<Decoded> d = mtdata2_of(peer->read_for(1500ms));
-  ASSERT_FALSE(d.empty());
-  EXPECT_EQ(d.back().xdis, (std::vector<std::uint16_t>{0x1020, 0x1060, 0x4020, 0x8020, 0xE020}));
+  ASSERT_TRUE(peer->read_until(xbus::mid::wake_up, patience));
+  const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 10, patience));
+  ASSERT_EQ(d.size(), 10u) << sim.process->log();
+  for (const Decoded& x : d) EXPECT_EQ(x.xdis, (std::vector<std::uint16_t>{0x1020, 0x1060, 0x4020, 0x8020, 0xE020}));
   // Reset answered with WakeUpAck: the device stays in config state.
   go_to_config(*peer);
   ASSERT_TRUE(peer->request(xbus::make_reset(), xbus::mid::reset_ack));
-  ASSERT_TRUE(peer->read_until(xbus::mid::wake_up, 1s));
+  ASSERT_TRUE(peer->read_until(xbus::mid::wake_up, patience));
   peer->send(xbus::make_wake_up_ack());
-  EXPECT_EQ(count_mid(peer->read_for(1200ms), xbus::mid::mtdata2), 0u);
+  ASSERT_TRUE(wait_for_log(*sim.process, "WakeUpAck: config state")) << sim.process->log();
+  // Past the end of the wake window: still no output.
+  EXPECT_EQ(count_mid(peer->read_for(2500ms), xbus::mid::mtdata2), 0u);
+  const std::string log = sim.process->log();
+  EXPECT_EQ(log.find("no WakeUpAck", log.rfind("WakeUpAck: config state")), std::string::npos) << log;
   const auto did = peer->request(xbus::make_req_did(), xbus::mid::device_id);
   ASSERT_TRUE(did);
   EXPECT_EQ(did->mid, xbus::mid::device_id);
@@ -306,54 +328,63 @@ class NoSysAdmin {
   bool active_ = false;
 };
 
-TEST(SimPty, DISABLED_ReaderThatClosesAndReopensIsServedAgainEvenAfterTiocexcl) {
+TEST(SimPty, ReaderThatClosesAndReopensIsServedAgainEvenAfterTiocexcl) {
   LiveSim sim({"--set", "duration_s=3600", "--speed", "4"});
   std::uint32_t last_time = 0;
   {
     auto peer = XbusPeer::open_pty(sim.link);
     ASSERT_TRUE(peer) << sim.process->log();
     ASSERT_EQ(::ioctl(peer->fd(), TIOCEXCL), 0);  // as rimud's serial transport does
-    const std::vector<Decoded> d = mtdata2_of(peer->read_for(500ms));
-    ASSERT_GE(d.size(), 10u);
+    const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 10, patience));
+    ASSERT_GE(d.size(), 10u) << sim.process->log();
     last_time = *d.back().sample.sample_time_fine;
   }
-  std::this_thread::sleep_for(300ms);  // simulated time runs on without a reader
+  // The simulator releases the lock when it notices the reader left (inotify): only then
+  // can an unprivileged reader open the port again.
+  ASSERT_TRUE(wait_for_log(*sim.process, "reader gone")) << sim.process->log();
+  std::this_thread::sleep_for(1000ms);  // simulated time runs on without a reader (4 s of stream)
   NoSysAdmin unprivileged;
   auto again = XbusPeer::open_pty(sim.link);
   ASSERT_TRUE(again) << "reopen failed: " << std::strerror(errno);
-  const std::vector<Decoded> d = mtdata2_of(again->read_for(500ms));
+  const std::vector<Decoded> d = mtdata2_of(again->read_until_count(xbus::mid::mtdata2, 10, patience));
   ASSERT_GE(d.size(), 10u) << sim.process->log();
-  EXPECT_GT(*d.front().sample.sample_time_fine, last_time + 300 * 4 * 10 / 2);  // ≥ half the gap in ticks
+  EXPECT_GT(*d.front().sample.sample_time_fine, last_time + 1000 * 4 * 10 / 2);  // ≥ half the gap in ticks
   expect_uniform_stream(d, 100);
 }
 
-TEST(SimPty, DISABLED_ReaderThatDoesNotReadCostsDropsNotAStall) {
+TEST(SimPty, ReaderThatDoesNotReadCostsDropsNotAStall) {
   LiveSim sim({"--set", "duration_s=3600", "--speed", "20"});  // 2000 frames/s, ~108 kB/s
   auto peer = XbusPeer::open_pty(sim.link);
   ASSERT_TRUE(peer) << sim.process->log();
-  std::this_thread::sleep_for(1500ms);  // the line buffer fills and overflows
+  // Not reading: the line buffer fills and overflows.
+  ASSERT_TRUE(wait_for_log(*sim.process, "the reader does not keep up")) << sim.process->log();
   // What was buffered, then what came after the overflow: a PacketCounter gap between them.
-  const std::vector<Decoded> d = mtdata2_of(peer->read_for(600ms));
-  ASSERT_GE(d.size(), 100u);
   std::size_t gaps = 0;
-  for (std::size_t i = 1; i < d.size(); ++i) {
-    if (static_cast<std::uint16_t>(*d[i].sample.packet_counter - *d[i - 1].sample.packet_counter) != 1) ++gaps;
-  }
-  EXPECT_GE(gaps, 1u);
-  // The writer never stalled: the device still answers promptly.
-  const auto sent = std::chrono::steady_clock::now();
+  std::optional<std::uint16_t> last_counter;
+  const Frames frames = peer->read_until_done(
+      [&](const Frames& so_far) {
+        if (so_far.empty() || so_far.back().mid != xbus::mid::mtdata2) return false;
+        xbus::Mtdata2Sample s;
+        if (!xbus::decode_mtdata2(so_far.back().payload, s) || !s.packet_counter) return false;
+        if (last_counter && static_cast<std::uint16_t>(*s.packet_counter - *last_counter) != 1) ++gaps;
+        last_counter = *s.packet_counter;
+        return gaps >= 1 && count_of(so_far, xbus::mid::mtdata2) >= 100;
+      },
+      patience);
+  EXPECT_GE(gaps, 1u) << sim.process->log();
+  ASSERT_GE(count_mid(frames, xbus::mid::mtdata2), 100u);
+  // The writer never stalled: the device still answers (behind what is still queued).
   peer->send(xbus::make_go_to_config());
-  ASSERT_TRUE(peer->read_until(xbus::mid::go_to_config_ack, 3s));
-  EXPECT_LT(std::chrono::steady_clock::now() - sent, 3s);
+  ASSERT_TRUE(peer->read_until(xbus::mid::go_to_config_ack, patience)) << sim.process->log();
   sim.process->signal(SIGTERM);
-  ASSERT_EQ(sim.process->wait(5s), 0);
+  ASSERT_EQ(sim.process->wait(patience), 0);
   const std::string log = sim.process->log();
   const std::size_t at = log.find(" sent, ");
   ASSERT_NE(at, std::string::npos) << log;
   EXPECT_NE(log.substr(at + 7, 2), "0 ") << log;  // "N dropped", N > 0
 }
 
-TEST(SimPty, DISABLED_BridgeEdgesAreTimedFromTheLastForwardedFrameWhenDecimated) {
+TEST(SimPty, BridgeEdgesAreTimedFromTheLastForwardedFrameWhenDecimated) {
   LiveSim sim({"--set", "duration_s=3600", "--set", "platform.locked_s=0", "--speed", "10"}, Mode::pty, true);
   auto peer = XbusPeer::open_pty(sim.link);
   ASSERT_TRUE(peer) << sim.process->log();
@@ -361,9 +392,11 @@ TEST(SimPty, DISABLED_BridgeEdgesAreTimedFromTheLastForwardedFrameWhenDecimated)
   const std::vector<xbus::OutputSetting> slow{{0x1020, 0xFFFF}, {0x1060, 0xFFFF}, {0x4020, 10}};  // every 10th sample
   ASSERT_TRUE(peer->request(xbus::make_set_output_configuration(slow), xbus::mid::output_configuration));
   ASSERT_TRUE(peer->request(xbus::make_go_to_measurement(), xbus::mid::go_to_measurement_ack));
-  const Frames frames = peer->read_for(3000ms);  // 30 s of stream: ~100 edges
+  // ~3 edges per second of stream: 30 edges is ~10 s of stream, 1 s of wall time.
+  const Frames frames = peer->read_until_count(xbus::default_bridge_mid, 30, patience);
+  ASSERT_EQ(count_mid(frames, xbus::default_bridge_mid), 30u) << sim.process->log();
   sim.process->signal(SIGTERM);
-  ASSERT_EQ(sim.process->wait(5s), 0) << sim.process->log();
+  ASSERT_EQ(sim.process->wait(patience), 0) << sim.process->log();
 
   // Edge times as a reader decodes them: last MTData2 frame + elapsed_us.
   std::map<std::uint16_t, double> decoded;

@@ -5,6 +5,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <termios.h>
 #include <unistd.h>
@@ -14,9 +15,16 @@
 #include <functional>
 #include <stdexcept>
 
+#include "drivers/transport/tty_ioctl.hpp"
 #include "drivers/xbus/messages.hpp"
 
 namespace rimu::test {
+
+std::size_t count_of(const std::vector<ReceivedFrame>& frames, std::uint8_t mid) {
+  std::size_t n = 0;
+  for (const ReceivedFrame& f : frames) n += f.mid == mid ? 1 : 0;
+  return n;
+}
 
 std::unique_ptr<XbusPeer> XbusPeer::open_pty(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
@@ -107,6 +115,38 @@ std::optional<ReceivedFrame> XbusPeer::read_until(std::uint8_t mid, std::chrono:
   out.pop_back();
   if (before != nullptr) before->insert(before->end(), out.begin(), out.end());
   return last;
+}
+
+std::vector<ReceivedFrame> XbusPeer::read_until_count(std::uint8_t mid, std::size_t count,
+                                                     std::chrono::milliseconds timeout) {
+  std::size_t seen = 0;
+  std::vector<ReceivedFrame> out;
+  if (count == 0) return out;
+  pump(std::chrono::steady_clock::now() + timeout, out, [&](const ReceivedFrame& f) {
+    if (f.mid == mid) ++seen;
+    return seen >= count;
+  });
+  return out;
+}
+
+std::vector<ReceivedFrame> XbusPeer::read_until_done(
+    const std::function<bool(const std::vector<ReceivedFrame>&)>& done, std::chrono::milliseconds timeout) {
+  std::vector<ReceivedFrame> out;
+  if (done(out)) return out;
+  std::vector<ReceivedFrame> seen;
+  pump(std::chrono::steady_clock::now() + timeout, out, [&](const ReceivedFrame& f) {
+    seen.push_back(f);
+    return done(seen);
+  });
+  return out;
+}
+
+bool XbusPeer::set_baud(std::uint32_t baud) const { return transport::tty::set_custom_baud(fd_, baud) == 0; }
+
+std::size_t XbusPeer::pending_bytes() const {
+  int n = 0;
+  if (::ioctl(fd_, TIOCINQ, &n) != 0 || n < 0) return 0;
+  return static_cast<std::size_t>(n);
 }
 
 std::optional<ReceivedFrame> XbusPeer::request(const std::vector<std::uint8_t>& frame, std::uint8_t reply_mid,

@@ -19,6 +19,9 @@ struct ReceivedFrame {
   std::vector<std::uint8_t> payload;
 };
 
+/// How many of `frames` have `mid`.
+std::size_t count_of(const std::vector<ReceivedFrame>& frames, std::uint8_t mid);
+
 class XbusPeer {
  public:
   /// Opens a pty (by a path or symlink) in raw mode; nullptr when it cannot.
@@ -38,9 +41,20 @@ class XbusPeer {
   /// `timeout`; the frames before it go to `before` when given.
   std::optional<ReceivedFrame> read_until(std::uint8_t mid, std::chrono::milliseconds timeout,
                                           std::vector<ReceivedFrame>* before = nullptr, bool or_error = true);
-  /// Sends a request and waits for its reply (or an Error): at most `timeout`.
+  /// Reads until `count` frames with `mid` arrived (the frames read, the last one with
+  /// `mid` last), or `timeout` passed (then fewer: check with count_of()).
+  std::vector<ReceivedFrame> read_until_count(std::uint8_t mid, std::size_t count, std::chrono::milliseconds timeout);
+  /// Reads until `done(frames so far)` says so or `timeout` passed; the frames read.
+  std::vector<ReceivedFrame> read_until_done(const std::function<bool(const std::vector<ReceivedFrame>&)>& done,
+                                             std::chrono::milliseconds timeout);
+  /// Sends a request and waits for its reply (or an Error): at most `timeout` (a bound for
+  /// a loaded machine, not an expectation of speed).
   std::optional<ReceivedFrame> request(const std::vector<std::uint8_t>& frame, std::uint8_t reply_mid,
-                                       std::chrono::milliseconds timeout = std::chrono::seconds(3));
+                                       std::chrono::milliseconds timeout = std::chrono::seconds(15));
+  /// Sets this end of a pty to `baud` (as a host switches its UART after SetBaudrate).
+  bool set_baud(std::uint32_t baud) const;
+  /// Bytes received by the line and not read yet (TIOCINQ).
+  std::size_t pending_bytes() const;
   /// Whether the peer closed (end of stream seen).
   bool closed() const { return closed_; }
 

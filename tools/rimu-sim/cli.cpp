@@ -10,7 +10,7 @@ namespace rimu::sim {
 const char* usage() {
   return "usage: rimu-sim [--config FILE] [--set KEY=VALUE ...] [--seed N] --out FILE [--truth FILE]\n"
          "       rimu-sim [...] (--pty PATH | --tcp HOST:PORT) [--speed X] [--loop] [--baud N]\n"
-         "                [--port-file FILE] [--truth FILE]\n"
+         "                [--wake-window S] [--port-file FILE] [--truth FILE]\n"
          "       rimu-sim [--config FILE] [--set KEY=VALUE ...] --print-config\n"
          "Writes a simulated rotating MTi-1's Xbus stream (with bridge ReedEdge frames) as fast as\n"
          "possible. FILE '-' is stdout. KEY is a dotted config path, e.g. platform.rate_dps=100.\n"
@@ -90,6 +90,17 @@ std::optional<CommandLine> parse_command_line(const std::vector<std::string>& ar
         return std::nullopt;
       }
       cl.speed = x;
+      live_only = a;
+    } else if (a == "--wake-window") {
+      auto v = value("--wake-window");
+      if (!v) return std::nullopt;
+      double x = 0.0;
+      const auto r = std::from_chars(v->data(), v->data() + v->size(), x);
+      if (r.ec != std::errc() || r.ptr != v->data() + v->size() || !std::isfinite(x) || x < 0.0 || x > 3600.0) {
+        error = "--wake-window expects seconds between 0 and 3600, got \"" + *v + "\"";
+        return std::nullopt;
+      }
+      cl.wake_window_s = x;
       live_only = a;
     } else if (a == "--baud") {
       auto v = value("--baud");

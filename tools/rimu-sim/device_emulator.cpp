@@ -144,7 +144,7 @@ std::vector<std::uint8_t> DeviceEmulator::set_baudrate(std::span<const std::uint
   const std::optional<std::uint32_t> baud = xbus::baud_rate_of_code(payload[0]);
   if (payload.size() != 1 || !baud) return error(error_invalid_baud, "invalid baud rate code");
   baud_ = *baud;
-  note("baud rate " + std::to_string(baud_) + " recorded");
+  note("SetBaudrate: acked, the device talks at " + std::to_string(baud_) + " baud from now on");
   return xbus::make_ack(xbus::mid::set_baudrate);
 }
 

@@ -44,7 +44,7 @@ struct EmulatorCounters {
  *   per second): then Error 41 and the device stays in config state.
  * - ReqDID / ReqProductCode / ReqFWRev / ReqOutputConfiguration / ReqBaudrate: answered in
  *   any state. SetOutputConfiguration (→ echo, or Error 53, OutputPlan rules) and SetBaudrate
- *   (→ ack and the rate recorded, or Error 32) only in config state; in measurement they get
+ *   (→ ack, then the device talks at the new rate, or Error 32) only in config state; in measurement they get
  *   Error 4. Reset → ResetAck, then the power-on behaviour with the default configuration.
  * - Unknown messages get Error 4; frames with another BID and the host's own MTData2 or
  *   bridge MIDs are ignored.

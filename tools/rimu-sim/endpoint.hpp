@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -33,6 +34,12 @@ class Endpoint {
   /// Forgets the current reader (after a write failure).
   virtual void disconnect() = 0;
   virtual bool connected() const = 0;
+  /// The baud rate the reader set its end of the line to; nullopt when the line has none
+  /// (TCP), so any rate the device talks at gets through.
+  virtual std::optional<std::uint32_t> reader_baud() const { return std::nullopt; }
+  /// The rate a new reader finds the line at (the device's): applied now when no reader is
+  /// there and whenever a reader leaves, so a reader that sets no rate talks at the device's.
+  virtual void set_idle_baud(std::uint32_t /*baud*/) {}
   /// For messages: "pty /tmp/mti -> /dev/pts/3", "tcp 127.0.0.1:40123".
   virtual std::string describe() const = 0;
 };

@@ -98,6 +98,7 @@ int run_live(const CommandLine& cl, const SimOptions& options, const nlohmann::j
   play.speed = cl.speed;
   play.loop = cl.loop;
   play.baud = cl.baud;
+  play.wake_window_s = cl.wake_window_s;
   RealtimePlayer player(options, *endpoint, play);
   std::unique_ptr<TruthWriter> truth;
   if (truth_file) {
@@ -108,12 +109,13 @@ int run_live(const CommandLine& cl, const SimOptions& options, const nlohmann::j
   const PlayStats& s = player.stats();
   std::fprintf(stderr,
                "rimu-sim: %s after %llu samples: %llu MTData2 packets, %llu sent, %llu dropped (reader not "
-               "reading), %llu unsent (no reader); %llu edges sent, %llu lost; %llu readers, %llu requests\n",
+               "reading), %llu unsent (no reader); %llu edges sent, %llu lost; %llu readers, %llu requests; %llu frames garbled (line rate mismatch)\n",
                stop_requested != 0 ? "stopped" : "stream ended", static_cast<unsigned long long>(s.samples),
                static_cast<unsigned long long>(s.packets), static_cast<unsigned long long>(s.sent),
                static_cast<unsigned long long>(s.dropped), static_cast<unsigned long long>(s.unsent),
                static_cast<unsigned long long>(s.edges_sent), static_cast<unsigned long long>(s.edges_lost),
-               static_cast<unsigned long long>(s.connections), static_cast<unsigned long long>(s.requests));
+               static_cast<unsigned long long>(s.connections), static_cast<unsigned long long>(s.requests),
+               static_cast<unsigned long long>(s.garbled));
   if (!ok) {
     std::fprintf(stderr, "rimu-sim: truth write error\n");
     return exit_io;

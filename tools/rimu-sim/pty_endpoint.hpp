@@ -19,7 +19,10 @@ namespace rimu::sim {
  * - readers are counted by inotify open/close events on the slave: with no reader nothing
  *   is written (a UART with no cable loses its output too), and when the last reader
  *   closes, what it left unread is flushed and an exclusive lock it took (TIOCEXCL, as
- *   rimud's serial transport does) is released, so the next reader can open the port.
+ *   rimud's serial transport does) is released, so the next reader can open the port;
+ * - the slave's termios rate stands for the reader's UART rate (reader_baud()): when a
+ *   reader leaves, the line is set back to the device's rate (set_idle_baud()), so a reader
+ *   that sets no rate of its own talks at the device's.
  */
 class PtyEndpoint : public Endpoint {
  public:
@@ -32,6 +35,8 @@ class PtyEndpoint : public Endpoint {
   std::ptrdiff_t write_some(std::span<const std::uint8_t> bytes) override;
   void disconnect() override;
   bool connected() const override { return readers_ > 0; }
+  std::optional<std::uint32_t> reader_baud() const override;
+  void set_idle_baud(std::uint32_t baud) override;
   std::string describe() const override;
 
   const std::string& slave_path() const { return slave_; }
@@ -46,6 +51,7 @@ class PtyEndpoint : public Endpoint {
   std::string slave_;
   std::string link_;
   int readers_ = 0;
+  std::uint32_t idle_baud_ = 0;  ///< 0: leave the rate alone
 };
 
 }  // namespace rimu::sim

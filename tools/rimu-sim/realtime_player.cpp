@@ -26,7 +26,10 @@ RealtimePlayer::RealtimePlayer(const SimOptions& options, Endpoint& endpoint, Pl
       sim_(std::make_unique<Simulator>(options)),
       pacer_(play.speed),
       encoder_(options.output, options.sensor.rate_hz),
-      emulator_(OutputPlan::defaults(options.output, options.sensor.rate_hz), options.sensor.rate_hz, play.baud) {}
+      emulator_(OutputPlan::defaults(options.output, options.sensor.rate_hz), options.sensor.rate_hz, play.baud, {},
+                play.wake_window_s) {
+  endpoint_.set_idle_baud(emulator_.baud());
+}
 
 bool RealtimePlayer::run(const volatile std::sig_atomic_t& stop, const sigset_t& wait_mask) {
   pacer_.start();
@@ -38,6 +41,7 @@ bool RealtimePlayer::run(const volatile std::sig_atomic_t& stop, const sigset_t&
     emulator_.on_time(now);
     for (int n = 0; n < max_steps_per_turn && have_step_ && pacer_.due(time_offset_ + step_.sample.t_sim) <= now; ++n) {
       play(step_);
+      flush();  // a catch-up batch must not overflow the queue while the line takes it
       have_step_ = sim_->next(step_);
       if (!have_step_ && play_.loop) restart_stream();
     }
@@ -71,11 +75,18 @@ void RealtimePlayer::play(const SimStep& step) {
       ++stats_.packets;
       if (!endpoint_.connected()) {
         ++stats_.unsent;
+      } else if (!line_matches()) {
+        ++stats_.garbled;
       } else if (tx_.push_data(frame_)) {
         ++stats_.sent;
         encoder_.frame_forwarded(t);
       } else {
         ++stats_.dropped;
+        if (!dropping_) {
+          std::fprintf(log_, "rimu-sim: the reader does not keep up: MTData2 dropped (from packet %llu on)\n",
+                       static_cast<unsigned long long>(index));
+          dropping_ = true;
+        }
       }
     }
   }
@@ -86,7 +97,7 @@ void RealtimePlayer::send_edges(double limit) {
   edge_frames_.clear();
   stats_.edges_lost += encoder_.take_edges(limit, edge_frames_);
   for (const std::vector<std::uint8_t>& f : edge_frames_) {
-    if (endpoint_.connected() && tx_.push_data(f)) {
+    if (endpoint_.connected() && line_matches() && tx_.push_data(f)) {
       ++stats_.edges_sent;
     } else {
       ++stats_.edges_lost;
@@ -124,10 +135,26 @@ void RealtimePlayer::serve(double wait_until, const sigset_t& wait_mask) {
   flush();
 }
 
+bool RealtimePlayer::line_matches() {
+  const std::optional<std::uint32_t> reader = endpoint_.reader_baud();
+  const bool match = !reader || *reader == emulator_.baud();
+  if (match == !rate_mismatch_) return match;
+  rate_mismatch_ = !match;
+  if (match) {
+    std::fprintf(log_, "rimu-sim: the reader's line is at the device's %u baud again\n",
+                 static_cast<unsigned>(emulator_.baud()));
+  } else {
+    std::fprintf(log_, "rimu-sim: the reader's line is at %u baud, the device talks at %u: nothing gets through\n",
+                 static_cast<unsigned>(*reader), static_cast<unsigned>(emulator_.baud()));
+  }
+  return match;
+}
+
 void RealtimePlayer::on_link(LinkEvent event) {
   tx_.clear();
   parser_.reset();
   encoder_.forget_frames();
+  dropping_ = false;
   if (event == LinkEvent::connected) {
     ++stats_.connections;
     std::fprintf(log_, "rimu-sim: reader connected (%s), device in %s state\n", endpoint_.describe().c_str(),
@@ -139,9 +166,18 @@ void RealtimePlayer::on_link(LinkEvent event) {
 
 void RealtimePlayer::on_input(double now) {
   parser_.feed(in_, [&](const xbus::Frame& f) {
+    if (!line_matches()) {  // sent at another rate: the device reads garbage
+      ++stats_.garbled;
+      return;
+    }
     ++stats_.requests;
+    const std::uint32_t baud = emulator_.baud();
     const std::vector<std::uint8_t> reply = emulator_.on_frame(f, now);
-    if (!reply.empty()) tx_.push_reply(reply);
+    if (!reply.empty()) tx_.push_reply(reply);  // at the rate the request came at
+    if (emulator_.baud() != baud) {
+      endpoint_.set_idle_baud(emulator_.baud());
+      rate_mismatch_ = false;  // judged afresh (and logged) at the next frame either way
+    }
   });
   log_notes();
 }

@@ -25,6 +25,7 @@ struct PlayOptions {
   double speed = 1.0;           ///< × real time
   bool loop = false;            ///< restart the stream at its end (time keeps counting up)
   std::uint32_t baud = 115200;  ///< the line rate the emulated device starts with
+  double wake_window_s = 0.5;   ///< after WakeUp: how long a WakeUpAck keeps the device in config
 };
 
 /// What happened, for the summary on exit.
@@ -38,6 +39,7 @@ struct PlayStats {
   std::uint64_t edges_lost = 0;     ///< … lost: no reader, buffer full, or no frame to time them from
   std::uint64_t connections = 0;    ///< readers served
   std::uint64_t requests = 0;       ///< host messages handled
+  std::uint64_t garbled = 0;        ///< frames lost either way: the reader's line rate was not the device's
 };
 
 /**
@@ -47,7 +49,11 @@ struct PlayStats {
  * start + t_i / speed (late steps are caught up at once, in bounded batches so requests are
  * still served); the emulator sees every host frame as it arrives; frames go through a
  * TxQueue so a reader that stops reading costs drops, never a stall. Simulated time runs
- * on in config state and without a reader: samples not sent are simply not sent.
+ * on in config state and without a reader: samples not sent are simply not sent. The
+ * queue is handed to the line after every step, so a catch-up batch drops nothing a
+ * reading reader would have got. When the reader's line rate (Endpoint::reader_baud()) is
+ * not the device's, nothing gets through either way (a UART at the wrong rate reads
+ * garbage): after SetBaudrate the host must switch its end of the line too.
  */
 class RealtimePlayer {
  public:
@@ -73,6 +79,7 @@ class RealtimePlayer {
   void flush();
   void log_notes();
   void send_edges(double limit);
+  bool line_matches();
 
   SimOptions options_;
   Endpoint& endpoint_;
@@ -96,6 +103,8 @@ class RealtimePlayer {
   std::vector<std::uint8_t> in_;
   std::vector<pollfd> fds_;
   bool ok_ = true;
+  bool dropping_ = false;      ///< a drop was logged for this reader
+  bool rate_mismatch_ = false;  ///< the reader's line rate is not the device's (logged)
   PlayStats stats_;
 };
 
