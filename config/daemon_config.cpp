@@ -17,7 +17,7 @@ std::string rm_field_pointer(const std::string& field) {
       {"magnets", "/reed/magnets"},           {"index", "/reed/index"},
       {"debounce_s", "/reed/debounce_ms"},    {"stall_factor", "/reed/stall_factor"},
       {"index_tolerance", "/reed/index_tolerance"}, {"wide_ratio", "/reed/wide_ratio"},
-      {"latitude_deg", "/site/latitude_deg"}};
+      {"latitude_deg", "/site/latitude_deg"}, {"axis_azimuth_deg", "/site/axis_azimuth_deg"}};
   const auto it = where.find(field);
   return it != where.end() ? it->second : "/rm/" + field;
 }
@@ -135,6 +135,7 @@ void read_rm(ObjectReader& r, RmOptions& rm) {
   r.read_integer("coupling_revs", rm.coupling_revs, 1, 100000);
   r.read_number("passthrough_period_s", rm.passthrough_period_s, NumberRange::closed(0.001, 60));
   r.read_number("axial_bias_window_s", rm.axial_bias_window_s, NumberRange::closed(0.1, 3600));
+  r.read_number("axial_bias_margin_s", rm.axial_bias_margin_s, NumberRange::closed(0, 5));
   r.read_integer("axial_scale_revs", rm.axial_scale_revs, 1, 1000);
   r.read_number("max_sample_rate_hz", rm.max_sample_rate_hz, NumberRange::closed(1, 10000));
   r.read_number("max_rev_period_s", rm.max_rev_period_s, NumberRange::closed(0.01, 100));
@@ -185,6 +186,11 @@ DaemonConfig load_daemon_config(const nlohmann::json& doc) {
       double lat = 0;
       r.read_number("latitude_deg", lat, NumberRange::closed(-90, 90));
       c.rm.latitude_deg = lat;
+    }
+    if (r.has("axis_azimuth_deg")) {
+      double az = 0;
+      r.read_number("axis_azimuth_deg", az, NumberRange::closed(-360, 360));
+      c.rm.axis_azimuth_deg = az;
     }
   });
   top.read_object("publish", [&](ObjectReader& r) { read_publish(r, c.publish); });
@@ -255,10 +261,12 @@ nlohmann::json daemon_config_to_json(const DaemonConfig& c) {
   j["rm"] = {{"mode", to_string(c.rm.mode)}, {"points", c.rm.points}, {"bias", to_string(c.rm.bias)},
              {"axial_calibration", c.rm.axial_calibration}, {"magnet_calibration", c.rm.magnet_calibration},
              {"coupling", to_string(c.rm.coupling)}, {"coupling_revs", c.rm.coupling_revs}, {"passthrough_period_s", c.rm.passthrough_period_s},
-             {"axial_bias_window_s", c.rm.axial_bias_window_s}, {"axial_scale_revs", c.rm.axial_scale_revs},
+             {"axial_bias_window_s", c.rm.axial_bias_window_s}, {"axial_bias_margin_s", c.rm.axial_bias_margin_s},
+             {"axial_scale_revs", c.rm.axial_scale_revs},
              {"max_sample_rate_hz", c.rm.max_sample_rate_hz}, {"max_rev_period_s", c.rm.max_rev_period_s}};
   j["site"] = nlohmann::json::object();
   if (c.rm.latitude_deg) j["site"]["latitude_deg"] = *c.rm.latitude_deg;
+  if (c.rm.axis_azimuth_deg) j["site"]["axis_azimuth_deg"] = *c.rm.axis_azimuth_deg;
   const PublishOptions& p = c.publish;
   j["publish"] = {{"control", p.control}, {"allow", p.allow}, {"max_subscribers", p.max_subscribers},
                   {"destinations", p.destinations}, {"destination_streams", p.destination_streams},

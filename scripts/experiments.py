@@ -68,13 +68,18 @@ class Runner:
         run(cmd)
         return out, truth
 
-    def replay(self, stream, mode, points, tag):
-        cfg = os.path.join(self.work, f"rm-{mode}-{points}.json")
+    def replay(self, stream, mode, points, tag, case="vertical"):
+        cfg = os.path.join(self.work, f"rm-{mode}-{points}-{case}.json")
         if not os.path.exists(cfg):
             with open(cfg, "w") as f:
                 # The site's latitude is known (the simulator's): axial calibration keeps
-                # the Earth's rate when the axis is vertical (METHOD.md item 7).
-                json.dump({"rm": {"mode": mode, "points": points}, "site": {"latitude_deg": 50.45}}, f)
+                # the Earth's rate when the axis is vertical (METHOD.md item 7). The
+                # horizontal case's axis points south (vehicle roll 90°, yaw 0): with that
+                # azimuth the Earth's axial part (−9.6 °/h) is kept too.
+                site = {"latitude_deg": 50.45}
+                if case == "horizontal":
+                    site["axis_azimuth_deg"] = 180.0
+                json.dump({"rm": {"mode": mode, "points": points}, "site": site}, f)
         out = os.path.join(self.work, f"{tag}.{mode}{points}.jsonl")
         run([self.exe("rimud"), "--config", cfg, "--replay", stream, "--jsonl", out])
         return out
@@ -98,6 +103,90 @@ def last_status(jsonl):
     return st or {}
 
 
+DEG = math.pi / 180.0
+
+
+def _interp(ts, vs, x):
+    import bisect
+    i = bisect.bisect_left(ts, x)
+    if i <= 0:
+        return vs[0]
+    if i >= len(ts):
+        return vs[-1]
+    w = (x - ts[i - 1]) / (ts[i] - ts[i - 1])
+    return vs[i - 1] + w * (vs[i] - vs[i - 1])
+
+
+def z_breakdown(truth, jsonl, ev):
+    """The axial (Z) error of one run split with the simulator's truth [deg].
+
+    With b, s the calibrated axial bias and scale error, b_true, s_eff the sensor's
+    (s_eff includes the mount tilt's cos), Θ the platform angle over the eval window E,
+    W the scale's revolution window (N turns):
+      bias_est   = −(b − b_true)·T                 the locked bias estimate's error
+      scale_est  = −(s − s_eff)·Θ                  the scale estimate's error, of which
+        scale_noise = −∫_W n dt · Θ/(N·2π)         white noise in W
+        scale_drift = −∫_W b_gm dt · Θ/(N·2π)      the bias drift in W
+        scale_bias  = −(b_true − b)·|W| · Θ/(N·2π) the locked bias error (≈ −bias_est)
+      drift      = ∫_E b_gm dt                     the bias drift in the eval window
+      noise      = ∫_E n dt                        the white noise in the eval window
+      rest       = ε − all of the above
+    """
+    t, nw, nb, ang, wz, hdr = [], [], [], [], [], None
+    with open(truth) as f:
+        for line in f:
+            if line.startswith('{"type":"sample"'):
+                j = json.loads(line)
+                t.append(j["t"]); nw.append(j["nw"][2]); nb.append(j["nb"][2])
+                ang.append(j["angle"]); wz.append(j["w"][2])
+            elif hdr is None and '"header"' in line[:40]:
+                hdr = json.loads(line)
+    st, cal, bias_event = {}, None, ""
+    with open(jsonl) as f:
+        for line in f:
+            if '"type":"status"' in line:
+                st = json.loads(line)
+            elif cal is None and '"axial_calibrated"' in line:
+                cal = json.loads(line)
+            elif '"axial_bias_estimated"' in line:
+                bias_event = json.loads(line).get("detail", "")
+    if cal is None or not hdr:
+        return None
+    import re
+    m = re.search(r"over ([0-9]+) revolutions from t=([0-9.eE+-]+) s to t=([0-9.eE+-]+) s", cal.get("detail", ""))
+    if not m:
+        return None
+    nrev, w0, w1 = int(m.group(1)), float(m.group(2)), float(m.group(3))
+    cfg = hdr["config"]
+    g = cfg["sensor"]["gyro"]
+    s_true = g["scale_error_ppm"][2] * 1e-6
+    s_eff = (1 + s_true) * math.cos(cfg["platform"].get("mount_tilt_deg", 0.0) * DEG) - 1
+    b_true = g["turn_on_bias_dps"][2] * DEG
+    # The bias absorbs the Earth's axial rate unless it was kept (vertical axis, latitude).
+    t_start = t[0]
+    lock = [w for tt, w in zip(t, wz) if tt < t_start + LOCKED_S - 1.0]
+    e_z = sum(lock) / len(lock)
+    kept = "Earth's rate kept" in bias_event
+    if not kept:
+        b_true += (1 + s_true) * e_z
+    b = st.get("bias", {}).get("axial_bias", 0.0)
+    s = st.get("bias", {}).get("axial_scale", 0.0)
+    a, bb = t_start + WINDOW_FROM, t_start + WINDOW_FROM + T
+    theta = _interp(t, ang, bb) - _interp(t, ang, a)
+    k = theta / (nrev * 2 * math.pi)
+    r = {"bias_est": -(b - b_true) * T, "scale_est": -(s - s_eff) * theta,
+         "scale_noise": -(_interp(t, nw, w1) - _interp(t, nw, w0)) * k,
+         "scale_drift": -(_interp(t, nb, w1) - _interp(t, nb, w0)) * k,
+         "scale_bias": -(b_true - b) * (w1 - w0) * k,
+         "drift": _interp(t, nb, bb) - _interp(t, nb, a),
+         "noise": _interp(t, nw, bb) - _interp(t, nw, a)}
+    eps = ev["axes"]["z"]["eps_deg"] * DEG
+    r["rest"] = eps - (r["bias_est"] + r["scale_est"] + r["drift"] + r["noise"])
+    out = {key: v / DEG for key, v in r.items()}
+    out.update({"eps": eps / DEG, "w0": w0 - t_start, "w1": w1 - t_start, "revs": nrev})
+    return out
+
+
 def one_seed(runner, case, rate, seed):
     """All modes and P for one simulated stream; returns {(mode, P): eval result}."""
     stream, truth = runner.simulate(case, rate, seed)
@@ -105,9 +194,11 @@ def one_seed(runner, case, rate, seed):
     res = {}
     variants = [("increment", 4)] if case == "static" else [(m, p) for m in MODES for p in POINTS]
     for mode, p in variants:
-        jl = runner.replay(stream, mode, p, tag)
+        jl = runner.replay(stream, mode, p, tag, case)
         r = runner.evaluate(jl, truth)
         r["status"] = last_status(jl)
+        if case != "static" and (mode, p) == ("increment", 4):
+            r["zb"] = z_breakdown(truth, jl, r)
         res[(mode, p)] = r
         os.remove(jl)
     os.remove(stream)
@@ -234,13 +325,53 @@ def main():
                     verdicts.append(((case, rate, mode, p), rms(xy_ratio), max(xy_ratio), above - draws,
                                      rms(xy_dv), max(abs(x) for x in acc_mg), max(z_ratio), z_above - z_draws))
     P("")
+    P("## Axial (Z) error per seed (`increment`, P = 4)")
+    P("")
+    P("Each seed's ε_Z split with the simulator's truth (scripts/experiments.py `z_breakdown`): the locked "
+      "bias estimate's error, the scale estimate's error (and what made it: the white noise and the bias "
+      "drift inside the scale's revolution window W, and the locked bias error, which the scale takes up "
+      "again), the bias drift in the eval window and its white noise; 'rest' is what these leave. At the "
+      "calibration rate the locked bias error cancels (bias est. + its share in the scale ≈ 0), so what "
+      "remains is the drift since W, the two white-noise draws and the rest. 'limit' = |drift since W + "
+      "eval noise|: a seed whose limit alone exceeds 0.5× static cannot meet the target with a start-up "
+      "calibration. All in degrees over T = 300 s.")
+    P("")
+    P("| case | rate | seed | W [s] | static | ε_Z | ×static | bias est. | scale est. | W noise | W drift | locked-bias share "
+      "| drift in E | noise in E | rest | drift since W | limit / static |")
+    P("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for case in CASES[1:]:
+        for rate in rates:
+            cols = {k: [] for k in ("eps", "bias_est", "scale_est", "scale_noise", "scale_drift", "scale_bias",
+                                    "drift", "noise", "rest", "since")}
+            for sd in seeds:
+                zb = results[(case, rate, sd)][("increment", 4)].get("zb")
+                stz = abs(results[("static", rate, sd)][("increment", 4)]["axes"]["z"]["eps_deg"])
+                if not zb:
+                    P(f"| {case} | {rate} Hz | {sd} | – | {stz:.3f} | – |" + " – |" * 11)
+                    continue
+                since = zb["drift"] + zb["scale_drift"]
+                limit = abs(since + zb["noise"])
+                for k in cols:
+                    cols[k].append(since if k == "since" else zb[k])
+                P(f"| {case} | {rate} Hz | {sd} | {zb['w0']:.1f}–{zb['w1']:.1f} | {stz:.3f} | {zb['eps']:+.3f} | "
+                  f"{abs(zb['eps']) / stz:.3f} | {zb['bias_est']:+.3f} | {zb['scale_est']:+.3f} | {zb['scale_noise']:+.3f} | "
+                  f"{zb['scale_drift']:+.3f} | {zb['scale_bias']:+.3f} | {zb['drift']:+.3f} | {zb['noise']:+.3f} | "
+                  f"{zb['rest']:+.3f} | {since:+.3f} | {limit / stz:.3f}{' **(> 0.5)**' if limit > 0.5 * stz else ''} |")
+            if cols["eps"]:
+                P(f"| {case} | {rate} Hz | rms | | | {rms(cols['eps']):.3f} | | {rms(cols['bias_est']):.3f} | "
+                  f"{rms(cols['scale_est']):.3f} | {rms(cols['scale_noise']):.3f} | {rms(cols['scale_drift']):.3f} | "
+                  f"{rms(cols['scale_bias']):.3f} | {rms(cols['drift']):.3f} | {rms(cols['noise']):.3f} | "
+                  f"{rms(cols['rest']):.3f} | {rms(cols['since']):.3f} | |")
+    P("")
     P("## Targets (issue 3)")
     P("")
     P("The axial (Z) gyro is not modulated: its bias instability (10 °/h, a Gauss–Markov process with "
       "σ ≈ 16 °/h and τ = 30 s in the simulator) wanders after the start-up calibration, and no RM can "
       "follow it. The simulator's truth carries that realised drift (`nb`), and a seed whose Z error "
-      "beyond its own noise and drift since the calibration is ≤ 0.5× static is counted as a drift "
-      "draw, as a white-noise draw is for X/Y.")
+      "beyond its own noise and drift since the calibration (for Z: since the axial scale's revolution "
+      "window W, which at the calibration rate is where the bias is effectively measured; `rimuctl eval` "
+      "reads W from the `axial_calibrated` event) is ≤ 0.5× static is counted as a drift draw, as a "
+      "white-noise draw is for X/Y. The per-seed table above shows the split.")
     P("")
     P("| target | measured | met |")
     P("|---|---|---|")

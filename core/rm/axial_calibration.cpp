@@ -1,38 +1,101 @@
 #include "core/rm/axial_calibration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace rimu {
 
+// ---------------------------------------------------------------- LockedMean
+void LockedMean::Block::merge(const Block& x) {
+  if (n == 0.0) t0 = x.t0;
+  t1 = x.t1;
+  n += x.n;
+  sum_wz += x.sum_wz;
+  sum_acc += x.sum_acc;
+}
+
+template <std::size_t N>
+LockedMean::Block LockedMean::Ring<N>::pop_front() {
+  Block x = at(0);
+  head = (head + 1) % N;
+  --size;
+  return x;
+}
+
+template <std::size_t N>
+void LockedMean::Ring<N>::push_back(const Block& x) {
+  b[(head + size) % N] = x;
+  ++size;
+}
+
+LockedMean::LockedMean(double window_s, double margin_s)
+    : window_s_(window_s), margin_s_(margin_s), coarse_s_(window_s / 48.0) {}
+
+void LockedMean::add(double t, const Eigen::Vector3d& acc, double wz) {
+  if (fine_.size == 0 || t - fine_.back().t0 >= kFineS) {
+    if (fine_.size == kFine) {
+      // The oldest fine block moves into the coarse ring.
+      const Block old = fine_.pop_front();
+      if (coarse_.size == 0 || old.t0 - coarse_.back().t0 >= coarse_s_) {
+        if (coarse_.size == kCoarse) {
+          const Block gone = coarse_.pop_front();
+          total_.n -= gone.n;
+          total_.sum_wz -= gone.sum_wz;
+          total_.sum_acc -= gone.sum_acc;
+        }
+        coarse_.push_back(old);
+      } else {
+        coarse_.back().merge(old);
+      }
+    }
+    fine_.push_back(Block{t, t, 0.0, 0.0, Eigen::Vector3d::Zero()});
+  }
+  Block one{t, t, 1.0, wz, acc};
+  fine_.back().merge(one);
+  total_.merge(one);
+}
+
+LockedMean::Mean LockedMean::mean_before(double cut) const {
+  Mean m;
+  const double last_ok = cut - margin_s_;
+  double n = 0.0, s = 0.0, t_last = 0.0;
+  Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+  bool full = false;
+  auto take = [&](const Block& b) {
+    if (full || b.n == 0.0 || b.t1 > last_ok) return;
+    if (n > 0.0 && t_last - b.t0 > window_s_) {
+      full = true;
+      return;
+    }
+    if (n == 0.0) t_last = b.t1;
+    n += b.n;
+    s += b.sum_wz;
+    acc += b.sum_acc;
+    m.t0 = b.t0;
+  };
+  for (std::size_t i = fine_.size; i-- > 0;) take(fine_.at(i));
+  for (std::size_t i = coarse_.size; i-- > 0;) take(coarse_.at(i));
+  if (n == 0.0) return m;
+  m.n = n;
+  m.t1 = t_last;
+  m.wz = s / n;
+  m.acc = acc / n;
+  return m;
+}
+
+// ---------------------------------------------------------------- AxialCalibration
 AxialCalibration::AxialCalibration(const RmOptions& o)
-    : o_(o), block_s_(o.axial_bias_window_s / 32.0) {}
+    : o_(o), locked_(o.axial_bias_window_s, o.axial_bias_margin_s) {}
 
 void AxialCalibration::add_locked(double t, const Eigen::Vector3d& acc, double wz) {
   if (frozen_ || !o_.axial_calibration) return;
-  if (b_size_ == 0 || t - blocks_[(b_head_ + b_size_ - 1) % kBlocks].t0 >= block_s_) {
-    if (b_size_ == kBlocks) {
-      b_head_ = (b_head_ + 1) % kBlocks;
-      --b_size_;
-    }
-    blocks_[(b_head_ + b_size_) % kBlocks] = Block{t, t, 0.0, 0.0, Eigen::Vector3d::Zero()};
-    ++b_size_;
-  }
-  Block& b = blocks_[(b_head_ + b_size_ - 1) % kBlocks];
-  b.t1 = t;
-  b.n += 1.0;
-  b.sum_wz += wz;
-  b.sum_acc += acc;
+  locked_.add(t, acc, wz);
 }
 
 double AxialCalibration::locked_mean() const {
   if (frozen_) return bias_valid_ ? bias_ + earth_z_ : 0.0;
-  double n = 0.0, s = 0.0;
-  for (std::size_t i = 0; i < b_size_; ++i) {
-    n += blocks_[(b_head_ + i) % kBlocks].n;
-    s += blocks_[(b_head_ + i) % kBlocks].sum_wz;
-  }
-  return n > 0.0 ? s / n : 0.0;
+  return locked_.mean_wz();
 }
 
 bool AxialCalibration::freeze_bias(double t) {
@@ -42,38 +105,31 @@ bool AxialCalibration::freeze_bias(double t) {
     done_ = true;
     return false;
   }
-  // Drop the two newest blocks: the spin-up ramp may have begun below the threshold.
-  for (int k = 0; k < 2 && b_size_ > 0; ++k) --b_size_;
-  // Keep at most the window.
-  double n = 0.0, s = 0.0, t_first = t;
-  Eigen::Vector3d acc = Eigen::Vector3d::Zero();
-  double t_last = 0.0;
-  for (std::size_t i = b_size_; i-- > 0;) {
-    const Block& b = blocks_[(b_head_ + i) % kBlocks];
-    if (n > 0.0 && t_last - b.t0 > o_.axial_bias_window_s) break;
-    if (n == 0.0) t_last = b.t1;
-    n += b.n;
-    s += b.sum_wz;
-    acc += b.sum_acc;
-    t_first = b.t0;
-  }
-  locked_s_ = n > 0.0 ? t_last - t_first : 0.0;
-  if (n < 2.0 || locked_s_ < o_.axial_bias_min_s) {
+  const LockedMean::Mean m = locked_.mean_before(t);
+  locked_s_ = m.n > 0.0 ? m.seconds() : 0.0;
+  if (m.n < 2.0 || locked_s_ < o_.axial_bias_min_s) {
     done_ = true;
     return false;
   }
-  const double mean = s / n;
-  acc /= n;
-  const double g = acc.norm();
+  const double g = m.acc.norm();
   vertical_ = g > 0.0 &&
-              std::abs(acc.z()) >= g * std::cos(o_.vertical_tolerance_deg * std::numbers::pi / 180.0);
+              std::abs(m.acc.z()) >= g * std::cos(o_.vertical_tolerance_deg * std::numbers::pi / 180.0);
   earth_z_ = 0.0;
-  if (vertical_ && o_.latitude_deg) {
+  constexpr double rad = std::numbers::pi / 180.0;
+  if (o_.latitude_deg && o_.axis_azimuth_deg && g > 0.0) {
+    // Any axis with a known azimuth: f = −gravity points up, so f_z/|f| = sin(el) of +z;
+    // the Earth's rate is ω_ie·(cos φ·north + sin φ·up).
+    const double lat = *o_.latitude_deg * rad, az = *o_.axis_azimuth_deg * rad;
+    const double sin_el = std::clamp(m.acc.z() / g, -1.0, 1.0);
+    const double cos_el = std::sqrt(1.0 - sin_el * sin_el);
+    earth_z_ = kEarthRate * (std::sin(lat) * sin_el + std::cos(lat) * cos_el * std::cos(az));
+    earth_kept_ = true;
+  } else if (vertical_ && o_.latitude_deg) {
     // f = −gravity: f_z > 0 when z points up; the Earth's rate along up is ω_ie·sin(lat).
-    earth_z_ = (acc.z() > 0 ? 1.0 : -1.0) * kEarthRate * std::sin(*o_.latitude_deg * std::numbers::pi / 180.0);
+    earth_z_ = (m.acc.z() > 0 ? 1.0 : -1.0) * kEarthRate * std::sin(*o_.latitude_deg * rad);
     earth_kept_ = true;
   }
-  bias_ = mean - earth_z_;
+  bias_ = m.wz - earth_z_;
   bias_valid_ = true;
   return true;
 }
@@ -91,10 +147,13 @@ bool AxialCalibration::on_control_point(std::int64_t p, int magnets, double t, d
   const std::int64_t d = p - s_p0_;
   const std::int64_t need = static_cast<std::int64_t>(o_.axial_scale_revs) * magnets;
   if (d != need && d != -need) return false;
-  // a integrates ω_z − bias; the Earth's part left in it is constant: remove it too.
+  // a integrates ω_z − b; the Earth's part e left in it is constant: remove it too.
+  // s = ∫(ω_z − b − e) dt / (N·2π) − 1 (the joint solution in the header).
   const double g = (a - s_a0_) - earth_z_ * (t - s_t0_);
   const double truth = 2.0 * std::numbers::pi * static_cast<double>(d) / magnets;
-  scale_ = g / truth - 1.0;  // Eq. of METHOD item 7: gyro angle per revolution vs 2π
+  scale_ = g / truth - 1.0;
+  s_t1_ = t;
+  s_revs_ = o_.axial_scale_revs;
   scale_valid_ = true;
   done_ = true;
   return true;

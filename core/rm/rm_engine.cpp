@@ -1,6 +1,7 @@
 #include "core/rm/rm_engine.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -443,9 +444,12 @@ struct RmEngine::Impl {
       trk.set_axial_scale(axial.scale());
       st.axial_scale_valid = true;
       st.axial_scale = axial.scale();
+      char window[96];
+      std::snprintf(window, sizeof window, " over %d revolutions from t=%.4f s to t=%.4f s",
+                    axial.scale_revs(), axial.scale_t0(), axial.scale_t1());
       event(obs.t, "axial_calibrated",
             "axial bias " + std::to_string(axial.bias() * 180.0 / std::numbers::pi * 3600.0) +
-                " deg/h, scale error " + std::to_string(axial.scale() * 100.0) + " %");
+                " deg/h, scale error " + std::to_string(axial.scale() * 100.0) + " %" + window);
     }
     // The new anchor.
     seg_open = true;

@@ -29,6 +29,7 @@ std::optional<std::string> RmOptions::validate() const {
     return "passthrough_period_s: must be 0.001..60 s";
   if (!finite_in(axial_bias_window_s, 0.1, 3600.0))
     return "axial_bias_window_s: must be 0.1..3600 s";
+  if (!finite_in(axial_bias_margin_s, 0.0, 5.0)) return "axial_bias_margin_s: must be 0..5 s";
   if (!finite_in(axial_bias_min_s, 0.0, axial_bias_window_s))
     return "axial_bias_min_s: must be 0..axial_bias_window_s";
   if (axial_scale_revs < 1 || axial_scale_revs > 1000) return "axial_scale_revs: must be 1..1000";
@@ -58,6 +59,8 @@ std::optional<std::string> RmOptions::validate() const {
     return "max_rev_period_s: max_sample_rate_hz × max_rev_period_s must be ≤ 500000 samples";
   if (latitude_deg && !finite_in(*latitude_deg, -90.0, 90.0))
     return "latitude_deg: must be -90..90";
+  if (axis_azimuth_deg && !finite_in(*axis_azimuth_deg, -360.0, 360.0))
+    return "axis_azimuth_deg: must be -360..360";
   return std::nullopt;
 }
 

@@ -32,9 +32,10 @@ struct RmOptions {
   bool axial_calibration = true;   ///< METHOD.md item 7
   bool magnet_calibration = true;  ///< METHOD.md item 4
   double passthrough_period_s = 0.5;  ///< max interval of rm:false outputs when not rotating
-  double axial_bias_window_s = 10.0;  ///< max locked time averaged for the axial bias
+  double axial_bias_window_s = 60.0;  ///< max locked time averaged for the axial bias (the newest)
+  double axial_bias_margin_s = 0.5;   ///< locked time left out before the detected motion (ramp)
   double axial_bias_min_s = 1.0;      ///< less locked time than this: no axial calibration
-  int axial_scale_revs = 3;           ///< revolutions used for the axial scale error
+  int axial_scale_revs = 8;           ///< whole revolutions for the axial scale (19 s at 150 °/s)
   CouplingMethod coupling = CouplingMethod::joint;
   int coupling_revs = 16;             ///< memory (revolutions) of the joint coupling average
   double vertical_tolerance_deg = 5.0;  ///< axis counts as vertical within this of gravity
@@ -57,6 +58,10 @@ struct RmOptions {
 
   // --- site ---
   std::optional<double> latitude_deg;  ///< lets axial calibration keep the Earth's rate
+  /// Azimuth of the platform axis (+z) from north towards east, for an axis that is not
+  /// vertical: with the latitude, the axial calibration keeps the Earth's axial rate
+  /// ω_ie·(sin φ·sin el + cos φ·cos el·cos az) (el from the locked specific force).
+  std::optional<double> axis_azimuth_deg;
 
   /// Empty when valid; otherwise "<field>: <what is wrong>" for the first bad field,
   /// the field named by its config key (e.g. "points").

@@ -44,7 +44,7 @@ TEST(DaemonConfig, ReadsTheDocumentedExample) {
   const DaemonConfig c = load_text(R"({
     "device":  { "transport": "tcp", "tcp": { "host": "10.0.0.2", "port": 5000 }, "configure": false },
     "publish": { "destinations": ["239.1.2.3:47831"], "status_period_s": 0.5 },
-    "site":    { "latitude_deg": 50.45 },   // Kyiv
+    "site":    { "latitude_deg": 50.45, "axis_azimuth_deg": 180 },   // Kyiv; axis to the south
     "reed": { "source": "gpio", "magnets": 8, "index": "wide", "bridge_mid": 242, "gpio": {"line": 17} },
     "rm":   { "mode": "paper", "points": 2, "bias": "mean", "axial_calibration": false,
               "magnet_calibration": false },
@@ -56,6 +56,8 @@ TEST(DaemonConfig, ReadsTheDocumentedExample) {
   EXPECT_EQ(c.publish.destinations.size(), 1u);
   ASSERT_TRUE(c.rm.latitude_deg.has_value());
   EXPECT_DOUBLE_EQ(*c.rm.latitude_deg, 50.45);
+  ASSERT_TRUE(c.rm.axis_azimuth_deg.has_value());
+  EXPECT_DOUBLE_EQ(*c.rm.axis_azimuth_deg, 180.0);
   EXPECT_EQ(c.reed.source, ReedSource::gpio);
   EXPECT_EQ(c.reed.gpio_line, 17u);
   EXPECT_EQ(c.rm.magnets, 8);
@@ -121,6 +123,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"reed":{"modem":{"line":"rts"}}})", "/reed/modem/line"},
         BadCase{R"({"site":{"latitude_deg":91}})", "/site/latitude_deg"},
         BadCase{R"({"site":{"latitude_deg":"north"}})", "/site/latitude_deg"},
+        BadCase{R"({"site":{"axis_azimuth_deg":400}})", "/site/axis_azimuth_deg"},
         BadCase{R"({"site":{"longitude_deg":30}})", "/site/longitude_deg"},
         BadCase{R"({"bridge":{"frame_delay_us":"0"}})", "/bridge/frame_delay_us"},
         BadCase{R"({"device":{"transport":"usb"}})", "/device/transport"},

@@ -22,6 +22,7 @@ struct Pinned {
   const char* mode;  // rm.mode
   double eps[3];     // ε(300 s) [deg]
   double acc_mg[2];  // in-plane mean acceleration error [mg]
+  double z_drift = NAN;  // eval's axial drift since the axial scale's revolution window [deg]
 };
 
 nlohmann::json run_case(const TempDir& d, const Pinned& p) {
@@ -32,10 +33,14 @@ nlohmann::json run_case(const TempDir& d, const Pinned& p) {
   if (std::string(p.sim) == "static") sim_args.insert(sim_args.end(), {"--set", "platform.locked_s=1000"});
   const ProcessResult sim = run_process(bin("rimu-sim"), sim_args);
   EXPECT_EQ(sim.exit_code, 0) << sim.err;
-  const std::string cfg = d.file(std::string("rm-") + p.mode + ".json");
+  const std::string cfg = d.file(std::string("rm-") + p.sim + "-" + p.mode + ".json");
   {
+    // The horizontal case's axis points south (vehicle roll 90°, yaw 0): its azimuth lets
+    // the axial calibration keep the Earth's axial rate, as scripts/experiments.py does.
+    const bool horizontal = std::string(p.sim) == "horizontal";
     std::ofstream f(cfg);
-    f << R"({"site":{"latitude_deg":50.45},"rm":{"mode":")" << p.mode << R"("}})";
+    f << R"({"site":{"latitude_deg":50.45)" << (horizontal ? R"(,"axis_azimuth_deg":180)" : "")
+      << R"(},"rm":{"mode":")" << p.mode << R"("}})";
   }
   const std::string out = d.file(std::string(p.sim) + "." + p.mode + ".jsonl");
   const ProcessResult rep = run_process(bin("rimud"), {"--config", cfg, "--replay", stream, "--jsonl", out});
@@ -49,9 +54,12 @@ nlohmann::json run_case(const TempDir& d, const Pinned& p) {
 TEST(ExperimentRegression, Table2FiguresSeed1) {
   const Pinned cases[] = {
       {"static", "increment", {16.4935, -53.6698, 6.0010}, {-1.4834, 1.9621}},
-      {"vertical", "increment", {0.1492, 0.1547, -3.6061}, {-0.3138, 0.0591}},
+      // Axial calibration: bias over the whole locked time, scale over 8 revolutions
+      // (31.5–50.8 s); seed 1 is a drift draw: −3.02° of its −2.89° is the bias drift since
+      // the scale window (docs/results.md, per-seed table).
+      {"vertical", "increment", {0.1492, 0.1547, -2.8929}, {-0.3138, 0.0591}, -3.023},
       {"vertical", "paper", {0.9641, 1.6111, 54.9553}, {-4.3332, -0.0282}},
-      {"horizontal", "increment", {0.1569, 0.1547, -2.8070}, {-0.0274, -0.0313}},
+      {"horizontal", "increment", {0.1569, 0.1547, -2.8935}, {-0.0272, -0.0313}, -3.023},
       {"horizontal", "paper", {0.9718, 1.6111, 54.9536}, {0.1598, -0.1749}},
   };
   TempDir d;
@@ -66,6 +74,10 @@ TEST(ExperimentRegression, Table2FiguresSeed1) {
     for (int k = 0; k < 2; ++k) {
       const double got = j["axes"][axes[k]]["acc_err_mg"].get<double>();
       EXPECT_NEAR(got, p.acc_mg[k], std::max(0.02, 0.05 * std::abs(p.acc_mg[k]))) << "acc " << axes[k];
+    }
+    if (!std::isnan(p.z_drift)) {
+      // rimuctl eval reads the scale window from the `axial_calibrated` event.
+      EXPECT_NEAR(j["axes"]["z"]["eps_drift_deg"].get<double>(), p.z_drift, 0.02);
     }
     // The yardstick's own floor: MTi-1 gyro noise over 300 s.
     EXPECT_NEAR(j["floor"]["eps_deg"].get<double>(), 0.1212, 0.0005);

@@ -48,8 +48,27 @@ Eigen::Vector3d vec3(const nlohmann::json& j) {
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
 
-bool load_run(const std::string& path, std::vector<ImuRecord>& out, std::string& err) {
+/// The axial calibration's revolution window, as the `axial_calibrated` event states it
+/// ("... from t=A s to t=B s").
+struct AxialWindow {
+  double t0 = 0, t1 = 0;
+};
+
+std::optional<AxialWindow> parse_axial_window(const nlohmann::json& j) {
+  if (j.value("event", "") != "axial_calibrated") return std::nullopt;
+  const std::string d = j.value("detail", "");
+  const std::size_t p = d.find("from t=");
+  AxialWindow w;
+  if (p == std::string::npos || std::sscanf(d.c_str() + p, "from t=%lf s to t=%lf s", &w.t0, &w.t1) != 2 ||
+      !(w.t1 > w.t0))
+    return std::nullopt;
+  return w;
+}
+
+bool load_run(const std::string& path, std::vector<ImuRecord>& out, std::string& err,
+              std::optional<AxialWindow>* axial = nullptr) {
   return for_each_json_line(path, [&](const nlohmann::json& j) {
+    if (axial && !*axial && j.value("type", "") == "event") *axial = parse_axial_window(j);
     if (j.value("type", "") != "imu") return;
     ImuRecord r;
     r.t = j.value("t", NAN);
@@ -147,7 +166,7 @@ double window_start(const std::vector<ImuRecord>& run, const std::optional<doubl
 }
 
 RunResult evaluate(const std::vector<ImuRecord>& run, const TruthSource& src, double start,
-                   double T, const Truth* noise_truth) {
+                   double T, const Truth* noise_truth, const std::optional<AxialWindow>& axial = std::nullopt) {
   RunResult res;
   Eigen::Vector3d sum_dv = Eigen::Vector3d::Zero(), sum_dth = Eigen::Vector3d::Zero();
   bool started = false;
@@ -193,6 +212,11 @@ RunResult evaluate(const std::vector<ImuRecord>& run, const TruthSource& src, do
       }
     Eigen::Vector3d ref = Eigen::Vector3d::Zero();
     if (s1 > s0) ref = noise_truth->nb.integral(s0, s1) / (s1 - s0);
+    // Axial: at the calibration rate the axial scale absorbs the bias drift of its
+    // revolution window (METHOD item 7, docs/method-implementation.md), so the drift the
+    // output keeps is the one since that window, when the run states it.
+    if (axial && axial->t1 > axial->t0)
+      ref.z() = noise_truth->nb.integral(axial->t0, axial->t1).z() / (axial->t1 - axial->t0);
     res.drift_eps = Eigen::Vector3d((noise_truth->nb.integral(res.a, res.b) / tau - ref) * T);
   }
   return res;
@@ -264,7 +288,8 @@ int run_eval(const Args& args) {
 
   std::string err;
   std::vector<ImuRecord> run, base;
-  if (!load_run(o.jsonl, run, err)) {
+  std::optional<AxialWindow> axial, base_axial;
+  if (!load_run(o.jsonl, run, err, &axial)) {
     std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
     return 66;
   }
@@ -273,7 +298,7 @@ int run_eval(const Args& args) {
     return 1;
   }
   if (!o.baseline.empty()) {
-    if (!load_run(o.baseline, base, err)) {
+    if (!load_run(o.baseline, base, err, &base_axial)) {
       std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
       return 66;
     }
@@ -301,7 +326,7 @@ int run_eval(const Args& args) {
   if (!o.is_static) src.truth = &truth;
   src.static_f = alignment_f(run);
   const double start = window_start(run, o.from);
-  const RunResult res = evaluate(run, src, start, o.at, o.is_static ? nullptr : &truth);
+  const RunResult res = evaluate(run, src, start, o.at, o.is_static ? nullptr : &truth, axial);
   if (res.outputs == 0) {
     std::fprintf(stderr, "rimuctl eval: no output starts at or after t=%.3f\n", start);
     return 1;
@@ -310,7 +335,7 @@ int run_eval(const Args& args) {
   if (!base.empty()) {
     TruthSource bsrc = src;
     bsrc.static_f = alignment_f(base);
-    bres = evaluate(base, bsrc, window_start(base, o.from), o.at, o.is_static ? nullptr : &truth);
+    bres = evaluate(base, bsrc, window_start(base, o.from), o.at, o.is_static ? nullptr : &truth, base_axial);
   }
   const double covered = res.b - res.a;
   if (covered < o.at * 0.99) {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "core/rm/axial_calibration.hpp"
 #include "core/rm/magnet_calibration.hpp"
@@ -108,6 +109,41 @@ TEST(AxialCalibration, KeepsTheEarthRateWithLatitudeAndVerticalAxis) {
   ASSERT_TRUE(h.freeze_bias(5.0));
   EXPECT_FALSE(h.vertical());
   EXPECT_NEAR(h.bias(), 0.003, 1e-15);
+  EXPECT_FALSE(h.earth_kept());
+}
+
+// A horizontal axis pointing south at 50.45° (the simulator's horizontal case): with its
+// azimuth the Earth's axial part, −ω_ie·cos φ = −9.58 °/h, is kept; a tilted axis takes
+// both components. Without the azimuth it stays in the bias (test above).
+TEST(AxialCalibration, KeepsTheEarthRateOfAnAxisWithKnownAzimuth) {
+  RmOptions o;
+  o.latitude_deg = 50.45;
+  o.axis_azimuth_deg = 180.0;
+  const double lat = 50.45 * kDeg;
+  const double e_south = -AxialCalibration::kEarthRate * std::cos(lat);
+  EXPECT_NEAR(e_south / kDeg * 3600.0, -9.577, 0.001);
+  AxialCalibration h(o);
+  for (int i = 0; i < 1000; ++i) h.add_locked(i * 0.01, {0.0, 9.81, 0.0}, 0.003 + e_south);
+  ASSERT_TRUE(h.freeze_bias(10.0));
+  EXPECT_TRUE(h.earth_kept());
+  EXPECT_NEAR(h.bias(), 0.003, 1e-15);
+  // Elevated 30° towards north-east (azimuth 45°).
+  o.axis_azimuth_deg = 45.0;
+  const double el = 30.0 * kDeg;
+  const double e = AxialCalibration::kEarthRate *
+                   (std::sin(lat) * std::sin(el) + std::cos(lat) * std::cos(el) * std::cos(45.0 * kDeg));
+  AxialCalibration t(o);
+  for (int i = 0; i < 1000; ++i)
+    t.add_locked(i * 0.01, {9.81 * std::cos(el), 0.0, 9.81 * std::sin(el)}, 0.003 + e);
+  ASSERT_TRUE(t.freeze_bias(10.0));
+  EXPECT_NEAR(t.bias(), 0.003, 1e-15);
+  // The scale does not take the kept Earth's rate for a scale error.
+  t.on_control_point(0, 4, 20.0, 0.0, true);
+  for (std::int64_t p = 1; p <= 32; ++p)
+    t.on_control_point(p, 4, 20.0 + 0.6 * static_cast<double>(p),
+                       static_cast<double>(p) * kPi / 2 + e * 0.6 * static_cast<double>(p), true);
+  ASSERT_TRUE(t.scale_valid());
+  EXPECT_NEAR(t.scale(), 0.0, 1e-12);
 }
 
 TEST(AxialCalibration, RampAndShortLockAndWindow) {
@@ -132,6 +168,124 @@ TEST(AxialCalibration, RampAndShortLockAndWindow) {
   AxialCalibration none(off);
   for (int i = 0; i < 500; ++i) none.add_locked(i * 0.01, {0, 0, 9.81}, 0.002);
   EXPECT_FALSE(none.freeze_bias(5.0));
+}
+
+
+// The locked mean over a long lock: only the newest window, and never the margin before
+// the motion (the ramp); the window is bounded in coarse blocks beyond the fine ones.
+TEST(LockedMean, WindowAndMarginOverALongLock) {
+  LockedMean m(60.0, 0.5);
+  for (int i = 0; i < 20000; ++i) {  // 200 s at 100 Hz
+    const double t = i * 0.01;
+    const double w = t < 130.0 ? 0.1 : (t >= 199.6 ? 0.5 : 0.002);
+    m.add(t, {0, 0, 9.81}, w);
+  }
+  const LockedMean::Mean r = m.mean_before(200.0);
+  EXPECT_NEAR(r.wz, 0.002, 1e-15);
+  EXPECT_LE(r.t1, 199.5 + 1e-9);
+  EXPECT_GE(r.t1, 199.5 - LockedMean::kFineS - 0.01);
+  EXPECT_LE(r.seconds(), 60.0);
+  EXPECT_GE(r.seconds(), 60.0 - 60.0 / 48.0 - 0.01);
+  EXPECT_NEAR(r.acc.z(), 9.81, 1e-12);
+  // Without a margin the ramp's start is in the mean: this is what the margin is for.
+  LockedMean no_margin(60.0, 0.0);
+  for (int i = 0; i < 20000; ++i) {
+    const double t = i * 0.01;
+    no_margin.add(t, {0, 0, 9.81}, t >= 199.6 ? 0.5 : 0.002);
+  }
+  EXPECT_GT(no_margin.mean_before(200.0).wz - 0.002, 1e-3);
+  // Nothing before the margin: no mean.
+  LockedMean short_lock(60.0, 0.5);
+  for (int i = 0; i < 40; ++i) short_lock.add(i * 0.01, {0, 0, 9.81}, 0.002);
+  EXPECT_EQ(short_lock.mean_before(0.4).n, 0.0);
+}
+
+// The whole locked interval up to the window is used (not only its last 10 s): a bias
+// that differs in the first half of a 30 s lock moves the estimate by its share.
+TEST(AxialCalibration, BiasUsesTheWholeLockedInterval) {
+  RmOptions o;  // defaults: 60 s window, 0.5 s margin
+  AxialCalibration ax(o);
+  for (int i = 0; i < 3000; ++i) ax.add_locked(i * 0.01, {0, 0, 9.81}, i < 1500 ? 0.001 : 0.003);
+  ASSERT_TRUE(ax.freeze_bias(30.0));
+  // 15 s at 0.001 and 14.5 s at 0.003 (the last 0.5 s is the margin).
+  EXPECT_NEAR(ax.bias(), (15.0 * 0.001 + 14.5 * 0.003) / 29.5, 2e-6);
+  EXPECT_NEAR(ax.locked_seconds(), 29.5, 0.06);
+}
+
+// Joint bias and scale (METHOD item 7): when the bias has drifted by d between the lock
+// and the revolutions, the scale takes it up so that, at the calibration rate, the
+// corrected rate is exact: ω_z' = ((1+s)Ω + b + d − b) / (1 + ŝ) = Ω.
+TEST(AxialCalibration, ScaleAbsorbsTheBiasDriftOfItsRevolutions) {
+  RmOptions o;  // 8 revolutions by default
+  AxialCalibration ax(o);
+  const double b = 0.002, d = 1.0e-4, s = 0.001, rate = 150.0 * kDeg;
+  for (int i = 0; i < 3000; ++i) ax.add_locked(i * 0.01, {0, 0, 9.81}, b);
+  ASSERT_TRUE(ax.freeze_bias(30.0));
+  const double step_t = (kPi / 2) / rate, t0 = 31.5;
+  bool found = false;
+  std::int64_t p = 1;
+  for (; p <= 1 + 4 * 10 && !found; ++p) {
+    const double t = t0 + static_cast<double>(p - 1) * step_t;
+    // cumulative angle of (ω_z − b): (1 + s)·θ + d·t
+    const double a = (1 + s) * static_cast<double>(p) * kPi / 2 + d * t;
+    found = ax.on_control_point(p, 4, t, a, p > 1);
+  }
+  ASSERT_TRUE(found);
+  EXPECT_EQ(p - 1, 1 + 32);  // exactly 8 revolutions after the first control point
+  EXPECT_EQ(ax.scale_revs(), 8);
+  EXPECT_NEAR(ax.scale_t0(), t0, 1e-12);
+  EXPECT_NEAR(ax.scale_t1(), t0 + 32 * step_t, 1e-12);
+  EXPECT_NEAR(ax.scale(), s + d / rate, 1e-12);
+  EXPECT_NEAR(ax.correct((1 + s) * rate + b + d), rate, 1e-12);
+  // Standing still the locked bias holds: the drift shows, scaled.
+  EXPECT_NEAR(ax.correct(b + d), d / (1 + ax.scale()), 1e-15);
+}
+
+// The revolution window's white noise: a rate error N_g/√ΔT (METHOD Eq. 3 yardstick:
+// ε = that × T). Sample-level Monte Carlo with a fixed seed: three revolutions leave
+// √(8/3) more than eight.
+TEST(AxialCalibration, WhiteNoiseShareFallsWithTheRevolutionWindow) {
+  const double ng = 0.007 * kDeg, hz = 100.0, rate = 150.0 * kDeg, s = 0.001;
+  std::mt19937_64 rng(20240607);
+  std::normal_distribution<double> normal(0.0, ng * std::sqrt(hz));
+  auto rms_rate_error = [&](int revs) {
+    RmOptions o;
+    o.axial_scale_revs = revs;
+    double sum2 = 0.0;
+    const int trials = 120;
+    for (int k = 0; k < trials; ++k) {
+      AxialCalibration ax(o);
+      for (int i = 0; i < 200; ++i) ax.add_locked(i / hz, {0, 0, 9.81}, 0.0);
+      if (!ax.freeze_bias(2.0)) return -1.0;
+      // Samples from t = 2 s; control points every 90° (sub-sample: the trapezoid angle
+      // interpolated linearly to the closure time).
+      double a = 0.0, w_prev = (1 + s) * rate + normal(rng), t_prev = 2.0;
+      std::int64_t p = 0;
+      const double step_t = (kPi / 2) / rate;
+      double next_cp = 2.0 + 0.5 * step_t;
+      for (int i = 1; !ax.scale_valid() && i < 100000; ++i) {
+        const double t = 2.0 + i / hz, w = (1 + s) * rate + normal(rng);
+        const double a_new = a + 0.5 * (w_prev + w) / hz;
+        while (next_cp <= t && !ax.scale_valid()) {
+          const double f = (next_cp - t_prev) * hz;
+          ++p;
+          ax.on_control_point(p, 4, next_cp, a + f * (a_new - a), p > 1);
+          next_cp += step_t;
+        }
+        a = a_new;
+        w_prev = w;
+        t_prev = t;
+      }
+      const double e = ax.correct((1 + s) * rate) - rate;
+      sum2 += e * e;
+    }
+    return std::sqrt(sum2 / trials);
+  };
+  const double e3 = rms_rate_error(3), e8 = rms_rate_error(8);
+  const double want3 = ng / std::sqrt(3 * 2 * kPi / rate), want8 = ng / std::sqrt(8 * 2 * kPi / rate);
+  EXPECT_NEAR(e3, want3, 0.2 * want3);
+  EXPECT_NEAR(e8, want8, 0.2 * want8);
+  EXPECT_LT(e8, 0.8 * e3);
 }
 
 }  // namespace

@@ -31,7 +31,10 @@ TEST(RmOptions, EveryBadValueIsRejectedNamingItsKey) {
       {"passthrough_period_s", [](RmOptions& o) { o.passthrough_period_s = 0.0; }},
       {"passthrough_period_s", [=](RmOptions& o) { o.passthrough_period_s = nan; }},
       {"axial_bias_window_s", [](RmOptions& o) { o.axial_bias_window_s = -1.0; }},
-      {"axial_bias_min_s", [](RmOptions& o) { o.axial_bias_min_s = 20.0; }},
+      {"axial_bias_min_s", [](RmOptions& o) { o.axial_bias_min_s = 80.0; }},
+      {"axial_bias_margin_s", [](RmOptions& o) { o.axial_bias_margin_s = -0.1; }},
+      {"axial_bias_margin_s", [](RmOptions& o) { o.axial_bias_margin_s = 6.0; }},
+      {"axial_bias_margin_s", [=](RmOptions& o) { o.axial_bias_margin_s = nan; }},
       {"axial_scale_revs", [](RmOptions& o) { o.axial_scale_revs = 0; }},
       {"coupling", [](RmOptions& o) { o.coupling = static_cast<CouplingMethod>(5); }},
       {"coupling_revs", [](RmOptions& o) { o.coupling_revs = 0; }},
@@ -53,6 +56,8 @@ TEST(RmOptions, EveryBadValueIsRejectedNamingItsKey) {
       {"max_rev_period_s", [](RmOptions& o) { o.max_rev_period_s = 0.0; }},
       {"max_rev_period_s", [](RmOptions& o) { o.max_sample_rate_hz = 10000; o.max_rev_period_s = 100; }},
       {"latitude_deg", [](RmOptions& o) { o.latitude_deg = 91.0; }},
+      {"axis_azimuth_deg", [](RmOptions& o) { o.axis_azimuth_deg = 361.0; }},
+      {"axis_azimuth_deg", [=](RmOptions& o) { o.axis_azimuth_deg = nan; }},
       {"latitude_deg", [=](RmOptions& o) { o.latitude_deg = nan; }},
   };
   for (const Bad& b : bad) {
