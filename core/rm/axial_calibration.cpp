@@ -136,7 +136,7 @@ bool AxialCalibration::freeze_bias(double t) {
 
 bool AxialCalibration::on_control_point(std::int64_t p, int magnets, double t, double a,
                                         bool segment_ok) {
-  if (!bias_valid_ || scale_valid_ || done_) return false;
+  if (!bias_valid_ || done_) return false;
   if (!segment_ok || !s_open_) {
     s_open_ = true;
     s_p0_ = p;
@@ -146,16 +146,17 @@ bool AxialCalibration::on_control_point(std::int64_t p, int magnets, double t, d
   }
   const std::int64_t d = p - s_p0_;
   const std::int64_t need = static_cast<std::int64_t>(o_.axial_scale_revs) * magnets;
-  if (d != need && d != -need) return false;
+  // Every whole revolution so far gives a provisional scale (applied until the last).
+  if (d == 0 || d % magnets != 0 || d > need || d < -need) return false;
   // a integrates ω_z − b; the Earth's part e left in it is constant: remove it too.
   // s = ∫(ω_z − b − e) dt / (N·2π) − 1 (the joint solution in the header).
   const double g = (a - s_a0_) - earth_z_ * (t - s_t0_);
   const double truth = 2.0 * std::numbers::pi * static_cast<double>(d) / magnets;
   scale_ = g / truth - 1.0;
   s_t1_ = t;
-  s_revs_ = o_.axial_scale_revs;
+  s_revs_ = static_cast<int>((d < 0 ? -d : d) / magnets);
   scale_valid_ = true;
-  done_ = true;
+  done_ = d == need || d == -need;
   return true;
 }
 

@@ -94,18 +94,20 @@ class AxialCalibration {
 
   /// A control point at absolute magnet position p, time t, cumulative angle a of
   /// (ω_z − bias). segment_ok false restarts the scale revolutions. True when the scale
-  /// was just found.
+  /// changed: provisional after each whole revolution (so the outputs during the
+  /// calibration do not carry the full scale error), final (done()) after
+  /// `axial_scale_revs`.
   bool on_control_point(std::int64_t p, int magnets, double t, double a, bool segment_ok);
 
   bool bias_valid() const { return bias_valid_; }
   bool scale_valid() const { return scale_valid_; }
-  bool done() const { return done_; }  ///< nothing more will change
+  bool done() const { return done_; }  ///< nothing more will change (scale final)
   double bias() const { return bias_valid_ ? bias_ : 0.0; }
   double scale() const { return scale_valid_ ? scale_ : 0.0; }
   bool vertical() const { return vertical_; }
   bool earth_kept() const { return earth_kept_; }
   double locked_seconds() const { return locked_s_; }
-  /// The revolution window of the scale (valid once scale_valid()).
+  /// The revolution window of the (provisional or final) scale.
   double scale_t0() const { return s_t0_; }
   double scale_t1() const { return s_t1_; }
   int scale_revs() const { return s_revs_; }

@@ -96,6 +96,7 @@ struct RmEngine::Impl {
   double theta_hold = 0.0;
   std::uint64_t coupling_last_seg = 0;
   bool magnets_event_sent = false;
+  bool axial_event_sent = false;
 
   // ---------------------------------------------------------------- events, state
   void event(double t, const char* name, std::string detail) {
@@ -444,6 +445,9 @@ struct RmEngine::Impl {
       trk.set_axial_scale(axial.scale());
       st.axial_scale_valid = true;
       st.axial_scale = axial.scale();
+    }
+    if (axial.done() && axial.scale_valid() && !axial_event_sent) {
+      axial_event_sent = true;
       char window[96];
       std::snprintf(window, sizeof window, " over %d revolutions from t=%.4f s to t=%.4f s",
                     axial.scale_revs(), axial.scale_t0(), axial.scale_t1());

@@ -81,7 +81,9 @@ TEST(Accuracy, IncrementNearTheWhiteNoiseFloor) {
       EXPECT_LT(rms, (points == 4 ? 2.0 : 3.0) * floor);
       EXPECT_LT(amax, 0.5e-3 * 9.81);
       // Static Z error would be the 0.12 °/s bias × 300 s ≈ 36°; calibrated: far below.
-      EXPECT_LT(rms_z, 2.0 * kDeg);
+      // The window starts at the first RM output, inside the 8-revolution scale window:
+      // measured 0.67–0.82° with provisional scales, 2.4° without them.
+      EXPECT_LT(rms_z, 1.5 * kDeg);
     }
   }
 }

@@ -222,15 +222,21 @@ TEST(AxialCalibration, ScaleAbsorbsTheBiasDriftOfItsRevolutions) {
   for (int i = 0; i < 3000; ++i) ax.add_locked(i * 0.01, {0, 0, 9.81}, b);
   ASSERT_TRUE(ax.freeze_bias(30.0));
   const double step_t = (kPi / 2) / rate, t0 = 31.5;
-  bool found = false;
+  int changes = 0;
   std::int64_t p = 1;
-  for (; p <= 1 + 4 * 10 && !found; ++p) {
+  for (; p <= 1 + 4 * 10 && !ax.done(); ++p) {
     const double t = t0 + static_cast<double>(p - 1) * step_t;
     // cumulative angle of (ω_z − b): (1 + s)·θ + d·t
     const double a = (1 + s) * static_cast<double>(p) * kPi / 2 + d * t;
-    found = ax.on_control_point(p, 4, t, a, p > 1);
+    if (ax.on_control_point(p, 4, t, a, p > 1)) ++changes;
+    // A provisional scale after each whole revolution, final after eight.
+    EXPECT_EQ(ax.scale_valid(), p >= 5);
+    if (ax.scale_valid()) {
+      EXPECT_EQ(ax.scale_revs(), static_cast<int>((p - 1) / 4));
+    }
   }
-  ASSERT_TRUE(found);
+  ASSERT_TRUE(ax.done());
+  EXPECT_EQ(changes, 8);
   EXPECT_EQ(p - 1, 1 + 32);  // exactly 8 revolutions after the first control point
   EXPECT_EQ(ax.scale_revs(), 8);
   EXPECT_NEAR(ax.scale_t0(), t0, 1e-12);
@@ -263,10 +269,10 @@ TEST(AxialCalibration, WhiteNoiseShareFallsWithTheRevolutionWindow) {
       std::int64_t p = 0;
       const double step_t = (kPi / 2) / rate;
       double next_cp = 2.0 + 0.5 * step_t;
-      for (int i = 1; !ax.scale_valid() && i < 100000; ++i) {
+      for (int i = 1; !ax.done() && i < 100000; ++i) {
         const double t = 2.0 + i / hz, w = (1 + s) * rate + normal(rng);
         const double a_new = a + 0.5 * (w_prev + w) / hz;
-        while (next_cp <= t && !ax.scale_valid()) {
+        while (next_cp <= t && !ax.done()) {
           const double f = (next_cp - t_prev) * hz;
           ++p;
           ax.on_control_point(p, 4, next_cp, a + f * (a_new - a), p > 1);
