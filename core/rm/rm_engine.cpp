@@ -1,6 +1,7 @@
 #include "core/rm/rm_engine.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -95,6 +96,7 @@ struct RmEngine::Impl {
   double theta_hold = 0.0;
   std::uint64_t coupling_last_seg = 0;
   bool magnets_event_sent = false;
+  bool axial_event_sent = false;
 
   // ---------------------------------------------------------------- events, state
   void event(double t, const char* name, std::string detail) {
@@ -443,9 +445,15 @@ struct RmEngine::Impl {
       trk.set_axial_scale(axial.scale());
       st.axial_scale_valid = true;
       st.axial_scale = axial.scale();
+    }
+    if (axial.done() && axial.scale_valid() && !axial_event_sent) {
+      axial_event_sent = true;
+      char window[96];
+      std::snprintf(window, sizeof window, " over %d revolutions from t=%.4f s to t=%.4f s",
+                    axial.scale_revs(), axial.scale_t0(), axial.scale_t1());
       event(obs.t, "axial_calibrated",
             "axial bias " + std::to_string(axial.bias() * 180.0 / std::numbers::pi * 3600.0) +
-                " deg/h, scale error " + std::to_string(axial.scale() * 100.0) + " %");
+                " deg/h, scale error " + std::to_string(axial.scale() * 100.0) + " %" + window);
     }
     // The new anchor.
     seg_open = true;
