@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "daemon/device_link.hpp"
+#include "daemon/line_rate.hpp"
 
 namespace rimu {
 namespace {
