@@ -29,21 +29,5 @@ done
 "$bin/rimuctl" eval --jsonl "$out/vertical.jsonl" --truth "$out/vertical.truth.jsonl" --from 52 \
   --baseline "$out/static.jsonl" --plot "$out/vertical-vs-static.png" >/dev/null
 
-/usr/bin/python3 - "$out" <<'PY'
-import json, sys
-out = sys.argv[1]
-paper = {"static": [16.35, -53.11, 5.62, 415.37, -332.5, 137.26, 41.46, -33.29, 6.67],
-         "vertical": [-0.95, 0.9, 14.07, -33.66, 15.62, 95.76, -3.75, 4.2, 8.79],
-         "horizontal": [1.08, 0.86, 9.2, 30.83, 32.96, 117.3, 3.3, 6.08, 23.16]}
-ours = {c: json.load(open(f"{out}/{c}.eval.json")) for c in paper}
-print("\nTable 2 at T = 300 s: the paper's figures | rimu on the simulator (increment mode, seed 1)")
-print(f"{'':10s}{'':3s}" + "".join(f"{c:>26s}" for c in paper))
-rows = [("eps [deg]", "eps_deg", 0), ("dV [m/s]", "dv_m_s", 3), ("dS [km]", "ds_km", 6)]
-for label, key, base in rows:
-    for k, axis in enumerate("xyz"):
-        cells = "".join(f"{paper[c][base + k]:>12.2f} | {ours[c]['axes'][axis][key]:>10.3f} " for c in paper)
-        print(f"{label:10s} {axis.upper()} {cells}")
-f = ours["vertical"]["floor"]
-print(f"\nwhite-noise floor: eps {f['eps_deg']:.3f} deg, dV {f['dv_m_s']:.2f} m/s, dS {f['ds_km']:.3f} km")
-print(f"plot: {out}/vertical-vs-static.png; full experiments: scripts/experiments.sh")
-PY
+/usr/bin/python3 scripts/table2.py "$out/static.eval.json" "$out/vertical.eval.json" "$out/horizontal.eval.json"
+echo "plot: $out/vertical-vs-static.png; full experiments: scripts/experiments.sh"

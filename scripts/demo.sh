@@ -183,24 +183,8 @@ for s in status:
         break
 print(f"{'expected':>7s}  {'':9s} {exp_gyr[0]:+8.1f} {exp_gyr[1]:+8.1f}        {exp_acc[0]:+6.2f} {exp_acc[1]:+6.2f}"
       "   (turn-on bias + mount tilt and lever arm; ± the drift)")
-
-paper = {"static": [16.35, -53.11, 5.62, 415.37, -332.5, 137.26, 41.46, -33.29, 6.67],
-         "vertical": [-0.95, 0.9, 14.07, -33.66, 15.62, 95.76, -3.75, 4.2, 8.79],
-         "horizontal": [1.08, 0.86, 9.2, 30.83, 32.96, 117.3, 3.3, 6.08, 23.16]}
-ours = {"static": json.load(open(f"{out}/static.eval.json")),
-        "vertical": json.load(open(f"{out}/live.eval.json")),
-        "horizontal": json.load(open(f"{out}/horizontal.eval.json"))}
-print(f"\nTable 2 at T = 300 s: the paper's figures | rimu on the simulator (increment mode, seed 1);"
-      f"\nvertical = the live run above (rimu-sim --pty ×{speed} → rimud → UDP), static and horizontal ="
-      " offline rimud --replay")
-print(f"{'':10s}{'':3s}" + "".join(f"{c:>26s}" for c in paper))
-rows = [("eps [deg]", "eps_deg", 0), ("dV [m/s]", "dv_m_s", 3), ("dS [km]", "ds_km", 6)]
-for label, key, base in rows:
-    for k, axis in enumerate("xyz"):
-        cells = "".join(f"{paper[c][base + k]:>12.2f} | {ours[c]['axes'][axis][key]:>10.3f} " for c in paper)
-        print(f"{label:10s} {axis.upper()} {cells}")
-f = ours["vertical"]["floor"]
-print(f"\nwhite-noise floor: eps {f['eps_deg']:.3f} deg, dV {f['dv_m_s']:.2f} m/s, dS {f['ds_km']:.3f} km")
 PY
+/usr/bin/python3 scripts/table2.py "$out/static.eval.json" "$out/live.eval.json" "$out/horizontal.eval.json" \
+  "vertical = the live run above (rimu-sim --pty ×$speed → rimud → UDP), static and horizontal = offline rimud --replay"
 echo "plot: $out/live-vs-static.png (rimuctl eval --plot); the live run's files: $out/live.*"
 echo "offline version: scripts/demo.sh --offline; full experiments: scripts/experiments.sh"

@@ -33,20 +33,35 @@ std::string set_fifo_priority(int priority) {
   return text;
 }
 
+namespace {
+
+/// "0,2,3". (Strings here start from a std::string, never "literal" + a temporary: g++ 12 -O3
+/// warns falsely about that, -Wrestrict.)
+std::string cpu_list(const std::vector<int>& cpus) {
+  std::string list;
+  for (int cpu : cpus) {
+    if (!list.empty()) list += ',';
+    list += std::to_string(cpu);
+  }
+  return list;
+}
+
+}  // namespace
+
 std::string set_cpu_affinity(const std::vector<int>& cpus) {
   cpu_set_t set;
   CPU_ZERO(&set);
   for (int cpu : cpus) {
-    if (cpu < 0 || cpu >= CPU_SETSIZE) return "CPU affinity: " + std::to_string(cpu) + " is not a CPU number";
+    if (cpu < 0 || cpu >= CPU_SETSIZE) {
+      return std::string("CPU affinity: ") + std::to_string(cpu) + " is not a CPU number";
+    }
     CPU_SET(cpu, &set);
   }
   const int rc = ::pthread_setaffinity_np(::pthread_self(), sizeof set, &set);
   if (rc == 0) return {};
-  std::string list;
-  for (int cpu : cpus) list += (list.empty() ? "" : ",") + std::to_string(cpu);
-  std::string text = "CPU affinity " + list + ": " + std::strerror(rc);
+  std::string text = std::string("CPU affinity ") + cpu_list(cpus) + ": " + std::strerror(rc);
   if (rc == EINVAL) {
-    text += " \u2014 none of these CPUs is online or allowed (this machine has " +
+    text += std::string(" \u2014 none of these CPUs is online or allowed (this machine has ") +
             std::to_string(::sysconf(_SC_NPROCESSORS_ONLN)) + " online; check CPUAffinity=/cpusets)";
   } else if (rc == EPERM) {
     text += " \u2014 needs CAP_SYS_NICE";
@@ -74,9 +89,7 @@ RealtimeReport apply_realtime(const RealtimeOptions& o) {
     }
   };
   if (!o.cpus.empty()) {
-    std::string list;
-    for (int cpu : o.cpus) list += (list.empty() ? "" : ",") + std::to_string(cpu);
-    record(set_cpu_affinity(o.cpus), "CPUs " + list);
+    record(set_cpu_affinity(o.cpus), "CPUs " + cpu_list(o.cpus));
   }
   if (o.fifo_priority > 0) record(set_fifo_priority(o.fifo_priority), "SCHED_FIFO " + std::to_string(o.fifo_priority));
   if (o.lock_memory) record(lock_all_memory(), "mlockall");

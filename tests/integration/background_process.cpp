@@ -13,25 +13,35 @@
 
 namespace rimu::test {
 
-BackgroundProcess::BackgroundProcess(const std::string& program, const std::vector<std::string>& args,
-                                     std::string log_file)
-    : log_file_(std::move(log_file)) {
-  const int log = ::open(log_file_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (log < 0) throw std::runtime_error("cannot create " + log_file_);
+pid_t spawn(const std::string& program, const std::vector<std::string>& args, int out_fd) {
   std::vector<std::string> all{program};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& s : all) argv.push_back(s.data());
   argv.push_back(nullptr);
-  pid_ = ::fork();
-  if (pid_ < 0) throw std::runtime_error("fork failed");
-  if (pid_ == 0) {
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
     const int null = ::open("/dev/null", O_RDONLY);
     ::dup2(null, 0);
-    ::dup2(log, 1);
-    ::dup2(log, 2);
+    ::dup2(out_fd, 1);
+    ::dup2(out_fd, 2);
     ::execv(program.c_str(), argv.data());
     ::_exit(127);
+  }
+  return pid;
+}
+
+BackgroundProcess::BackgroundProcess(const std::string& program, const std::vector<std::string>& args,
+                                     std::string log_file)
+    : log_file_(std::move(log_file)) {
+  const int log = ::open(log_file_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log < 0) throw std::runtime_error("cannot create " + log_file_);
+  try {
+    pid_ = spawn(program, args, log);
+  } catch (...) {
+    ::close(log);
+    throw;
   }
   ::close(log);
 }

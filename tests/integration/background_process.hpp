@@ -11,6 +11,10 @@
 
 namespace rimu::test {
 
+/// fork + exec of `program` with `args`: stdin from /dev/null, stdout and stderr to `out_fd`
+/// (the caller keeps and closes it). The child's pid; throws when fork fails.
+pid_t spawn(const std::string& program, const std::vector<std::string>& args, int out_fd);
+
 class BackgroundProcess {
  public:
   /// Starts `program` with `args`; stdout and stderr go to `log_file`.

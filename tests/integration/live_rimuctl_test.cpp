@@ -16,14 +16,6 @@
 namespace rimu::test {
 namespace {
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> v;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty()) v.push_back(line);
-  return v;
-}
 
 std::string daemon_arg(const Daemon& d) { return "127.0.0.1:" + std::to_string(d.control_port()); }
 
@@ -52,7 +44,7 @@ TEST(LiveRimuctl, StatusPrettyPrintsOneStatus) {
   server.go();
   const ProcessResult r = run_process(bin("rimuctl"), {"status", "--daemon", daemon_arg(d)});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_GT(lines_of(r.out).size(), 20u) << "not indented";
+  EXPECT_GT(nonempty_lines(r.out).size(), 20u) << "not indented";
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["type"], "status");
   EXPECT_EQ(j["link"]["transport"], "tcp:127.0.0.1:" + std::to_string(server.port()));
@@ -92,7 +84,7 @@ TEST(LiveRimuctl, WatchJsonCountsMessagesAndUnsubscribesOnExit) {
   const ProcessResult r =
       run_process(bin("rimuctl"), {"watch", "--daemon", daemon_arg(d), "--json", "--count", "25", "--streams", "imu"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto lines = lines_of(r.out);
+  const auto lines = nonempty_lines(r.out);
   ASSERT_EQ(lines.size(), 25u);
   std::uint64_t last = 0;
   for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -121,7 +113,7 @@ TEST(LiveRimuctl, WatchHumanViewSummarisesImu) {
   const ProcessResult r = run_process(bin("rimuctl"), {"watch", "--daemon", daemon_arg(d), "--count", "1500"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::size_t imu = 0, status = 0;
-  for (const std::string& l : lines_of(r.out)) {
+  for (const std::string& l : nonempty_lines(r.out)) {
     EXPECT_EQ(l.find('{'), std::string::npos) << "raw JSON in the human view: " << l;
     if (l.find(" imu ") != std::string::npos) ++imu;
     if (l.find(" status ") != std::string::npos) {

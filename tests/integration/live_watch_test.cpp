@@ -35,14 +35,6 @@ namespace {
 constexpr double deg_h = 180.0 / M_PI * 3600.0;
 constexpr double mg = 1000.0 / 9.80665;
 
-std::vector<std::string> split_lines(const std::string& text) {
-  std::vector<std::string> v;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty()) v.push_back(line);
-  return v;
-}
 
 std::string read_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -101,7 +93,7 @@ struct Rig {
 
 std::vector<nlohmann::json> json_lines(const std::string& text) {
   std::vector<nlohmann::json> v;
-  for (const std::string& l : split_lines(text)) v.push_back(nlohmann::json::parse(l));
+  for (const std::string& l : nonempty_lines(text)) v.push_back(nlohmann::json::parse(l));
   return v;
 }
 
@@ -283,21 +275,7 @@ class PtyProcess {
     ::tcsetattr(slave, TCSANOW, &t);
     const winsize ws{24, cols, 0, 0};
     ::ioctl(slave, TIOCSWINSZ, &ws);
-    std::vector<std::string> all{bin("rimuctl")};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& s : all) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    pid_ = ::fork();
-    if (pid_ < 0) throw std::runtime_error("fork failed");
-    if (pid_ == 0) {
-      const int null = ::open("/dev/null", O_RDONLY);
-      ::dup2(null, 0);
-      ::dup2(slave, 1);
-      ::dup2(slave, 2);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
+    pid_ = spawn(bin("rimuctl"), args, slave);
     ::close(slave);
     reader_ = std::thread([this] {
       std::array<char, 4096> buf{};
@@ -414,7 +392,7 @@ TEST(LiveWatch, PlainLinesOutsideATerminalSayWhatRimudPublished) {
   std::vector<StatusLine> statuses;
   std::vector<std::string> events;
   std::size_t imu_lines = 0;
-  for (const std::string& l : split_lines(out)) {
+  for (const std::string& l : nonempty_lines(out)) {
     EXPECT_EQ(l.find_first_of("\r\033{"), std::string::npos) << "not a plain line: " << l;
     const auto rest = after_time(l);
     ASSERT_TRUE(rest) << "no time prefix: " << l;
@@ -510,7 +488,7 @@ TEST(LiveWatch, LinesOptionKeepsPlainLinesOnATerminal) {
   const std::string out = tty.output();
   EXPECT_EQ(out.find_first_of("\r\033"), std::string::npos) << "control characters with --lines";
   std::vector<StatusLine> statuses;
-  for (const std::string& l : split_lines(out)) {
+  for (const std::string& l : nonempty_lines(out)) {
     EXPECT_EQ(l.find(" imu "), std::string::npos) << "imu not subscribed: " << l;
     if (const auto s = parse_status(l)) statuses.push_back(*s);
   }

@@ -17,6 +17,9 @@ struct ProcessResult {
 ProcessResult run_process(const std::string& program, const std::vector<std::string>& args,
                           const std::string* stdin_data = nullptr);
 
+/// The non-empty lines of `text` (a program's output).
+std::vector<std::string> nonempty_lines(const std::string& text);
+
 /// Path of a built rimu program (RIMU_BIN_DIR/name).
 std::string bin(const std::string& name);
 

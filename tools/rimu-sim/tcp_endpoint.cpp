@@ -22,7 +22,11 @@ std::string address_text(const sockaddr* sa) {
     std::memcpy(&a, sa, sizeof a);
     ::inet_ntop(AF_INET6, &a.sin6_addr, host.data(), host.size());
     port = ntohs(a.sin6_port);
-    return "[" + std::string(host.data()) + "]:" + std::to_string(port);
+    std::string text = "[";  // piece by piece: g++ 12 -O3 warns falsely (-Wrestrict) on "[" + string
+    text += host.data();
+    text += "]:";
+    text += std::to_string(port);
+    return text;
   }
   sockaddr_in a{};
   std::memcpy(&a, sa, sizeof a);
