@@ -71,7 +71,7 @@ cat > "$out/live.rimud.json" <<EOF
   "device": { "transport": "serial", "serial": { "path": "$tmp/mti", "baud": 115200 },
               "configure": true, "usb_hotplug": false,
               "backoff_initial_s": 0.1, "backoff_max_s": 0.2 },
-  "publish": { "control": "$daemon" },
+  "publish": { "control": "$daemon", "status_period_s": 0.5 },
   "site": { "latitude_deg": 50.45 }
 }
 EOF
