@@ -6,7 +6,6 @@ namespace rimu::xbus {
 
 bool Mtdata2FastLayout::learn(const Frame& frame, const Mtdata2Sample& decoded) {
   frame_size_ = 0;
-  block_count_ = 0;
   constexpr std::uint16_t none = ItemOffsets::none;
   ItemOffsets items;
   const std::size_t size = frame.bytes.size();
@@ -56,6 +55,7 @@ bool Mtdata2FastLayout::learn(const Frame& frame, const Mtdata2Sample& decoded) 
   // before it; each byte counts toward the sum exactly once.
   const std::uint8_t* f = frame.bytes.data();
   std::size_t covered = 0;
+  std::size_t k = 0;
   while (covered < size) {
     const std::size_t at = covered + 16 <= size ? covered : size - 16;
     std::uint8_t pattern[16], compare[16], sum[16];
@@ -64,7 +64,7 @@ bool Mtdata2FastLayout::learn(const Frame& frame, const Mtdata2Sample& decoded) 
       pattern[j] = static_cast<std::uint8_t>(f[at + j] & compare[j]);
       sum[j] = at + j >= covered ? 0xFF : 0x00;
     }
-    FrameBlock& b = blocks_[block_count_++];
+    FrameBlock& b = blocks_[k++];
     b.pattern = bytes16::from_bytes(pattern);
     b.compare_mask = bytes16::from_bytes(compare);
     b.sum_mask = bytes16::from_bytes(sum);

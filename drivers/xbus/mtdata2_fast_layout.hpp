@@ -112,7 +112,7 @@ class Mtdata2FastLayout {
 
   /// The blocks frame_matches() checks: frame_size() / 16, rounded up.
   const FrameBlock* blocks() const { return blocks_.data(); }
-  std::size_t block_count() const { return block_count_; }
+  std::size_t block_count() const { return (frame_size_ + 15) / 16; }
 
   const ItemOffsets& offsets() const { return offsets_; }
 
@@ -124,7 +124,7 @@ class Mtdata2FastLayout {
   bool decode(std::span<const std::uint8_t> frame, ImuSample& out,
               std::uint32_t& sample_time_fine) const {
     if (frame_size_ == 0 || frame.size() != frame_size_ ||
-        !frame_matches<0>(blocks_.data(), block_count_, frame_size_, frame.data())) {
+        !frame_matches<0>(blocks_.data(), block_count(), frame_size_, frame.data())) {
       return false;
     }
     sample_time_fine = offsets_.decode(frame.data(), out);
@@ -138,7 +138,6 @@ class Mtdata2FastLayout {
 
   std::size_t frame_size_ = 0;
   std::array<FrameBlock, max_blocks> blocks_{};
-  std::size_t block_count_ = 0;
   ItemOffsets offsets_;
 };
 

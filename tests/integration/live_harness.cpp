@@ -215,7 +215,8 @@ std::optional<std::string> UdpClient::receive(std::chrono::milliseconds timeout)
   return buf;
 }
 
-std::optional<nlohmann::json> UdpClient::receive_type(const std::string& type, std::chrono::milliseconds timeout) const {
+std::optional<nlohmann::json> UdpClient::receive_json(const std::function<bool(const nlohmann::json&)>& wanted,
+                                                      std::chrono::milliseconds timeout) const {
   const auto end = Clock::now() + timeout;
   for (;;) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
@@ -223,24 +224,23 @@ std::optional<nlohmann::json> UdpClient::receive_type(const std::string& type, s
     const auto d = receive(left);
     if (!d) return std::nullopt;
     const nlohmann::json j = nlohmann::json::parse(*d, nullptr, false);
-    if (!j.is_discarded() && j.is_object() && j.value("type", "") == type) return j;
+    if (!j.is_discarded() && j.is_object() && wanted(j)) return j;
   }
+}
+
+std::optional<nlohmann::json> UdpClient::receive_type(const std::string& type, std::chrono::milliseconds timeout) const {
+  return receive_json([&](const nlohmann::json& j) { return j.value("type", "") == type; }, timeout);
 }
 
 std::optional<nlohmann::json> UdpClient::request(std::uint16_t port, const std::string& datagram,
                                                  std::chrono::milliseconds timeout) const {
   send_to(port, datagram);
-  const auto end = Clock::now() + timeout;
-  for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
-    if (left.count() <= 0) return std::nullopt;
-    const auto d = receive(left);
-    if (!d) return std::nullopt;
-    const nlohmann::json j = nlohmann::json::parse(*d, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) continue;
-    const std::string t = j.value("type", "");
-    if (t == "ack" || t == "error" || t == "version" || t == "status") return j;
-  }
+  return receive_json(
+      [](const nlohmann::json& j) {
+        const std::string t = j.value("type", "");
+        return t == "ack" || t == "error" || t == "version" || t == "status";
+      },
+      timeout);
 }
 
 // ---- Collector --------------------------------------------------------------------------

@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <optional>
 #include <string>
 #include <thread>
@@ -88,6 +89,10 @@ class UdpClient {
   void send_to(std::uint16_t port, const std::string& datagram) const;
   /// One datagram within `timeout`, or nullopt.
   std::optional<std::string> receive(std::chrono::milliseconds timeout) const;
+  /// The next JSON object datagram for which `wanted` is true (others are skipped), or
+  /// nullopt after `timeout`.
+  std::optional<nlohmann::json> receive_json(const std::function<bool(const nlohmann::json&)>& wanted,
+                                             std::chrono::milliseconds timeout) const;
   /// The next datagram that parses as JSON and has "type" == type (others are skipped).
   std::optional<nlohmann::json> receive_type(const std::string& type, std::chrono::milliseconds timeout) const;
   /// Sends a request and waits for the first reply that is an ack, error, status or version.

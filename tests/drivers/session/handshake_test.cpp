@@ -52,14 +52,19 @@ Bytes cat(std::initializer_list<Bytes> parts) {
   return out;
 }
 
-/// Runs the identity and output steps with good replies (after the GoToConfig ack).
-void answer_identity_and_output(Driver& d, const SessionOptions& o) {
+/// Runs the identity steps with good replies (after the GoToConfig ack).
+void answer_identity(Driver& d) {
   EXPECT_EQ(d.take_sent(), xbus::make_req_did());
   d.device(xbus::make_device_id(0x0E300123));
   EXPECT_EQ(d.take_sent(), xbus::make_req_product_code());
   d.device(xbus::make_product_code("MTi-1-8A7G6"));
   EXPECT_EQ(d.take_sent(), xbus::make_req_fw_rev());
   d.device(xbus::make_firmware_revision({1, 2, 3, std::nullopt, std::nullopt}));
+}
+
+/// Runs the identity and output steps with good replies (after the GoToConfig ack).
+void answer_identity_and_output(Driver& d, const SessionOptions& o) {
+  answer_identity(d);
   EXPECT_EQ(d.take_sent(), xbus::make_set_output_configuration(o.output));
   d.device(xbus::make_output_configuration(o.output));
 }
@@ -266,10 +271,9 @@ TEST(Handshake, WrongEchoFailsWithoutRetry) {
   Handshake hs(o);
   Driver d(hs);
   d.take(hs.start(t0));
+  EXPECT_EQ(d.take_sent(), xbus::make_go_to_config());
   d.device(xbus::make_ack(xbus::mid::go_to_config));
-  d.device(xbus::make_device_id(0x0E300123));
-  d.device(xbus::make_product_code("MTi-1-8A7G6"));
-  d.device(xbus::make_firmware_revision({1, 2, 3, std::nullopt, std::nullopt}));
+  answer_identity(d);
   std::vector<xbus::OutputSetting> echoed = o.output;
   echoed[2].frequency = 50;  // the device took another rate
   d.device(xbus::make_output_configuration(echoed));
@@ -284,10 +288,9 @@ TEST(Handshake, EchoWithZeroForEveryPacketIsAccepted) {
   Handshake hs(o);
   Driver d(hs);
   d.take(hs.start(t0));
+  EXPECT_EQ(d.take_sent(), xbus::make_go_to_config());
   d.device(xbus::make_ack(xbus::mid::go_to_config));
-  d.device(xbus::make_device_id(0x0E300123));
-  d.device(xbus::make_product_code("MTi-1-8A7G6"));
-  d.device(xbus::make_firmware_revision({1, 2, 3, std::nullopt, std::nullopt}));
+  answer_identity(d);
   std::vector<xbus::OutputSetting> echoed = o.output;
   echoed[0].frequency = 0;
   d.device(xbus::make_output_configuration(echoed));
