@@ -246,12 +246,26 @@ std::vector<std::string> event_names(const std::vector<nlohmann::json>& msgs) {
   return v;
 }
 
-/// `shown` is `json`'s events (both watchers subscribed before the stream; one may have
-/// stopped a moment before the other, so only the shorter list is compared).
+/// `shown` is `json`'s events. One watcher may have subscribed a moment after the other (and
+/// missed `link_up`) or stopped a moment before it, so the lists are compared where both
+/// ran: from the first event both saw, for the length of the shorter rest.
 void expect_events_match(const std::vector<std::string>& shown, const std::vector<std::string>& json) {
-  const std::size_t n = std::min(shown.size(), json.size());
-  EXPECT_EQ(std::vector<std::string>(shown.begin(), shown.begin() + static_cast<long>(n)),
-            std::vector<std::string>(json.begin(), json.begin() + static_cast<long>(n)));
+  ASSERT_FALSE(shown.empty());
+  ASSERT_FALSE(json.empty());
+  auto a = shown.begin();
+  auto b = json.begin();
+  if (*a != *b) {
+    const auto in_json = std::find(json.begin(), json.end(), *a);
+    if (in_json != json.end() && in_json - json.begin() <= 2) {
+      b = in_json;
+    } else {
+      a = std::find(shown.begin(), shown.end(), *b);
+      ASSERT_LE(a - shown.begin(), 2) << joined(shown) << " vs " << joined(json);
+    }
+  }
+  const long n = std::min(shown.end() - a, json.end() - b);
+  EXPECT_EQ(std::vector<std::string>(a, a + n), std::vector<std::string>(b, b + n))
+      << joined(shown) << " vs " << joined(json);
   for (const char* name : {"rotation_started", "rm_active"}) {
     EXPECT_NE(std::find(shown.begin(), shown.end(), name), shown.end()) << name << " not shown: " << joined(shown);
   }
