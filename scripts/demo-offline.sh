@@ -15,14 +15,19 @@ cmake --preset release >/dev/null
 cmake --build --preset release --target rimud rimu-sim rimuctl >/dev/null
 bin=build/release/bin
 
+# The horizontal case's axis points south (sim-horizontal.json: roll 90°): with its azimuth
+# the axial calibration keeps the Earth's axial rate, as in scripts/experiments.py.
 echo '{"site": {"latitude_deg": 50.45}}' > "$out/rimud.json"
+echo '{"site": {"latitude_deg": 50.45, "axis_azimuth_deg": 180}}' > "$out/rimud-horizontal.json"
 for case in static vertical horizontal; do
+  cfg="$out/rimud.json"
+  [ "$case" = horizontal ] && cfg="$out/rimud-horizontal.json"
   extra=()
   [ "$case" = static ] && extra=(--set platform.locked_s=1000)
   echo "simulating $case (360 s of a rotating MTi-1) ..." >&2
   "$bin/rimu-sim" --config "config/examples/sim-$case.json" --set duration_s=360 --seed 1 \
     "${extra[@]}" --out "$out/$case.bin" --truth "$out/$case.truth.jsonl"
-  "$bin/rimud" --config "$out/rimud.json" --replay "$out/$case.bin" --jsonl "$out/$case.jsonl"
+  "$bin/rimud" --config "$cfg" --replay "$out/$case.bin" --jsonl "$out/$case.jsonl"
   "$bin/rimuctl" eval --jsonl "$out/$case.jsonl" --truth "$out/$case.truth.jsonl" --from 52 --json \
     > "$out/$case.eval.json"
 done

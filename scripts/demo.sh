@@ -113,14 +113,17 @@ t1=$(date +%s.%N)
 echo "==> live run done in $(/usr/bin/python3 -c "print(f'{$t1 - $t0:.0f}')") s; rimu-sim said: $(grep -h 'stream ended\|stopped after' "$out/live.rimu-sim.log" | sed 's/^rimu-sim: //')"
 
 # The other two columns of Table 2, offline (same sensor and seed; seconds each).
-echo '{"site": {"latitude_deg": 50.45}}' > "$out/offline.rimud.json"
+# The horizontal case's axis points south (sim-horizontal.json: roll 90°): with its azimuth
+# the axial calibration keeps the Earth's axial rate, as in scripts/experiments.py.
+echo '{"site": {"latitude_deg": 50.45}}' > "$out/static.rimud.json"
+echo '{"site": {"latitude_deg": 50.45, "axis_azimuth_deg": 180}}' > "$out/horizontal.rimud.json"
 for case in static horizontal; do
   extra=()
   [ "$case" = static ] && extra=(--set "platform.locked_s=$duration")
   echo "==> offline: rimu-sim --out + rimud --replay, the $case case"
   "$bin/rimu-sim" --config "config/examples/sim-$case.json" --set "duration_s=$duration" --seed 1 \
     "${extra[@]}" --out "$tmp/$case.bin" --truth "$out/$case.truth.jsonl"
-  "$bin/rimud" --config "$out/offline.rimud.json" --replay "$tmp/$case.bin" --jsonl "$out/$case.jsonl"
+  "$bin/rimud" --config "$out/$case.rimud.json" --replay "$tmp/$case.bin" --jsonl "$out/$case.jsonl"
 done
 for case in live static horizontal; do
   "$bin/rimuctl" eval --jsonl "$out/$case.jsonl" --truth "$out/$case.truth.jsonl" --from 52 --json \

@@ -128,6 +128,8 @@ def z_breakdown(truth, jsonl, ev):
         scale_noise = −∫_W n dt · Θ/(N·2π)         white noise in W
         scale_drift = −∫_W b_gm dt · Θ/(N·2π)      the bias drift in W
         scale_bias  = −(b_true − b)·|W| · Θ/(N·2π) the locked bias error (≈ −bias_est)
+        scale_other = the rest of scale_est: W's angle measurement (closure centres,
+                      integration), 0 when the control points mark their magnets exactly
       drift      = ∫_E b_gm dt                     the bias drift in the eval window
       noise      = ∫_E n dt                        the white noise in the eval window
       rest       = ε − all of the above
@@ -181,6 +183,7 @@ def z_breakdown(truth, jsonl, ev):
          "drift": _interp(t, nb, bb) - _interp(t, nb, a),
          "noise": _interp(t, nw, bb) - _interp(t, nw, a)}
     eps = ev["axes"]["z"]["eps_deg"] * DEG
+    r["scale_other"] = r["scale_est"] - (r["scale_noise"] + r["scale_drift"] + r["scale_bias"])
     r["rest"] = eps - (r["bias_est"] + r["scale_est"] + r["drift"] + r["noise"])
     out = {key: v / DEG for key, v in r.items()}
     out.update({"eps": eps / DEG, "w0": w0 - t_start, "w1": w1 - t_start, "revs": nrev})
@@ -330,24 +333,25 @@ def main():
     P("Each seed's ε_Z split with the simulator's truth (scripts/experiments.py `z_breakdown`): the locked "
       "bias estimate's error, the scale estimate's error (and what made it: the white noise and the bias "
       "drift inside the scale's revolution window W, and the locked bias error, which the scale takes up "
-      "again), the bias drift in the eval window and its white noise; 'rest' is what these leave. At the "
+      "again; 'W other' is what of the scale's error these leave: W's angle measurement), the bias drift "
+      "in the eval window and its white noise; 'rest' is what all these leave. At the "
       "calibration rate the locked bias error cancels (bias est. + its share in the scale ≈ 0), so what "
       "remains is the drift since W, the two white-noise draws and the rest. 'limit' = |drift since W + "
       "eval noise|: a seed whose limit alone exceeds 0.5× static cannot meet the target with a start-up "
       "calibration. All in degrees over T = 300 s.")
     P("")
     P("| case | rate | seed | W [s] | static | ε_Z | ×static | bias est. | scale est. | W noise | W drift | locked-bias share "
-      "| drift in E | noise in E | rest | drift since W | limit / static |")
-    P("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+      "| W other | drift in E | noise in E | rest | drift since W | limit / static |")
+    P("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for case in CASES[1:]:
         for rate in rates:
             cols = {k: [] for k in ("eps", "bias_est", "scale_est", "scale_noise", "scale_drift", "scale_bias",
-                                    "drift", "noise", "rest", "since")}
+                                    "scale_other", "drift", "noise", "rest", "since")}
             for sd in seeds:
                 zb = results[(case, rate, sd)][("increment", 4)].get("zb")
                 stz = abs(results[("static", rate, sd)][("increment", 4)]["axes"]["z"]["eps_deg"])
                 if not zb:
-                    P(f"| {case} | {rate} Hz | {sd} | – | {stz:.3f} | – |" + " – |" * 11)
+                    P(f"| {case} | {rate} Hz | {sd} | – | {stz:.3f} | – |" + " – |" * 12)
                     continue
                 since = zb["drift"] + zb["scale_drift"]
                 limit = abs(since + zb["noise"])
@@ -355,12 +359,14 @@ def main():
                     cols[k].append(since if k == "since" else zb[k])
                 P(f"| {case} | {rate} Hz | {sd} | {zb['w0']:.1f}–{zb['w1']:.1f} | {stz:.3f} | {zb['eps']:+.3f} | "
                   f"{abs(zb['eps']) / stz:.3f} | {zb['bias_est']:+.3f} | {zb['scale_est']:+.3f} | {zb['scale_noise']:+.3f} | "
-                  f"{zb['scale_drift']:+.3f} | {zb['scale_bias']:+.3f} | {zb['drift']:+.3f} | {zb['noise']:+.3f} | "
+                  f"{zb['scale_drift']:+.3f} | {zb['scale_bias']:+.3f} | {zb['scale_other']:+.3f} | "
+                  f"{zb['drift']:+.3f} | {zb['noise']:+.3f} | "
                   f"{zb['rest']:+.3f} | {since:+.3f} | {limit / stz:.3f}{' **(> 0.5)**' if limit > 0.5 * stz else ''} |")
             if cols["eps"]:
                 P(f"| {case} | {rate} Hz | rms | | | {rms(cols['eps']):.3f} | | {rms(cols['bias_est']):.3f} | "
                   f"{rms(cols['scale_est']):.3f} | {rms(cols['scale_noise']):.3f} | {rms(cols['scale_drift']):.3f} | "
-                  f"{rms(cols['scale_bias']):.3f} | {rms(cols['drift']):.3f} | {rms(cols['noise']):.3f} | "
+                  f"{rms(cols['scale_bias']):.3f} | {rms(cols['scale_other']):.3f} | {rms(cols['drift']):.3f} | "
+                  f"{rms(cols['noise']):.3f} | "
                   f"{rms(cols['rest']):.3f} | {rms(cols['since']):.3f} | |")
     P("")
     P("## Targets (issue 3)")
@@ -405,8 +411,8 @@ def main():
     # X/Y ε within 3x the floor, with the counters telling what happened.
     P("## Tracking and reed faults (vertical axis, 100 Hz, `increment`, P = 4)")
     P("")
-    P("| run | seed | outputs | cp checked | cp slips | truth missed / spurious | counted missed / spurious / debounced | tracking lost | X/Y ε / floor |")
-    P("|---|---|---|---|---|---|---|---|---|")
+    P("| run | seed | outputs | cp checked | cp slips | truth missed / spurious | counted missed / spurious / debounced | tracking lost | X/Y ε / floor | X/Y ε beyond realised noise / floor |")
+    P("|---|---|---|---|---|---|---|---|---|---|")
     fault_runs = [
         ("1 h, 1 % axial scale error", ["duration_s=3630", "sensor.gyro.scale_error_ppm=[0,0,10000]"], 3630.0),
         ("5 % missed, 1 spurious/100 s, 2 ms bounce", ["reed.miss_probability=0.05", "reed.spurious_rate_hz=0.01",
@@ -455,12 +461,19 @@ def main():
             w_from = WINDOW_FROM if dur is None else dur - T - 5.0
             ev = runner.evaluate(jl, truth, window_from=w_from)
             xy = max(ev["axes"][a]["eps_over_floor"] for a in "xy")
+            xy_excess = max(abs(ev["axes"][a]["eps_excess_deg"]) for a in "xy") / ev["floor"]["eps_deg"]
             P(f"| {name} | {s} | {outputs} | {checked} | {slips} | {missed} / {spurious} | "
               f"{c.get('edges_missed', '–')} / {c.get('edges_spurious', '–')} / {c.get('edges_debounced', '–')} | "
-              f"{c.get('tracking_lost', '–')} | {xy:.2f} |")
+              f"{c.get('tracking_lost', '–')} | {xy:.2f} | {xy_excess:.2f} |")
             os.remove(jl)
             os.remove(stream)
             os.remove(truth)
+    P("")
+    P("The 1 h runs are evaluated over their last 300 s, the fault runs over the usual window. What the "
+      "issue asks of the 1 h runs is tracking (cp slips 0, tracking lost 0); their X/Y columns show that "
+      "compensation still works after an hour. 'Beyond realised noise' is ε minus the white noise the "
+      "simulator drew in the window (`rimuctl eval` eps_excess_deg): the estimator's share, which includes "
+      "the in-plane bias drift left after modulation.")
     P("")
 
     # The plot: one seed, increment vertical vs the static baseline.

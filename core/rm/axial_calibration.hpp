@@ -59,7 +59,8 @@ class LockedMean {
 /// time (at most `axial_bias_window_s`, without the last `axial_bias_margin_s` before the
 /// motion was detected) → bias b. Then over `axial_scale_revs` whole revolutions from a
 /// control point back to the same magnet (magnet angle errors cancel; the closure centres
-/// are sub-sample) the gyro angle → scale error s. Jointly, with e the Earth's axial rate
+/// are sub-sample and found in angle, so a first revolution that begins in the spin-up ramp
+/// is exact too) the gyro angle → scale error s. Jointly, with e the Earth's axial rate
 /// (below), the two measurements are (METHOD item 7):
 ///   locked:      mean ω_z                  = b + e
 ///   revolutions: ∫ω_z dt over N turns       = (1 + s)·N·2π + (b + e)·ΔT + ∫(b(t) − b) dt

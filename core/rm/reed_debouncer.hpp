@@ -1,6 +1,6 @@
 #pragma once
-// Reed-switch edges → debounced closures (METHOD.md item 1: a closure's centre is the
-// control-point time).
+// Reed-switch edges → debounced closures (METHOD.md item 1). The engine finds a closure's
+// centre from the gyro angle at its two edges (rm_engine.cpp, handle_closure).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -15,7 +15,6 @@ struct Closure {
   double t_close = 0.0;  ///< first closing edge
   double t_open = 0.0;   ///< last opening edge
   bool intact = true;    ///< false: an edge of it was lost or duplicated (centre unknown)
-  double centre() const { return 0.5 * (t_close + t_open); }
 };
 
 /// Merges contact bounce and turns edges into closures.

@@ -346,10 +346,16 @@ struct RmEngine::Impl {
       ++st.counters.closures_rejected;
       return;
     }
+    // The closure is symmetric about the magnet in angle, not in time: while the rate
+    // changes, the edges' time midpoint lies α·h²/(2ω²) off the magnet (h the half-width).
+    // At 1.5 s into a 2 s spin-up ramp that is 0.025°, 9 ppm of an 8-revolution axial
+    // scale (0.39° of ε_Z over 300 s). So the centre is where the gyro angle is midway
+    // between the edges; at a constant rate it is the time midpoint (METHOD.md item 1).
+    const double a_close = buf.angle_at(c.t_close), a_open = buf.angle_at(c.t_open);
     ClosureObservation obs;
-    obs.t = c.centre();
-    obs.angle = buf.angle_at(obs.t);
-    obs.width = std::abs(buf.angle_at(c.t_open) - buf.angle_at(c.t_close));
+    obs.angle = 0.5 * (a_close + a_open);
+    obs.t = buf.time_at_angle(obs.angle, c.t_close, c.t_open);
+    obs.width = std::abs(a_open - a_close);
     const bool was_acquired = trk.acquired();
     const TrackDecision d = trk.on_closure(obs);
     switch (d.kind) {

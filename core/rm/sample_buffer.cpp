@@ -50,6 +50,20 @@ double SampleBuffer::rate_at(double t) const {
   return a.rate + w * (b.rate - a.rate);
 }
 
+double SampleBuffer::time_at_angle(double target, double t_lo, double t_hi) const {
+  const double a_lo = angle_at(t_lo), a_hi = angle_at(t_hi);
+  const double sgn = a_hi >= a_lo ? 1.0 : -1.0;
+  if (sgn * (target - a_lo) <= 0.0) return t_lo;
+  if (sgn * (target - a_hi) >= 0.0) return t_hi;
+  // Bisection: a closure spans a few samples and comes a few times a revolution.
+  for (int i = 0; i < 200; ++i) {
+    const double m = 0.5 * (t_lo + t_hi);
+    if (m <= t_lo || m >= t_hi) break;
+    if (sgn * (angle_at(m) - target) < 0.0) t_lo = m; else t_hi = m;
+  }
+  return 0.5 * (t_lo + t_hi);
+}
+
 void SampleBuffer::drop_before(double t) {
   const std::size_t j = upper_index(t);  // samples [0, j) have t_i ≤ t
   if (j <= 1) return;

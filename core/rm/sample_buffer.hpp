@@ -46,6 +46,10 @@ class SampleBuffer {
   double angle_at(double t) const;
   /// Axial rate at t, linear between samples (clamped outside).
   double rate_at(double t) const;
+  /// The time in [t_lo, t_hi] at which the cumulative angle reaches `target`, for an
+  /// angle monotonic there (turning either way); t_lo or t_hi when the target lies
+  /// outside their angles.
+  double time_at_angle(double target, double t_lo, double t_hi) const;
   /// Drops samples older than t, keeping the last sample at or before t.
   void drop_before(double t);
 

@@ -55,12 +55,13 @@ TEST(ExperimentRegression, Table2FiguresSeed1) {
   const Pinned cases[] = {
       {"static", "increment", {16.4935, -53.6698, 6.0010}, {-1.4834, 1.9621}},
       // Axial calibration: bias over the whole locked time, scale over 8 revolutions
-      // (31.5–50.8 s); seed 1 is a drift draw: −3.02° of its −2.89° is the bias drift since
-      // the scale window (docs/results.md, per-seed table).
-      {"vertical", "increment", {0.1492, 0.1547, -2.8929}, {-0.3138, 0.0591}, -3.023},
-      {"vertical", "paper", {0.9641, 1.6111, 54.9553}, {-4.3332, -0.0282}},
-      {"horizontal", "increment", {0.1569, 0.1547, -2.8935}, {-0.0272, -0.0313}, -3.023},
-      {"horizontal", "paper", {0.9718, 1.6111, 54.9536}, {0.1598, -0.1749}},
+      // (31.5–50.8 s, the first closure in the spin-up ramp: its centre found in angle);
+      // seed 1 is a drift draw: −3.02° drift since the scale window, +0.62° white noise in
+      // it (docs/results.md, per-seed table). With time-midpoint centres it was −2.89°.
+      {"vertical", "increment", {0.1484, 0.1568, -2.4887}, {-0.3136, 0.0591}, -3.023},
+      {"vertical", "paper", {0.9605, 1.5995, 54.9676}, {-4.3319, -0.0277}},
+      {"horizontal", "increment", {0.1561, 0.1568, -2.4892}, {0.0, -0.0313}, -3.023},
+      {"horizontal", "paper", {0.9682, 1.5995, 54.9659}, {0.1564, -0.1758}},
   };
   TempDir d;
   for (const Pinned& p : cases) {

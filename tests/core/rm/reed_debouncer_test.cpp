@@ -14,7 +14,6 @@ TEST(ReedDebouncer, ClosureIsFinalOnlyAfterTheBounceWindow) {
   ASSERT_TRUE(c.has_value());
   EXPECT_DOUBLE_EQ(c->t_close, 10.000);
   EXPECT_DOUBLE_EQ(c->t_open, 10.020);
-  EXPECT_DOUBLE_EQ(c->centre(), 10.010);
   EXPECT_TRUE(c->intact);
   EXPECT_FALSE(d.poll(11.0).has_value());
 }

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "synth.hpp"
 
@@ -127,6 +129,40 @@ TEST(RmEngine, RippleTiltLeverMagnetOffsetsAxialErrors) {
   EXPECT_NEAR(w.x(), s.w_body.x(), 2e-7);  // 0.04 °/h
   EXPECT_NEAR(w.y(), s.w_body.y(), 2e-7);
   EXPECT_NEAR(w.z(), 0.0, 2e-7);
+}
+
+TEST(RmEngine, ClosuresDuringTheSpinUpRampStillMarkTheirMagnets) {
+  // The axial scale's first revolution begins on a closure in the 2 s spin-up ramp. A
+  // reed closure is symmetric in angle: while the rate rises, its edges' time midpoint
+  // lies α·h²/(2ω²) before the magnet (2e-4 rad here, 4 ppm of the 8-revolution scale).
+  Synth s;
+  s.t_lock = 10.0;
+  s.ramp_s = 2.0;
+  s.ripple = 0.02;
+  s.ripple_phase = kPi / 2.0;  // no rate step where the ramp ends
+  s.gyr_z_scale = 0.001;
+  RmEngine eng(opts(RmMode::increment));
+  Collect c;
+  s.run(eng, c, 60.0);
+  const RmStatus& st = eng.status();
+  ASSERT_TRUE(st.axial_scale_valid);
+  EXPECT_NEAR(st.axial_scale, 0.001, 1e-7);
+  auto cal = std::find_if(c.ev.begin(), c.ev.end(), [](const RmEvent& e) { return e.event == "axial_calibrated"; });
+  ASSERT_NE(cal, c.ev.end());
+  const std::size_t from = cal->detail.find("from t=");
+  ASSERT_NE(from, std::string::npos) << cal->detail;
+  const double t0 = std::stod(cal->detail.substr(from + 7));
+  EXPECT_LT(t0, s.t_start + s.t_lock + s.ramp_s) << "the scale window should begin in the ramp: " << cal->detail;
+  EXPECT_GT(t0, s.t_start + s.t_lock);
+  // Its outputs then carry no axial error: the mean axial rate is the body's.
+  double dth = 0.0, T = 0.0;
+  for (const Output& o : c.out)
+    if (o.rm && o.t > s.t_start + 40.0) {
+      dth += o.dth.z();
+      T += o.dt;
+    }
+  ASSERT_GT(T, 15.0);
+  EXPECT_NEAR(dth / T, 0.0, 2e-7);  // 0.04 °/h
 }
 
 TEST(RmEngine, CouplingNoneLeavesTheTiltError) {

@@ -24,8 +24,9 @@ struct Synth {
   double t_start = 1000.0;   ///< first sample time
   double t_lock = 5.0;       ///< locked (θ = 0) this long, then turning
   double omega = 150.0 * kDeg;  ///< mean platform rate [rad/s], signed
-  double ripple = 0.0;       ///< ω = Ω(1 + ripple·cos(Ωτ + ripple_phase))
+  double ripple = 0.0;       ///< ω = Ω(1 + ripple·cos(Ωτ + ripple_phase)), τ from the ramp's end
   double ripple_phase = 0.3;
+  double ramp_s = 0.0;       ///< spin-up: the rate rises linearly from 0 to Ω over this long
   double stop_after = 1e30;  ///< platform stops (θ frozen) this long after it started
   Eigen::Vector3d f_body{0.0, 0.0, 9.81};
   Eigen::Vector3d w_body{1e-5, -2e-5, 3e-5};
@@ -51,13 +52,16 @@ struct Synth {
     if (u <= 0.0) return 0.0;
     u = std::min(u, stop_after);
     const double W = std::abs(omega), sgn = omega >= 0 ? 1.0 : -1.0;
-    return sgn * (W * u + ripple * (std::sin(W * u + ripple_phase) - std::sin(ripple_phase)));
+    if (u < ramp_s) return sgn * W * u * u / (2.0 * ramp_s);
+    const double v = u - ramp_s;
+    return sgn * (W * ramp_s / 2.0 + W * v + ripple * (std::sin(W * v + ripple_phase) - std::sin(ripple_phase)));
   }
   double rate(double t) const {
     const double u = tau(t);
     if (u <= 0.0 || u > stop_after) return 0.0;
     const double W = std::abs(omega), sgn = omega >= 0 ? 1.0 : -1.0;
-    return sgn * W * (1.0 + ripple * std::cos(W * u + ripple_phase));
+    if (u < ramp_s) return sgn * W * u / ramp_s;
+    return sgn * W * (1.0 + ripple * std::cos(W * (u - ramp_s) + ripple_phase));
   }
   double magnet_angle(int k) const { return 2.0 * kPi * k / magnets + (k == 0 ? 0.0 : magnet_offset[static_cast<std::size_t>(k)]); }
 
@@ -98,8 +102,8 @@ struct Synth {
 
   struct CpTruth { double t; int magnet; };
 
-  /// Runs the engine from t_start over `duration` seconds; edges placed symmetrically in
-  /// time around each magnet's passing time (so the closure centre is exact).
+  /// Runs the engine from t_start over `duration` seconds; a reed switch closes and opens
+  /// at half its width either side of each magnet (symmetric in angle, as a real one).
   void run(RmEngine& eng, RmSink& sink, double duration, std::vector<CpTruth>* cps = nullptr,
            bool finish = true) const {
     rng.seed(seed);
@@ -109,7 +113,6 @@ struct Synth {
     // Closures: walk magnet positions in the direction of motion.
     struct E { double t; bool closed; };
     std::vector<E> edges;
-    const double W = std::abs(omega);
     const double sgn = omega >= 0 ? 1.0 : -1.0;
     const double theta_end = theta(t_end);
     int n = 0;
@@ -119,21 +122,23 @@ struct Synth {
       const int k = static_cast<int>(pp - turns * magnets);
       const double a = magnet_angle(k) + 2.0 * kPi * static_cast<double>(turns);
       if (sgn * (a - theta_end) > -closure_width) break;
+      const double half = 0.5 * closure_width * (k == 0 ? wide_factor : 1.0);
+      if (sgn * (a - half) <= 0.0) continue;  // the magnet the platform stands on
       const double tc = time_at(a, t_move, t_end);
-      const double half = 0.5 * closure_width * (k == 0 ? wide_factor : 1.0) / (W * (1.0 + ripple * std::cos(W * tau(tc) + ripple_phase)));
-      if (tc - half <= t_move || tc + half >= t_end - 2 * h) continue;
+      const double t_close = time_at(a - sgn * half, t_move, t_end), t_open = time_at(a + sgn * half, t_move, t_end);
+      if (t_close <= t_move || t_open >= t_end - 2 * h) continue;
       if (drop_closure && drop_closure(n++)) continue;
       if (cps) cps->push_back({tc, k});
-      edges.push_back({tc - half, true});
+      edges.push_back({t_close, true});
       if (bounce_s > 0) {
-        edges.push_back({tc - half + 0.3 * bounce_s, false});
-        edges.push_back({tc - half + 0.6 * bounce_s, true});
+        edges.push_back({t_close + 0.3 * bounce_s, false});
+        edges.push_back({t_close + 0.6 * bounce_s, true});
       }
       if (bounce_s > 0) {
-        edges.push_back({tc + half - 0.6 * bounce_s, false});
-        edges.push_back({tc + half - 0.3 * bounce_s, true});
+        edges.push_back({t_open - 0.6 * bounce_s, false});
+        edges.push_back({t_open - 0.3 * bounce_s, true});
       }
-      edges.push_back({tc + half, false});
+      edges.push_back({t_open, false});
     }
     std::sort(edges.begin(), edges.end(), [](const E& x, const E& y) { return x.t < y.t; });
     std::size_t ei = 0;
