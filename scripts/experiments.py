@@ -337,8 +337,8 @@ def main():
       "in the eval window and its white noise; 'rest' is what all these leave. At the "
       "calibration rate the locked bias error cancels (bias est. + its share in the scale ≈ 0), so what "
       "remains is the drift since W, the two white-noise draws and the rest. 'limit' = |drift since W + "
-      "eval noise|: a seed whose limit alone exceeds 0.5× static cannot meet the target with a start-up "
-      "calibration. All in degrees over T = 300 s.")
+      "eval noise|: a seed whose limit alone exceeds 0.5× static meets the target with a start-up "
+      "calibration only when its W noise happens to offset it. All in degrees over T = 300 s.")
     P("")
     P("| case | rate | seed | W [s] | static | ε_Z | ×static | bias est. | scale est. | W noise | W drift | locked-bias share "
       "| W other | drift in E | noise in E | rest | drift since W | limit / static |")
