@@ -50,7 +50,7 @@ struct Mtdata2Sample {
   std::optional<Eigen::Vector3d> rate_of_turn_hr;   ///< RateOfTurnHR [rad/s]
   std::optional<Eigen::Vector3d> magnetic_field;    ///< MagneticField [a.u.]
   std::optional<std::uint8_t> status_byte;          ///< StatusByte
-  std::optional<std::uint32_t> status_word;         ///< StatusWord (status_word:: bits)
+  std::optional<std::uint32_t> status_word;         ///< StatusWord (status_bits::, status_word:: bits)
   /// Coordinate frame bits of the orientation items (Quaternion, RotationMatrix,
   /// EulerAngles) and FreeAcceleration; of the first such item when they differ.
   std::optional<CoordinateFrame> frame;

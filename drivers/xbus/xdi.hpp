@@ -48,20 +48,14 @@ inline constexpr std::uint16_t frame_mask = 0x000C;      ///< the coordinate fra
 inline constexpr std::uint16_t precision_mask = 0x0003;  ///< the number format
 }  // namespace xdi
 
-/// StatusWord bits (XBUS.md).
+/// StatusWord bits (XBUS.md) that the core does not look at; the accelerometer and gyro
+/// clipping bits 8–13 and 19 are `rimu::status_bits` (core/imu_sample.hpp).
 namespace status_word {
 inline constexpr std::uint32_t self_test = 1u << 0;
 inline constexpr std::uint32_t filter_valid = 1u << 1;
-inline constexpr std::uint32_t acc_clip_x = 1u << 8;
-inline constexpr std::uint32_t acc_clip_y = 1u << 9;
-inline constexpr std::uint32_t acc_clip_z = 1u << 10;
-inline constexpr std::uint32_t gyr_clip_x = 1u << 11;
-inline constexpr std::uint32_t gyr_clip_y = 1u << 12;
-inline constexpr std::uint32_t gyr_clip_z = 1u << 13;
 inline constexpr std::uint32_t mag_clip_x = 1u << 14;
 inline constexpr std::uint32_t mag_clip_y = 1u << 15;
 inline constexpr std::uint32_t mag_clip_z = 1u << 16;
-inline constexpr std::uint32_t clipping = 1u << 19;
 inline constexpr std::uint32_t interpolated = 1u << 20;
 inline constexpr std::uint32_t sync_in = 1u << 21;
 inline constexpr std::uint32_t sync_out = 1u << 22;
