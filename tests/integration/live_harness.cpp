@@ -64,7 +64,8 @@ const std::string& sim_stream(const std::vector<std::string>& sets) {
   std::lock_guard<std::mutex> lock(mu);
   auto it = cache.find(sets);
   if (it != cache.end()) return it->second;
-  const std::string out = dir.file("s" + std::to_string(cache.size()) + ".bin");
+  std::string name = std::to_string(cache.size());  // not "s" + …: g++ 12 -O3 warns falsely (-Wrestrict)
+  const std::string out = dir.file("s" + name + ".bin");
   std::vector<std::string> args;
   for (const std::string& s : sets) {
     args.push_back("--set");
