@@ -2,7 +2,7 @@
 file(GLOB _sim_src CONFIGURE_DEPENDS rimu-sim/*.cpp)
 if(_sim_src)
   add_executable(rimu-sim ${_sim_src})
-  target_link_libraries(rimu-sim PRIVATE rimu_sim rimu_xbus rimu_config rimu_warnings)
+  target_link_libraries(rimu-sim PRIVATE rimu_sim rimu_xbus rimu_transport rimu_config rimu_warnings)
   install(TARGETS rimu-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -103,8 +103,8 @@ void StreamDecoder::handle_mtdata2(const Frame& f) {
   ImuSample fast;
   std::uint32_t stf = 0;
   if (fast_.decode(f.bytes, fast, stf)) {
-    if (fast_.has_counter()) note_counter(fast.counter);
-    fast.t = note_time(stf);
+    if (fast_.has_counter()) sequence_.note_counter(fast.counter);
+    fast.t = sequence_.note_time(stf);
     ++counters_.samples;
     sink_.on_sample(fast);
     return;
@@ -118,13 +118,13 @@ void StreamDecoder::handle_mtdata2(const Frame& f) {
   }
   fast_.learn(f, mtdata2_);
   const Mtdata2Sample& m = mtdata2_;
-  if (m.packet_counter) note_counter(*m.packet_counter);
+  if (m.packet_counter) sequence_.note_counter(*m.packet_counter);
   if (!m.sample_time_fine) {
     ++counters_.no_time;
     sink_.on_rejected(f, "MTData2 without SampleTimeFine");
     return;
   }
-  const double t = note_time(*m.sample_time_fine);
+  const double t = sequence_.note_time(*m.sample_time_fine);
   const std::optional<Eigen::Vector3d>& acc = m.acceleration_hr ? m.acceleration_hr : m.acceleration;
   const std::optional<Eigen::Vector3d>& gyr = m.rate_of_turn_hr ? m.rate_of_turn_hr : m.rate_of_turn;
   if (!acc || !gyr) {

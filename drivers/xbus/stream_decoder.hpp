@@ -122,8 +122,6 @@ class StreamDecoder {
   void handle(const Frame& frame);
   void handle_mtdata2(const Frame& frame);
   void handle_bridge(const Frame& frame);
-  void note_counter(std::uint16_t counter) { sequence_.note_counter(counter); }
-  double note_time(std::uint32_t sample_time_fine) { return sequence_.note_time(sample_time_fine); }
 
   StreamSink& sink_;
   StreamDecoderOptions options_;

@@ -12,7 +12,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "tools/rimu-sim/line_speed.hpp"
+#include "drivers/transport/tty_ioctl.hpp"
 
 namespace rimu::sim {
 namespace {
@@ -146,18 +146,18 @@ void PtyEndpoint::release_reader_state() {
   ::tcflush(keeper_, TCIFLUSH);     // what the last reader left unread
   ::ioctl(keeper_, TIOCNXCL);       // its exclusive lock, if it took one
   make_raw(keeper_);                // and whatever mode it set
-  if (idle_baud_ != 0) write_line_speed(keeper_, idle_baud_);  // and its rate
+  if (idle_baud_ != 0) transport::tty::set_custom_baud(keeper_, idle_baud_);  // and its rate
 }
 
 std::optional<std::uint32_t> PtyEndpoint::reader_baud() const {
-  const std::uint32_t b = read_line_speed(keeper_);
+  const std::uint32_t b = transport::tty::read_baud(keeper_);
   if (b == 0) return std::nullopt;
   return b;
 }
 
 void PtyEndpoint::set_idle_baud(std::uint32_t baud) {
   idle_baud_ = baud;
-  if (!connected()) write_line_speed(keeper_, baud);
+  if (!connected()) transport::tty::set_custom_baud(keeper_, baud);
 }
 
 std::string PtyEndpoint::describe() const { return "pty " + link_ + " -> " + slave_; }
