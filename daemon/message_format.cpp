@@ -1,5 +1,7 @@
 #include "daemon/message_format.hpp"
 
+#include "daemon/event_text.hpp"
+
 #include <fmt/compile.h>
 
 #include <cmath>
@@ -68,10 +70,16 @@ nlohmann::json status_message(double t, const RmStatus& st) {
   return j;
 }
 
+nlohmann::json event_message(double t, std::string_view event, std::string_view detail) {
+  nlohmann::json j = {{"type", "event"}, {"v", message_version}, {"event", event}};
+  if (std::isfinite(t)) j["t"] = t;
+  if (!detail.empty()) j["detail"] = detail;
+  return j;
+}
+
 nlohmann::json event_message(const RmEvent& ev) {
-  nlohmann::json j = {{"type", "event"}, {"v", message_version}, {"event", ev.event}};
-  if (std::isfinite(ev.t)) j["t"] = ev.t;
-  if (!ev.detail.empty()) j["detail"] = ev.detail;
+  nlohmann::json j = event_message(ev.t, to_string(ev.kind), event_detail(ev));
+  j.update(event_fields(ev));
   return j;
 }
 

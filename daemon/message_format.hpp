@@ -35,6 +35,8 @@ nlohmann::json status_message(double t, const RmStatus& st);
 
 /// `event` on a state change.
 nlohmann::json event_message(const RmEvent& ev);
+/// `event` of the daemon itself (link changes, stream restarts).
+nlohmann::json event_message(double t, std::string_view event, std::string_view detail);
 
 /// `error` reply: code is a short token (bad_request, unknown_cmd, too_large, …).
 nlohmann::json error_message(std::string_view code, std::string_view msg);

@@ -40,7 +40,11 @@ void OutputPump::handle(const pipeline::OutputEvent& event) {
     }
     summary_.imu_messages.store(imu_count_, std::memory_order_relaxed);
   } else if (const auto* e = std::get_if<pipeline::EventOut>(&event)) {
-    send_event(e->t, e->event.view(), e->detail.view());
+    if (e->has_rm) {
+      publisher_.send(publish::Stream::event, dump(event_message(e->rm)));
+    } else {
+      send_event(e->t, e->event.view(), e->detail.view());
+    }
   } else if (const auto* s = std::get_if<pipeline::StatusOut>(&event)) {
     last_status_ = *s;
     const std::string text = render_status();
@@ -51,11 +55,7 @@ void OutputPump::handle(const pipeline::OutputEvent& event) {
 }
 
 void OutputPump::send_event(double t, std::string_view event, std::string_view detail) {
-  RmEvent ev;
-  ev.t = t;
-  ev.event = std::string(event);
-  ev.detail = std::string(detail);
-  publisher_.send(publish::Stream::event, dump(event_message(ev)));
+  publisher_.send(publish::Stream::event, dump(event_message(t, event, detail)));
 }
 
 void OutputPump::daemon_event(std::string_view event, std::string_view detail) { send_event(last_t_, event, detail); }

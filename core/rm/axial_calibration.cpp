@@ -152,12 +152,23 @@ bool AxialCalibration::on_control_point(std::int64_t p, int magnets, double t, d
   // s = ∫(ω_z − b − e) dt / (N·2π) − 1 (the joint solution in the header).
   const double g = (a - s_a0_) - earth_z_ * (t - s_t0_);
   const double truth = 2.0 * std::numbers::pi * static_cast<double>(d) / magnets;
+  const bool last = d == need || d == -need;
+  if (loaded_ && !last) return false;  // the saved scale holds until the whole window is in
   scale_ = g / truth - 1.0;
   s_t1_ = t;
   s_revs_ = static_cast<int>((d < 0 ? -d : d) / magnets);
   scale_valid_ = true;
-  done_ = d == need || d == -need;
+  done_ = last;
+  loaded_ = false;
   return true;
+}
+
+void AxialCalibration::load_scale(double s, int revs) {
+  if (!std::isfinite(s) || revs <= 0) return;
+  scale_ = s;
+  s_revs_ = revs;
+  scale_valid_ = true;
+  loaded_ = true;
 }
 
 }  // namespace rimu

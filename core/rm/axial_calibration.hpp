@@ -113,6 +113,12 @@ class AxialCalibration {
   double scale_t1() const { return s_t1_; }
   int scale_revs() const { return s_revs_; }
   double correct(double wz) const { return (wz - bias()) / (1.0 + scale()); }
+  /// The Earth's axial rate the bias leaves in the output (0 unless earth_kept()).
+  double earth_rate() const { return earth_kept_ ? earth_z_ : 0.0; }
+  /// A saved scale (installation constant): applied at once; the start-up revolutions
+  /// replace it only when all of them are done.
+  void load_scale(double s, int revs);
+  bool scale_loaded() const { return loaded_; }
 
  private:
   const RmOptions& o_;
@@ -120,7 +126,7 @@ class AxialCalibration {
   bool frozen_ = false;  // bias decided (valid or not)
   bool bias_valid_ = false, scale_valid_ = false, done_ = false;
   double bias_ = 0.0, scale_ = 0.0, earth_z_ = 0.0, locked_s_ = 0.0;
-  bool vertical_ = false, earth_kept_ = false;
+  bool vertical_ = false, earth_kept_ = false, loaded_ = false;
   // scale revolutions
   bool s_open_ = false;
   std::int64_t s_p0_ = 0;

@@ -5,12 +5,9 @@ namespace rimu {
 void Correction::apply(const BufferedSample& s, Eigen::Vector3d& acc, Eigen::Vector3d& gyr) const {
   acc = s.acc;
   gyr = s.gyr;
-  if (sol.valid) {
-    const double w = s.rate;
-    // x/y: bias at the window's mean rate plus the rate coupling (item 5).
-    acc.head<2>() -= sol.acc_correction(w);
-    acc.head<2>() += axis.head<2>() * axis_force;  // the tilt's part, not a sensor bias
-    gyr.head<2>() -= sol.gyr_correction(w);
+  if (valid) {
+    acc.head<2>() -= acc_correction(s.rate);  // item 5: bias + coupling
+    gyr.head<2>() -= gyr_correction(s.rate);
   }
   gyr.z() = (s.gyr.z() - axial_bias) / (1.0 + axial_scale);  // item 7
 }

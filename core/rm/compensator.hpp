@@ -15,28 +15,30 @@ namespace rimu {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-/// Everything applied to a raw sample before rotation: the latest bias solution and
+/// Everything applied to a raw sample before rotation: the in-plane bias and rate
 /// coupling (x/y) and the axial calibration (z).
+///
+/// The body frame is the platform frame: its z axis is the rotation axis
+/// (docs/method-implementation.md, "Frames"). A sensor tilted on the platform sees the
+/// axial specific force n·f along its own tilted axis, constant in S like a bias, so the
+/// bias fit removes it and the corrected force turns about z (Eq. 5): no tilt estimate
+/// touches the accelerometers. The tilt (and the gyros' own misalignment) couples the
+/// platform rate into the in-plane gyros; that coupling is removed per sample.
 struct Correction {
-  BiasSolution sol;  ///< with its coupling set; sol.valid false: no x/y correction yet
+  bool valid = false;  ///< false: no x/y correction yet
+  /// x/y correction at axial rate w:  gyro −= gyr_b0 + gyr_c·w,  accel −= acc_b0 + acc_c·w².
+  Eigen::Vector2d gyr_b0 = Eigen::Vector2d::Zero();
+  Eigen::Vector2d gyr_c = Eigen::Vector2d::Zero();
+  Eigen::Vector2d acc_b0 = Eigen::Vector2d::Zero();
+  Eigen::Vector2d acc_c = Eigen::Vector2d::Zero();
   double axial_bias = 0.0;   ///< [rad/s]
   double axial_scale = 0.0;  ///< relative
-  /// The rotation axis n in the sensor frame. A mount tilt puts n off z: the gyros show it
-  /// as their rate coupling (x/y += n_xy·ω_z), so n ≈ normalize(gyr_c, 1).
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
-  /// Mean axial specific force over the bias window. Along a tilted axis the force n·f is
-  /// constant in S and puts n_xy·(n·f) into the in-plane accelerometers: the bias fit takes
-  /// it for a sensor bias, so it is given back here.
-  double axis_force = 0.0;
 
-  /// Sets the axis from the gyro coupling and the window's mean axial force.
-  void set_axis(const Eigen::Vector2d& gyr_coupling, double mean_axial_force) {
-    axis = Eigen::Vector3d(gyr_coupling.x(), gyr_coupling.y(), 1.0).normalized();
-    axis_force = mean_axial_force;
-  }
+  Eigen::Vector2d gyr_correction(double w) const { return gyr_b0 + gyr_c * w; }
+  Eigen::Vector2d acc_correction(double w) const { return acc_b0 + acc_c * (w * w); }
 
-  /// Corrected sensor-frame specific force and rate. w is the sample's axial rate
-  /// (ω_z − axial bias) that the coupling regressors use.
+  /// Corrected sensor-frame specific force and rate. The sample's axial rate
+  /// s.rate (ω_z − axial bias) is what the coupling regressors use.
   void apply(const BufferedSample& s, Eigen::Vector3d& acc, Eigen::Vector3d& gyr) const;
 };
 
@@ -46,23 +48,13 @@ inline Eigen::Vector3d rotate_z(double theta, const Eigen::Vector3d& v) {
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
 }
 
-/// Rotation by θ about the unit axis n (Rodrigues): C_S^B(θ) when the platform turns S
-/// about n (Eq. 5 when n = z).
-inline Eigen::Vector3d rotate_axis(double theta, const Eigen::Vector3d& n, const Eigen::Vector3d& v) {
-  const double c = std::cos(theta), s = std::sin(theta);
-  return c * v + s * n.cross(v) + (1.0 - c) * n.dot(v) * n;
-}
-
 /// Body-frame integrand of one sample at phase θ: [f_B (3), ω_B x, ω_B y, ω_z'] where
 /// ω_z' is the corrected axial rate (the platform's turn is removed per segment, item 6).
-/// The specific force turns about the estimated axis: with a mount tilt τ, turning about z
-/// instead would leave g·τ in the in-plane output (4.4 mg for 0.25° with a vertical axis).
-/// The rates turn about z: their coupling is already removed, and what stays is small.
 inline Vector6d body_integrand(const Correction& k, const BufferedSample& s, double theta) {
   Eigen::Vector3d acc, gyr;
   k.apply(s, acc, gyr);
   Vector6d f;
-  f.head<3>() = rotate_axis(theta, k.axis, acc);
+  f.head<3>() = rotate_z(theta, acc);
   f.tail<3>() = rotate_z(theta, gyr);
   return f;
 }

@@ -83,3 +83,17 @@ bool MagnetCalibration::on_control_point(std::int64_t p, double a, bool segment_
 }
 
 }  // namespace rimu
+
+namespace rimu {
+
+void MagnetCalibration::load(const double* angles, int revs) {
+  if (!enabled_ || revs <= 0) return;
+  const int w = revs > 16 ? 16 : revs;
+  for (int k = 1; k < m_; ++k) {
+    sum_[static_cast<std::size_t>(k)] = angles[k] * w;
+    count_[static_cast<std::size_t>(k)] = w;
+  }
+  revs_ = revs;
+}
+
+}  // namespace rimu

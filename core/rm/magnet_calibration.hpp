@@ -31,6 +31,8 @@ class MagnetCalibration {
   /// Returns true when a revolution completed and the angles were updated.
   bool on_control_point(std::int64_t p, double a, bool segment_ok);
   void restart() { open_ = false; }
+  /// Saved angles as if from `revs` revolutions (capped at 16 so that new ones still count).
+  void load(const double* angles, int revs);
   int revolutions() const { return revs_; }
 
  private:

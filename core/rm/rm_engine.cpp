@@ -1,20 +1,25 @@
 #include "core/rm/rm_engine.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
-#include <string>
 
 #include "core/rm/axial_calibration.hpp"
+#include "core/rm/axial_zupt.hpp"
 #include "core/rm/bias_estimator.hpp"
+#include "core/rm/bias_tracker.hpp"
 #include "core/rm/compensator.hpp"
 #include "core/rm/control_point_tracker.hpp"
-#include "core/rm/coupling_estimator.hpp"
+#include "core/rm/coupling_learner.hpp"
+#include "core/rm/input_conditioner.hpp"
 #include "core/rm/magnet_calibration.hpp"
+#include "core/rm/output_integrator.hpp"
 #include "core/rm/phase_model.hpp"
 #include "core/rm/reed_debouncer.hpp"
 #include "core/rm/sample_buffer.hpp"
+#include "core/rm/turn_detector.hpp"
+#include "core/rm/vehicle_dynamics.hpp"
 
 namespace rimu {
 
@@ -30,7 +35,6 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) {
   if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
   return q;
 }
-bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 // `paper` is the seed's computation: Eq. 12 mean, no coupling, no axial calibration applied.
 RmOptions effective(const RmOptions& o) {
@@ -38,84 +42,138 @@ RmOptions effective(const RmOptions& o) {
   if (e.mode == RmMode::paper) e.bias = BiasMethod::mean;
   return e;
 }
+
+/// The in-plane gyro mean over the current locked period (the coupling's lock reference).
+struct LockedGyroMean {
+  double n = 0.0, t0 = 0.0, t1 = 0.0;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  void add(double t, const Eigen::Vector2d& g) {
+    if (n == 0.0) t0 = t;
+    t1 = t;
+    sum += g;
+    n += 1.0;
+  }
+  void clear() { *this = LockedGyroMean{}; }
+  double seconds() const { return n > 1.0 ? t1 - t0 : 0.0; }
+};
 }  // namespace
 
-struct RmEngine::Impl {
-  explicit Impl(const RmOptions& options)
+struct RmEngine::Impl : OutputIntegrator::Emit {
+  Impl(const RmOptions& options, const InstallationCalibration* saved)
       : o(effective(options)),
+        ic(o),
         buf(o.buffer_capacity()),
         deb(o.debounce_s),
         mag(o.magnets, o.magnet_calibration),
         trk(o, mag),
         axial(o),
         bias(o.bias, o.magnets),
-        coupling(o.coupling_revs),
+        tracker(o.bias_revs, o.magnets),
+        coupling(o),
+        zupt(o),
+        vd(o),
+        turn(o.motion_threshold_rad_s),
+        out(o),
         spacing(kTwoPi / o.magnets) {
     st.magnets = o.magnets;
+    if (saved && saved->any() && !saved->validate(o.magnets)) load(*saved);
     refresh_magnets();
   }
 
   RmOptions o;
   RmStatus st;
+  InputConditioner ic;
   SampleBuffer buf;
   ReedDebouncer deb;
   MagnetCalibration mag;
   ControlPointTracker trk;
   AxialCalibration axial;
   BiasEstimator bias;
-  CouplingEstimator coupling;
+  BiasTracker tracker;
+  CouplingLearner coupling;
+  AxialZupt zupt;
+  VehicleDynamics vd;
+  TurnDetector turn;
+  OutputIntegrator out;
   PhaseModel phase;
   Correction corr;
-  double acc_z_mean = 0.0;  ///< running mean of the axial specific force (≈ one revolution)
+  LockedGyroMean locked_gyr;
   double spacing;
   RmSink* sink = nullptr;
+  InstallationCalibration saved_;  // what was loaded (kept for installation())
+  bool loaded = false;
 
-  // input stream
-  bool have = false;
-  double last_t = 0.0, last_rate = 0.0, cum = 0.0;
-  double nominal_dt = 0.0;
-  int dt_count = 0;
   double last_edge_t = -std::numeric_limits<double>::infinity();
-  // motion
-  bool moving = false, ever_still = false, ever_moved = false;
-  int move_n = 0, still_n = 0;
-  double still_since = 0.0, a_still = 0.0;
+  bool ever_still = false, ever_moved = false;
+  double a_still = 0.0;
   // open segment (since the last control point)
   bool seg_open = false, seg_broken = false;
   double seg_t0 = 0.0, seg_a0 = 0.0, seg_alpha0 = 0.0;
   std::int64_t seg_p0 = 0;
   int last_dir = 0;
   double last_rate_est = 0.0;  // |platform rate| from the last segment
-  // outputs
-  double t_out = 0.0;
-  bool t_out_set = false;
-  Vector6d acc_int = Vector6d::Zero();
-  double acc_known = 0.0;
-  bool acc_any = false;
-  int acc_cp = -1;
-  double theta_hold = 0.0;
-  std::uint64_t coupling_last_seg = 0;
-  bool magnets_event_sent = false;
-  bool axial_event_sent = false;
+  bool magnets_event_sent = false, axial_event_sent = false, coupling_event_sent = false;
+  bool zupt_event_sent = false;  // one axial_bias_updated event per standstill
+
+  // ---------------------------------------------------------------- load / save
+  void load(const InstallationCalibration& c) {
+    if (c.magnet_revs > 0 && o.magnet_calibration) mag.load(c.magnet_angles.data(), c.magnet_revs);
+    if (c.axial_scale_revs > 0 && o.axial_calibration && o.mode != RmMode::paper) {
+      axial.load_scale(c.axial_scale, c.axial_scale_revs);
+      corr.axial_scale = axial.scale();
+      trk.set_axial_scale(axial.scale());
+      st.axial_scale_valid = true;
+      st.axial_scale = axial.scale();
+    }
+    if (c.coupling_revs > 0 && o.coupling == CouplingMethod::joint && o.mode != RmMode::paper) {
+      coupling.load(c.gyr_coupling, c.coupling_revs);
+      st.coupling_valid = true;
+      st.coupling_revs = c.coupling_revs;
+    }
+    saved_ = c;
+    loaded = true;
+    st.calibration_loaded = true;
+  }
+
+  InstallationCalibration installation() const {
+    InstallationCalibration c;
+    c.magnets = o.magnets;
+    for (int k = 0; k < o.magnets && k < InstallationCalibration::max_magnets; ++k)
+      c.magnet_angles[static_cast<std::size_t>(k)] = mag.angle(k);
+    c.magnet_revs = o.magnet_calibration ? mag.revolutions() : 0;
+    if (axial.scale_valid()) {
+      c.axial_scale = axial.scale();
+      c.axial_scale_revs = axial.scale_loaded() ? saved_.axial_scale_revs : (axial.done() ? axial.scale_revs() : 0);
+    }
+    if (coupling.valid()) {
+      c.gyr_coupling = coupling.c();
+      c.coupling_revs = coupling.revs();
+    }
+    return c;
+  }
 
   // ---------------------------------------------------------------- events, state
-  void event(double t, const char* name, std::string detail) {
+  RmEvent make_event(double t, RmEventKind kind, RmCause cause = RmCause::none) const {
     RmEvent ev;
     ev.t = t;
-    ev.event = name;
-    ev.detail = std::move(detail);
-    sink->on_event(ev);
+    ev.kind = kind;
+    ev.cause = cause;
+    return ev;
   }
-  void set_state(RmState s, double t, const char* name, std::string detail) {
+  void event(const RmEvent& ev) { sink->on_event(ev); }
+  void event(double t, RmEventKind kind, RmCause cause = RmCause::none) { event(make_event(t, kind, cause)); }
+
+  void set_state(RmState s, double t, RmEventKind kind, RmCause cause = RmCause::none) {
     if (st.state == s) return;
     if (st.state == RmState::rotating) leave_rotating();
     st.state = s;
-    event(t, name, std::move(detail));
+    event(t, kind, cause);
+    update_quality(t);
   }
   void leave_rotating() {
     // Nothing held back: what the increment accumulated up to the last control point goes out.
-    if (o.mode == RmMode::increment && acc_any) emit_increment();
-    theta_hold = wrap_2pi(phase.valid() ? phase.extrapolate(cum) : theta_hold);
+    if (o.mode == RmMode::increment && out.pending()) out.emit_increment(seg_open ? trk.last_t() : out.t_out(), st.rev, *this);
+    out.set_theta_hold(wrap_2pi(phase.valid() ? phase.extrapolate(ic.cum()) : out.theta_hold()));
   }
 
   void refresh_magnets() {
@@ -124,153 +182,96 @@ struct RmEngine::Impl {
     st.magnet_revs = mag.revolutions();
   }
 
-  // ---------------------------------------------------------------- outputs
-  void emit(const Output& out) {
+  /// rm_quality: good only while rotating with learned constants, no strong motion and a
+  /// bias from a standing vehicle.
+  void update_quality(double t) {
+    RmCause why = RmCause::none;
+    const bool needs_coupling = o.mode != RmMode::paper && o.coupling == CouplingMethod::joint;
+    const bool coupling_ok = !needs_coupling || (coupling.valid() && (coupling.loaded() ||
+        coupling.revs() >= (coupling.source() == RmCause::from_lock ? 4 : 32)));
+    const bool axial_ok = !o.axial_calibration || o.mode == RmMode::paper || axial.done() || axial.scale_loaded() ||
+                          !axial.bias_valid();
+    if (st.state != RmState::rotating) why = RmCause::not_rotating;
+    else if (!coupling_ok || !axial_ok) why = RmCause::constants_unlearned;
+    else if (vd.rough()) why = RmCause::strong_motion;
+    else if (!tracker.standing_seen() && o.mode != RmMode::paper) why = RmCause::no_standstill;
+    const bool good = why == RmCause::none;
+    if (good == st.rm_good && (good || why == st.rm_quality_reason)) return;
+    st.rm_good = good;
+    st.rm_quality_reason = why;
+    event(t, good ? RmEventKind::rm_good : RmEventKind::rm_degraded, why);
+  }
+
+  // Emit (OutputIntegrator's sink)
+  void output(const Output& o_) override {
     ++st.counters.outputs;
-    sink->on_output(out);
-  }
-
-  void emit_increment() {
-    const double dt = seg_open ? trk.last_t() - t_out : 0.0;
-    const double t1 = t_out + dt;
-    if (dt > 0.0) emit(make_output(t1, dt, acc_int, acc_known, o.mode, true, st.rev, acc_cp));
-    t_out = t1;
-    acc_int.setZero();
-    acc_known = 0.0;
-    acc_any = false;
-  }
-
-  // rm:false outputs over [t_out, t_end], each at most passthrough_period_s long.
-  void passthrough_until(double t_end) {
-    if (!t_out_set) return;
-    const double theta = theta_hold;
-    auto f = [&](std::size_t i) { return body_integrand(corr, buf[i], theta); };
-    while (t_end - t_out > 1e-12) {
-      const double u1 = std::min(t_end, t_out + o.passthrough_period_s);
-      const Vector6d I = integrate(buf, t_out, u1, f);
-      emit(make_output(u1, u1 - t_out, I, 0.0, o.mode, false, st.rev, -1));
-      t_out = u1;
-    }
-  }
-
-  void continuous_output(const BufferedSample& s, double dt) {
-    const bool rm = st.state == RmState::rotating && phase.valid();
-    const double theta = rm ? phase.extrapolate(s.angle) : theta_hold;
-    const Vector6d f = body_integrand(corr, s, theta);
-    // The body's axial rate: ω_z' minus the platform's rate, θ̇ (extrapolated).
-    const double turn_rate = rm ? phase.rate(s.rate) : 0.0;
-    Output out = make_output(s.t, dt, f * dt, turn_rate * dt, o.mode, rm, st.rev, -1);
-    if (dt <= 0.0) {  // the very first sample: no interval yet, the rates still hold
-      out.acc = f.head<3>();
-      out.gyr = f.tail<3>();
-      out.gyr.z() -= turn_rate;
-    }
-    emit(out);
-    t_out = s.t;
+    sink->on_output(o_);
   }
 
   // ---------------------------------------------------------------- samples
   void push_sample(const ImuSample& s) {
-    ++st.counters.samples;
-    if (!std::isfinite(s.t) || !finite(s.acc) || !finite(s.gyr)) {
-      ++st.counters.samples_nonfinite;
-      return;
-    }
-    if (have && !(s.t > last_t)) {
-      ++st.counters.samples_out_of_order;
-      return;
-    }
-    BufferedSample b;
-    b.t = s.t;
-    b.acc = s.acc;
-    b.gyr = s.gyr;
-    b.clipped = (s.status & status_bits::any_clip) != 0;
-    b.rate = s.gyr.z() - axial.bias();
-    double h = 0.0;
-    if (have) {
-      h = s.t - last_t;
-      if (dt_count >= 4 && h > o.gap_factor * nominal_dt) {
-        b.gap_before = true;
-        ++st.counters.gaps;
-      } else {
-        ++dt_count;
-        nominal_dt = dt_count <= 16 ? nominal_dt + (h - nominal_dt) / dt_count : 0.99 * nominal_dt + 0.01 * h;
-      }
-      cum += 0.5 * (last_rate + b.rate) * h;  // trapezoid (item 5 end)
-    }
-    b.angle = cum;
-    if (have && o.mode != RmMode::paper) {
-      // ~one revolution of memory: the tilt correction needs the mean axial force only.
-      const double tau = st.period_s > 0.0 ? st.period_s : 2.0;
-      acc_z_mean += std::min(1.0, h / tau) * (s.acc.z() - acc_z_mean);
-    } else if (!have) {
-      acc_z_mean = s.acc.z();
-    }
-    if (b.clipped) ++st.counters.samples_clipped;
+    const auto cb = ic.condition(s, axial.bias(), st.counters);
+    if (!cb) return;
+    const BufferedSample& b = *cb;
     if (!buf.push(b) && seg_open && buf.front().t > seg_t0 && !seg_broken) {
       seg_broken = true;
       ++st.counters.buffer_overflows;
     }
     if (b.gap_before || b.clipped) seg_broken = true;
-    if (!have) {
-      t_out = s.t;
-      t_out_set = true;
-    }
-    have = true;
-    last_t = s.t;
-    last_rate = b.rate;
+    if (!out.started()) out.start(s.t);
+    if (ic.nominal_dt() > 0.0) vd.set_sample_interval(ic.nominal_dt());
 
     update_motion(s, b);
     while (auto c = deb.poll(s.t)) handle_closure(*c);
     sync_debouncer_counters();
     check_stall(s.t);
 
+    const double h = ic.last_interval();
     if (o.mode == RmMode::continuous) {
-      continuous_output(buf.back(), h > 0.0 ? h : nominal_dt);
-    } else if (st.state != RmState::rotating && s.t - t_out >= o.passthrough_period_s) {
-      passthrough_until(s.t);
+      const bool rm = st.state == RmState::rotating && phase.valid();
+      out.continuous(buf.back(), h > 0.0 ? h : ic.nominal_dt(), rm, phase, corr, st.rev, *this);
+    } else if (st.state != RmState::rotating && s.t - out.t_out() >= o.passthrough_period_s) {
+      out.passthrough_until(buf, corr, s.t, st.rev, *this);
     }
     trim();
   }
 
   void trim() {
-    double keep = t_out;
+    double keep = out.t_out();
     if (seg_open) keep = std::min(keep, seg_t0);
     // Keep the recent past for closures whose edges are still pending.
-    keep = std::min(keep, last_t - 0.1 * o.max_rev_period_s);
+    keep = std::min(keep, ic.last_t() - 0.1 * o.max_rev_period_s);
     buf.drop_before(keep);
   }
 
   void update_motion(const ImuSample& s, const BufferedSample& b) {
-    const double x = std::abs(s.gyr.z() - axial.locked_mean());
-    if (x > o.motion_threshold_rad_s) {
-      ++move_n;
-      still_n = 0;
-    } else {
-      ++still_n;
-      move_n = 0;
+    switch (turn.update(s.t, s.gyr.z(), axial.locked_mean())) {
+      case TurnDetector::Change::started: on_motion_start(s.t); break;
+      case TurnDetector::Change::stopped: break;
+      case TurnDetector::Change::none: break;
     }
-    if (!moving && move_n >= 3) {
-      moving = true;
-      on_motion_start(s.t);
-    } else if (moving && still_n >= 3) {
-      moving = false;
-      still_since = s.t;
-    }
-    if (!moving) {
-      if (st.state == RmState::locked && still_n >= 3) {
+    if (turn.turning()) return;
+    if (turn.settled()) {
+      vd.add_locked(s.acc, s.gyr);
+      locked_gyr.add(s.t, s.gyr.head<2>());
+      if (st.state == RmState::locked) {
         axial.add_locked(s.t, s.acc, s.gyr.z());
         ever_still = true;
         a_still = b.angle;
       }
-      const RmState cur = st.state;
-      if ((cur == RmState::spinup || cur == RmState::stalled || cur == RmState::rotating) &&
-          s.t - still_since >= o.stop_s)
-        set_state(RmState::locked, s.t, "rotation_stopped", "the platform stands still");
     }
+    const RmState cur = st.state;
+    if ((cur == RmState::spinup || cur == RmState::stalled || cur == RmState::rotating) &&
+        s.t - turn.still_since() >= o.stop_s)
+      set_state(RmState::locked, s.t, RmEventKind::rotation_stopped);
   }
 
   void on_motion_start(double t) {
+    // The lock just ended: its in-plane gyro mean is the coupling's reference (the vehicle
+    // standing: the lock's vibration at the noise, judged by the dynamics detector later).
+    if (o.mode != RmMode::paper && locked_gyr.n > 0.0)
+      coupling.set_lock(locked_gyr.sum / locked_gyr.n, locked_gyr.seconds());
+    locked_gyr.clear();
     if (st.state != RmState::locked) return;
     if (!ever_moved) {
       ever_moved = true;
@@ -280,46 +281,46 @@ struct RmEngine::Impl {
         st.axial_bias = axial.bias();
         st.axis_vertical = axial.vertical();
         st.earth_rate_kept = axial.earth_kept();
-        event(t, "axial_bias_estimated",
-              "axial gyro bias " + std::to_string(axial.bias() * 180.0 / std::numbers::pi * 3600.0) +
-                  " deg/h from " + std::to_string(axial.locked_seconds()) + " s locked" +
-                  (axial.earth_kept() ? " (Earth's rate kept)" : ""));
+        RmEvent ev = make_event(t, RmEventKind::axial_bias_estimated);
+        ev.value = axial.bias();
+        ev.seconds = axial.locked_seconds();
+        ev.earth_kept = axial.earth_kept();
+        event(ev);
       } else if (o.axial_calibration) {
-        event(t, "axial_calibration_skipped", "too little locked time before the first turn");
+        event(t, RmEventKind::axial_calibration_skipped, RmCause::too_little_locked);
       }
       if (o.index == IndexAcquisition::start) {
         if (ever_still) {
           trk.start_from_rest(a_still);
-          theta_hold = 0.0;
+          out.set_theta_hold(0.0);
           st.index_acquired = true;
         } else {
-          set_state(RmState::lost, t, "tracking_lost",
-                    "index unknown: the platform was already turning at start (use reed.index wide)");
+          set_state(RmState::lost, t, RmEventKind::tracking_lost, RmCause::index_unknown);
           ++st.counters.tracking_lost;
           return;
         }
       }
     }
-    set_state(RmState::spinup, t, "rotation_started", "the platform turns");
+    set_state(RmState::spinup, t, RmEventKind::rotation_started);
   }
 
   void check_stall(double t) {
     if (st.state != RmState::rotating && st.state != RmState::spinup) return;
     if (!trk.has_control_point() || last_rate_est <= 0.0) return;
     const double since = t - trk.last_t();
-    const double g = std::abs(cum - trk.last_angle()) / (1.0 + axial.scale());
+    const double g = std::abs(ic.cum() - trk.last_angle()) / (1.0 + axial.scale());
     const double t_int = spacing / last_rate_est;
     const bool stuck = since > o.stall_factor * t_int && g < spacing * (1.0 + o.index_tolerance);
     const bool silent = g > kTwoPi + spacing;
     if (stuck || silent)
-      set_state(RmState::stalled, t, "rotation_stalled",
-                stuck ? "no control point where one was due" : "no reed closure for a revolution");
+      set_state(RmState::stalled, t, RmEventKind::rotation_stalled,
+                stuck ? RmCause::no_control_point : RmCause::no_closure);
   }
 
   // ---------------------------------------------------------------- edges, closures
   void push_edge(const ReedEdge& e) {
     ++st.counters.edges;
-    if (!std::isfinite(e.t) || e.t < last_edge_t || (have && e.t < last_t)) {
+    if (!std::isfinite(e.t) || e.t < last_edge_t || (ic.have() && e.t < ic.last_t())) {
       ++st.counters.edges_out_of_order;
       return;
     }
@@ -361,24 +362,24 @@ struct RmEngine::Impl {
     switch (d.kind) {
       case TrackDecision::Kind::waiting: return;
       case TrackDecision::Kind::spurious: ++st.counters.closures_spurious; return;
-      case TrackDecision::Kind::lost: enter_lost(obs.t, "closures no longer fit the magnets"); return;
+      case TrackDecision::Kind::lost: enter_lost(obs.t); return;
       case TrackDecision::Kind::reacquired:
         ++st.counters.tracking_lost;
-        event(obs.t, "tracking_lost", "the wide (index) closure fell on another magnet");
+        event(obs.t, RmEventKind::tracking_lost, RmCause::index_wrong_magnet);
         restart_windows();
         seg_open = false;
-        event(obs.t, "tracking_regained", "re-anchored at the index magnet");
+        event(obs.t, RmEventKind::tracking_regained, RmCause::index_corrected);
         if (st.state == RmState::rotating)
-          set_state(RmState::spinup, obs.t, "rm_inactive", "re-acquiring after an index correction");
+          set_state(RmState::spinup, obs.t, RmEventKind::rm_inactive, RmCause::index_corrected);
         break;
       case TrackDecision::Kind::acquired:
         if (st.state == RmState::lost) {
-          event(obs.t, "tracking_regained", "index magnet found");
+          event(obs.t, RmEventKind::tracking_regained, RmCause::index_found);
           st.state = RmState::spinup;
         } else {
-          event(obs.t, "index_acquired",
-                std::string(was_acquired ? "from rest" : "from the wide closure") +
-                    ": first control point at magnet " + std::to_string(d.magnet));
+          RmEvent ev = make_event(obs.t, RmEventKind::index_acquired, was_acquired ? RmCause::from_rest : RmCause::from_wide);
+          ev.magnet = d.magnet;
+          event(ev);
         }
         st.index_acquired = true;
         break;
@@ -392,9 +393,9 @@ struct RmEngine::Impl {
     mag.restart();
   }
 
-  void enter_lost(double t, const char* why) {
+  void enter_lost(double t) {
     ++st.counters.tracking_lost;
-    set_state(RmState::lost, t, "tracking_lost", why);
+    set_state(RmState::lost, t, RmEventKind::tracking_lost, RmCause::closures_misfit);
     restart_windows();
     seg_open = false;
     phase.invalidate();
@@ -430,36 +431,44 @@ struct RmEngine::Impl {
       if (last_dir != 0 && dir != last_dir) {
         usable = false;
         restart_windows();
-        event(obs.t, "direction_changed", dir > 0 ? "now turning positive" : "now turning negative");
+        RmEvent ev = make_event(obs.t, RmEventKind::direction_changed);
+        ev.direction = dir;
+        event(ev);
         if (st.state == RmState::rotating)
-          set_state(RmState::spinup, obs.t, "rm_inactive", "direction changed: collecting a revolution");
+          set_state(RmState::spinup, obs.t, RmEventKind::rm_inactive, RmCause::direction_changed);
       }
       last_dir = dir;
       segment_ok = usable;
       process_segment(seg, usable, p0, p1, d.magnet);
     }
-    // Calibrations that work on whole revolutions.
-    if (mag.on_control_point(p1, obs.angle, segment_ok)) {
+    // Calibrations that work on whole revolutions: only from revolutions of a standing
+    // vehicle (the body's turns would enter the gyro angles).
+    const bool still_ok = segment_ok && (o.mode == RmMode::paper || vd.last_quiet());
+    if (mag.on_control_point(p1, obs.angle, still_ok)) {
       refresh_magnets();
       if (!magnets_event_sent) {
         magnets_event_sent = true;
-        event(obs.t, "magnets_calibrated", "first revolution of magnet angles");
+        RmEvent ev = make_event(obs.t, RmEventKind::magnets_calibrated);
+        ev.revs = mag.revolutions();
+        event(ev);
       }
     }
-    if (axial.on_control_point(p1, o.magnets, obs.t, obs.angle, segment_ok)) {
+    if (axial.on_control_point(p1, o.magnets, obs.t, obs.angle, still_ok)) {
       corr.axial_scale = axial.scale();
       trk.set_axial_scale(axial.scale());
       st.axial_scale_valid = true;
       st.axial_scale = axial.scale();
     }
-    if (axial.done() && axial.scale_valid() && !axial_event_sent) {
+    if (axial.done() && axial.scale_valid() && !axial_event_sent && !axial.scale_loaded()) {
       axial_event_sent = true;
-      char window[96];
-      std::snprintf(window, sizeof window, " over %d revolutions from t=%.4f s to t=%.4f s",
-                    axial.scale_revs(), axial.scale_t0(), axial.scale_t1());
-      event(obs.t, "axial_calibrated",
-            "axial bias " + std::to_string(axial.bias() * 180.0 / std::numbers::pi * 3600.0) +
-                " deg/h, scale error " + std::to_string(axial.scale() * 100.0) + " %" + window);
+      RmEvent ev = make_event(obs.t, RmEventKind::axial_calibrated);
+      ev.value = axial.bias();
+      ev.value2 = axial.scale();
+      ev.revs = axial.scale_revs();
+      ev.t0 = axial.scale_t0();
+      ev.t1 = axial.scale_t1();
+      event(ev);
+      update_quality(obs.t);
     }
     // The new anchor.
     seg_open = true;
@@ -475,6 +484,57 @@ struct RmEngine::Impl {
     st.direction = trk.direction();
   }
 
+  /// The vehicle-dynamics figures of a closed segment, with the correction known before it.
+  SegmentMotion segment_motion(const PhaseSegment& seg, std::size_t i0, std::size_t i1) const {
+    SegmentMotionSum sum;
+    for (std::size_t i = i0; i < i1; ++i) {
+      const BufferedSample& s = buf[i];
+      const Vector6d f = body_integrand(corr, s, PhaseModel::theta(seg, s.angle));
+      sum.add(f.head<3>(), f.tail<3>());
+    }
+    SegmentMotion m = sum.result();
+    m.has_means = corr.valid;
+    m.has_axial = corr.valid && (axial.done() || axial.scale_loaded());
+    m.gyr_mean.z() -= seg.delta / seg.duration();
+    return m;
+  }
+
+  void on_vehicle(double t) {
+    const VehicleState v = vd.state();
+    st.vehicle = v;
+    if (v == VehicleState::moving) {
+      coupling.vehicle_moved();
+      zupt_event_sent = false;
+      event(t, RmEventKind::vehicle_moving);
+    } else if (v == VehicleState::standing) {
+      event(t, RmEventKind::vehicle_standing);
+    }
+  }
+
+  /// Zero angular rate update of the axial bias from a standing segment (after the
+  /// start-up axial calibration, which the standing revolutions would otherwise disturb).
+  void axial_standstill(const PhaseSegment& seg, double t) {
+    if (!o.axial_zupt || o.mode == RmMode::paper || !axial.bias_valid()) return;
+    if (!(axial.done() || axial.scale_loaded()) || vd.state() != VehicleState::standing) return;
+    const double one_s = 1.0 + corr.axial_scale;
+    // ∫ω_z' dt: the buffer integrates ω_z − (start-up bias); the bias applied may differ.
+    const double turned = ((seg.a1 - seg.a0) - (corr.axial_bias - axial.bias()) * seg.duration()) / one_s;
+    zupt.add(turned - seg.delta, seg.duration());
+    if (const auto change = zupt.update(axial.earth_rate(), one_s)) {
+      corr.axial_bias += *change;
+      st.axial_bias = corr.axial_bias;
+      ++st.axial_bias_updates;
+      if (!zupt_event_sent) {
+        zupt_event_sent = true;
+        RmEvent ev = make_event(t, RmEventKind::axial_bias_updated);
+        ev.value = corr.axial_bias;
+        ev.value2 = *change;
+        ev.seconds = zupt.seconds();
+        event(ev);
+      }
+    }
+  }
+
   void process_segment(const PhaseSegment& seg, bool usable, std::int64_t p0, std::int64_t p1, int magnet) {
     HarmonicSums hs;
     const std::size_t i0 = buf.upper_index(seg.t0), i1 = buf.upper_index(seg.t1);
@@ -484,21 +544,40 @@ struct RmEngine::Impl {
         hs.add(PhaseModel::theta(seg, s.angle), s.rate, s.acc.head<2>(), s.gyr.head<2>());
       }
     }
-    bias.add_segment(hs, seg.delta, seg.duration(), usable);
+    // What the vehicle does (judged with the correction from before this segment).
+    if (usable && o.mode != RmMode::paper) {
+      const SegmentMotion m = segment_motion(seg, i0, i1);
+      st.motion_ratio = 0.0;
+      if (vd.on_segment(m)) on_vehicle(seg.t1);
+      st.motion_ratio = vd.last_ratio();
+    }
+    const std::uint64_t seg_id = bias.add_segment(hs, seg.delta, seg.duration(), usable);
     phase.set_scale(seg.scale());
     last_rate_est = std::abs(seg.delta) / seg.duration();
     st.rate_rad_s = seg.delta / seg.duration();
     if (const auto sol = bias.solve()) {
-      corr.sol = *sol;
+      // The window is all standing when the quiet run covers its segments.
+      const std::uint64_t len = sol->last_seg - sol->first_seg + 1;
+      const bool standing = o.mode == RmMode::paper ||
+                            (vd.quiet_run() >= 0 && static_cast<std::uint64_t>(vd.quiet_run()) >= len && sol->last_seg == seg_id);
       Eigen::Vector2d gc = Eigen::Vector2d::Zero(), ac = Eigen::Vector2d::Zero();
       if (o.mode != RmMode::paper) {
         switch (o.coupling) {
           case CouplingMethod::joint:
-            if (sol->first_seg > coupling_last_seg) {  // one update per revolution, no overlap
-              coupling.add_window(sol->sums);
-              coupling_last_seg = sol->last_seg;
+            if (standing && coupling.add_standing_window(*sol)) {
+              st.coupling_valid = true;
+              st.coupling_revs = coupling.revs();
+              st.coupling_source = coupling.source();
+              if (!coupling_event_sent && coupling.revs() >= (coupling.source() == RmCause::from_lock ? 4 : 32)) {
+                coupling_event_sent = true;
+                RmEvent ev = make_event(seg.t1, RmEventKind::coupling_learned, coupling.source());
+                ev.value = coupling.c().x();
+                ev.value2 = coupling.c().y();
+                ev.revs = coupling.revs();
+                event(ev);
+              }
             }
-            gc = coupling.c();
+            if (coupling.valid()) gc = coupling.c();
             break;
           case CouplingMethod::axis:
             gc = sol->gyr_c_axis;
@@ -507,90 +586,62 @@ struct RmEngine::Impl {
           case CouplingMethod::none: break;
         }
       }
-      corr.sol.set_coupling(gc, ac);
-      if (o.mode != RmMode::paper) corr.set_axis(gc, acc_z_mean);
+      if (o.mode == RmMode::paper) {
+        // The seed's Eq. 12: this revolution's mean, nothing carried over.
+        corr.gyr_b0 = sol->gyr_b3;
+        corr.acc_b0 = sol->acc_b3;
+      } else {
+        tracker.add(*sol, standing);
+        corr.gyr_b0 = tracker.gyr_b0(gc);
+        corr.acc_b0 = tracker.acc_b0(ac);
+      }
+      corr.gyr_c = gc;
+      corr.acc_c = ac;
+      corr.valid = true;
       st.bias_valid = true;
-      st.acc_bias = corr.sol.acc_b;
-      st.gyr_bias = corr.sol.gyr_b;
-      st.gyr_coupling = corr.sol.gyr_c;
-      st.acc_coupling = corr.sol.acc_c;
+      // Reported as the bias at the window's mean rate (what the sensor shows while turning).
+      st.gyr_bias = corr.gyr_correction(sol->ref_g);
+      st.acc_bias = corr.acc_correction(std::sqrt(std::max(0.0, sol->ref_a)));
+      st.gyr_coupling = gc;
+      st.acc_coupling = ac;
       st.period_s = sol->period;
     }
+    if (usable) axial_standstill(seg, seg.t1);
 
     // Outputs for this segment.
     const bool rotating = st.state == RmState::rotating;
     if (rotating && o.mode == RmMode::increment) {
-      const double u0 = std::max(seg.t0, t_out);
-      auto f = [&](std::size_t i) { return body_integrand(corr, buf[i], PhaseModel::theta(seg, buf[i].angle)); };
-      acc_int += integrate(buf, u0, seg.t1, f);
-      // Known platform turn over [u0, t1] (all of Δ unless the output began inside).
-      acc_known += PhaseModel::theta(seg, seg.a1) - PhaseModel::theta(seg, buf.angle_at(u0));
-      acc_any = true;
-      acc_cp = magnet;
-      if (crosses_used(p0, p1)) emit_increment();
-    } else if (rotating && o.mode == RmMode::paper && is_used(p1) && corr.sol.valid) {
-      emit_paper(seg.t1, magnet, seg.delta > 0 ? 1 : -1);
+      out.add_segment(buf, corr, seg, magnet);
+      if (crosses_used(p0, p1)) out.emit_increment(seg.t1, st.rev, *this);
+    } else if (rotating && o.mode == RmMode::paper && is_used(p1) && corr.valid) {
+      out.emit_paper(buf, corr, seg.t1, magnet, seg.delta > 0 ? 1 : -1, st.period_s, st.rev, *this);
     }
     // RM becomes active once a revolution's bias solution exists.
-    if ((st.state == RmState::spinup || st.state == RmState::stalled) && corr.sol.valid && usable &&
+    if ((st.state == RmState::spinup || st.state == RmState::stalled) && corr.valid && usable &&
         bias.window_complete()) {
-      if (o.mode != RmMode::continuous) passthrough_until(seg.t1);
-      t_out = std::max(t_out, seg.t1);
-      acc_int.setZero();
-      acc_known = 0.0;
-      acc_any = false;
-      set_state(RmState::rotating, seg.t1, "rm_active", "rotation compensation active");
+      out.activate(buf, corr, seg.t1, st.rev, *this);
+      set_state(RmState::rotating, seg.t1, RmEventKind::rm_active);
     } else if (st.state == RmState::stalled) {
-      set_state(RmState::spinup, seg.t1, "rotation_resumed", "control points again");
+      set_state(RmState::spinup, seg.t1, RmEventKind::rotation_resumed);
     }
-  }
-
-  void emit_paper(double t1, int magnet, int dir) {
-    // Eq. 13/14: the raw sample at the control point, minus the Eq. 12 bias, rotated with
-    // the nominal C_S^B(k); axial: minus 2π/T.
-    const std::size_t j = buf.upper_index(t1);
-    if (j == 0 || j >= buf.size()) return;
-    const BufferedSample& a = buf[j - 1];
-    const BufferedSample& b = buf[j];
-    const double w = (t1 - a.t) / (b.t - a.t);
-    Eigen::Vector3d acc = (1.0 - w) * a.acc + w * b.acc;
-    Eigen::Vector3d gyr = (1.0 - w) * a.gyr + w * b.gyr;
-    acc.head<2>() -= corr.sol.acc_b;
-    gyr.head<2>() -= corr.sol.gyr_b;
-    const double nominal = kTwoPi * magnet / o.magnets;
-    acc = rotate_z(nominal, acc);
-    gyr = rotate_z(nominal, gyr);
-    gyr.z() -= dir * kTwoPi / corr.sol.period;
-    const double dt = t1 - t_out;
-    Output out;
-    out.t = t1;
-    out.dt = dt;
-    out.acc = acc;
-    out.gyr = gyr;
-    out.dv = acc * dt;
-    out.dth = gyr * dt;
-    out.mode = o.mode;
-    out.rm = true;
-    out.rev = st.rev;
-    out.cp = magnet;
-    emit(out);
-    t_out = t1;
+    update_quality(seg.t1);
   }
 
   void finish() {
     deb.flush();
     while (auto c = deb.poll(std::numeric_limits<double>::infinity())) handle_closure(*c);
     sync_debouncer_counters();
-    if (!have || o.mode == RmMode::continuous) return;
+    if (!ic.have() || o.mode == RmMode::continuous) return;
     if (st.state == RmState::rotating) {
-      if (o.mode == RmMode::increment && acc_any) emit_increment();
-      theta_hold = wrap_2pi(phase.valid() ? phase.extrapolate(cum) : theta_hold);
+      if (o.mode == RmMode::increment && out.pending()) out.emit_increment(trk.last_t(), st.rev, *this);
+      out.set_theta_hold(wrap_2pi(phase.valid() ? phase.extrapolate(ic.cum()) : out.theta_hold()));
     }
-    passthrough_until(last_t);
+    out.passthrough_until(buf, corr, ic.last_t(), st.rev, *this);
   }
 };
 
-RmEngine::RmEngine(const RmOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+RmEngine::RmEngine(const RmOptions& options, const InstallationCalibration* saved)
+    : impl_(std::make_unique<Impl>(options, saved)) {}
 RmEngine::~RmEngine() = default;
 
 void RmEngine::push_sample(const ImuSample& s, RmSink& sink) {
@@ -607,5 +658,6 @@ void RmEngine::finish(RmSink& sink) {
 }
 const RmStatus& RmEngine::status() const { return impl_->st; }
 const RmOptions& RmEngine::options() const { return impl_->o; }
+InstallationCalibration RmEngine::installation() const { return impl_->installation(); }
 
 }  // namespace rimu

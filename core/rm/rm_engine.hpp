@@ -1,12 +1,14 @@
 #pragma once
 // The RM core as one object: ImuSamples and ReedEdges in (in time order), Outputs and
-// RmEvents out. ControlPointTracker → PhaseModel → BiasEstimator → Compensator.
+// RmEvents out. InputConditioner → ControlPointTracker → PhaseModel → BiasEstimator →
+// (VehicleDynamics, CouplingLearner, BiasTracker, AxialZupt) → OutputIntegrator.
 // Pure computation: no I/O, no clocks, deterministic. No heap allocation per sample.
 #include <memory>
 
 #include "core/imu_sample.hpp"
 #include "core/output.hpp"
 #include "core/reed_edge.hpp"
+#include "core/rm/installation.hpp"
 #include "core/rm/rm_options.hpp"
 #include "core/rm/rm_status.hpp"
 
@@ -22,7 +24,9 @@ class RmSink {
 
 class RmEngine {
  public:
-  explicit RmEngine(const RmOptions& options);
+  /// `saved`: installation constants an earlier run learned (validated by the caller with
+  /// InstallationCalibration::validate); applied from the start.
+  explicit RmEngine(const RmOptions& options, const InstallationCalibration* saved = nullptr);
   ~RmEngine();
   RmEngine(const RmEngine&) = delete;
   RmEngine& operator=(const RmEngine&) = delete;
@@ -36,6 +40,8 @@ class RmEngine {
 
   const RmStatus& status() const;
   const RmOptions& options() const;
+  /// What is known of the installation now (learned or loaded), for saving.
+  InstallationCalibration installation() const;
 
  private:
   struct Impl;

@@ -37,6 +37,17 @@ std::optional<std::string> RmOptions::validate() const {
       coupling != CouplingMethod::none)
     return "coupling: must be joint, axis or none";
   if (coupling_revs < 1 || coupling_revs > 100000) return "coupling_revs: must be 1..100000";
+  if (coupling_lock_revs < 1 || coupling_lock_revs > 100000) return "coupling_lock_revs: must be 1..100000";
+  if (bias_revs < 1 || bias_revs > 100000) return "bias_revs: must be 1..100000";
+  if (!finite_in(gyro_noise_density, 1e-9, 1.0)) return "gyro_noise_density: must be 1e-9..1 rad/s/√Hz";
+  if (!finite_in(acc_noise_density, 1e-9, 10.0)) return "acc_noise_density: must be 1e-9..10 m/s²/√Hz";
+  if (!finite_in(standstill_revs, 0.25, 100.0)) return "standstill_revs: must be 0.25..100";
+  if (!finite_in(vibration_sigmas, 1.0, 1000.0)) return "vibration_sigmas: must be 1..1000";
+  if (!finite_in(still_rate_rad_s, 1e-5, 1.0)) return "still_rate_rad_s: must be 1e-5..1 rad/s";
+  if (!finite_in(still_force_m_s2, 1e-4, 10.0)) return "still_force_m_s2: must be 1e-4..10 m/s²";
+  if (!finite_in(rough_ratio, 1.5, 1e6)) return "rough_ratio: must be 1.5..1e6";
+  if (!finite_in(axial_zupt_window_s, 1.0, 3600.0)) return "axial_zupt_window_s: must be 1..3600 s";
+  if (!finite_in(axial_zupt_max_rad_s, 0.0, 1.0)) return "axial_zupt_max_rad_s: must be 0..1 rad/s";
   if (!finite_in(vertical_tolerance_deg, 0.0, 45.0))
     return "vertical_tolerance_deg: must be 0..45";
   if (magnets < 2 || magnets > 16 || magnets % points != 0)

@@ -37,7 +37,9 @@ struct RmOptions {
   double axial_bias_min_s = 1.0;      ///< less locked time than this: no axial calibration
   int axial_scale_revs = 8;           ///< whole revolutions for the axial scale (19 s at 150 °/s)
   CouplingMethod coupling = CouplingMethod::joint;
-  int coupling_revs = 16;             ///< memory (revolutions) of the joint coupling average
+  int coupling_revs = 400;            ///< memory (revolutions) of the ripple-based coupling average
+  int coupling_lock_revs = 32;        ///< standing revolutions after a lock for the lock-based coupling
+  int bias_revs = 8;                  ///< memory (revolutions) of the in-plane bias while standing
   double vertical_tolerance_deg = 5.0;  ///< axis counts as vertical within this of gravity
 
   // --- reed ---
@@ -50,6 +52,18 @@ struct RmOptions {
   double min_width_ratio = 0.3;    ///< closures narrower than this × median are spurious
   double motion_threshold_rad_s = 0.1;  ///< |axial rate| above this: the platform turns
   double stop_s = 1.0;             ///< not turning this long: locked again
+
+  // --- vehicle dynamics (docs/method-implementation.md, "On a moving vehicle") ---
+  double gyro_noise_density = 1.2217305e-4;  ///< [rad/s/√Hz] (`sensor.gyro`, MTi-1: 0.007 °/s/√Hz)
+  double acc_noise_density = 1.1767980e-3;   ///< [m/s²/√Hz] (`sensor.acc`, MTi-1: 120 µg/√Hz)
+  double standstill_revs = 2.0;      ///< quiet revolutions before the vehicle counts as standing
+  double vibration_sigmas = 5.0;     ///< a segment's vibration beyond the standing noise by this many σ: moving
+  double still_rate_rad_s = 0.003;   ///< standing: mean body rate of a segment below this
+  double still_force_m_s2 = 0.03;    ///< standing: mean specific force within this of the standstill's
+  double rough_ratio = 25.0;         ///< vibration variance ≥ this × the noise: strong motion (rm_quality)
+  bool axial_zupt = true;            ///< refresh the axial bias at standstills (zero angular rate)
+  double axial_zupt_window_s = 60.0; ///< standing time the axial bias update averages (the newest)
+  double axial_zupt_max_rad_s = 3.5e-4;  ///< larger changes are not taken (0.02 °/s)
 
   // --- input / buffers ---
   double gap_factor = 3.0;           ///< sample interval > this × nominal: a gap

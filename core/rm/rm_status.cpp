@@ -13,4 +13,13 @@ const char* to_string(RmState state) {
   return "locked";
 }
 
+const char* to_string(VehicleState state) {
+  switch (state) {
+    case VehicleState::unknown: return "unknown";
+    case VehicleState::standing: return "standing";
+    case VehicleState::moving: return "moving";
+  }
+  return "unknown";
+}
+
 }  // namespace rimu

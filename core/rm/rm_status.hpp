@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
-#include <string>
+#include "core/rm/rm_event.hpp"
 
 namespace rimu {
 
@@ -13,6 +13,10 @@ namespace rimu {
 /// control point where one was due; lost: magnet tracking lost.
 enum class RmState { locked, spinup, rotating, stalled, lost };
 const char* to_string(RmState state);
+
+/// What the vehicle-dynamics detector says of the vehicle (not the platform).
+enum class VehicleState { unknown, standing, moving };
+const char* to_string(VehicleState state);
 
 struct RmCounters {
   std::uint64_t samples = 0;
@@ -59,14 +63,16 @@ struct RmStatus {
   int magnet = -1;              ///< magnet of the last control point (-1: none)
   int direction = 0;            ///< +1 / -1 turning direction of the platform, 0 unknown
   double last_cp_t = 0.0;       ///< time of the last control point
+  VehicleState vehicle = VehicleState::unknown;
+  bool rm_good = false;         ///< rm_quality: good (false: degraded, see rm_quality_reason)
+  RmCause rm_quality_reason = RmCause::not_rotating;
+  bool coupling_valid = false;  ///< the gyros' rate coupling is learned (or loaded)
+  RmCause coupling_source = RmCause::none;  ///< from_lock | from_ripple (none: loaded or unknown)
+  int coupling_revs = 0;        ///< standing revolutions behind the coupling
+  bool calibration_loaded = false;  ///< saved installation constants in use
+  int axial_bias_updates = 0;   ///< standstill updates of the axial bias since the start-up calibration
+  double motion_ratio = 0.0;    ///< last segment's vibration: variance / standing variance (0: unknown)
   RmCounters counters;
-};
-
-/// A state change, reported once when it happens.
-struct RmEvent {
-  double t = 0.0;
-  std::string event;   ///< rotation_started | rm_active | rotation_stalled | rotation_stopped | tracking_lost | tracking_regained | index_acquired | direction_changed | axial_bias_estimated | axial_calibrated | magnets_calibrated
-  std::string detail;  ///< a sentence for a person
 };
 
 }  // namespace rimu

@@ -90,8 +90,8 @@ void CoreStage::on_output(const Output& out) {
 void CoreStage::on_event(const RmEvent& ev) {
   EventOut e;
   e.t = ev.t;
-  e.event = ev.event;
-  e.detail = ev.detail;
+  e.has_rm = true;
+  e.rm = ev;
   push(e);
 }
 

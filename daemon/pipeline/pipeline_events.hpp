@@ -69,6 +69,8 @@ struct ImuOut {
 /// One state change of the RM core (or of the core stage itself).
 struct EventOut {
   double t = 0.0;  ///< device time (NaN: unknown)
+  bool has_rm = false;  ///< an event of the RM core (`rm`); else the stage's own (`event`, `detail`)
+  RmEvent rm;
   FixedText<40> event;
   ReasonText detail;
 };

@@ -48,20 +48,18 @@ Eigen::Vector3d vec3(const nlohmann::json& j) {
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
 
-/// The axial calibration's revolution window, as the `axial_calibrated` event states it
-/// ("... from t=A s to t=B s").
+/// The axial calibration's revolution window: the `axial_calibrated` event's "window".
 struct AxialWindow {
   double t0 = 0, t1 = 0;
 };
 
 std::optional<AxialWindow> parse_axial_window(const nlohmann::json& j) {
   if (j.value("event", "") != "axial_calibrated") return std::nullopt;
-  const std::string d = j.value("detail", "");
-  const std::size_t p = d.find("from t=");
-  AxialWindow w;
-  if (p == std::string::npos || std::sscanf(d.c_str() + p, "from t=%lf s to t=%lf s", &w.t0, &w.t1) != 2 ||
-      !(w.t1 > w.t0))
+  const auto it = j.find("window");
+  if (it == j.end() || !it->is_array() || it->size() != 2 || !(*it)[0].is_number() || !(*it)[1].is_number())
     return std::nullopt;
+  AxialWindow w{(*it)[0].get<double>(), (*it)[1].get<double>()};
+  if (!(w.t1 > w.t0)) return std::nullopt;
   return w;
 }
 

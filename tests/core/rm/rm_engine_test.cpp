@@ -147,12 +147,12 @@ TEST(RmEngine, ClosuresDuringTheSpinUpRampStillMarkTheirMagnets) {
   const RmStatus& st = eng.status();
   ASSERT_TRUE(st.axial_scale_valid);
   EXPECT_NEAR(st.axial_scale, 0.001, 1e-7);
-  auto cal = std::find_if(c.ev.begin(), c.ev.end(), [](const RmEvent& e) { return e.event == "axial_calibrated"; });
+  auto cal = std::find_if(c.ev.begin(), c.ev.end(), [](const RmEvent& e) { return e.kind == RmEventKind::axial_calibrated; });
   ASSERT_NE(cal, c.ev.end());
-  const std::size_t from = cal->detail.find("from t=");
-  ASSERT_NE(from, std::string::npos) << cal->detail;
-  const double t0 = std::stod(cal->detail.substr(from + 7));
-  EXPECT_LT(t0, s.t_start + s.t_lock + s.ramp_s) << "the scale window should begin in the ramp: " << cal->detail;
+  const double t0 = cal->t0;
+  ASSERT_TRUE(std::isfinite(t0));
+  EXPECT_LT(cal->t1, s.t_start + s.t_lock + 60.0);
+  EXPECT_LT(t0, s.t_start + s.t_lock + s.ramp_s) << "the scale window should begin in the ramp: " << t0;
   EXPECT_GT(t0, s.t_start + s.t_lock);
   // Its outputs then carry no axial error: the mean axial rate is the body's.
   double dth = 0.0, T = 0.0;

@@ -163,10 +163,10 @@ struct Collect : RmSink {
   void on_output(const Output& o) override { out.push_back(o); }
   void on_event(const RmEvent& e) override { ev.push_back(e); }
   bool has_event(const std::string& name) const {
-    return std::any_of(ev.begin(), ev.end(), [&](const RmEvent& e) { return e.event == name; });
+    return std::any_of(ev.begin(), ev.end(), [&](const RmEvent& e) { return to_string(e.kind) == name; });
   }
   std::size_t count_event(const std::string& name) const {
-    return static_cast<std::size_t>(std::count_if(ev.begin(), ev.end(), [&](const RmEvent& e) { return e.event == name; }));
+    return static_cast<std::size_t>(std::count_if(ev.begin(), ev.end(), [&](const RmEvent& e) { return to_string(e.kind) == name; }));
   }
 };
 

@@ -1,0 +1,67 @@
+#pragma once
+// The gyros' rate coupling c (mount tilt and axis misalignment put c·ω_z into the in-plane
+// gyros), learned while the vehicle stands and then held: an installation constant.
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "core/rm/bias_estimator.hpp"
+#include "core/rm/coupling_estimator.hpp"
+#include "core/rm/rm_event.hpp"
+#include "core/rm/rm_options.hpp"
+
+namespace rimu {
+
+/// Two ways to c, the better first:
+///  - from the lock (`from_lock`): while the platform is locked the in-plane gyros read
+///    L = b (their bias; ω_z = 0). Turning at the mean axial rate u they read, as the
+///    3-parameter intercept of a revolution window, b3 = b + c·u (BiasSolution: u = ref + γ).
+///    So c = Σ u·(b3 − L + v) / Σ u² over the standing windows after the lock (v the
+///    windows' body-frame in-plane rate, which L also read). Its error is
+///    (bias drift since the lock + the Earth's in-plane rate at the lock) / u, and what a
+///    coupling error δc costs the output is δc·u·a/2 for a ripple of relative amplitude a
+///    (the bias consistent with it is off by δc·u, and a constant in S leaks a/2 of itself
+///    into the body frame when the rate ripples with θ): 1 % of the drift.
+///  - from the ripple (`from_ripple`, no lock seen): the joint x/y fit of CouplingEstimator
+///    over standing revolutions, accumulated without forgetting. Its cost is
+///    ≈ N/√(T_learn) per axis (N the noise density), whatever the ripple.
+/// Lock-based learning stops at the first vehicle motion after the lock (or after
+/// `coupling_lock_revs`), so that a later bias change is not taken for coupling; a new
+/// lock starts again. Saved constants (`load`) hold until the lock gives better.
+class CouplingLearner {
+ public:
+  explicit CouplingLearner(const RmOptions& o);
+
+  /// The platform stood still with the vehicle standing: the in-plane gyro means.
+  void set_lock(const Eigen::Vector2d& gyr_xy_mean, double seconds);
+  /// The vehicle moved: the lock no longer describes the bias.
+  void vehicle_moved();
+  /// A revolution window whose segments were all standing. True when c changed.
+  bool add_standing_window(const BiasSolution& sol);
+  void load(const Eigen::Vector2d& c, int revs);
+
+  bool valid() const { return valid_; }
+  const Eigen::Vector2d& c() const { return c_; }
+  int revs() const { return revs_; }
+  RmCause source() const { return source_; }
+  bool loaded() const { return loaded_; }
+
+ private:
+  const RmOptions& o_;
+  // lock-based
+  bool lock_ = false, lock_open_ = false;
+  Eigen::Vector2d lock_mean_ = Eigen::Vector2d::Zero();
+  double suu_ = 0.0, su_ = 0.0;
+  Eigen::Vector2d sud_ = Eigen::Vector2d::Zero(), sv_ = Eigen::Vector2d::Zero();
+  int lock_revs_ = 0, nv_ = 0;
+  std::uint64_t last_seg_ = 0;
+  // ripple-based
+  CouplingEstimator ripple_;
+  int ripple_revs_ = 0;
+  // result
+  bool valid_ = false, loaded_ = false;
+  Eigen::Vector2d c_ = Eigen::Vector2d::Zero();
+  int revs_ = 0;
+  RmCause source_ = RmCause::none;
+};
+
+}  // namespace rimu

@@ -1,0 +1,32 @@
+#pragma once
+// Installation constants: what rimu learns about a platform while the vehicle stands and
+// keeps across restarts (the state directory's calibration.json; config/calibration_file).
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+
+namespace rimu {
+
+/// The constants of one installation (platform + sensor + magnets). Each has its own
+/// validity and the number of standing revolutions behind it (its confidence).
+struct InstallationCalibration {
+  static constexpr int max_magnets = 16;
+  int magnets = 4;
+  /// Magnet angles [rad] (magnet 0 = 0), from `magnet_revs` revolutions (0: not learned).
+  std::array<double, max_magnets> magnet_angles{};
+  int magnet_revs = 0;
+  /// Axial gyro scale error (relative), from `axial_scale_revs` revolutions (0: not learned).
+  double axial_scale = 0.0;
+  int axial_scale_revs = 0;
+  /// In-plane gyros' rate coupling [rad/s per rad/s], from `coupling_revs` standing
+  /// revolutions (0: not learned).
+  Eigen::Vector2d gyr_coupling = Eigen::Vector2d::Zero();
+  int coupling_revs = 0;
+
+  bool any() const { return magnet_revs > 0 || axial_scale_revs > 0 || coupling_revs > 0; }
+  /// Empty when usable with `expected_magnets` magnets; otherwise "<field>: <what is wrong>".
+  std::optional<std::string> validate(int expected_magnets) const;
+};
+
+}  // namespace rimu

@@ -1,0 +1,98 @@
+#include "core/rm/output_integrator.hpp"
+
+#include <numbers>
+
+namespace rimu {
+
+void OutputIntegrator::passthrough_until(const SampleBuffer& buf, const Correction& k, double t_end,
+                                         std::uint64_t rev, Emit& e) {
+  if (!started_) return;
+  const double theta = theta_hold_;
+  auto f = [&](std::size_t i) { return body_integrand(k, buf[i], theta); };
+  while (t_end - t_out_ > 1e-12) {
+    const double u1 = std::min(t_end, t_out_ + o_.passthrough_period_s);
+    const Vector6d I = integrate(buf, t_out_, u1, f);
+    e.output(make_output(u1, u1 - t_out_, I, 0.0, o_.mode, false, rev, -1));
+    t_out_ = u1;
+  }
+}
+
+void OutputIntegrator::continuous(const BufferedSample& s, double dt, bool rm, const PhaseModel& phase,
+                                  const Correction& k, std::uint64_t rev, Emit& e) {
+  const double theta = rm ? phase.extrapolate(s.angle) : theta_hold_;
+  const Vector6d f = body_integrand(k, s, theta);
+  // The body's axial rate: ω_z' minus the platform's rate, θ̇ (extrapolated).
+  const double turn_rate = rm ? phase.rate(s.rate) : 0.0;
+  Output out = make_output(s.t, dt, f * dt, turn_rate * dt, o_.mode, rm, rev, -1);
+  if (dt <= 0.0) {  // the very first sample: no interval yet, the rates still hold
+    out.acc = f.head<3>();
+    out.gyr = f.tail<3>();
+    out.gyr.z() -= turn_rate;
+  }
+  e.output(out);
+  t_out_ = s.t;
+}
+
+void OutputIntegrator::add_segment(const SampleBuffer& buf, const Correction& k, const PhaseSegment& seg,
+                                   int magnet) {
+  const double u0 = std::max(seg.t0, t_out_);
+  auto f = [&](std::size_t i) { return body_integrand(k, buf[i], PhaseModel::theta(seg, buf[i].angle)); };
+  acc_int_ += integrate(buf, u0, seg.t1, f);
+  // Known platform turn over [u0, t1] (all of Δ unless the output began inside).
+  acc_known_ += PhaseModel::theta(seg, seg.a1) - PhaseModel::theta(seg, buf.angle_at(u0));
+  acc_any_ = true;
+  acc_cp_ = magnet;
+}
+
+void OutputIntegrator::emit_increment(double t1, std::uint64_t rev, Emit& e) {
+  const double dt = acc_any_ ? t1 - t_out_ : 0.0;
+  if (dt > 0.0) e.output(make_output(t_out_ + dt, dt, acc_int_, acc_known_, o_.mode, true, rev, acc_cp_));
+  t_out_ += dt;
+  acc_int_.setZero();
+  acc_known_ = 0.0;
+  acc_any_ = false;
+}
+
+void OutputIntegrator::emit_paper(const SampleBuffer& buf, const Correction& k, double t1, int magnet, int dir,
+                                  double period, std::uint64_t rev, Emit& e) {
+  // Eq. 13/14: the raw sample at the control point, minus the Eq. 12 bias, rotated with
+  // the nominal C_S^B(k); axial: minus 2π/T.
+  const std::size_t j = buf.upper_index(t1);
+  if (j == 0 || j >= buf.size()) return;
+  const BufferedSample& a = buf[j - 1];
+  const BufferedSample& b = buf[j];
+  const double w = (t1 - a.t) / (b.t - a.t);
+  Eigen::Vector3d acc = (1.0 - w) * a.acc + w * b.acc;
+  Eigen::Vector3d gyr = (1.0 - w) * a.gyr + w * b.gyr;
+  acc.head<2>() -= k.acc_b0;
+  gyr.head<2>() -= k.gyr_b0;
+  const double nominal = 2.0 * std::numbers::pi * magnet / o_.magnets;
+  acc = rotate_z(nominal, acc);
+  gyr = rotate_z(nominal, gyr);
+  gyr.z() -= dir * 2.0 * std::numbers::pi / period;
+  const double dt = t1 - t_out_;
+  Output out;
+  out.t = t1;
+  out.dt = dt;
+  out.acc = acc;
+  out.gyr = gyr;
+  out.dv = acc * dt;
+  out.dth = gyr * dt;
+  out.mode = o_.mode;
+  out.rm = true;
+  out.rev = rev;
+  out.cp = magnet;
+  e.output(out);
+  t_out_ = t1;
+}
+
+void OutputIntegrator::activate(const SampleBuffer& buf, const Correction& k, double t1, std::uint64_t rev,
+                                Emit& e) {
+  if (o_.mode != RmMode::continuous) passthrough_until(buf, k, t1, rev, e);
+  t_out_ = std::max(t_out_, t1);
+  acc_int_.setZero();
+  acc_known_ = 0.0;
+  acc_any_ = false;
+}
+
+}  // namespace rimu

@@ -1,0 +1,62 @@
+#pragma once
+// Output integration of the RM core: the `increment`, `paper`, `continuous` and
+// pass-through (rm: false) outputs, tiling time (each starts where the previous ended).
+#include <cstdint>
+
+#include "core/output.hpp"
+#include "core/rm/compensator.hpp"
+#include "core/rm/phase_model.hpp"
+#include "core/rm/rm_options.hpp"
+#include "core/rm/sample_buffer.hpp"
+
+namespace rimu {
+
+class OutputIntegrator {
+ public:
+  /// Where outputs go (set by the engine before each call that may emit).
+  struct Emit {
+    virtual ~Emit() = default;
+    virtual void output(const Output& out) = 0;
+  };
+
+  explicit OutputIntegrator(const RmOptions& o) : o_(o) {}
+
+  /// The first sample's time: outputs start there.
+  void start(double t) {
+    t_out_ = t;
+    started_ = true;
+  }
+  bool started() const { return started_; }
+  double t_out() const { return t_out_; }
+  /// Platform angle used while not rotating (0 while locked at start: S = B).
+  double theta_hold() const { return theta_hold_; }
+  void set_theta_hold(double theta) { theta_hold_ = theta; }
+  bool pending() const { return acc_any_; }
+
+  /// rm:false outputs over [t_out, t_end], each at most passthrough_period_s long.
+  void passthrough_until(const SampleBuffer& buf, const Correction& k, double t_end, std::uint64_t rev, Emit& e);
+  /// `continuous`: the newest sample, corrected and rotated with the extrapolated phase.
+  void continuous(const BufferedSample& s, double dt, bool rm, const PhaseModel& phase, const Correction& k,
+                  std::uint64_t rev, Emit& e);
+  /// `increment`: adds the closed segment (from t_out if it began inside) to the output.
+  void add_segment(const SampleBuffer& buf, const Correction& k, const PhaseSegment& seg, int magnet);
+  /// `increment`: emits what was added, ending at the last control point t1.
+  void emit_increment(double t1, std::uint64_t rev, Emit& e);
+  /// `paper` (Eq. 13/14) at control point t1 of magnet `magnet`: bias = the Eq. 12 mean.
+  void emit_paper(const SampleBuffer& buf, const Correction& k, double t1, int magnet, int dir, double period,
+                  std::uint64_t rev, Emit& e);
+  /// RM becomes active at t1: what was before goes out as pass-through, nothing is pending.
+  void activate(const SampleBuffer& buf, const Correction& k, double t1, std::uint64_t rev, Emit& e);
+
+ private:
+  const RmOptions& o_;
+  bool started_ = false;
+  double t_out_ = 0.0;
+  double theta_hold_ = 0.0;
+  Vector6d acc_int_ = Vector6d::Zero();
+  double acc_known_ = 0.0;
+  bool acc_any_ = false;
+  int acc_cp_ = -1;
+};
+
+}  // namespace rimu

@@ -1,0 +1,105 @@
+#include "core/rm/vehicle_dynamics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rimu {
+
+void SegmentMotionSum::add(const Eigen::Vector3d& acc_b, const Eigen::Vector3d& gyr_b) {
+  if (n_ > 0) {
+    d2_acc_ += (acc_b - prev_acc_).squaredNorm();
+    d2_gyr_ += (gyr_b - prev_gyr_).head<2>().squaredNorm();
+  }
+  prev_acc_ = acc_b;
+  prev_gyr_ = gyr_b;
+  sum_acc_ += acc_b;
+  sum_gyr_ += gyr_b;
+  ++n_;
+}
+
+SegmentMotion SegmentMotionSum::result() const {
+  SegmentMotion m;
+  m.n = n_;
+  if (n_ >= 2) {
+    const double pairs = static_cast<double>(n_ - 1);
+    m.acc_var = d2_acc_ / (2.0 * pairs * 3.0);
+    m.gyr_var = d2_gyr_ / (2.0 * pairs * 2.0);
+  }
+  if (n_ > 0) {
+    m.acc_mean = sum_acc_ / n_;
+    m.gyr_mean = sum_gyr_ / n_;
+  }
+  return m;
+}
+
+VehicleDynamics::VehicleDynamics(const RmOptions& o)
+    : o_(o), segs_for_standing_(std::max(1, static_cast<int>(std::lround(o.standstill_revs * o.magnets)))) {}
+
+void VehicleDynamics::add_locked(const Eigen::Vector3d& acc, const Eigen::Vector3d& gyr) {
+  if (have_prev_) {
+    lk_d2_acc_ += (acc - prev_acc_).squaredNorm();
+    lk_d2_gyr_ += (gyr - prev_gyr_).head<2>().squaredNorm();
+    lk_n_ += 1.0;
+  }
+  prev_acc_ = acc;
+  prev_gyr_ = gyr;
+  have_prev_ = true;
+}
+
+namespace {
+// The measured standing variance when there is enough of it, kept within a factor 4 of
+// the configured one (a vehicle that moved while the platform was locked inflates it).
+double baseline(double measured_d2, double pairs, int axes, double configured) {
+  if (pairs < 100.0) return configured;
+  const double v = measured_d2 / (2.0 * pairs * axes);
+  return std::clamp(v, 0.25 * configured, 4.0 * configured);
+}
+}  // namespace
+
+// White noise of density N averaged over a sample interval dt: variance N²/dt.
+double VehicleDynamics::gyr_noise_var() const {
+  const double cfg = o_.gyro_noise_density * o_.gyro_noise_density / dt_;
+  return baseline(lk_d2_gyr_, lk_n_, 2, cfg);
+}
+double VehicleDynamics::acc_noise_var() const {
+  const double cfg = o_.acc_noise_density * o_.acc_noise_density / dt_;
+  return baseline(lk_d2_acc_, lk_n_, 3, cfg);
+}
+
+bool VehicleDynamics::on_segment(const SegmentMotion& s) {
+  if (s.n < 4) return false;
+  const double rg = s.gyr_var / gyr_noise_var(), ra = s.acc_var / acc_noise_var();
+  last_ratio_ = std::max(rg, ra);
+  // A variance from n successive differences of white noise scatters by ≈ √(3/(axes·n)).
+  const double n = static_cast<double>(s.n);
+  const double lim_g = 1.3 + o_.vibration_sigmas * std::sqrt(3.0 / (2.0 * n));
+  const double lim_a = 1.3 + o_.vibration_sigmas * std::sqrt(3.0 / (3.0 * n));
+  bool quiet = rg <= lim_g && ra <= lim_a;
+  if (quiet && s.has_means) {
+    if (s.gyr_mean.head<2>().norm() > o_.still_rate_rad_s) quiet = false;
+    if (s.has_axial && std::abs(s.gyr_mean.z()) > o_.still_rate_rad_s) quiet = false;
+    if (quiet && f_ref_n_ > 0 && (s.acc_mean - f_ref_).norm() > o_.still_force_m_s2) quiet = false;
+  }
+  if (quiet) {
+    ++quiet_run_;
+    if (s.has_means) {
+      ++f_ref_n_;
+      f_ref_ += (s.acc_mean - f_ref_) / std::min(f_ref_n_, 64);
+    }
+  } else {
+    quiet_run_ = 0;
+    f_ref_n_ = 0;
+    f_ref_.setZero();
+  }
+  const bool strong = last_ratio_ > o_.rough_ratio;
+  strong_avg_ += 0.1 * ((strong ? 1.0 : 0.0) - strong_avg_);
+  if (!rough_ && strong_avg_ > 0.3) rough_ = true;
+  if (rough_ && strong_avg_ < 0.1) rough_ = false;
+
+  const VehicleState before = state_;
+  if (!quiet) state_ = VehicleState::moving;
+  else if (quiet_run_ >= segs_for_standing_) state_ = VehicleState::standing;
+  return state_ != before;
+}
+
+}  // namespace rimu

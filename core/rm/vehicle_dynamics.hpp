@@ -1,0 +1,85 @@
+#pragma once
+// The vehicle-dynamics detector: is the vehicle (not the platform) standing or moving?
+// Judged per segment (control point to control point) from the compensated signals.
+#include <Eigen/Core>
+
+#include "core/rm/rm_options.hpp"
+#include "core/rm/rm_status.hpp"
+
+namespace rimu {
+
+/// What one segment's samples say about the vehicle's motion. Variances are per sample
+/// and per axis, from successive differences, Σ(x_i − x_{i−1})²/(2(n−1)): white noise
+/// gives its variance, a slow signal (the body frame turning, road pitch, a bias rotating
+/// with the platform) almost nothing, vibration a lot — so the rotation itself does not
+/// look like motion.
+struct SegmentMotion {
+  int n = 0;                      ///< samples
+  double gyr_var = 0.0;           ///< in-plane gyros (body frame), mean of x and y [rad²/s²]
+  double acc_var = 0.0;           ///< accelerometers (body frame), mean of x, y, z [m²/s⁴]
+  bool has_means = false;         ///< the means below are valid (a bias solution existed)
+  bool has_axial = false;         ///< the axial mean rate is valid (axial scale known)
+  Eigen::Vector3d acc_mean = Eigen::Vector3d::Zero();  ///< body-frame mean specific force
+  Eigen::Vector3d gyr_mean = Eigen::Vector3d::Zero();  ///< body-frame mean rate (z: beyond the platform's turn)
+};
+
+/// Accumulates SegmentMotion over a segment's samples (body-frame values).
+class SegmentMotionSum {
+ public:
+  void add(const Eigen::Vector3d& acc_b, const Eigen::Vector3d& gyr_b);
+  SegmentMotion result() const;
+
+ private:
+  int n_ = 0;
+  Eigen::Vector3d prev_acc_ = Eigen::Vector3d::Zero(), prev_gyr_ = Eigen::Vector3d::Zero();
+  double d2_acc_ = 0.0, d2_gyr_ = 0.0;
+  Eigen::Vector3d sum_acc_ = Eigen::Vector3d::Zero(), sum_gyr_ = Eigen::Vector3d::Zero();
+};
+
+/// Standing after `standstill_revs` revolutions of quiet segments; moving at the first
+/// segment that is not quiet. A segment is quiet when its vibration is at the sensor's
+/// noise (the standing variance: measured while the platform was locked, else from the
+/// configured noise densities), its mean body rate is below `still_rate_rad_s`, and its
+/// mean specific force stays within `still_force_m_s2` of the standstill's.
+class VehicleDynamics {
+ public:
+  explicit VehicleDynamics(const RmOptions& o);
+
+  /// A sample while the platform stands (the standing-noise baseline).
+  void add_locked(const Eigen::Vector3d& acc, const Eigen::Vector3d& gyr);
+  /// The nominal sample interval (for the configured-noise baseline).
+  void set_sample_interval(double dt) { dt_ = dt; }
+  /// Judges one segment; true when the state changed.
+  bool on_segment(const SegmentMotion& s);
+
+  VehicleState state() const { return state_; }
+  /// Consecutive quiet segments up to the last one.
+  int quiet_run() const { return quiet_run_; }
+  bool last_quiet() const { return quiet_run_ > 0; }
+  /// Strong motion (vibration ≫ noise) in a good share of the recent segments.
+  bool rough() const { return rough_; }
+  /// The last segment's vibration relative to the standing noise (max of gyro and acc).
+  double last_ratio() const { return last_ratio_; }
+
+ private:
+  double gyr_noise_var() const;
+  double acc_noise_var() const;
+
+  const RmOptions& o_;
+  int segs_for_standing_;
+  double dt_ = 0.01;
+  // locked baseline (successive differences)
+  bool have_prev_ = false;
+  Eigen::Vector3d prev_acc_ = Eigen::Vector3d::Zero(), prev_gyr_ = Eigen::Vector3d::Zero();
+  double lk_n_ = 0.0, lk_d2_acc_ = 0.0, lk_d2_gyr_ = 0.0;
+  // state
+  VehicleState state_ = VehicleState::unknown;
+  int quiet_run_ = 0;
+  Eigen::Vector3d f_ref_ = Eigen::Vector3d::Zero();
+  int f_ref_n_ = 0;
+  double strong_avg_ = 0.0;
+  bool rough_ = false;
+  double last_ratio_ = 0.0;
+};
+
+}  // namespace rimu
