@@ -3,9 +3,11 @@
 // one output sample at a time. Pure and deterministic for given options (seed included).
 //
 // Each sample is the device's instantaneous measurement at its sample time (plus noise):
-//   ω̃^S = C_B^S ω_IB^B + θ̇ n                       (paper Eq. 4, ω_BS^S = θ̇ n)
+//   ω̃^S = C_B^S ω_IB^B + θ̇ n_S                     (paper Eq. 4, ω_BS^S = θ̇ n_S)
 //   f̃^S = C_B^S (f^B + lever-arm terms)             (a_BS^S of Eq. 4)
-// through each triad's error model; the truth is ω_IB^B and f^B (what an ideal RM output shows).
+// through each triad's error model, with C_S^B = Rz(θ)·T (platform_geometry: B is the platform
+// frame, z the rotation axis, T the sensor's mount tilt); the truth is ω_IB^B and f^B in the
+// platform frame (what an ideal RM output shows).
 #include <cstdint>
 #include <vector>
 

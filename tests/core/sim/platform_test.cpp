@@ -125,25 +125,60 @@ TEST(PlatformMotion, RippleKeepsTheAnalyticRevolutionPeriod) {
 
 TEST(PlatformGeometry, NoTiltIsEquationFive) {
   PlatformGeometry g(PlatformOptions{});
-  EXPECT_EQ(g.axis(), Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(g.axis_in_sensor(), Eigen::Vector3d::UnitZ());
+  EXPECT_TRUE(g.mount().isIdentity(0.0));
   for (double th : {0.0, 0.3, pi / 2, 2.5, -1.0}) {
     EXPECT_TRUE(g.sensor_to_body(th).isApprox(rot_z(th), 1e-14)) << th;
   }
   EXPECT_TRUE(g.sensor_to_body(0.0).isIdentity(0.0));  // B = S at magnet 0
 }
 
-TEST(PlatformGeometry, TiltTiltsTheAxis) {
+TEST(PlatformGeometry, TiltIsTheSensorsTiltOnThePlatform) {
   PlatformOptions p;
   p.mount_tilt_deg = 0.25;
   p.mount_tilt_azimuth_deg = 90.0;
   PlatformGeometry g(p);
-  EXPECT_NEAR(std::acos(g.axis().z()) * rad_to_deg, 0.25, 1e-12);
-  EXPECT_NEAR(g.axis().x(), 0.0, 1e-15);
-  EXPECT_GT(g.axis().y(), 0.0);
-  const Eigen::Matrix3d c = g.sensor_to_body(1.0);
-  EXPECT_TRUE((c * g.axis()).isApprox(g.axis(), 1e-14));  // the axis stays put
-  EXPECT_TRUE(g.sensor_to_body(0.0).isIdentity(1e-15));
-  EXPECT_NEAR(Eigen::AngleAxisd(c).angle(), 1.0, 1e-12);
+  const Eigen::Vector3d& n = g.axis_in_sensor();
+  EXPECT_NEAR(std::acos(n.z()) * rad_to_deg, 0.25, 1e-12);
+  EXPECT_NEAR(n.x(), 0.0, 1e-15);
+  EXPECT_GT(n.y(), 0.0);
+  // T brings the axis onto z, minimally (its own rotation axis is perpendicular to n_S and z).
+  EXPECT_TRUE((g.mount() * n).isApprox(Eigen::Vector3d::UnitZ(), 1e-15));
+  const Eigen::AngleAxisd t(g.mount());
+  EXPECT_NEAR(t.angle() * rad_to_deg, 0.25, 1e-12);
+  EXPECT_NEAR(t.axis().z(), 0.0, 1e-12);
+  for (double th : {0.0, 1.0, -2.0}) {
+    const Eigen::Matrix3d c = g.sensor_to_body(th);
+    EXPECT_TRUE(c.isApprox(rot_z(th) * g.mount(), 1e-15)) << th;
+    EXPECT_TRUE((c * n).isApprox(Eigen::Vector3d::UnitZ(), 1e-14)) << th;  // the axis is z in B
+    // The platform rate seen in S is C_B^S θ̇ z.
+    PlatformState s;
+    s.rate = 2.0;
+    EXPECT_TRUE(g.platform_rate(s).isApprox(c.transpose() * Eigen::Vector3d(0, 0, 2.0), 1e-14)) << th;
+  }
+  // Any azimuth: T n_S = z.
+  for (double az : {0.0, 33.0, 180.0, -120.0}) {
+    p.mount_tilt_deg = 5.0;
+    p.mount_tilt_azimuth_deg = az;
+    PlatformGeometry h(p);
+    EXPECT_TRUE((h.mount() * h.axis_in_sensor()).isApprox(Eigen::Vector3d::UnitZ(), 1e-14)) << az;
+  }
+}
+
+TEST(PlatformGeometry, LeverArmWithTiltTurnsAboutBodyZ) {
+  // With tilt the lever arm is fixed in S; its platform terms use the axis z of B.
+  PlatformOptions p;
+  p.mount_tilt_deg = 3.0;
+  p.lever_arm_m = {0.004, 0.001, 0.002};
+  PlatformGeometry g(p);
+  PlatformState s;
+  s.theta = 0.7;
+  s.rate = 2.5;
+  const Eigen::Matrix3d c = g.sensor_to_body(s.theta);
+  const Eigen::Vector3d r = c * g.lever_arm();
+  const Eigen::Vector3d a = g.lever_arm_acceleration(s, c, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  // Centripetal: −θ̇² times r's part perpendicular to z.
+  EXPECT_TRUE(a.isApprox(-s.rate * s.rate * Eigen::Vector3d(r.x(), r.y(), 0.0), 1e-14));
 }
 
 TEST(PlatformGeometry, LeverArmGivesCentripetalAndTangentialAcceleration) {

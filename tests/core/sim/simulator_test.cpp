@@ -87,12 +87,42 @@ TEST(Simulator, GyroSeesVehicleRatePlusPlatformRate) {
   while (sim.next(step)) {
     const SimSample& s = step.sample;
     const Eigen::Matrix3d c_sb = geometry.sensor_to_body(s.angle);
-    // The truth excludes the platform; the output is the truth seen from S plus θ̇ n.
-    const Eigen::Vector3d expected = c_sb.transpose() * s.true_w + s.platform_rate * geometry.axis();
+    // The truth excludes the platform; the output is the truth seen from S plus θ̇ n_S.
+    const Eigen::Vector3d expected = c_sb.transpose() * s.true_w + s.platform_rate * geometry.axis_in_sensor();
     ASSERT_TRUE(s.gyr.isApprox(expected, 1e-12)) << s.t;
     ASSERT_TRUE((c_sb * s.acc).isApprox(s.true_f, 1e-12)) << s.t;  // no lever arm
     const double lat = 50.45 * deg_to_rad;
     ASSERT_NEAR(s.true_w.z(), earth_rate * std::sin(lat), 1e-15);
+  }
+}
+
+TEST(Simulator, TruthIsInThePlatformFrameWhateverTheTilt) {
+  // A level standing vehicle, vertical axis: f^B = (0, 0, g) exactly for any sensor tilt, and the
+  // tilt shows in the sensor frame only. White-noise sums use the same C_S^B = Rz(θ)·T.
+  for (double tilt : {0.0, 0.25, 5.0}) {
+    SimOptions o = test::quiet_options(4.0);
+    o.platform.mount_tilt_deg = tilt;
+    o.platform.mount_tilt_azimuth_deg = 30.0;
+    o.sensor.gyro.noise_density_dps_rthz = {0.007, 0.007, 0.007};
+    Simulator sim(o);
+    PlatformGeometry geometry(o.platform);
+    SimStep step;
+    Eigen::Vector3d iw = Eigen::Vector3d::Zero();
+    while (sim.next(step)) {
+      const SimSample& s = step.sample;
+      ASSERT_EQ(s.true_f, Eigen::Vector3d(0, 0, 9.80665)) << tilt;
+      const Eigen::Matrix3d c_sb = geometry.sensor_to_body(s.angle);
+      ASSERT_TRUE((c_sb * s.acc).isApprox(s.true_f, 1e-12)) << s.t;
+      const Eigen::Vector3d w_b = c_sb * s.gyr - s.platform_rate * Eigen::Vector3d::UnitZ();
+      iw += (w_b - s.true_w) / o.sensor.rate_hz;
+      ASSERT_TRUE((iw - s.noise_w).isZero(1e-12)) << s.t;
+    }
+    if (tilt > 0.0) {
+      // Standing at θ = 0 the sensor sees gravity tilted by τ.
+      Simulator first(o);
+      first.next(step);
+      EXPECT_NEAR(std::acos(step.sample.acc.z() / step.sample.acc.norm()) * rad_to_deg, tilt, 1e-9);
+    }
   }
 }
 
