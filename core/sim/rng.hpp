@@ -15,6 +15,9 @@ enum class RngStream : std::uint64_t {
   reed_miss = 3,
   reed_bounce = 4,
   reed_spurious = 5,
+  vehicle_route = 6,      ///< the driving profile's generated route
+  vehicle_road = 7,       ///< road pitch/roll phases and frequencies
+  vehicle_vibration = 8,  ///< vibration phases and frequencies
 };
 
 /// SplitMix64 of seed and stream: well-spread engine seeds for nearby user seeds.

@@ -79,6 +79,25 @@ std::optional<OptionError> check_triad(const std::string& base, double range,
 
 }  // namespace
 
+const char* to_string(DriveProfile p) {
+  switch (p) {
+    case DriveProfile::none: return "none";
+    case DriveProfile::gentle: return "gentle";
+    case DriveProfile::drive: return "drive";
+    case DriveProfile::rough: return "rough";
+  }
+  return "?";
+}
+
+const char* to_string(Mounting m) {
+  switch (m) {
+    case Mounting::vertical: return "vertical";
+    case Mounting::lateral: return "lateral";
+    case Mounting::longitudinal: return "longitudinal";
+  }
+  return "?";
+}
+
 const char* to_string(OutputItem item) {
   for (const auto& n : item_names) {
     if (n.item == item) return n.name;
@@ -212,6 +231,30 @@ std::optional<OptionError> validate(const SimOptions& o) {
   if (!(v.gravity_mps2 > 0.0)) return OptionError{"/vehicle/gravity_mps2", "must be positive"};
   if (!(v.yaw_ramp_s >= 0.0)) return OptionError{"/vehicle/yaw_ramp_s", "must be zero or positive"};
   if (auto e = check_changes(v.yaw_changes, 0.0, v.yaw_ramp_s, "/vehicle/yaw_changes")) return e;
+  if (!(v.standstill_s >= 0.0 && std::isfinite(v.standstill_s))) {
+    return OptionError{"/vehicle/standstill_s", "must be zero or positive"};
+  }
+  if (!(v.jerk_mps3 >= 0.0 && std::isfinite(v.jerk_mps3))) {
+    return OptionError{"/vehicle/jerk_mps3", "must be zero (the profile's) or positive"};
+  }
+  if (!(v.vibration >= 0.0 && std::isfinite(v.vibration))) {
+    return OptionError{"/vehicle/vibration", "must be zero or positive"};
+  }
+  if (!(v.road >= 0.0 && std::isfinite(v.road))) return OptionError{"/vehicle/road", "must be zero or positive"};
+  for (std::size_t i = 0; i < v.segments.size(); ++i) {
+    const DriveSegment& seg = v.segments[i];
+    const std::string base = "/vehicle/segments/" + std::to_string(i);
+    if (!(seg.duration_s > 0.0 && std::isfinite(seg.duration_s))) {
+      return OptionError{base + "/duration_s", "must be positive"};
+    }
+    if (!(std::abs(seg.accel_mps2) <= 20.0)) return OptionError{base + "/accel_mps2", "must be in [-20, 20]"};
+    if (!(std::abs(seg.yaw_rate_dps) <= 180.0)) {
+      return OptionError{base + "/yaw_rate_dps", "must be in [-180, 180]"};
+    }
+  }
+  if (v.drives() && !v.yaw_changes.empty()) {
+    return OptionError{"/vehicle/yaw_changes", "only with profile \"none\" and no segments (a driving vehicle turns by its route)"};
+  }
   // --- output ---
   const OutputOptions& out = o.output;
   if (out.items.empty()) return OptionError{"/output/items", "must name at least one item"};

@@ -63,8 +63,8 @@ struct PlatformOptions {
   /// Later changes (stop, restart, reversal) at absolute times; empty: turn until the end.
   std::vector<RateChange> changes;
   std::vector<RippleHarmonic> ripple{RippleHarmonic{1, 0.02, 0.0}};
-  double mount_tilt_deg = 0.0;          ///< angle between the rotation axis and sensor z
-  double mount_tilt_azimuth_deg = 0.0;  ///< direction of that tilt in the x/y plane (from x)
+  double mount_tilt_deg = 0.0;          ///< the sensor's tilt on the platform: rotation axis vs sensor z
+  double mount_tilt_azimuth_deg = 0.0;  ///< direction of the axis in the sensor's x/y plane (from x)
   std::array<double, 3> lever_arm_m{0.0, 0.0, 0.0};  ///< IMU position from the axis, frame S
 };
 
@@ -81,13 +81,52 @@ struct ReedOptions {
   bool initial_edge = true;             ///< closed at the start: report it as a closing edge
 };
 
+/// Ground-vehicle driving profile (docs/simulator.md "Driving"): `none` is a vehicle at a fixed
+/// place (attitude_deg, optional yaw_changes); the others generate a route from the seed.
+enum class DriveProfile { none, gentle, drive, rough };
+/// Where the platform axis points in the vehicle frame V (x forward, y left, z up).
+enum class Mounting {
+  vertical,      ///< along V z (up): C_B^V = I
+  lateral,       ///< along V y (left): C_B^V = Rx(−90°), B x forward, B y down
+  longitudinal,  ///< along V x (forward): C_B^V = Ry(90°), B x down, B y left
+};
+const char* to_string(DriveProfile p);
+const char* to_string(Mounting m);
+
+/// One explicit route segment: for duration_s the vehicle's longitudinal acceleration goes
+/// (jerk-limited) to accel_mps2 and its yaw rate (acceleration-limited) to yaw_rate_dps. With
+/// `stop` the vehicle brakes at accel_mps2 (the profile's braking when ≥ 0) until it stands and
+/// then stands until the segment ends. The speed never goes negative: a vehicle braking to zero
+/// stops and stays until an acceleration > 0.
+struct DriveSegment {
+  double duration_s = 10.0;
+  double accel_mps2 = 0.0;
+  double yaw_rate_dps = 0.0;
+  bool stop = false;
+};
+
 struct VehicleOptions {
-  std::array<double, 3> attitude_deg{0.0, 0.0, 0.0};  ///< roll, pitch, yaw of B w.r.t. local level (ENU)
+  /// Roll, pitch, yaw of the vehicle frame V w.r.t. local level (ENU). With profile none this is
+  /// the body's attitude (B = V for the default vertical mounting); while driving the vehicle's
+  /// attitude at rest (roll/pitch of the ground, initial heading).
+  std::array<double, 3> attitude_deg{0.0, 0.0, 0.0};
   double latitude_deg = 50.45;
   double gravity_mps2 = 9.80665;
   bool earth_rate = true;
   double yaw_ramp_s = 1.0;
-  std::vector<RateChange> yaw_changes;  ///< yaw rate about local up; empty: static
+  std::vector<RateChange> yaw_changes;  ///< yaw rate about local up; empty: static (profile none only)
+  DriveProfile profile = DriveProfile::none;
+  Mounting mounting = Mounting::vertical;
+  /// Standstill after the platform's first spin-up: driving starts at
+  /// platform.locked_s + platform.ramp_s + standstill_s.
+  double standstill_s = 150.0;
+  std::vector<DriveSegment> segments;  ///< explicit route (replaces the generated one); then it stands
+  double jerk_mps3 = 0.0;  ///< longitudinal jerk limit (0: the profile's)
+  double vibration = 1.0;  ///< scale of the profile's vibration (0: none)
+  double road = 1.0;       ///< scale of the profile's road pitch and roll (0: none)
+
+  /// Whether the vehicle drives (a profile or explicit segments).
+  bool drives() const { return profile != DriveProfile::none || !segments.empty(); }
 };
 
 /// MTData2 items the simulated device sends (the vendor's XDI names).

@@ -24,6 +24,8 @@ struct SimSample {
   // --- truth (body frame B) ---
   Eigen::Vector3d true_f = Eigen::Vector3d::Zero();  ///< vehicle specific force at the axis
   Eigen::Vector3d true_w = Eigen::Vector3d::Zero();  ///< vehicle rate ω_IB^B (no platform rotation)
+  bool standing = true;  ///< the vehicle does not move: speed 0, no rotation besides the Earth's
+  double speed = 0.0;    ///< the vehicle's speed [m/s]
   double angle = 0.0;          ///< platform angle θ [rad], unwrapped
   double platform_rate = 0.0;  ///< dθ/dt [rad/s]
   Eigen::Vector3d noise_w = Eigen::Vector3d::Zero();  ///< Σ C_S^B n_gyro dt so far [rad]

@@ -30,7 +30,8 @@ Simulator::Simulator(const SimOptions& options)
       start_time_(static_cast<double>(options.output.sample_time_fine_start) / ticks_per_second),
       dt_(1.0 / options.sensor.rate_hz),
       magnet_angles_(magnet_angles_rad(options.reed)),
-      vehicle_(options.vehicle),
+      vehicle_(options.vehicle, options.platform.locked_s + options.platform.ramp_s + options.vehicle.standstill_s,
+               options.seed),
       motion_(options.platform),
       geometry_(options.platform),
       ring_(magnet_angles_, options.reed.half_width_deg * deg_to_rad),
@@ -116,6 +117,8 @@ void Simulator::compute_sample(SimSample& s) {
   drift_w_ += c_sb * g.drift * dt_;
   s.true_f = v.specific_force;
   s.true_w = v.rate;
+  s.standing = v.standing;
+  s.speed = v.speed;
   s.angle = p.theta;
   s.platform_rate = p.rate;
   s.noise_w = noise_w_;
