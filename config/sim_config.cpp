@@ -74,6 +74,26 @@ void read_vehicle(ObjectReader& r, sim::VehicleOptions& v) {
   r.read("earth_rate", v.earth_rate);
   r.read_number("yaw_ramp_s", v.yaw_ramp_s, NumberRange::non_negative(1e4));
   r.read_list("yaw_changes", v.yaw_changes, read_change);
+  r.read_enum("profile", v.profile,
+              {{"none", sim::DriveProfile::none},
+               {"gentle", sim::DriveProfile::gentle},
+               {"drive", sim::DriveProfile::drive},
+               {"rough", sim::DriveProfile::rough}});
+  r.read_enum("mounting", v.mounting,
+              {{"vertical", sim::Mounting::vertical},
+               {"lateral", sim::Mounting::lateral},
+               {"longitudinal", sim::Mounting::longitudinal}});
+  r.read_number("standstill_s", v.standstill_s, NumberRange::non_negative(1e9));
+  r.read_list("segments", v.segments, [](ObjectReader& s, sim::DriveSegment& seg) {
+    if (!s.has("duration_s")) throw ConfigError(s.pointer_of("duration_s"), "required");
+    s.read_number("duration_s", seg.duration_s, NumberRange::positive(1e9));
+    s.read_number("accel_mps2", seg.accel_mps2, NumberRange::closed(-20, 20));
+    s.read_number("yaw_rate_dps", seg.yaw_rate_dps, NumberRange::closed(-180, 180));
+    s.read("stop", seg.stop);
+  });
+  r.read_number("jerk_mps3", v.jerk_mps3, NumberRange::non_negative(1e3));
+  r.read_number("vibration", v.vibration, NumberRange::non_negative(100));
+  r.read_number("road", v.road, NumberRange::non_negative(100));
 }
 
 void read_output(ObjectReader& r, sim::OutputOptions& o) {
@@ -195,6 +215,13 @@ nlohmann::json sim_options_to_json(const sim::SimOptions& o) {
   if (r.angle_error_deg.empty()) j["reed"]["angle_error_deg"] = nlohmann::json::array();
 
   const sim::VehicleOptions& v = o.vehicle;
+  nlohmann::json segments = nlohmann::json::array();
+  for (const sim::DriveSegment& seg : v.segments) {
+    segments.push_back({{"duration_s", seg.duration_s},
+                        {"accel_mps2", seg.accel_mps2},
+                        {"yaw_rate_dps", seg.yaw_rate_dps},
+                        {"stop", seg.stop}});
+  }
   j["vehicle"] = {
       {"attitude_deg", arr(v.attitude_deg)},
       {"latitude_deg", v.latitude_deg},
@@ -202,6 +229,13 @@ nlohmann::json sim_options_to_json(const sim::SimOptions& o) {
       {"earth_rate", v.earth_rate},
       {"yaw_ramp_s", v.yaw_ramp_s},
       {"yaw_changes", changes_json(v.yaw_changes)},
+      {"profile", to_string(v.profile)},
+      {"mounting", to_string(v.mounting)},
+      {"standstill_s", v.standstill_s},
+      {"segments", segments},
+      {"jerk_mps3", v.jerk_mps3},
+      {"vibration", v.vibration},
+      {"road", v.road},
   };
 
   const sim::OutputOptions& out = o.output;

@@ -73,6 +73,52 @@ TEST(SimConfig, RoundTripThroughTheEffectiveConfig) {
   EXPECT_EQ(sim_options_to_json(load_sim_options(json::object())).size(), 7u);
 }
 
+TEST(SimConfig, DrivingRoundTrip) {
+  sim::SimOptions o;
+  o.vehicle.profile = sim::DriveProfile::rough;
+  o.vehicle.mounting = sim::Mounting::longitudinal;
+  o.vehicle.standstill_s = 60.0;
+  o.vehicle.segments = {{12.5, 2.0, 0.0, false}, {8.0, 0.0, -7.5, false}, {30.0, -2.5, 0.0, true}};
+  o.vehicle.jerk_mps3 = 2.5;
+  o.vehicle.vibration = 0.5;
+  o.vehicle.road = 2.0;
+  const json j = sim_options_to_json(o);
+  EXPECT_EQ(j["vehicle"]["profile"], "rough");
+  EXPECT_EQ(j["vehicle"]["mounting"], "longitudinal");
+  const sim::SimOptions back = load_sim_options(j);
+  EXPECT_EQ(sim_options_to_json(back), j);
+  ASSERT_EQ(back.vehicle.segments.size(), 3u);
+  EXPECT_EQ(back.vehicle.segments[1].yaw_rate_dps, -7.5);
+  EXPECT_TRUE(back.vehicle.segments[2].stop);
+  EXPECT_EQ(back.vehicle.profile, sim::DriveProfile::rough);
+  EXPECT_EQ(back.vehicle.mounting, sim::Mounting::longitudinal);
+  EXPECT_EQ(back.vehicle.road, 2.0);
+  // Defaults: no driving, 150 s standstill, vertical axis.
+  const sim::SimOptions d = load_sim_options(json::object());
+  EXPECT_EQ(d.vehicle.profile, sim::DriveProfile::none);
+  EXPECT_EQ(d.vehicle.standstill_s, 150.0);
+  EXPECT_EQ(d.vehicle.mounting, sim::Mounting::vertical);
+  EXPECT_FALSE(d.vehicle.drives());
+}
+
+TEST(SimConfig, DrivingErrorsNameThePointer) {
+  EXPECT_EQ(load_error(R"({"vehicle": {"profile": "race"}})"),
+            R"(/vehicle/profile: expected one of "none", "gentle", "drive", "rough", got "race")");
+  EXPECT_EQ(load_error(R"({"vehicle": {"mounting": "up"}})").rfind("/vehicle/mounting: expected one of", 0), 0u);
+  EXPECT_EQ(load_error(R"({"vehicle": {"standstill_s": -1}})").rfind("/vehicle/standstill_s: ", 0), 0u);
+  EXPECT_EQ(load_error(R"({"vehicle": {"segments": [{"accel_mps2": 1}]}})"), "/vehicle/segments/0/duration_s: required");
+  EXPECT_EQ(load_error(R"({"vehicle": {"segments": [{"duration_s": 5}, {"duration_s": -5}]}})")
+                .rfind("/vehicle/segments/1/duration_s: ", 0),
+            0u);
+  EXPECT_EQ(load_error(R"({"vehicle": {"segments": [{"duration_s": 5, "speed": 3}]}})")
+                .rfind("/vehicle/segments/0/speed: unknown key", 0),
+            0u);
+  EXPECT_EQ(load_error(R"({"vehicle": {"profile": "drive", "yaw_changes": [{"at_s": 10, "rate_dps": 1}]}})")
+                .rfind("/vehicle/yaw_changes: only with profile", 0),
+            0u);
+  EXPECT_EQ(load_error(R"({"vehicle": {"segments": [{"duration_s": 5, "accel_mps2": 1, "stop": true}]}})"), "");
+}
+
 TEST(SimConfig, ValuesOverTheDefaultsAndScalarsForAllAxes) {
   const sim::SimOptions o = load_sim_options(parse_json_with_comments(R"({
     "sensor": { "rate_hz": 40,                       // the paper's rate
@@ -137,7 +183,8 @@ TEST(SimConfig, SetOverridesOnTheEffectiveConfig) {
 TEST(SimConfig, ExampleFilesLoad) {
   const std::filesystem::path dir = std::filesystem::path(RIMU_SOURCE_DIR) / "config" / "examples";
   int loaded = 0;
-  for (const char* name : {"sim-default.json", "sim-vertical.json", "sim-horizontal.json", "sim-static.json"}) {
+  for (const char* name : {"sim-default.json", "sim-vertical.json", "sim-horizontal.json", "sim-static.json",
+                           "sim-drive.json", "sim-drive-lateral.json", "sim-drive-longitudinal.json"}) {
     const auto text = read_text_file((dir / name).string());
     ASSERT_TRUE(text.has_value()) << name;
     sim::SimOptions o;
@@ -153,13 +200,24 @@ TEST(SimConfig, ExampleFilesLoad) {
     if (std::string(name) == "sim-static.json") {
       EXPECT_GE(o.platform.locked_s, o.duration_s);
     }
+    if (std::string(name).rfind("sim-drive", 0) == 0) {
+      EXPECT_EQ(o.vehicle.profile, sim::DriveProfile::drive) << name;
+      const double start = o.platform.locked_s + o.platform.ramp_s + o.vehicle.standstill_s;
+      EXPECT_GE(o.duration_s - start, 320.0) << name;  // at least 320 s of driving
+    }
+    if (std::string(name) == "sim-drive-lateral.json") {
+      EXPECT_EQ(o.vehicle.mounting, sim::Mounting::lateral);
+    }
+    if (std::string(name) == "sim-drive-longitudinal.json") {
+      EXPECT_EQ(o.vehicle.mounting, sim::Mounting::longitudinal);
+    }
     if (std::string(name) != "sim-default.json") {
       EXPECT_EQ(o.platform.mount_tilt_deg, 0.25) << name;
       EXPECT_EQ(o.platform.lever_arm_m[0], 0.004) << name;
       EXPECT_EQ(o.sensor.gyro.scale_error_ppm[2], 1000.0) << name;
     }
   }
-  EXPECT_EQ(loaded, 4);
+  EXPECT_EQ(loaded, 7);
 }
 
 }  // namespace

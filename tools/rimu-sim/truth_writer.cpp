@@ -60,6 +60,8 @@ TruthWriter::TruthWriter(std::FILE* out, const Simulator& sim, const nlohmann::j
   h["units"] = {{"t", "s, device time (SampleTimeFine unwrapped / 10000)"},
                 {"f", "m/s^2, body frame"},
                 {"w", "rad/s, body frame, platform rotation excluded"},
+                {"standing", "vehicle not moving: speed 0, no rotation besides the Earth's"},
+                {"v", "m/s, vehicle speed"},
                 {"angle", "rad, platform angle, unwrapped"},
                 {"rate", "rad/s, platform rate"},
                 {"nw", "rad, running sum of C_S^B n_gyro dt"},
@@ -77,6 +79,9 @@ void TruthWriter::sample_line(const SimSample& s) {
   put(buf_, s.true_f);
   buf_ += R"(,"w":)";
   put(buf_, s.true_w);
+  put_bool(buf_, "standing", s.standing);
+  buf_ += R"(,"v":)";
+  put(buf_, s.speed);
   buf_ += R"(,"angle":)";
   put(buf_, s.angle);
   buf_ += R"(,"rate":)";

@@ -1,7 +1,7 @@
 #pragma once
 // rimu-sim --truth: JSON lines describing what really happened (docs/simulator.md).
 //   {"type":"header", …every parameter…}
-//   {"type":"sample","t":…,"f":[…],"w":[…],"angle":…,"rate":…,"nw":[…],"nf":[…]}
+//   {"type":"sample","t":…,"f":[…],"w":[…],"standing":…,"v":…,"angle":…,"rate":…,"nw":[…],"nf":[…]}
 //   {"type":"edge","t":…,"level":1,"seq":…,"kind":"closure","magnet":1}
 //   {"type":"closure","t":centre,"magnet":k,"spurious":false,"missed":false,…}
 #include <cstdio>
