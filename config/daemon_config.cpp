@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <numbers>
 
 #include "config/json_reader.hpp"
 
@@ -17,7 +18,9 @@ std::string rm_field_pointer(const std::string& field) {
       {"magnets", "/reed/magnets"},           {"index", "/reed/index"},
       {"debounce_s", "/reed/debounce_ms"},    {"stall_factor", "/reed/stall_factor"},
       {"index_tolerance", "/reed/index_tolerance"}, {"wide_ratio", "/reed/wide_ratio"},
-      {"latitude_deg", "/site/latitude_deg"}, {"axis_azimuth_deg", "/site/axis_azimuth_deg"}};
+      {"latitude_deg", "/site/latitude_deg"}, {"axis_azimuth_deg", "/site/axis_azimuth_deg"},
+      {"gyro_noise_density", "/sensor/gyro/noise_density_dps_rthz"},
+      {"acc_noise_density", "/sensor/acc/noise_density_ug_rthz"}};
   const auto it = where.find(field);
   return it != where.end() ? it->second : "/rm/" + field;
 }
@@ -193,6 +196,26 @@ DaemonConfig load_daemon_config(const nlohmann::json& doc) {
       c.rm.axis_azimuth_deg = az;
     }
   });
+  top.read_object("sensor", [&](ObjectReader& r) {
+    // The same keys as rimu-sim's sensor section (datasheet units).
+    r.read_object("gyro", [&](ObjectReader& g) {
+      double n = c.rm.gyro_noise_density * 180.0 / std::numbers::pi;
+      g.read_number("noise_density_dps_rthz", n, NumberRange::closed(1e-6, 10));
+      c.rm.gyro_noise_density = n * std::numbers::pi / 180.0;
+    });
+    r.read_object("acc", [&](ObjectReader& a) {
+      double n = c.rm.acc_noise_density / 9.80665e-6;
+      a.read_number("noise_density_ug_rthz", n, NumberRange::closed(0.01, 1e6));
+      c.rm.acc_noise_density = n * 9.80665e-6;
+    });
+  });
+  top.read_object("state", [&](ObjectReader& r) {
+    if (r.has("directory")) {
+      std::string d;
+      r.read("directory", d);
+      c.state.directory = d;
+    }
+  });
   top.read_object("publish", [&](ObjectReader& r) { read_publish(r, c.publish); });
   top.read_object("record", [&](ObjectReader& r) {
     r.read("directory", c.record.directory);
@@ -275,6 +298,10 @@ nlohmann::json daemon_config_to_json(const DaemonConfig& c) {
   j["record"] = {{"directory", c.record.directory}, {"rotate_mb", c.record.rotate_mb}, {"max_files", c.record.max_files}};
   j["log"] = {{"level", c.log.level}, {"journald", c.log.journald}};
   j["realtime"] = {{"priority", c.realtime.priority}, {"cpus", c.realtime.cpus}, {"mlockall", c.realtime.mlockall}};
+  j["sensor"] = {{"gyro", {{"noise_density_dps_rthz", c.rm.gyro_noise_density * 180.0 / std::numbers::pi}}},
+                 {"acc", {{"noise_density_ug_rthz", c.rm.acc_noise_density / 9.80665e-6}}}};
+  j["state"] = nlohmann::json::object();
+  if (c.state.directory) j["state"]["directory"] = *c.state.directory;
   return j;
 }
 

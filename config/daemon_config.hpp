@@ -4,6 +4,7 @@
 // daemon-only sections (publish, record, log, realtime) are defined here.
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,12 @@ struct RealtimeOptions {
   bool mlockall = false;
 };
 
+/// `state`: where learned installation constants are kept (calibration.json).
+struct StateOptions {
+  /// Absent: the STATE_DIRECTORY systemd gives (its first entry), else none. "": none.
+  std::optional<std::string> directory;
+};
+
 struct DaemonConfig {
   DeviceOptions device;
   ReedSourceOptions reed;
@@ -87,6 +94,7 @@ struct DaemonConfig {
   RecordOptions record;
   LogOptions log;
   RealtimeOptions realtime;
+  StateOptions state;
 };
 
 /// Reads a config document over the defaults; throws ConfigError naming the JSON pointer.

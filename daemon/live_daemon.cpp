@@ -1,5 +1,7 @@
 #include "daemon/live_daemon.hpp"
 
+#include "daemon/calibration_store.hpp"
+
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
@@ -113,6 +115,16 @@ struct LiveDaemon::Impl {
 
   // core thread
   QueueSink<pipeline::OutputEvent, pipeline::OutputSink> output_sink{output_q};
+  CalibrationStore calibration{resolve_state_directory(cfg.state)};
+  /// Saves learned constants (on the core thread: rare, a small file renamed into place).
+  struct CalibrationSaver final : pipeline::InstallationSink {
+    const CalibrationStore& store;
+    explicit CalibrationSaver(const CalibrationStore& s) : store(s) {}
+    void on_installation(const InstallationCalibration& c) override {
+      const std::string err = store.save(c);
+      if (!err.empty()) spdlog::warn("state: {} (learned constants not saved)", err);
+    }
+  } calibration_sink{calibration};
   std::unique_ptr<pipeline::CoreStage> core;
   std::thread core_thread;
 
@@ -156,7 +168,16 @@ int LiveDaemon::Impl::run() {
   in.stream = cfg.stream;
   in.host_edges = cfg.reed.source != config::ReedSource::bridge;
   stage = std::make_unique<pipeline::InputStage>(in, input_sink, stats, recorder.get());
-  core = std::make_unique<pipeline::CoreStage>(cfg.rm, output_sink, stats);
+  // Learned installation constants (state directory): reported once, used from the start.
+  std::string report;
+  const std::optional<InstallationCalibration> saved = calibration.load(cfg.rm.magnets, report);
+  if (!report.empty()) {
+    if (saved) spdlog::info("{}", report);
+    else spdlog::warn("{}", report);
+  } else if (calibration.enabled()) {
+    spdlog::info("state {}: no saved installation constants yet", calibration.directory());
+  }
+  core = std::make_unique<pipeline::CoreStage>(cfg.rm, output_sink, stats, saved ? &*saved : nullptr, &calibration_sink);
   try {
     link = std::make_unique<DeviceLink>(io, cfg, *stage, [this](const std::string& reason) {
       asio::post(main_io, [this, reason] {

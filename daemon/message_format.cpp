@@ -57,6 +57,18 @@ nlohmann::json status_message(double t, const RmStatus& st) {
     magnets.push_back(st.magnet_angles[static_cast<std::size_t>(k)]);
   }
   j["magnets"] = std::move(magnets);
+  if (st.vehicle != VehicleState::unknown) j["vehicle"] = to_string(st.vehicle);
+  j["rm_quality"] = st.rm_good ? "good" : "degraded";
+  if (!st.rm_good) j["rm_quality_reason"] = to_string(st.rm_quality_reason);
+  nlohmann::json inst = {{"calibration_loaded", st.calibration_loaded}};
+  if (st.coupling_valid) {
+    inst["gyr_coupling"] = vec_json(st.gyr_coupling);
+    inst["coupling_revs"] = st.coupling_revs;
+    if (st.coupling_source != RmCause::none) inst["coupling_source"] = to_string(st.coupling_source);
+  }
+  if (st.axial_bias_updates > 0) inst["axial_bias_updates"] = st.axial_bias_updates;
+  if (st.motion_ratio > 0.0) inst["vibration_ratio"] = st.motion_ratio;
+  j["installation"] = std::move(inst);
   const RmCounters& c = st.counters;
   j["counters"] = {{"samples", c.samples},
                    {"edges", c.edges},

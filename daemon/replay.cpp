@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/rm/rm_engine.hpp"
+#include "daemon/calibration_store.hpp"
 #include "daemon/message_format.hpp"
 #include "daemon/status_report.hpp"
 
@@ -13,8 +14,10 @@ namespace {
 /// The single-threaded wiring: decoder sink → engine → JSON lines.
 class ReplayWiring final : public xbus::StreamSink, public RmSink {
  public:
-  ReplayWiring(std::FILE* out, const std::string& source, const ReplayOptions& o)
-      : out_(out), options_(o), decoder_(*this, o.stream), engine_(o.rm) {
+  ReplayWiring(std::FILE* out, const std::string& source, const ReplayOptions& o,
+               const std::optional<InstallationCalibration>& saved)
+      : out_(out), options_(o), decoder_(*this, o.stream), engine_(o.rm, saved ? &*saved : nullptr),
+        store_(o.state_dir) {
     link_.transport = "file:" + source;
     link_.connected = true;
   }
@@ -25,6 +28,12 @@ class ReplayWiring final : public xbus::StreamSink, public RmSink {
     decoder_.finish();
     engine_.finish(*this);
     write_status(last_t_);
+    save();
+  }
+
+  /// A line for the state directory's news (no device time yet: no "t").
+  void state_event(const char* name, const std::string& detail) {
+    write_line(event_message(NAN, name, detail).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
 
   const ReplayResult& result() const { return result_; }
@@ -49,13 +58,23 @@ class ReplayWiring final : public xbus::StreamSink, public RmSink {
     ++result_.outputs;
     write_line(imu_.format(out, seq_++));
   }
-  void on_event(const RmEvent& ev) override { write_line(event_message(ev).dump()); }
+  void on_event(const RmEvent& ev) override {
+    write_line(event_message(ev).dump());
+    if (teaches_installation(ev.kind)) save();
+  }
 
  private:
   void write_status(double t) {
     write_line(status_report(t, engine_.status(), decoder_.frame_counters(), decoder_.counters(),
                              pipeline_, link_)
                    .dump());
+  }
+  void save() {
+    const std::string err = store_.save(engine_.installation());
+    if (!err.empty() && err != last_save_error_) {
+      std::fprintf(stderr, "rimud: state: %s (learned constants not saved)\n", err.c_str());
+      last_save_error_ = err;
+    }
   }
   void write_line(std::string_view line) {
     std::fwrite(line.data(), 1, line.size(), out_);
@@ -74,13 +93,22 @@ class ReplayWiring final : public xbus::StreamSink, public RmSink {
   std::uint64_t seq_ = 0;
   double last_t_ = 0.0;
   double next_status_t_ = NAN;
+  CalibrationStore store_;
+  std::string last_save_error_;
 };
 
 }  // namespace
 
 ReplayResult replay(std::FILE* in, std::FILE* out, const std::string& source_name,
                     const ReplayOptions& options) {
-  ReplayWiring wiring(out, source_name, options);
+  const CalibrationStore store(options.state_dir);
+  std::string report;
+  const std::optional<InstallationCalibration> saved = store.load(options.rm.magnets, report);
+  ReplayWiring wiring(out, source_name, options, saved);
+  if (!report.empty()) {
+    std::fprintf(stderr, "rimud: state: %s\n", report.c_str());
+    wiring.state_event(saved ? "calibration_loaded" : "calibration_rejected", report);
+  }
   std::vector<std::uint8_t> buf(1 << 20);
   std::uint64_t bytes = 0;
   for (;;) {

@@ -14,6 +14,9 @@ struct ReplayOptions {
   RmOptions rm;
   xbus::StreamDecoderOptions stream;
   double status_period_s = 1.0;  ///< of device time; 0: only the final status
+  /// `--state DIR`: read DIR/calibration.json at the start, write it when constants are
+  /// learned (empty: neither).
+  std::string state_dir;
 };
 
 struct ReplayResult {

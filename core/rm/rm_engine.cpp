@@ -546,7 +546,8 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     }
     // What the vehicle does (judged with the correction from before this segment).
     if (usable && o.mode != RmMode::paper) {
-      const SegmentMotion m = segment_motion(seg, i0, i1);
+      SegmentMotion m = segment_motion(seg, i0, i1);
+      m.slot = magnet;
       st.motion_ratio = 0.0;
       if (vd.on_segment(m)) on_vehicle(seg.t1);
       st.motion_ratio = vd.last_ratio();

@@ -29,6 +29,11 @@ const char* to_string(RmEventKind kind) {
   return "?";
 }
 
+bool teaches_installation(RmEventKind kind) {
+  return kind == RmEventKind::coupling_learned || kind == RmEventKind::axial_calibrated ||
+         kind == RmEventKind::magnets_calibrated || kind == RmEventKind::vehicle_moving;
+}
+
 const char* to_string(RmCause cause) {
   switch (cause) {
     case RmCause::none: return "none";

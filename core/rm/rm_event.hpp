@@ -31,6 +31,9 @@ enum class RmEventKind : std::uint8_t {
   calibration_loaded,        ///< saved installation constants applied
 };
 const char* to_string(RmEventKind kind);
+/// After these the installation constants are worth saving (learned, or final at the
+/// first vehicle motion).
+bool teaches_installation(RmEventKind kind);
 
 enum class RmCause : std::uint8_t {
   none,

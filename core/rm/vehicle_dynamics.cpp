@@ -78,18 +78,19 @@ bool VehicleDynamics::on_segment(const SegmentMotion& s) {
   if (quiet && s.has_means) {
     if (s.gyr_mean.head<2>().norm() > o_.still_rate_rad_s) quiet = false;
     if (s.has_axial && std::abs(s.gyr_mean.z()) > o_.still_rate_rad_s) quiet = false;
-    if (quiet && f_ref_n_ > 0 && (s.acc_mean - f_ref_).norm() > o_.still_force_m_s2) quiet = false;
   }
+  const std::size_t k = static_cast<std::size_t>(std::clamp(s.slot, 0, kSlots - 1));
+  if (quiet && s.has_means && f_ref_n_[k] > 0 && (s.acc_mean - f_ref_[k]).norm() > o_.still_force_m_s2)
+    quiet = false;
   if (quiet) {
     ++quiet_run_;
     if (s.has_means) {
-      ++f_ref_n_;
-      f_ref_ += (s.acc_mean - f_ref_) / std::min(f_ref_n_, 64);
+      ++f_ref_n_[k];
+      f_ref_[k] += (s.acc_mean - f_ref_[k]) / std::min(f_ref_n_[k], 16);
     }
   } else {
     quiet_run_ = 0;
-    f_ref_n_ = 0;
-    f_ref_.setZero();
+    f_ref_n_.fill(0);
   }
   const bool strong = last_ratio_ > o_.rough_ratio;
   strong_avg_ += 0.1 * ((strong ? 1.0 : 0.0) - strong_avg_);

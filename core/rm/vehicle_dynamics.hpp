@@ -2,6 +2,7 @@
 // The vehicle-dynamics detector: is the vehicle (not the platform) standing or moving?
 // Judged per segment (control point to control point) from the compensated signals.
 #include <Eigen/Core>
+#include <array>
 
 #include "core/rm/rm_options.hpp"
 #include "core/rm/rm_status.hpp"
@@ -15,6 +16,7 @@ namespace rimu {
 /// look like motion.
 struct SegmentMotion {
   int n = 0;                      ///< samples
+  int slot = 0;                   ///< the segment's place in the revolution (its closing magnet)
   double gyr_var = 0.0;           ///< in-plane gyros (body frame), mean of x and y [rad²/s²]
   double acc_var = 0.0;           ///< accelerometers (body frame), mean of x, y, z [m²/s⁴]
   bool has_means = false;         ///< the means below are valid (a bias solution existed)
@@ -40,7 +42,9 @@ class SegmentMotionSum {
 /// segment that is not quiet. A segment is quiet when its vibration is at the sensor's
 /// noise (the standing variance: measured while the platform was locked, else from the
 /// configured noise densities), its mean body rate is below `still_rate_rad_s`, and its
-/// mean specific force stays within `still_force_m_s2` of the standstill's.
+/// mean specific force stays within `still_force_m_s2` of the standstill's at the same place
+/// in the revolution (a segment's mean carries what repeats with θ: magnet angle errors,
+/// the sensor's tilt on the platform swinging gravity through z with a horizontal axis).
 class VehicleDynamics {
  public:
   explicit VehicleDynamics(const RmOptions& o);
@@ -75,8 +79,9 @@ class VehicleDynamics {
   // state
   VehicleState state_ = VehicleState::unknown;
   int quiet_run_ = 0;
-  Eigen::Vector3d f_ref_ = Eigen::Vector3d::Zero();
-  int f_ref_n_ = 0;
+  static constexpr int kSlots = 16;
+  std::array<Eigen::Vector3d, kSlots> f_ref_{};
+  std::array<int, kSlots> f_ref_n_{};
   double strong_avg_ = 0.0;
   bool rough_ = false;
   double last_ratio_ = 0.0;

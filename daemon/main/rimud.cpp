@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <sys/stat.h>
 #include <optional>
 #include <string>
 
@@ -24,7 +25,7 @@ int usage(const char* why) {
   if (why) std::fprintf(stderr, "rimud: %s\n", why);
   std::fprintf(stderr,
                "usage: rimud --config FILE\n"
-               "       rimud [--config FILE] --replay IN [--jsonl OUT]\n"
+               "       rimud [--config FILE] --replay IN [--jsonl OUT] [--state DIR]\n"
                "       rimud --check-config FILE\n"
                "       rimud --version\n");
   return exit_usage;
@@ -49,7 +50,7 @@ std::optional<rimu::config::DaemonConfig> load(const std::string& path, int& cod
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::optional<std::string> config, replay_in, jsonl_out, check;
+  std::optional<std::string> config, replay_in, jsonl_out, check, state_dir;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::optional<std::string>& out) {
@@ -69,6 +70,8 @@ int main(int argc, char** argv) {
       if (!value(replay_in)) return usage("--replay needs a file or -");
     } else if (a == "--jsonl") {
       if (!value(jsonl_out)) return usage("--jsonl needs a file or -");
+    } else if (a == "--state") {
+      if (!value(state_dir)) return usage("--state needs a directory");
     } else if (a == "--check-config") {
       if (!value(check)) return usage("--check-config needs a file");
     } else {
@@ -77,7 +80,7 @@ int main(int argc, char** argv) {
   }
 
   if (check) {
-    if (config || replay_in || jsonl_out) return usage("--check-config takes no other option");
+    if (config || replay_in || jsonl_out || state_dir) return usage("--check-config takes no other option");
     int code = 0;
     const auto c = load(*check, code);
     if (!c) return code;
@@ -114,6 +117,14 @@ int main(int argc, char** argv) {
     o.rm = cfg.rm;
     o.stream = cfg.stream;
     o.status_period_s = cfg.publish.status_period_s;
+    if (state_dir) {
+      struct stat sb {};
+      if (::stat(state_dir->c_str(), &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        std::fprintf(stderr, "rimud: --state %s: not a directory\n", state_dir->c_str());
+        return exit_noinput;
+      }
+      o.state_dir = *state_dir;
+    }
     rimu::replay(in, out, *replay_in, o);
     if (in != stdin) std::fclose(in);
     const bool write_ok = std::fflush(out) == 0 && !std::ferror(out);
@@ -125,6 +136,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (jsonl_out) return usage("--jsonl goes with --replay");
+  if (state_dir) return usage("--state goes with --replay (the service uses state.directory)");
   if (!config) return usage("--config FILE is required to run as a service");
   return rimu::run_live(cfg, *config);
 }

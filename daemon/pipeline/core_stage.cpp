@@ -18,8 +18,10 @@ const char* to_string(LinkChange c) {
   return "?";
 }
 
-CoreStage::CoreStage(const RmOptions& options, OutputSink& sink, PipelineStats& stats)
-    : options_(options), sink_(sink), stats_(stats), engine_(std::make_unique<RmEngine>(options)) {}
+CoreStage::CoreStage(const RmOptions& options, OutputSink& sink, PipelineStats& stats,
+                     const InstallationCalibration* saved, InstallationSink* learned)
+    : options_(options), sink_(sink), stats_(stats), engine_(std::make_unique<RmEngine>(options, saved)),
+      learned_(learned) {}
 
 CoreStage::~CoreStage() = default;
 
@@ -58,7 +60,8 @@ void CoreStage::sample(const SampleIn& in) {
       ev.detail = fmt::format("device time went back from {:.4f} s to {:.4f} s on the new link: RM restarted",
                               last_t_, in.sample.t);
       push(ev);
-      engine_ = std::make_unique<RmEngine>(options_);
+      const InstallationCalibration known = engine_->installation();  // what the installation taught so far
+      engine_ = std::make_unique<RmEngine>(options_, &known);
     }
   }
   if (in.has_time_map) {
@@ -93,6 +96,7 @@ void CoreStage::on_event(const RmEvent& ev) {
   e.has_rm = true;
   e.rm = ev;
   push(e);
+  if (learned_ && teaches_installation(ev.kind)) learned_->on_installation(engine_->installation());
 }
 
 }  // namespace rimu::pipeline

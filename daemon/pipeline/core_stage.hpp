@@ -25,9 +25,20 @@ class OutputSink {
   virtual bool push(const OutputEvent& event) = 0;
 };
 
+/// Where learned installation constants go (the daemon's CalibrationStore), called on
+/// the core thread after an event that teaches them.
+class InstallationSink {
+ public:
+  virtual ~InstallationSink() = default;
+  virtual void on_installation(const InstallationCalibration& c) = 0;
+};
+
 class CoreStage final : private RmSink {
  public:
-  CoreStage(const RmOptions& options, OutputSink& sink, PipelineStats& stats);
+  /// `saved`: constants an earlier run learned (already validated), applied from the start
+  /// and carried over when the engine restarts; `learned` receives new ones (may be null).
+  CoreStage(const RmOptions& options, OutputSink& sink, PipelineStats& stats,
+            const InstallationCalibration* saved = nullptr, InstallationSink* learned = nullptr);
   ~CoreStage() override;
   CoreStage(const CoreStage&) = delete;
   CoreStage& operator=(const CoreStage&) = delete;
@@ -49,6 +60,7 @@ class CoreStage final : private RmSink {
   OutputSink& sink_;
   PipelineStats& stats_;
   std::unique_ptr<RmEngine> engine_;
+  InstallationSink* learned_ = nullptr;
   std::uint64_t seq_ = 0;
   double unix_offset_ = 0.0;
   bool has_time_map_ = false;

@@ -12,5 +12,6 @@ int run_decode(const Args& args);  // rimuctl decode IN            (decode_cmd.c
 int run_eval(const Args& args);    // rimuctl eval --jsonl FILE …  (eval_cmd.cpp)
 int run_watch(const Args& args);   // rimuctl watch [--daemon …]   (watch_cmd.cpp)
 int run_status(const Args& args);  // rimuctl status [--daemon …]  (status_cmd.cpp)
+int run_calibration(const Args& args);  // rimuctl calibration show|reset [--state DIR] (calibration_cmd.cpp)
 
 }  // namespace rimu::ctl

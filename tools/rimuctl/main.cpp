@@ -19,6 +19,8 @@ void usage(std::FILE* to) {
                "  eval --jsonl FILE (--truth FILE | --static) [--at 300] [--from S]\n"
                "       [--baseline FILE] [--plot OUT.png] [--json]\n"
                "                   the Eq. (3) error table of a run\n"
+               "  calibration show|reset [--state DIR]\n"
+               "                   the saved installation constants (calibration.json)\n"
                "  --version        print the version\n");
 }
 
@@ -43,6 +45,7 @@ int main(int argc, char** argv) {
   if (cmd == "status") return rimu::ctl::run_status(args);
   if (cmd == "decode") return rimu::ctl::run_decode(args);
   if (cmd == "eval") return rimu::ctl::run_eval(args);
+  if (cmd == "calibration") return rimu::ctl::run_calibration(args);
   std::fprintf(stderr, "rimuctl: unknown command '%s'\n", cmd.c_str());
   usage(stderr);
   return 64;
