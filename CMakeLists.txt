@@ -38,6 +38,7 @@ add_subdirectory(drivers)
 add_subdirectory(config)
 add_subdirectory(daemon)
 add_subdirectory(tools)
+add_subdirectory(packaging)  # install layout beyond the programs, and the Debian package (CPack)
 
 if(RIMU_BUILD_TESTS)
   enable_testing()
