@@ -20,3 +20,9 @@ if(TARGET integration_test)
     add_dependencies(integration_test rimu-sim)
   endif()
 endif()
+
+# The Debian package of this build tree: scripts/package.sh (RIMU_BUILD_DIR=here), unpacked
+# with dpkg-deb -x and checked (layout, packaged rimud, systemd-analyze verify). Exit 77 =
+# skipped (no dpkg-deb).
+add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/package_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
