@@ -9,7 +9,8 @@
 #   /usr/share/man/man8/rimud.8.gz, man1/rimuctl.1.gz, man1/rimu-sim.1.gz
 #   /usr/share/doc/rimu/  README.md, docs/*, examples/, copyright, changelog.Debian.gz
 # With another prefix P the units and rules go to P/lib/…, the config to P/etc/rimu, and the
-# units' ExecStart= and Documentation= are rewritten to P/bin/rimud and P/share/doc/rimu.
+# units' ExecStart= and Documentation= are rewritten to P/bin/rimud, P/etc/rimu/… and
+# P/share/doc/rimu.
 
 # The Debian version comes from the changelog's first line; its upstream part must be the
 # project's version.
@@ -40,12 +41,14 @@ install(CODE "
   endif()
   file(MAKE_DIRECTORY \"${_work}\")
 
-  # systemd units: verbatim for /usr (they name /usr/bin/rimud), rewritten otherwise.
+  # systemd units: verbatim for /usr (they name /usr/bin/rimud and /etc/rimu), rewritten
+  # to the prefix's program, docs and config otherwise.
   foreach(_unit rimud.service rimud@.service)
     file(READ \"${_src}/systemd/\${_unit}\" _text)
     if(NOT _prefix STREQUAL \"/usr\")
       string(REPLACE \"/usr/bin/rimud\" \"\${_prefix}/${CMAKE_INSTALL_BINDIR}/rimud\" _text \"\${_text}\")
       string(REPLACE \"/usr/share/doc/rimu\" \"\${_prefix}/${CMAKE_INSTALL_DOCDIR}\" _text \"\${_text}\")
+      string(REPLACE \"/etc/rimu/\" \"\${_etc}/rimu/\" _text \"\${_text}\")
     endif()
     file(WRITE \"${_work}/\${_unit}\" \"\${_text}\")
     file(INSTALL DESTINATION \"\${_prefix}/lib/systemd/system\" TYPE FILE FILES \"${_work}/\${_unit}\")
@@ -88,13 +91,13 @@ set(CPACK_PACKAGE_NAME rimu)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_VENDOR "the rimu authors")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "real-time host daemon for a rotation-modulated MEMS IMU")
+# The extended description (CPack puts the summary above it and indents it; "" = paragraph).
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-    "real-time host daemon for a rotation-modulated MEMS IMU
-rimud reads an Xsens MTi-1 that turns on a single-axis platform (over USB
+    "rimud reads an Xsens MTi-1 that turns on a single-axis platform (over USB
 serial, Bluetooth SPP or TCP), tracks the platform's phase from reed-switch
 closures, estimates and removes the in-plane sensor biases over each
 revolution and publishes bias-compensated body-frame IMU data over UDP/JSON.
-.
+
 The package also holds rimu-sim, a simulated rotating MTi-1 (file,
 pseudo-terminal or TCP), and rimuctl, the client (watch, status, decode,
 eval), with systemd units, a udev rule for the MTi-1 development kit and a
