@@ -78,7 +78,7 @@ class LiveRig {
   bool wait_flowing() {
     if (!daemon_->wait_ready(patience)) return false;
     UdpClient probe;
-    if (!probe.request(daemon_->control_port(), subscribe_request({"imu"}, 2), patience)) return false;
+    if (!probe.request(daemon_->control_port(), subscribe_request({"imu"}, 60), patience)) return false;
     const bool ok = probe.receive_type("imu", patience).has_value();
     probe.request(daemon_->control_port(), R"({"cmd":"unsubscribe"})");
     return ok;
