@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it: install missing Debian packages, configure, build
 # (Debug + AddressSanitizer + UndefinedBehaviorSanitizer), run every test, then a short
-# libFuzzer run of the Xbus codec. Non-zero on any failure.
+# libFuzzer smoke of every fuzz target (scripts/fuzz.sh --list; RIMU_FUZZ_SECONDS each,
+# default 8). Non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,5 +11,5 @@ cmake --preset dev >/dev/null
 cmake --build --preset dev
 ctest --preset dev
 if [ -x scripts/fuzz.sh ]; then
-  scripts/fuzz.sh "${RIMU_FUZZ_SECONDS:-20}"
+  scripts/fuzz.sh "${RIMU_FUZZ_SECONDS:-8}"
 fi

@@ -69,13 +69,49 @@ TEST(ErrorLimiter, GlobalBucketCapsAllSources) {
 }
 
 TEST(ErrorLimiter, ManySourcesReuseTheTable) {
+  // Global 1000/s (burst 1000), per source 250/s (burst 250). The clock moves 1 ns a call
+  // in the eviction part, so no bucket refills by even one token there.
   ErrorLimiter l(1000);
-  const Clock::time_point t0{};
-  for (int s = 0; s < 1000; ++s) {
-    const auto a = make_address("10.1." + std::to_string(s / 250) + "." + std::to_string(s % 250));
-    l.allow(a, t0 + std::chrono::milliseconds(s));
-  }
-  SUCCEED();  // bounded memory: a fixed table
+  ASSERT_DOUBLE_EQ(ErrorLimiter::per_source_rate(1000), 250);
+  Clock::time_point t{};
+  const auto next = [&t] { return t += 1ns; };
+  const auto addr = [](int s) { return make_address("10.1." + std::to_string(s / 250) + "." + std::to_string(s % 250)); };
+
+  // Far more sources than the table holds, 1 ms apart (the global bucket refills one a
+  // call): each new source gets its own fresh bucket, also once the table has wrapped.
+  int allowed = 0;
+  for (int s = 0; s < 1000; ++s) allowed += l.allow(addr(s), t += 1ms) ? 1 : 0;
+  EXPECT_EQ(allowed, 1000);
+  EXPECT_EQ(l.suppressed(), 0u);
+  t += 10s;  // every bucket full again
+
+  // A source that has used up its own bucket stays limited while the table remembers it…
+  const auto noisy = make_address("192.0.2.1");
+  int noisy_ok = 0;
+  for (int i = 0; i < 300; ++i) noisy_ok += l.allow(noisy, next()) ? 1 : 0;
+  ASSERT_EQ(noisy_ok, 250);
+  // …also with the table just full (the noisy source and 63 others)…
+  for (int s = 0; s < static_cast<int>(ErrorLimiter::max_sources) - 1; ++s)
+    EXPECT_TRUE(l.allow(make_address("198.51.100." + std::to_string(s)), next())) << s;
+  EXPECT_FALSE(l.allow(noisy, next()));
+  // …and when one more source comes: the least recently seen entry goes, not the noisy one.
+  EXPECT_TRUE(l.allow(make_address("203.0.113.1"), next()));
+  EXPECT_FALSE(l.allow(noisy, next()));
+  // The 63 older entries and the newcomer are now all older than the noisy source: 64
+  // new sources replace every entry in turn, and the noisy source's is the last to go.
+  for (int s = 0; s < static_cast<int>(ErrorLimiter::max_sources); ++s)
+    EXPECT_TRUE(l.allow(make_address("203.0.113." + std::to_string(100 + s)), next())) << s;
+  // Forgotten, it starts over with a full bucket, and is limited again after it.
+  noisy_ok = 0;
+  for (int i = 0; i < 300; ++i) noisy_ok += l.allow(noisy, next()) ? 1 : 0;
+  EXPECT_EQ(noisy_ok, 250);
+  EXPECT_EQ(l.suppressed(), 50u + 1u + 1u + 50u);
+
+  // The limiter still limits overall: the global bucket caps every source together.
+  t += 10s;
+  allowed = 0;
+  for (int s = 0; s < 2000; ++s) allowed += l.allow(addr(s), next()) ? 1 : 0;
+  EXPECT_EQ(allowed, 1000);
 }
 
 TEST(ErrorLimiter, PerSourceRate) {
