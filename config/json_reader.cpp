@@ -71,6 +71,9 @@ nlohmann::json parse_json_with_comments(std::string_view text, std::string_view 
     }
     throw ConfigError("", std::string(source) + ":" + std::to_string(line) + ":" + std::to_string(column) +
                               ": " + parse_reason(e.what()));
+  } catch (const nlohmann::json::exception& e) {
+    // A number too large for a double (1E400) is out_of_range.406, which has no position.
+    throw ConfigError("", std::string(source) + ": " + parse_reason(e.what()));
   }
 }
 
