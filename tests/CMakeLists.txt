@@ -20,3 +20,18 @@ if(TARGET integration_test)
     add_dependencies(integration_test rimu-sim)
   endif()
 endif()
+
+# AddressSanitizer intercepts mlockall() as a no-op that succeeds, so under RIMU_SANITIZE
+# Realtime.MlockallWithoutPermissionSaysWhatToGrant skips in service_test. The realtime
+# tests therefore also build without the sanitizer flags (realtime.cpp compiled in, the
+# directory's -fsanitize options cleared) and run in ctest as nosan.Realtime.*.
+if(RIMU_SANITIZE AND TARGET GTest::gtest_main)
+  add_executable(realtime_nosan_test ${CMAKE_CURRENT_SOURCE_DIR}/daemon/service/realtime_test.cpp
+    ${PROJECT_SOURCE_DIR}/daemon/service/realtime.cpp)
+  set_property(TARGET realtime_nosan_test PROPERTY COMPILE_OPTIONS "")
+  set_property(TARGET realtime_nosan_test PROPERTY LINK_OPTIONS "")
+  target_include_directories(realtime_nosan_test PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(realtime_nosan_test PRIVATE RIMU_REALTIME_NOSAN=1)
+  target_link_libraries(realtime_nosan_test PRIVATE GTest::gtest_main Threads::Threads rimu_warnings)
+  gtest_discover_tests(realtime_nosan_test TEST_PREFIX "nosan." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()

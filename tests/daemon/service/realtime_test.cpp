@@ -76,10 +76,16 @@ constexpr bool kAsan = false;
 constexpr bool kAsan = false;
 #endif
 
+// realtime_nosan_test (tests/CMakeLists.txt) is this file built without sanitizers for the
+// test below: it must not be instrumented, or the test would skip there too.
+#if defined(RIMU_REALTIME_NOSAN)
+static_assert(!kAsan, "realtime_nosan_test must be built without AddressSanitizer");
+#endif
+
 TEST(Realtime, MlockallWithoutPermissionSaysWhatToGrant) {
   if (kAsan) {
     GTEST_SKIP() << "AddressSanitizer intercepts mlockall() as a no-op that succeeds; this test runs in "
-                    "builds without RIMU_SANITIZE";
+                    "realtime_nosan_test (ctest: nosan.Realtime.*) and in builds without RIMU_SANITIZE";
   }
   const std::string error = in_unprivileged_child({CAP_IPC_LOCK}, RLIMIT_MEMLOCK, [] { return lock_all_memory(); });
   EXPECT_NE(error.find("mlockall: "), std::string::npos) << error;

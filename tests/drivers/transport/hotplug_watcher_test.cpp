@@ -9,8 +9,11 @@
 #include "drivers/hotplug/hotplug_watcher.hpp"
 #include "drivers/hotplug/usb_id.hpp"
 
+#include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
+#include <thread>
 
 namespace rimu::hotplug {
 namespace {
@@ -54,11 +57,50 @@ TEST(HotplugWatcher, StartsAndStopsCleanlyWithNoDevice) {
   EXPECT_EQ(events, 0);
 }
 
-TEST(HotplugWatcher, RepeatedConstructionAndDestruction) {
-  for (int i = 0; i < 3; ++i) {
-    HotplugWatcher watcher(HotplugOptions{}, HotplugCallbacks{});
-    (void)watcher.active();
+/// Entries of a /proc/self directory ("fd": open descriptors, "task": threads).
+std::size_t count_entries(const char* dir) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(std::string("/proc/self/") + dir)) ++n;
+  return n;
+}
+
+/// Threads that have been joined may show in /proc a moment longer (the kernel wakes the
+/// joiner before it removes the task): waits up to 2 s for the count to come down.
+std::size_t threads_after_join(std::size_t expected) {
+  std::size_t n = count_entries("task");
+  for (int i = 0; i < 200 && n > expected; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    n = count_entries("task");
   }
+  return n;
+}
+
+TEST(HotplugWatcher, RepeatedConstructionAndDestruction) {
+  // A first instance may set up process-wide state once (libusb's, the log's); every one
+  // after it must give back all it took: descriptors (libusb's eventfds, timerfd, netlink
+  // socket) and its thread.
+  std::string reason;
+  bool active = false;
+  {
+    HotplugWatcher first(HotplugOptions{}, HotplugCallbacks{});
+    active = first.active();
+    reason = first.inactive_reason();
+  }
+  const std::size_t fds = count_entries("fd");
+  const std::size_t threads = count_entries("task");
+  for (int i = 0; i < 5; ++i) {
+    HotplugWatcher watcher(HotplugOptions{}, HotplugCallbacks{});
+    // Each instance works as the first did: listening, or inactive saying the same why.
+    EXPECT_EQ(watcher.active(), active) << i;
+    EXPECT_EQ(watcher.inactive_reason(), reason) << i;
+    EXPECT_EQ(watcher.active(), watcher.inactive_reason().empty()) << i << ": " << watcher.inactive_reason();
+    if (watcher.active()) EXPECT_GT(count_entries("task"), threads) << i << ": its thread runs";
+    watcher.stop();
+    EXPECT_FALSE(watcher.active()) << i;
+    EXPECT_EQ(threads_after_join(threads), threads) << i << ": stop() joins the thread";
+  }
+  EXPECT_EQ(count_entries("fd"), fds) << "descriptors leaked";
+  EXPECT_EQ(threads_after_join(threads), threads) << "threads leaked";
 }
 
 TEST(HotplugWatcher, DisabledDoesNothing) {
