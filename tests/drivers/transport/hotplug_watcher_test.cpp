@@ -94,7 +94,9 @@ TEST(HotplugWatcher, RepeatedConstructionAndDestruction) {
     EXPECT_EQ(watcher.active(), active) << i;
     EXPECT_EQ(watcher.inactive_reason(), reason) << i;
     EXPECT_EQ(watcher.active(), watcher.inactive_reason().empty()) << i << ": " << watcher.inactive_reason();
-    if (watcher.active()) EXPECT_GT(count_entries("task"), threads) << i << ": its thread runs";
+    if (watcher.active()) {
+      EXPECT_GT(count_entries("task"), threads) << i << ": its thread runs";
+    }
     watcher.stop();
     EXPECT_FALSE(watcher.active()) << i;
     EXPECT_EQ(threads_after_join(threads), threads) << i << ": stop() joins the thread";
