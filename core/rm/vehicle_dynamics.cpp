@@ -33,7 +33,9 @@ SegmentMotion SegmentMotionSum::result() const {
 }
 
 VehicleDynamics::VehicleDynamics(const RmOptions& o)
-    : o_(o), segs_for_standing_(std::max(1, static_cast<int>(std::lround(o.standstill_revs * o.magnets)))) {}
+    : o_(o),
+      segs_for_standing_(std::max(1, static_cast<int>(std::lround(o.standstill_revs * o.magnets)))),
+      segs_per_rev_(std::max(1, o.magnets)) {}
 
 void VehicleDynamics::add_locked(const Eigen::Vector3d& acc, const Eigen::Vector3d& gyr) {
   if (have_prev_) {
@@ -75,18 +77,32 @@ bool VehicleDynamics::on_segment(const SegmentMotion& s) {
   const double lim_g = 1.3 + o_.vibration_sigmas * std::sqrt(3.0 / (2.0 * n));
   const double lim_a = 1.3 + o_.vibration_sigmas * std::sqrt(3.0 / (3.0 * n));
   bool quiet = rg <= lim_g && ra <= lim_a;
-  if (quiet && s.has_means) {
-    if (s.gyr_mean.head<2>().norm() > o_.still_rate_rad_s) quiet = false;
-    if (s.has_axial && std::abs(s.gyr_mean.z()) > o_.still_rate_rad_s) quiet = false;
-  }
   const std::size_t k = static_cast<std::size_t>(std::clamp(s.slot, 0, kSlots - 1));
-  if (quiet && s.has_means && f_ref_n_[k] > 0 && (s.acc_mean - f_ref_[k]).norm() > o_.still_force_m_s2)
-    quiet = false;
+  if (s.has_means) {
+    // Absolute: the in-plane body rate of the segment; the axial one over about a
+    // revolution (a segment's axial mean carries its magnet's angle error until the
+    // magnets are calibrated, a revolution's does not).
+    if (s.gyr_mean.head<2>().norm() > o_.still_rate_rad_s) quiet = false;
+    if (s.has_axial) {
+      axial_avg_ += (s.gyr_mean.z() - axial_avg_) / std::min(++axial_n_, segs_per_rev_);
+      if (axial_n_ >= segs_per_rev_ && std::abs(axial_avg_) > 3.0 * o_.still_rate_rad_s) quiet = false;
+    }
+    // Relative: against the standstill at the same place in the revolution (what repeats
+    // with θ — magnet errors, the tilt swinging gravity through z — is in both).
+    if (f_ref_n_[k] > 0) {
+      if ((s.acc_mean - f_ref_[k]).norm() > o_.still_force_m_s2) quiet = false;
+      Eigen::Vector3d dw = s.gyr_mean - w_ref_[k];
+      if (!s.has_axial) dw.z() = 0.0;
+      if (dw.norm() > o_.still_rate_rad_s) quiet = false;
+    }
+  }
   if (quiet) {
     ++quiet_run_;
     if (s.has_means) {
       ++f_ref_n_[k];
-      f_ref_[k] += (s.acc_mean - f_ref_[k]) / std::min(f_ref_n_[k], 16);
+      const double w = 1.0 / std::min(f_ref_n_[k], 16);
+      f_ref_[k] += w * (s.acc_mean - f_ref_[k]);
+      w_ref_[k] += w * (s.gyr_mean - w_ref_[k]);
     }
   } else {
     quiet_run_ = 0;

@@ -41,8 +41,9 @@ class SegmentMotionSum {
 /// Standing after `standstill_revs` revolutions of quiet segments; moving at the first
 /// segment that is not quiet. A segment is quiet when its vibration is at the sensor's
 /// noise (the standing variance: measured while the platform was locked, else from the
-/// configured noise densities), its mean body rate is below `still_rate_rad_s`, and its
-/// mean specific force stays within `still_force_m_s2` of the standstill's at the same place
+/// configured noise densities), its mean in-plane body rate is below `still_rate_rad_s`
+/// (the axial one, over a revolution, below 3× that), and its mean rate and specific force
+/// stay within `still_rate_rad_s` and `still_force_m_s2` of the standstill's at the same place
 /// in the revolution (a segment's mean carries what repeats with θ: magnet angle errors,
 /// the sensor's tilt on the platform swinging gravity through z with a horizontal axis).
 class VehicleDynamics {
@@ -71,6 +72,7 @@ class VehicleDynamics {
 
   const RmOptions& o_;
   int segs_for_standing_;
+  int segs_per_rev_;
   double dt_ = 0.01;
   // locked baseline (successive differences)
   bool have_prev_ = false;
@@ -81,7 +83,10 @@ class VehicleDynamics {
   int quiet_run_ = 0;
   static constexpr int kSlots = 16;
   std::array<Eigen::Vector3d, kSlots> f_ref_{};
+  std::array<Eigen::Vector3d, kSlots> w_ref_{};
   std::array<int, kSlots> f_ref_n_{};
+  double axial_avg_ = 0.0;
+  int axial_n_ = 0;
   double strong_avg_ = 0.0;
   bool rough_ = false;
   double last_ratio_ = 0.0;

@@ -1,0 +1,296 @@
+// The moving-vehicle pieces of the core: VehicleDynamics, CouplingLearner, BiasTracker,
+// AxialZupt, InstallationCalibration, and the engine with saved constants.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "core/rm/axial_zupt.hpp"
+#include "core/rm/bias_tracker.hpp"
+#include "core/rm/coupling_learner.hpp"
+#include "core/rm/installation.hpp"
+#include "core/rm/rm_engine.hpp"
+#include "core/rm/vehicle_dynamics.hpp"
+#include "tests/core/rm/synth.hpp"
+
+namespace rimu {
+namespace {
+
+using test::Collect;
+using test::kDeg;
+using test::Synth;
+
+// A segment of n body-frame samples: white noise of the configured densities at 100 Hz,
+// plus `vib` times that noise again (vibration) and constant means.
+SegmentMotion noisy_segment(std::mt19937_64& rng, const RmOptions& o, int n, double vib, int slot,
+                            Eigen::Vector3d f = Eigen::Vector3d(0, 0, 9.81), Eigen::Vector3d w = Eigen::Vector3d::Zero()) {
+  std::normal_distribution<double> n01;
+  const double sg = o.gyro_noise_density * 10.0, sa = o.acc_noise_density * 10.0;  // σ = N·√(100 Hz)
+  SegmentMotionSum sum;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d a = f, g = w;
+    for (int k = 0; k < 3; ++k) {
+      a(k) += sa * (n01(rng) + vib * n01(rng));
+      g(k) += sg * (n01(rng) + vib * n01(rng));
+    }
+    sum.add(a, g);
+  }
+  SegmentMotion m = sum.result();
+  m.has_means = true;
+  m.has_axial = true;
+  m.slot = slot;
+  return m;
+}
+
+TEST(VehicleDynamics, QuietRevolutionsMeanStandingAndVibrationMeansMoving) {
+  RmOptions o;
+  VehicleDynamics vd(o);
+  vd.set_sample_interval(0.01);
+  std::mt19937_64 rng(7);
+  EXPECT_EQ(vd.state(), VehicleState::unknown);
+  for (int k = 0; k < 7; ++k) vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4));
+  EXPECT_EQ(vd.state(), VehicleState::unknown) << "two revolutions are needed";
+  EXPECT_TRUE(vd.on_segment(noisy_segment(rng, o, 60, 0.0, 3)));
+  EXPECT_EQ(vd.state(), VehicleState::standing);
+  // 200 quiet segments: no false alarm from the noise itself.
+  for (int k = 0; k < 200; ++k) vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4));
+  EXPECT_EQ(vd.state(), VehicleState::standing);
+  EXPECT_EQ(vd.quiet_run(), 208);
+  // Vibration of the noise's size again (variance ×2): moving at once.
+  EXPECT_TRUE(vd.on_segment(noisy_segment(rng, o, 60, 1.0, 0)));
+  EXPECT_EQ(vd.state(), VehicleState::moving);
+  EXPECT_EQ(vd.quiet_run(), 0);
+  EXPECT_GT(vd.last_ratio(), 1.5);
+}
+
+TEST(VehicleDynamics, SlowMotionShowsInTheMeans) {
+  RmOptions o;
+  VehicleDynamics vd(o);
+  vd.set_sample_interval(0.01);
+  std::mt19937_64 rng(8);
+  // Each place in the revolution may have its own mean (θ-periodic effects): still quiet.
+  auto f_at = [](int slot) { return Eigen::Vector3d(0.05 * slot, 0.0, 9.81 - 0.04 * slot); };
+  for (int k = 0; k < 12; ++k) vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4, f_at(k % 4)));
+  ASSERT_EQ(vd.state(), VehicleState::standing);
+  // A turn of 0.5 °/s: moving.
+  vd.on_segment(noisy_segment(rng, o, 60, 0.0, 0, f_at(0), Eigen::Vector3d(0, 0, 0.5 * std::numbers::pi / 180)));
+  EXPECT_EQ(vd.state(), VehicleState::moving);
+  for (int k = 1; k < 13; ++k) vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4, f_at(k % 4)));
+  ASSERT_EQ(vd.state(), VehicleState::standing);
+  // Braking at 0.1 m/s² changes one place's mean: moving.
+  vd.on_segment(noisy_segment(rng, o, 60, 0.0, 1, f_at(1) + Eigen::Vector3d(0.1, 0, 0)));
+  EXPECT_EQ(vd.state(), VehicleState::moving);
+}
+
+TEST(VehicleDynamics, LockedNoiseSetsTheStandingLevel) {
+  RmOptions o;
+  VehicleDynamics vd(o);
+  vd.set_sample_interval(0.01);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n01;
+  // A sensor 1.7× noisier than configured, measured while the platform was locked.
+  const double k = 1.7;
+  for (int i = 0; i < 3000; ++i) {
+    Eigen::Vector3d a(0, 0, 9.81), g = Eigen::Vector3d::Zero();
+    for (int j = 0; j < 3; ++j) {
+      a(j) += k * o.acc_noise_density * 10.0 * n01(rng);
+      g(j) += k * o.gyro_noise_density * 10.0 * n01(rng);
+    }
+    vd.add_locked(a, g);
+  }
+  // Segments of that sensor (noise ×1.7 = the configured noise plus vibration 1.37×).
+  for (int s = 0; s < 40; ++s) vd.on_segment(noisy_segment(rng, o, 60, std::sqrt(k * k - 1.0), s % 4));
+  EXPECT_EQ(vd.state(), VehicleState::standing);
+}
+
+TEST(VehicleDynamics, StrongVibrationIsRough) {
+  RmOptions o;
+  VehicleDynamics vd(o);
+  vd.set_sample_interval(0.01);
+  std::mt19937_64 rng(10);
+  for (int k = 0; k < 20; ++k) vd.on_segment(noisy_segment(rng, o, 60, 8.0, k % 4));
+  EXPECT_TRUE(vd.rough());
+  for (int k = 0; k < 40; ++k) vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4));
+  EXPECT_FALSE(vd.rough());
+}
+
+// A window solution as BiasEstimator gives it (no sums: the joint fit is skipped).
+BiasSolution window(std::uint64_t first, std::uint64_t last, double u, const Eigen::Vector2d& b3) {
+  BiasSolution s;
+  s.valid = true;
+  s.first_seg = first;
+  s.last_seg = last;
+  s.ref_g = u;
+  s.gamma_g = 0.0;
+  s.gyr_b3 = b3;
+  return s;
+}
+
+TEST(CouplingLearner, FromTheLockAndHeldOnceTheVehicleMoves) {
+  RmOptions o;
+  CouplingLearner cl(o);
+  const Eigen::Vector2d bias(0.003, -0.001), c(0.0044, -0.002);
+  cl.set_lock(bias, 30.0);
+  EXPECT_FALSE(cl.valid());
+  ASSERT_TRUE(cl.add_standing_window(window(1, 4, 2.618, bias + c * 2.618)));
+  EXPECT_NEAR((cl.c() - c).norm(), 0.0, 1e-12);
+  EXPECT_EQ(cl.source(), RmCause::from_lock);
+  // An overlapping window adds nothing.
+  EXPECT_FALSE(cl.add_standing_window(window(3, 6, 2.618, bias)));
+  ASSERT_TRUE(cl.add_standing_window(window(5, 8, 2.60, bias + c * 2.60)));
+  EXPECT_EQ(cl.revs(), 2);
+  // After the vehicle moved the lock no longer describes the bias: c holds.
+  cl.vehicle_moved();
+  EXPECT_FALSE(cl.add_standing_window(window(9, 12, 2.618, bias + Eigen::Vector2d(0.01, 0.01))));
+  EXPECT_NEAR((cl.c() - c).norm(), 0.0, 1e-12);
+  // A saved value does not replace the lock's.
+  cl.load(Eigen::Vector2d(0.01, 0.01), 100);
+  EXPECT_NEAR((cl.c() - c).norm(), 0.0, 1e-12);
+}
+
+TEST(CouplingLearner, SavedConstantsWithoutALock) {
+  RmOptions o;
+  CouplingLearner cl(o);
+  cl.load(Eigen::Vector2d(0.004, 0.001), 50);
+  EXPECT_TRUE(cl.valid());
+  EXPECT_TRUE(cl.loaded());
+  EXPECT_EQ(cl.revs(), 50);
+  cl.load(Eigen::Vector2d(NAN, 0.0), 50);  // refused
+  EXPECT_NEAR(cl.c().x(), 0.004, 1e-15);
+}
+
+TEST(BiasTracker, AveragesStandingWindowsAndHoldsWhileMoving) {
+  BiasTracker t(2, 4);  // memory: 8 windows
+  const Eigen::Vector2d c(0.004, 0.0);
+  // Before any standing window: the plain mean of every window.
+  t.add(window(1, 4, 2.6, Eigen::Vector2d(1.0, 0.0)), false);
+  t.add(window(2, 5, 2.6, Eigen::Vector2d(3.0, 0.0)), false);
+  EXPECT_NEAR(t.gyr_b0(Eigen::Vector2d::Zero()).x(), 2.0, 1e-12);
+  EXPECT_FALSE(t.standing_seen());
+  // The first standing window replaces them; then a running mean up to the memory.
+  t.add(window(3, 6, 2.6, Eigen::Vector2d(10.0, 0.0)), true);
+  EXPECT_NEAR(t.gyr_b0(Eigen::Vector2d::Zero()).x(), 10.0, 1e-12);
+  t.add(window(4, 7, 2.6, Eigen::Vector2d(12.0, 0.0)), true);
+  EXPECT_NEAR(t.gyr_b0(Eigen::Vector2d::Zero()).x(), 11.0, 1e-12);
+  // Moving windows are held off.
+  t.add(window(5, 8, 2.6, Eigen::Vector2d(100.0, 0.0)), false);
+  EXPECT_NEAR(t.gyr_b0(Eigen::Vector2d::Zero()).x(), 11.0, 1e-12);
+  // The bias at zero rate for a coupling c: b3 − c·u.
+  EXPECT_NEAR(t.gyr_b0(c).x(), 11.0 - 0.004 * 2.6, 1e-12);
+  // Past the memory each window weighs 1/8.
+  for (int k = 0; k < 200; ++k) t.add(window(10 + k, 13 + k, 2.6, Eigen::Vector2d(20.0, 0.0)), true);
+  t.add(window(300, 303, 2.6, Eigen::Vector2d(28.0, 0.0)), true);
+  EXPECT_NEAR(t.gyr_b0(Eigen::Vector2d::Zero()).x(), 21.0, 1e-9);
+}
+
+TEST(AxialZupt, TakesTheStandingRateBeyondTheEarthsAndRefusesJumps) {
+  RmOptions o;
+  AxialZupt z(o);
+  const double e = 5e-5, r = 2e-5;  // kept Earth rate, bias left over
+  for (int k = 0; k < 5; ++k) z.add((e + r) * 0.6, 0.6);
+  EXPECT_FALSE(z.update(e, 1.001).has_value()) << "under 5 s of standing";
+  for (int k = 0; k < 5; ++k) z.add((e + r) * 0.6, 0.6);
+  const auto d = z.update(e, 1.001);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_NEAR(*d, r * 1.001, 1e-15);
+  // Re-based: the same standing data asks for nothing more.
+  const auto d2 = z.update(e, 1.001);
+  ASSERT_TRUE(d2.has_value());
+  EXPECT_NEAR(*d2, 0.0, 1e-15);
+  // A turn the detector missed (0.5 °/s): refused, the sums restart.
+  AxialZupt j(o);
+  for (int k = 0; k < 20; ++k) j.add(0.0087 * 0.6, 0.6);
+  EXPECT_FALSE(j.update(0.0, 1.0).has_value());
+  EXPECT_EQ(j.rejected(), 1);
+  EXPECT_EQ(j.seconds(), 0.0);
+}
+
+TEST(InstallationCalibration, ValidateNamesTheField) {
+  InstallationCalibration c;
+  c.magnets = 4;
+  c.magnet_revs = 3;
+  for (int k = 0; k < 4; ++k) c.magnet_angles[static_cast<std::size_t>(k)] = k * std::numbers::pi / 2;
+  c.coupling_revs = 10;
+  c.gyr_coupling = {0.004, 0.0};
+  EXPECT_FALSE(c.validate(4));
+  EXPECT_NE(c.validate(8)->find("magnets"), std::string::npos);
+  c.magnet_angles[2] += 0.5;
+  EXPECT_NE(c.validate(4)->find("magnet_angles/2"), std::string::npos);
+  c.magnet_angles[2] -= 0.5;
+  c.gyr_coupling = {NAN, 0.0};
+  EXPECT_NE(c.validate(4)->find("gyr_coupling"), std::string::npos);
+  c.gyr_coupling = {0.0, 0.0};
+  c.axial_scale_revs = 8;
+  c.axial_scale = 0.2;
+  EXPECT_NE(c.validate(4)->find("axial_scale"), std::string::npos);
+}
+
+RmOptions increment() {
+  RmOptions o;
+  o.mode = RmMode::increment;
+  return o;
+}
+
+TEST(RmEngine, SavedConstantsApplyFromTheStart) {
+  Synth s;
+  s.ripple = 0.02;
+  s.tilt = {0.0044, -0.003};
+  s.magnet_offset = {0, 0.5 * kDeg, -0.4 * kDeg, 0.3 * kDeg};
+  s.gyr_z_scale = 0.001;
+  InstallationCalibration saved;
+  {
+    RmEngine first(increment());
+    Collect c;
+    s.run(first, c, 90.0);
+    saved = first.installation();
+  }
+  EXPECT_GT(saved.magnet_revs, 10);
+  EXPECT_EQ(saved.axial_scale_revs, 8);
+  EXPECT_GT(saved.coupling_revs, 4);
+  EXPECT_NEAR(saved.axial_scale, 0.001, 1e-7);
+  ASSERT_FALSE(saved.validate(4));
+  // The next start: the constants hold before any revolution is complete.
+  RmEngine next(increment(), &saved);
+  EXPECT_TRUE(next.status().calibration_loaded);
+  EXPECT_TRUE(next.status().coupling_valid);
+  EXPECT_NEAR(next.status().axial_scale, 0.001, 1e-7);
+  EXPECT_NEAR(next.status().magnet_angles[1], 90.5 * kDeg, 1e-6);
+  // A foreign file (other magnet count) is not applied.
+  InstallationCalibration foreign = saved;
+  foreign.magnets = 8;
+  RmEngine other(increment(), &foreign);
+  EXPECT_FALSE(other.status().calibration_loaded);
+}
+
+TEST(RmEngine, StructuredEventsCarryTheirFields) {
+  Synth s;
+  s.gyr_z_scale = 0.001;
+  RmEngine eng(increment());
+  Collect c;
+  s.run(eng, c, 90.0);
+  bool bias = false, cal = false, coupling = false;
+  for (const RmEvent& e : c.ev) {
+    if (e.kind == RmEventKind::axial_bias_estimated) {
+      bias = true;
+      EXPECT_TRUE(std::isfinite(e.value));
+      EXPECT_GT(e.seconds, 1.0);
+    }
+    if (e.kind == RmEventKind::axial_calibrated) {
+      cal = true;
+      EXPECT_EQ(e.revs, 8);
+      EXPECT_LT(e.t0, e.t1);
+      EXPECT_NEAR(e.value2, 0.001, 1e-6);
+    }
+    if (e.kind == RmEventKind::coupling_learned) {
+      coupling = true;
+      EXPECT_EQ(e.cause, RmCause::from_lock);
+    }
+  }
+  EXPECT_TRUE(bias && cal && coupling);
+  EXPECT_EQ(eng.status().vehicle, VehicleState::standing);
+  EXPECT_TRUE(eng.status().rm_good);
+}
+
+}  // namespace
+}  // namespace rimu

@@ -1,0 +1,159 @@
+// The moving vehicle through the real binaries: rimu-sim (drive profiles) → rimud
+// --replay (--state) → rimuctl eval / calibration. Fixed seeds; what is compared is the
+// algorithm's own effect (the same noise draws run with and without an estimate).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/integration/run_process.hpp"
+
+namespace rimu::test {
+namespace {
+
+const std::string examples = std::string(RIMU_SOURCE_DIR) + "/config/examples/";
+
+/// A short drive: 30 s locked, 2 s spin-up, `standstill` s standing, then ≥ 130 s of driving.
+std::string simulate(const TempDir& d, const std::string& name, const std::string& profile,
+                     const std::string& mounting, double standstill, int seed = 3) {
+  const std::string stream = d.file(name + ".bin");
+  const ProcessResult sim = run_process(
+      bin("rimu-sim"), {"--config", examples + "sim-drive.json", "--set", "vehicle.profile=" + profile, "--set",
+                        "vehicle.mounting=" + mounting, "--set", "vehicle.standstill_s=" + std::to_string(standstill),
+                        "--set", "duration_s=" + std::to_string(32.0 + standstill + 140.0), "--seed",
+                        std::to_string(seed), "--out", stream, "--truth", d.file(name + ".truth")});
+  EXPECT_EQ(sim.exit_code, 0) << sim.err;
+  return stream;
+}
+
+std::vector<nlohmann::json> replay(const TempDir& d, const std::string& name, const std::string& rm_json,
+                                   const std::vector<std::string>& extra = {}) {
+  const std::string cfg = d.file(name + ".rimud.json");
+  std::ofstream(cfg) << rm_json;
+  std::vector<std::string> args = {"--config", cfg, "--replay", d.file(name + ".bin"), "--jsonl", d.file(name + ".jsonl")};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const ProcessResult r = run_process(bin("rimud"), args);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::vector<nlohmann::json> lines;
+  std::ifstream in(d.file(name + ".jsonl"));
+  for (std::string l; std::getline(in, l);) lines.push_back(nlohmann::json::parse(l));
+  return lines;
+}
+
+/// X/Y ε beyond the realised noise (rms of the axes, deg), in-plane acc error (mg), |ε_Z| (deg)
+/// over the 120 s from 10 s after the vehicle first moves.
+struct Score {
+  double xy = 0, acc = 0, z = 0;
+};
+Score evaluate(const TempDir& d, const std::string& run, const std::string& truth, double standstill) {
+  const ProcessResult ev =
+      run_process(bin("rimuctl"), {"eval", "--jsonl", d.file(run + ".jsonl"), "--truth", d.file(truth + ".truth"),
+                                   "--from", std::to_string(32.0 + standstill + 10.0), "--at", "120", "--json"});
+  EXPECT_EQ(ev.exit_code, 0) << ev.err;
+  const nlohmann::json j = nlohmann::json::parse(ev.out);
+  const double x = j["axes"]["x"]["eps_excess_deg"], y = j["axes"]["y"]["eps_excess_deg"];
+  return {std::hypot(x, y) / std::sqrt(2.0), j["acc_inplane_mg"].get<double>(),
+          std::abs(j["axes"]["z"]["eps_deg"].get<double>())};
+}
+
+bool has_event(const std::vector<nlohmann::json>& lines, const std::string& name) {
+  for (const auto& j : lines)
+    if (j.value("type", "") == "event" && j.value("event", "") == name) return true;
+  return false;
+}
+
+TEST(MovingVehicle, DetectorStatusAndQuality) {
+  TempDir d;
+  simulate(d, "drive", "drive", "vertical", 40.0);
+  const auto lines = replay(d, "drive", "{}");
+  EXPECT_TRUE(has_event(lines, "vehicle_standing"));
+  EXPECT_TRUE(has_event(lines, "vehicle_moving"));
+  EXPECT_TRUE(has_event(lines, "coupling_learned"));
+  bool standing = false, moving = false, quality = false;
+  for (const auto& j : lines) {
+    if (j.value("type", "") != "status") continue;
+    standing |= j.value("vehicle", "") == "standing";
+    moving |= j.value("vehicle", "") == "moving";
+    quality |= j.contains("rm_quality");
+    if (j.value("rm_quality", "") == "degraded") EXPECT_TRUE(j.contains("rm_quality_reason")) << j.dump();
+  }
+  EXPECT_TRUE(standing && moving && quality);
+  // Rough roads: rm_quality says degraded (strong motion) while they last.
+  simulate(d, "rough", "rough", "vertical", 40.0);
+  bool strong = false;
+  for (const auto& j : replay(d, "rough", "{}"))
+    strong |= j.value("event", "") == "rm_degraded" && j.value("reason", "") == "strong_motion";
+  EXPECT_TRUE(strong);
+}
+
+TEST(MovingVehicle, StateDirectoryKeepsTheInstallation) {
+  TempDir d;
+  const std::filesystem::path state = d.path() / "state";
+  std::filesystem::create_directory(state);
+  simulate(d, "first", "drive", "lateral", 40.0, 4);
+  const auto first = replay(d, "first", "{}", {"--state", state.string()});
+  ASSERT_TRUE(std::filesystem::exists(state / "calibration.json"));
+  const ProcessResult show = run_process(bin("rimuctl"), {"calibration", "show", "--state", state.string()});
+  EXPECT_EQ(show.exit_code, 0) << show.err;
+  EXPECT_NE(show.out.find("gyro coupling"), std::string::npos) << show.out;
+  const nlohmann::json saved = nlohmann::json::parse(std::ifstream(state / "calibration.json"));
+  EXPECT_GT(saved["coupling_revs"].get<int>(), 4);
+  EXPECT_EQ(saved["axial_scale_revs"].get<int>(), 8);
+  // The next start (another drive of the same installation) applies it.
+  simulate(d, "next", "drive", "lateral", 40.0, 5);
+  const auto next = replay(d, "next", "{}", {"--state", state.string()});
+  EXPECT_TRUE(has_event(next, "calibration_loaded"));
+  // A corrupt file is reported and ignored: the run goes on, and learns afresh.
+  std::ofstream(state / "calibration.json") << "{\"format\":\"rimu-calibration\",\"version\":1,\"magnets\":";
+  const auto corrupt = replay(d, "next", "{}", {"--state", state.string()});
+  EXPECT_TRUE(has_event(corrupt, "calibration_rejected"));
+  EXPECT_FALSE(has_event(corrupt, "calibration_loaded"));
+  EXPECT_TRUE(has_event(corrupt, "coupling_learned"));
+  // Foreign: another magnet count in the config.
+  const auto foreign = replay(d, "next", R"({"reed":{"magnets":2},"rm":{"points":2}})", {"--state", state.string()});
+  EXPECT_FALSE(has_event(foreign, "calibration_loaded"));
+  const ProcessResult reset = run_process(bin("rimuctl"), {"calibration", "reset", "--state", state.string()});
+  EXPECT_EQ(reset.exit_code, 0) << reset.err;
+  EXPECT_FALSE(std::filesystem::exists(state / "calibration.json"));
+  EXPECT_EQ(run_process(bin("rimuctl"), {"calibration", "show", "--state", state.string()}).exit_code, 66);
+  EXPECT_EQ(run_process(bin("rimud"), {"--replay", d.file("next.bin"), "--state", d.file("missing")}).exit_code, 66);
+}
+
+// First do no harm: on every profile, each estimate leaves the output no worse than the
+// same run without it (same sensor draws), within what a single draw scatters.
+TEST(MovingVehicle, NoEstimateMakesTheOutputWorse) {
+  TempDir d;
+  const struct {
+    const char* profile;
+    const char* mounting;
+  } runs[] = {{"none", "vertical"}, {"gentle", "lateral"}, {"drive", "vertical"}, {"rough", "longitudinal"}};
+  const struct {
+    const char* name;
+    const char* config;
+  } without[] = {{"coupling", R"({"rm":{"coupling":"none"}})"},
+                 {"axial_zupt", R"({"rm":{"axial_zupt":false}})"},
+                 {"magnet_calibration", R"({"rm":{"magnet_calibration":false}})"},
+                 {"axial_calibration", R"({"rm":{"axial_calibration":false}})"}};
+  for (const auto& r : runs) {
+    const std::string name = std::string(r.profile) + "-" + r.mounting;
+    simulate(d, name, r.profile, r.mounting, 40.0);
+    replay(d, name, "{}");
+    const Score with = evaluate(d, name, name, 40.0);
+    EXPECT_LT(with.xy, 3.0 * 0.121 * std::sqrt(120.0 / 300.0)) << name;  // the target, scaled to 120 s
+    EXPECT_LT(with.acc, 0.2) << name;
+    for (const auto& w : without) {
+      const std::string run = name + "-no-" + w.name;
+      std::filesystem::copy_file(d.file(name + ".bin"), d.file(run + ".bin"));
+      replay(d, run, w.config);
+      const Score off = evaluate(d, run, name, 40.0);
+      EXPECT_LE(with.xy, off.xy + 0.03) << name << " without " << w.name;
+      EXPECT_LE(with.acc, off.acc + 0.01) << name << " without " << w.name;
+      EXPECT_LE(with.z, off.z + 0.3) << name << " without " << w.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rimu::test
