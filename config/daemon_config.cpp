@@ -139,6 +139,7 @@ void read_rm(ObjectReader& r, RmOptions& rm) {
   r.read_integer("coupling_lock_revs", rm.coupling_lock_revs, 1, 100000);
   r.read_integer("bias_revs", rm.bias_revs, 1, 100000);
   r.read("axial_zupt", rm.axial_zupt);
+  r.read("ripple_phase", rm.ripple_phase);
   r.read_number("axial_zupt_window_s", rm.axial_zupt_window_s, NumberRange::closed(1, 3600));
   r.read_number("standstill_revs", rm.standstill_revs, NumberRange::closed(0.25, 100));
   r.read_number("passthrough_period_s", rm.passthrough_period_s, NumberRange::closed(0.001, 60));
@@ -290,7 +291,7 @@ nlohmann::json daemon_config_to_json(const DaemonConfig& c) {
              {"axial_calibration", c.rm.axial_calibration}, {"magnet_calibration", c.rm.magnet_calibration},
              {"coupling", to_string(c.rm.coupling)}, {"coupling_revs", c.rm.coupling_revs},
              {"coupling_lock_revs", c.rm.coupling_lock_revs}, {"bias_revs", c.rm.bias_revs},
-             {"axial_zupt", c.rm.axial_zupt}, {"axial_zupt_window_s", c.rm.axial_zupt_window_s},
+             {"axial_zupt", c.rm.axial_zupt}, {"ripple_phase", c.rm.ripple_phase}, {"axial_zupt_window_s", c.rm.axial_zupt_window_s},
              {"standstill_revs", c.rm.standstill_revs}, {"passthrough_period_s", c.rm.passthrough_period_s},
              {"axial_bias_window_s", c.rm.axial_bias_window_s}, {"axial_bias_margin_s", c.rm.axial_bias_margin_s},
              {"axial_scale_revs", c.rm.axial_scale_revs},

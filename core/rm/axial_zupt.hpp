@@ -23,6 +23,7 @@ class AxialZupt {
   /// Earth's kept axial rate, one_plus_scale the axial scale (1 + s). A change larger than
   /// `axial_zupt_max_rad_s` is not taken (motion the detector missed); the sums restart.
   std::optional<double> update(double expected_rate, double one_plus_scale);
+  void reset() { r_ = d_ = 0.0; }
   double seconds() const { return d_; }
   int rejected() const { return rejected_; }
 

@@ -6,11 +6,15 @@ namespace rimu {
 
 void HarmonicSums::add(double theta, double w, const Eigen::Vector2d& acc_xy,
                        const Eigen::Vector2d& gyr_xy) {
+  add_cs(std::cos(theta), std::sin(theta), w, acc_xy, gyr_xy);
+}
+
+void HarmonicSums::add_cs(double c, double s, double w, const Eigen::Vector2d& acc_xy,
+                          const Eigen::Vector2d& gyr_xy) {
   if (n == 0.0) {
     ref_g = w;
     ref_a = w * w;
   }
-  const double c = std::cos(theta), s = std::sin(theta);
   const Eigen::Vector4d pg(1.0, c, s, w - ref_g);
   const Eigen::Vector4d pa(1.0, c, s, w * w - ref_a);
   n += 1.0;

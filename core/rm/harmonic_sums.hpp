@@ -22,6 +22,8 @@ struct HarmonicSums {
 
   /// The first sample sets the references (good conditioning of the sums).
   void add(double theta, double w, const Eigen::Vector2d& acc_xy, const Eigen::Vector2d& gyr_xy);
+  /// The same with cos θ and sin θ already at hand.
+  void add_cs(double c, double s, double w, const Eigen::Vector2d& acc_xy, const Eigen::Vector2d& gyr_xy);
   /// Re-expresses the sums for new references.
   void shift_to(double new_ref_g, double new_ref_a);
   /// Adds another segment's sums (shifted to this one's references).

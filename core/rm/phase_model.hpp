@@ -3,12 +3,17 @@
 
 namespace rimu {
 
+class RippleProfile;
+
 /// A segment between two consecutive control points.
 struct PhaseSegment {
   double t0 = 0.0, t1 = 0.0;  ///< control-point times [s]
   double a0 = 0.0, a1 = 0.0;  ///< cumulative axial gyro angle at t0, t1 [rad]
   double alpha0 = 0.0;        ///< known platform angle at t0 (magnet angle) [rad]
   double delta = 0.0;         ///< known signed angle from t0 to t1 [rad]
+  /// When set, θ inside the segment follows the platform's learned rate ripple in time
+  /// instead of the axial gyro (the vehicle moves: the gyro holds its turns too).
+  const RippleProfile* ripple = nullptr;
   double duration() const { return t1 - t0; }
   /// Gyro-to-platform scale of the segment: known angle / gyro angle.
   double scale() const { return a1 != a0 ? delta / (a1 - a0) : 1.0; }
@@ -43,5 +48,9 @@ class PhaseModel {
   double alpha_ = 0.0, a_ = 0.0, scale_ = 1.0;
   bool valid_ = false;
 };
+
+/// θ of a sample inside a segment (cumulative gyro angle a, time t): the gyro phase, or the
+/// ripple model's when the segment has one (defined in ripple_profile.cpp).
+double segment_theta(const PhaseSegment& s, double a, double t);
 
 }  // namespace rimu

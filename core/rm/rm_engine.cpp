@@ -17,6 +17,7 @@
 #include "core/rm/output_integrator.hpp"
 #include "core/rm/phase_model.hpp"
 #include "core/rm/reed_debouncer.hpp"
+#include "core/rm/ripple_profile.hpp"
 #include "core/rm/sample_buffer.hpp"
 #include "core/rm/turn_detector.hpp"
 #include "core/rm/vehicle_dynamics.hpp"
@@ -95,6 +96,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   VehicleDynamics vd;
   TurnDetector turn;
   OutputIntegrator out;
+  RippleProfile ripple;
   PhaseModel phase;
   Correction corr;
   LockedGyroMean locked_gyr;
@@ -454,6 +456,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       }
     }
     if (axial.on_control_point(p1, o.magnets, obs.t, obs.angle, still_ok)) {
+      // A new scale: the bias that goes with it is the locked one (the scale's formula
+      // uses it); standstill updates made with an earlier (saved) scale start over.
+      if (corr.axial_bias != axial.bias()) {
+        corr.axial_bias = axial.bias();
+        st.axial_bias = axial.bias();
+        zupt.reset();
+      }
       corr.axial_scale = axial.scale();
       trk.set_axial_scale(axial.scale());
       st.axial_scale_valid = true;
@@ -484,13 +493,26 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     st.direction = trk.direction();
   }
 
-  /// The vehicle-dynamics figures of a closed segment, with the correction known before it.
-  SegmentMotion segment_motion(const PhaseSegment& seg, std::size_t i0, std::size_t i1) const {
+  /// The vehicle-dynamics figures of a closed segment (body frame, with the correction
+  /// known before it) and its harmonic sums, in one pass sharing each sample's cos/sin θ.
+  SegmentMotion segment_pass(const PhaseSegment& seg, std::size_t i0, std::size_t i1, bool motion, HarmonicSums& hs) {
     SegmentMotionSum sum;
+    // The ripple profile learns from the gyro phase (kept only if the segment was standing).
+    const double omega = st.period_s > 0.0 ? (seg.delta > 0 ? 1.0 : -1.0) * kTwoPi / st.period_s : 0.0;
+    const bool learn = motion && omega != 0.0 && ripple.learning();
     for (std::size_t i = i0; i < i1; ++i) {
       const BufferedSample& s = buf[i];
-      const Vector6d f = body_integrand(corr, s, PhaseModel::theta(seg, s.angle));
-      sum.add(f.head<3>(), f.tail<3>());
+      const double th = PhaseModel::theta(seg, s.angle);
+      const double c = std::cos(th), sn = std::sin(th);
+      hs.add_cs(c, sn, s.rate, s.acc.head<2>(), s.gyr.head<2>());
+      if (!motion) continue;
+      if (learn) ripple.add(th, s.rate / omega);
+      Eigen::Vector3d a, g;
+      corr.apply(s, a, g);
+      const auto rot = [c, sn](const Eigen::Vector3d& v) {
+        return Eigen::Vector3d(c * v.x() - sn * v.y(), sn * v.x() + c * v.y(), v.z());
+      };
+      sum.add(rot(a), rot(g));
     }
     SegmentMotion m = sum.result();
     m.has_means = corr.valid;
@@ -535,23 +557,25 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     }
   }
 
-  void process_segment(const PhaseSegment& seg, bool usable, std::int64_t p0, std::int64_t p1, int magnet) {
+  void process_segment(const PhaseSegment& seg_gyro, bool usable, std::int64_t p0, std::int64_t p1, int magnet) {
+    PhaseSegment seg = seg_gyro;
     HarmonicSums hs;
     const std::size_t i0 = buf.upper_index(seg.t0), i1 = buf.upper_index(seg.t1);
     if (usable) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        const BufferedSample& s = buf[i];
-        hs.add(PhaseModel::theta(seg, s.angle), s.rate, s.acc.head<2>(), s.gyr.head<2>());
+      // What the vehicle does (judged with the correction from before this segment).
+      const bool motion = o.mode != RmMode::paper;
+      SegmentMotion m = segment_pass(seg, i0, i1, motion, hs);
+      if (motion) {
+        m.slot = magnet;
+        if (vd.on_segment(m)) on_vehicle(seg.t1);
+        st.motion_ratio = vd.last_ratio();
+        if (vd.last_quiet() && vd.state() == VehicleState::standing) ripple.commit_segment(o.magnets);
+        else ripple.drop_segment();
       }
     }
-    // What the vehicle does (judged with the correction from before this segment).
-    if (usable && o.mode != RmMode::paper) {
-      SegmentMotion m = segment_motion(seg, i0, i1);
-      m.slot = magnet;
-      st.motion_ratio = 0.0;
-      if (vd.on_segment(m)) on_vehicle(seg.t1);
-      st.motion_ratio = vd.last_ratio();
-    }
+    // While the vehicle moves the outputs take θ from the platform's own rate (ripple model).
+    if (o.mode != RmMode::paper && o.ripple_phase && ripple.valid() && vd.state() == VehicleState::moving)
+      seg.ripple = &ripple;
     const std::uint64_t seg_id = bias.add_segment(hs, seg.delta, seg.duration(), usable);
     phase.set_scale(seg.scale());
     last_rate_est = std::abs(seg.delta) / seg.duration();

@@ -61,6 +61,7 @@ struct RmOptions {
   double still_rate_rad_s = 0.003;   ///< standing: mean body rate of a segment below this
   double still_force_m_s2 = 0.03;    ///< standing: mean specific force within this of the standstill's
   double rough_ratio = 25.0;         ///< vibration variance ≥ this × the noise: strong motion (rm_quality)
+  bool ripple_phase = true;          ///< moving vehicle: phase from the learned rate ripple, not the gyro
   bool axial_zupt = true;            ///< refresh the axial bias at standstills (zero angular rate)
   double axial_zupt_window_s = 60.0; ///< standing time the axial bias update averages (the newest)
   double axial_zupt_max_rad_s = 3.5e-4;  ///< larger changes are not taken (0.02 °/s)
