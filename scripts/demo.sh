@@ -11,6 +11,16 @@
 # and the plot, in OUT_DIR (default demo-out/).
 #   scripts/demo.sh [--speed X] [OUT_DIR]    live (default --speed 5: 360 s of device time
 #                                            in ≈ 75 s)
+#   scripts/demo.sh --drive [--speed X] [OUT_DIR]
+#                                            the same live chain on a driving vehicle: the
+#                                            vertical axis on the `drive` profile, 40 s of
+#                                            standstill after the spin-up, then town driving
+#                                            (387 s of device time, ≈ 80 s at 5×); the watch
+#                                            view shows vehicle_moving / vehicle_standing as
+#                                            the detector switches, and at the end the eval of
+#                                            the driving window (300 s from 10 s after the
+#                                            vehicle first moves) against the truth and against
+#                                            the same sensor and drive with the platform still
 #   scripts/demo.sh --offline [OUT_DIR]      files only: scripts/demo-offline.sh
 # Ctrl-C stops it; every process it started is stopped and its pseudo-terminal removed.
 set -euo pipefail
@@ -18,9 +28,11 @@ cd "$(dirname "$0")/.."
 
 speed=5
 out=demo-out
+drive=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --offline) shift; exec scripts/demo-offline.sh "$@" ;;
+    --drive) drive=1; shift ;;
     --speed) speed=${2:?--speed needs a value}; shift 2 ;;
     -h|--help) sed -n '2,/^set -euo/{/^#/s/^# \{0,1\}//p}' "$0"; exit 0 ;;
     -*) echo "demo.sh: unknown option $1 (see --help)" >&2; exit 64 ;;
@@ -30,6 +42,17 @@ done
 [[ $speed =~ ^[0-9]*\.?[0-9]+$ ]] && [[ ! $speed =~ ^0*\.?0*$ ]] ||
   { echo "demo.sh: --speed takes a positive number, got '$speed'" >&2; exit 64; }
 duration=360   # Table 2 is at T = 300 s from t = 52 s (past the spin-up)
+sim_cfg=config/examples/sim-vertical.json
+sim_extra=()
+case_name="the vertical-axis case"
+if [ "$drive" = 1 ]; then
+  # 30 s locked + 2 s spin-up + 40 s standstill + 10 s + the 300 s window + 5 s margin.
+  standstill=40
+  duration=$((30 + 2 + standstill + 10 + 300 + 5))
+  sim_cfg=config/examples/sim-drive.json
+  sim_extra=(--set vehicle.profile=drive --set vehicle.mounting=vertical --set "vehicle.standstill_s=$standstill")
+  case_name="the vertical axis on a car in town (drive profile, ${standstill} s standstill)"
+fi
 mkdir -p "$out"
 
 echo "==> building rimu (Release: rimud rimu-sim rimuctl) ..."
@@ -98,9 +121,9 @@ watch_pid=$!
 wait_for "the two subscriptions" status_has '"subscribers": 2'
 
 wall_speed=$(/usr/bin/python3 -c "print(f'{$duration / $speed:.0f}')")
-echo "==> rimu-sim --pty: the vertical-axis case, ${duration} s of device time at ${speed}× (≈ ${wall_speed} s)"
+echo "==> rimu-sim --pty: $case_name, ${duration} s of device time at ${speed}× (≈ ${wall_speed} s)"
 t0=$(date +%s.%N)
-"$bin/rimu-sim" --config config/examples/sim-vertical.json --set "duration_s=$duration" --seed 1 \
+"$bin/rimu-sim" --config "$sim_cfg" "${sim_extra[@]}" --set "duration_s=$duration" --seed 1 \
   --pty "$tmp/mti" --truth "$out/live.truth.jsonl" --speed "$speed" 2> "$out/live.rimu-sim.log" &
 sim_pid=$!
 wait "$sim_pid" || { echo "demo.sh: rimu-sim failed:" >&2; cat "$out/live.rimu-sim.log" >&2; exit 1; }
@@ -111,6 +134,98 @@ stop_pid "$rec_pid" TERM; rec_pid=""
 stop_pid "$rimud_pid" TERM; rimud_pid=""
 t1=$(date +%s.%N)
 echo "==> live run done in $(/usr/bin/python3 -c "print(f'{$t1 - $t0:.0f}')") s; rimu-sim said: $(grep -h 'stream ended\|stopped after' "$out/live.rimu-sim.log" | sed 's/^rimu-sim: //')"
+
+if [ "$drive" = 1 ]; then
+  # The same sensor and drive with the platform never turning (rate 0 keeps the vehicle's
+  # timing), offline: the raw sensor (rimuctl decode) against the truth is the paper's
+  # static case, what the errors are read against.
+  echo "==> offline: rimu-sim --out, the same drive with the platform still (the raw sensor)"
+  "$bin/rimu-sim" --config "$sim_cfg" "${sim_extra[@]}" --set "duration_s=$duration" --seed 1 \
+    --set platform.rate_dps=0 --out "$tmp/static.bin" --truth "$tmp/static.truth.jsonl"
+  "$bin/rimuctl" decode "$tmp/static.bin" > "$tmp/static.decode.jsonl"
+  "$bin/rimuctl" eval --jsonl "$out/live.jsonl" --truth "$out/live.truth.jsonl" --after-motion 10 --at 300 \
+    --json > "$out/live.eval.json"
+  /usr/bin/python3 - "$out" "$tmp" <<'PY'
+import bisect, json, math, sys
+out, tmp = sys.argv[1], sys.argv[2]
+
+def lines(path):
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if line:
+                yield json.loads(line)
+
+hdr, truth_changes, prev = None, [], None
+for m in lines(f"{out}/live.truth.jsonl"):
+    if m.get("type") == "header":
+        hdr = m
+    elif m.get("type") == "sample" and "standing" in m:
+        if m["standing"] != prev:
+            truth_changes.append((m["t"], "standing" if m["standing"] else "moving"))
+            prev = m["standing"]
+t0 = hdr["t0"] if hdr else truth_changes[0][0]
+msgs = list(lines(f"{out}/live.jsonl"))
+imu = [m for m in msgs if m.get("type") == "imu"]
+seqs = [m["seq"] for m in imu]
+gaps = sum(b - a - 1 for a, b in zip(seqs, seqs[1:]) if b > a + 1)
+det = [(m["t"], m["event"][len("vehicle_"):]) for m in msgs
+       if m.get("type") == "event" and m.get("event") in ("vehicle_moving", "vehicle_standing")]
+print(f"\nreceived from rimud: {len(imu)} imu ({gaps} missing by seq), "
+      f"{sum(1 for m in msgs if m.get('type') == 'event')} events")
+print("\nthe vehicle: truth (rimu-sim) and rimud's detector (vehicle_moving / vehicle_standing), t since start [s]")
+print(f"{'truth':>24s}   {'rimud':>24s}")
+for k in range(max(len(truth_changes), len(det))):
+    a = f"{truth_changes[k][0] - t0:8.1f}  {truth_changes[k][1]:9s}" if k < len(truth_changes) else ""
+    b = f"{det[k][0] - t0:8.1f}  {det[k][1]:9s}" if k < len(det) else ""
+    print(f"{a:>24s}   {b:>24s}")
+
+ev = json.load(open(f"{out}/live.eval.json"))
+fl = ev["floor"]["eps_deg"]
+# The still platform's raw error over the same window: ∫(RateOfTurn − truth ω) dt.
+raw = [m["fields"]["RateOfTurn"] for m in lines(f"{tmp}/static.decode.jsonl") if m.get("name") == "MTData2"]
+sts = [(m["t"], m["w"]) for m in lines(f"{tmp}/static.truth.jsonl") if m.get("type") == "sample"]
+ts, cum = [], [[0.0] * 3]
+for i, (t, w) in enumerate(sts):
+    ts.append(t)
+    if i:
+        h = t - sts[i - 1][0]
+        cum.append([cum[-1][k] + 0.5 * h * (raw[i][k] - w[k] + raw[i - 1][k] - sts[i - 1][1][k]) for k in range(3)])
+
+def at(x, k):
+    i = min(max(bisect.bisect_left(ts, x), 1), len(ts) - 1)
+    f = (x - ts[i - 1]) / (ts[i] - ts[i - 1])
+    return cum[i - 1][k] + f * (cum[i][k] - cum[i - 1][k])
+
+still = [math.degrees(at(ev["to"], k) - at(ev["from"], k)) * ev["T"] / (ev["to"] - ev["from"]) for k in range(3)]
+print(f"\nthe driving window: {ev['to'] - ev['from']:.0f} s from t = {ev['from'] - t0:.1f} s "
+      f"(10 s after the vehicle first moves at {ev['vehicle_first_moving'] - t0:.1f} s; it moves "
+      f"{ev.get('window_truth_moving_s', 0):.0f} s of it), Eq. (3) at T = {ev['T']:.0f} s")
+print(f"{'axis':4s} {'eps [deg]':>10s} {'noise [deg]':>12s} {'beyond/floor':>13s} {'dV [m/s]':>10s} "
+      f"{'acc [mg]':>9s} {'still eps [deg]':>16s}")
+for k, a in enumerate("xyz"):
+    x = ev["axes"][a]
+    print(f"{a:4s} {x['eps_deg']:10.4f} {x.get('eps_noise_deg', 0):12.4f} {x.get('eps_excess_over_floor', 0):13.2f} "
+          f"{x['dv_m_s']:10.3f} {x['acc_err_mg']:9.4f} {still[k]:16.4f}")
+print(f"white-noise floor {fl:.4f}°; in-plane acc error {ev['acc_inplane_mg']:.4f} mg (rms of X, Y); "
+      f"|ε_Z| / platform still = {abs(ev['axes']['z']['eps_deg']) / abs(still[2]):.3f}")
+d = ev.get("detector")
+if d:
+    for span in ("window", "run"):
+        x = d[span]
+        print(f"standstill detector, {span}: truth stands {x['truth_standing_s']:.1f} s, moves {x['truth_moving_s']:.1f} s; "
+              f"missed standstill {x['missed_standstill_s']:.2f} s ({x['missed_standstill_n']}), "
+              f"false standstill {x['false_standstill_s']:.2f} s ({x['false_standstill_n']})")
+else:
+    print("standstill detector: rimud published no vehicle_moving / vehicle_standing events")
+PY
+  "$bin/rimuctl" eval --jsonl "$out/live.jsonl" --truth "$out/live.truth.jsonl" --after-motion 10 --at 300 \
+    --plot "$out/drive.png" > "$out/live.eval.txt"
+  cat "$out/live.eval.txt"
+  echo "plot: $out/drive.png (rimuctl eval --plot); the table: $out/live.eval.txt; the live run's files: $out/live.*"
+  echo "the motion table: scripts/experiments.sh --motion"
+  exit 0
+fi
 
 # The other two columns of Table 2, offline (same sensor and seed; seconds each).
 # The horizontal case's axis points south (sim-horizontal.json: roll 90°): with its azimuth

@@ -7,6 +7,13 @@ figures plus realistic imperfections, replays every stream through `rimud --repl
 every output mode and P, evaluates with `rimuctl eval`, and writes a Table-2-style
 comparison (the paper's figures beside ours) to docs/results.md with a plot.
 
+The motion table (METHOD.md "On a moving vehicle"): the simulator's driving profiles
+(gentle, drive, rough) with the platform axis vertical, lateral and longitudinal, standstills
+of 150 s and 40 s (the 40 s ones also with the installation constants a previous run of the
+same installation saved, `rimud --replay --state DIR`), evaluated over 300 s from 10 s
+after the vehicle first moves. `--motion` runs only that part and replaces its section of
+docs/results.md; `--no-motion` leaves it out.
+
 Run it through scripts/experiments.sh (builds Release first). Uses only the standard
 library; the plot comes from `rimuctl eval --plot` (matplotlib).
 """
@@ -209,6 +216,299 @@ def one_seed(runner, case, rate, seed):
     return res
 
 
+# ---------------------------------------------------------------------------------------
+# On a moving vehicle (METHOD.md "On a moving vehicle")
+
+PROFILES = ["gentle", "drive", "rough"]
+MOUNTINGS = ["vertical", "lateral", "longitudinal"]
+STANDSTILLS = [150, 40]
+AFTER_MOTION_S = 10.0
+MOTION_MARGIN_S = 5.0
+MOTION_BEGIN = "<!-- motion:begin (scripts/experiments.sh --motion rewrites this section) -->"
+MOTION_END = "<!-- motion:end -->"
+# The platform axis in the simulator's ENU at the start (vehicle yaw 0: x_V east, y_V
+# north): lateral z_B = y_V (north, azimuth 0°), longitudinal z_B = x_V (east, 90°). The
+# vertical axis needs only the latitude. While the vehicle turns the axis' Earth part
+# changes (≤ 9.6 °/h), which the daemon cannot know.
+AXIS_AZIMUTH = {"vertical": None, "lateral": 0.0, "longitudinal": 90.0}
+# Targets (the issue): X/Y ε beyond the realised white noise ≤ 2× floor RMS and ≤ 3× every
+# seed (rough: ≤ 5× every seed); in-plane acc ≤ 0.2 mg RMS, ≤ 0.4 mg every seed;
+# |ε_Z| ≤ 0.5× the same sensor without rotation over the same window.
+XY_RMS_MAX, XY_SEED_MAX, XY_ROUGH_MAX = 2.0, 3.0, 5.0
+ACC_RMS_MAX, ACC_SEED_MAX = 0.2, 0.4
+Z_RATIO_MAX = 0.5
+
+
+def motion_duration(standstill):
+    return LOCKED_S + RAMP_S + standstill + AFTER_MOTION_S + T + MOTION_MARGIN_S
+
+
+def rimud_has_state(bindir):
+    """Whether this rimud has `--replay --state DIR` (the lead is adding it)."""
+    r = subprocess.run([os.path.join(bindir, "rimud"), "--help"], stdout=subprocess.PIPE,
+                       stderr=subprocess.STDOUT, text=True)
+    return "--state" in r.stdout
+
+
+class MotionRunner(Runner):
+    def simulate_drive(self, profile, mounting, seed, standstill, static=False, tag=None):
+        """A driving run; static: the same sensor and drive with the platform never turning
+        (rate 0: the vehicle's timing, which hangs on locked_s, stays the same)."""
+        tag = tag or f"m-{profile}-{mounting}-{standstill}-{seed}" + ("-static" if static else "")
+        out = os.path.join(self.work, tag + ".bin")
+        truth = os.path.join(self.work, tag + ".truth.jsonl")
+        cfg = "sim-drive.json" if mounting == "vertical" else f"sim-drive-{mounting}.json"
+        cmd = [self.exe("rimu-sim"), "--config", os.path.join(ROOT, "config", "examples", cfg),
+               "--set", f"duration_s={motion_duration(standstill)}", "--set", f"vehicle.profile={profile}",
+               "--set", f"vehicle.mounting={mounting}", "--set", f"vehicle.standstill_s={standstill}",
+               "--seed", str(seed), "--out", out, "--truth", truth]
+        if static:
+            cmd += ["--set", "platform.rate_dps=0"]
+        run(cmd)
+        return out, truth
+
+    def replay_drive(self, stream, mounting, tag, state_dir=None):
+        cfg = os.path.join(self.work, f"rm-drive-{mounting}.json")
+        if not os.path.exists(cfg):
+            site = {"latitude_deg": 50.45}
+            if AXIS_AZIMUTH[mounting] is not None:
+                site["axis_azimuth_deg"] = AXIS_AZIMUTH[mounting]
+            with open(cfg + ".tmp", "w") as f:
+                json.dump({"rm": {"mode": "increment", "points": 4}, "site": site}, f)
+            os.replace(cfg + ".tmp", cfg)
+        out = os.path.join(self.work, f"{tag}.jsonl")
+        cmd = [self.exe("rimud"), "--config", cfg, "--replay", stream, "--jsonl", out]
+        if state_dir:
+            cmd += ["--state", state_dir]
+        run(cmd)
+        return out
+
+    def evaluate_drive(self, jsonl, truth):
+        return json.loads(run([self.exe("rimuctl"), "eval", "--jsonl", jsonl, "--truth", truth, "--at", str(T),
+                               "--after-motion", str(AFTER_MOTION_S), "--json"]))
+
+
+def raw_error(runner, stream, truth, a, b):
+    """The raw sensor's error [deg] per axis over [a, b]: ∫(RateOfTurn − truth ω) dt, both
+    trapezoid over the samples (rimuctl decode of the stream; the truth's samples are the
+    stream's, one for one). For a stream whose platform never turns this is the paper's
+    static case: the sensor as it is, no compensation. (rimud's pass-through is not used:
+    on a vehicle that turns about the axis it takes the yaw for the platform turning.)"""
+    dec = run([runner.exe("rimuctl"), "decode", stream])
+    raw = []
+    for line in dec.splitlines():
+        if '"MTData2"' in line:
+            raw.append(json.loads(line)["fields"]["RateOfTurn"])
+    ts, w = [], []
+    with open(truth) as f:
+        for line in f:
+            if line.startswith('{"type":"sample"'):
+                j = json.loads(line)
+                ts.append(j["t"])
+                w.append(j["w"])
+    if len(raw) != len(ts):
+        raise RuntimeError(f"{stream}: {len(raw)} frames but {len(ts)} truth samples")
+    cum = [[0.0, 0.0, 0.0]]
+    for i in range(1, len(ts)):
+        h = ts[i] - ts[i - 1]
+        cum.append([cum[-1][k] + 0.5 * h * ((raw[i][k] - w[i][k]) + (raw[i - 1][k] - w[i - 1][k])) for k in range(3)])
+    return [(_interp(ts, [c[k] for c in cum], b) - _interp(ts, [c[k] for c in cum], a)) / DEG for k in range(3)]
+
+
+def motion_summary(ev, static_ev):
+    """The figures of one run that the motion table needs."""
+    floor = ev["floor"]["eps_deg"]
+    ax = ev["axes"]
+    xy = [abs(ax[a]["eps_excess_deg"]) / floor for a in "xy"]
+    z, zs = abs(ax["z"]["eps_deg"]), abs(static_ev["axes"]["z"]["eps_deg"])
+    det = ev.get("detector", {})
+    return {"xy_excess": xy, "xy_eps": [ax[a]["eps_over_floor"] for a in "xy"],
+            "acc": ev["acc_inplane_mg"], "acc_worst": ev["acc_inplane_worst_mg"],
+            "z": z, "z_static": zs, "z_ratio": z / zs if zs > 0 else float("nan"),
+            "z_drift": ax["z"].get("eps_drift_deg"), "z_beyond": ax["z"].get("eps_beyond_noise_and_drift_deg"),
+            "moving_s": ev.get("window_truth_moving_s"),
+            "det": det, "outputs": ev["outputs"]}
+
+
+def motion_chain(runner, profile, mounting, seeds, with_state):
+    """One installation (profile, mounting) over all seeds. Each seed: the 150 s and 40 s
+    standstill runs, their static twins, and (with_state) the 40 s run again with the
+    installation constants the previous seed's 150 s run saved (the first seed's from an
+    extra run of seed 1000)."""
+    res = {}
+
+    def one(seed, standstill, state_in=None, state_out=None, label=None):
+        stream, truth = runner.simulate_drive(profile, mounting, seed, standstill)
+        tag = os.path.splitext(stream)[0]
+        out = {}
+        variants = [("plain", None, state_out)]
+        if state_in is not None:
+            variants.append(("state", state_in, None))
+        for name, sdir_in, sdir_out in variants:
+            sdir = None
+            if sdir_in is not None:
+                sdir = tempfile.mkdtemp(dir=runner.work, prefix="state-in-")
+                import shutil
+                shutil.copy(os.path.join(sdir_in, "calibration.json"), sdir)
+            elif sdir_out is not None:
+                sdir = sdir_out
+            jl = runner.replay_drive(stream, mounting, f"{tag}.{name}", state_dir=sdir)
+            out[name] = (runner.evaluate_drive(jl, truth), last_status(jl))
+            os.remove(jl)
+        os.remove(stream)
+        os.remove(truth)
+        return out
+
+    def static(seed, standstill, window):
+        stream, truth = runner.simulate_drive(profile, mounting, seed, standstill, static=True)
+        z = raw_error(runner, stream, truth, window[0], window[1])
+        for f in (stream, truth):
+            os.remove(f)
+        return {"axes": {"z": {"eps_deg": z[2] * (T / (window[1] - window[0]))}}}
+
+    prev_state = None
+    if with_state:
+        prev_state = tempfile.mkdtemp(dir=runner.work, prefix="state-")
+        one(1000, 150, state_out=prev_state)
+        if not os.path.exists(os.path.join(prev_state, "calibration.json")):
+            raise RuntimeError(f"rimud --state {prev_state} wrote no calibration.json")
+    for seed in seeds:
+        state = tempfile.mkdtemp(dir=runner.work, prefix="state-") if with_state else None
+        r150 = one(seed, 150, state_out=state)
+        s150 = static(seed, 150, (r150["plain"][0]["from"], r150["plain"][0]["to"]))
+        r40 = one(seed, 40, state_in=prev_state)
+        s40 = static(seed, 40, (r40["plain"][0]["from"], r40["plain"][0]["to"]))
+        res[(seed, 150, "plain")] = (motion_summary(r150["plain"][0], s150), r150["plain"][1])
+        res[(seed, 40, "plain")] = (motion_summary(r40["plain"][0], s40), r40["plain"][1])
+        if "state" in r40:
+            res[(seed, 40, "state")] = (motion_summary(r40["state"][0], s40), r40["state"][1])
+        if with_state and not os.path.exists(os.path.join(state, "calibration.json")):
+            raise RuntimeError(f"rimud --state {state} wrote no calibration.json")
+        prev_state = state
+    return res
+
+
+def motion_section(bindir, seeds, jobs):
+    """Runs the motion experiments; returns the Markdown lines of their section."""
+    import time
+    t_start = time.monotonic()
+    work = tempfile.mkdtemp(prefix="rimu-motion-")
+    runner = MotionRunner(bindir, work)
+    with_state = rimud_has_state(bindir)
+    chains = [(p, m) for p in PROFILES for m in MOUNTINGS]
+    results = {}
+    with cf.ThreadPoolExecutor(max_workers=max(1, min(2, jobs))) as pool:
+        futs = {pool.submit(motion_chain, runner, p, m, seeds, with_state): (p, m) for (p, m) in chains}
+        for i, fut in enumerate(cf.as_completed(futs)):
+            key = futs[fut]
+            results[key] = fut.result()
+            print(f"[motion {i + 1}/{len(chains)}] {key[0]} {key[1]} ({time.monotonic() - t_start:.0f} s)",
+                  file=sys.stderr)
+    elapsed = time.monotonic() - t_start
+    variants = [(150, "plain"), (40, "plain")] + ([(40, "state")] if with_state else [])
+
+    lines = []
+    P = lines.append
+    P(MOTION_BEGIN)
+    P("## On a moving vehicle (METHOD.md \"On a moving vehicle\")")
+    P("")
+    P(f"Produced by `scripts/experiments.sh --motion` ({len(seeds)} seeds, {elapsed / 60:.1f} min with "
+      f"{min(2, jobs)} processes). rimu-sim drives the vehicle (`vehicle.profile` gentle, drive, rough; "
+      "`vehicle.mounting` vertical, lateral, longitudinal; the imperfections of config/examples/sim-drive*.json: "
+      "2 % ripple, 0.25° mount tilt, 4 mm lever arm, magnets off by up to 0.5°, 0.1 % axial gyro scale error, "
+      "100 Hz): 30 s locked, 2 s spin-up, then the vehicle stands for the standstill and drives. rimud "
+      "(`increment`, P = 4, site latitude, the axis azimuth at the start heading for the horizontal axes) "
+      f"replays each stream; `rimuctl eval --after-motion {AFTER_MOTION_S:.0f} --at {T:.0f}`: Eq. (3) over "
+      f"{T:.0f} s starting {AFTER_MOTION_S:.0f} s after the truth's first moving sample, each output "
+      "against the truth's own integral over its interval.")
+    P("")
+    P("Columns: 'X/Y beyond noise' = |ε − the white noise the simulator realised in the window| / floor "
+      "(`eps_excess_over_floor`), RMS over seeds and both axes, and the worst; 'in-plane acc' = the RMS over "
+      "X and Y of the mean accelerometer error (`acc_inplane_mg`), RMS over seeds, and the worst single axis "
+      "of any seed; 'Z / static' = |ε_Z| over |ε_Z| of the same seed and drive with the platform never "
+      "turning (`platform.rate_dps=0`: the raw sensor, uncompensated as in the paper's static column, "
+      "`rimuctl decode` of the stream against the truth), over the same window; detector = rimud's "
+      "`vehicle_moving` / `vehicle_standing` against the truth's `standing`: 'missed standstill' = truth "
+      "standing, detector moving; 'false standstill' = truth moving, detector standing; seconds summed "
+      "over the seeds (number of intervals), in the window and over the whole run.")
+    P("")
+    if not with_state:
+        P("*The 'saved constants' rows are missing: this rimud has no `--state` option (`rimud --help`).*")
+        P("")
+    P("| profile | axis | standstill | X/Y beyond noise rms/floor | worst/floor | in-plane acc rms [mg] | worst [mg] "
+      "| Z/static rms | worst | seeds Z > 0.5× | window moving [s] | missed standstill window [s] (n) | false standstill window [s] (n) "
+      "| missed standstill run [s] (n) | false standstill run [s] (n) |")
+    P("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    verdicts = []
+    for p in PROFILES:
+        for m in MOUNTINGS:
+            rr = results[(p, m)]
+            for standstill, var in variants:
+                runs = [rr[(s, standstill, var)][0] for s in seeds if (s, standstill, var) in rr]
+                if not runs:
+                    continue
+                xy = [x for r in runs for x in r["xy_excess"]]
+                acc = [r["acc"] for r in runs]
+                acc_w = max(r["acc_worst"] for r in runs)
+                zr = [r["z_ratio"] for r in runs]
+                z_above = sum(1 for x in zr if x > Z_RATIO_MAX)
+                mov = sum(r["moving_s"] or 0 for r in runs) / len(runs)
+
+                def det(span, kind):
+                    secs = sum(r["det"].get(span, {}).get(f"{kind}_standstill_s", 0.0) for r in runs)
+                    n = sum(r["det"].get(span, {}).get(f"{kind}_standstill_n", 0) for r in runs)
+                    have = any(span in r["det"] for r in runs)
+                    return f"{secs:.1f} ({n})" if have else "–"
+
+                label = f"{standstill} s" + (" + saved constants" if var == "state" else "")
+                P(f"| {p} | {m} | {label} | {rms(xy):.2f} | {max(xy):.2f} | {rms(acc):.3f} | {acc_w:.3f} | "
+                  f"{rms(zr):.3f} | {max(zr):.3f} | {z_above} | {mov:.0f} | {det('window', 'missed')} | "
+                  f"{det('window', 'false')} | {det('run', 'missed')} | {det('run', 'false')} |")
+                verdicts.append((p, m, label, rms(xy), max(xy), rms(acc), acc_w, max(zr), z_above))
+    P("")
+    P("### Targets on a moving vehicle")
+    P("")
+    P(f"X/Y ε beyond the realised noise ≤ {XY_RMS_MAX:g}× floor RMS and ≤ {XY_SEED_MAX:g}× on every seed "
+      f"(rough: ≤ {XY_ROUGH_MAX:g}× on every seed); in-plane acc ≤ {ACC_RMS_MAX:g} mg RMS and ≤ {ACC_SEED_MAX:g} mg "
+      f"on every seed; |ε_Z| ≤ {Z_RATIO_MAX:g}× static on every seed.")
+    P("")
+    P("| profile | axis | standstill | X/Y | in-plane acc | Z | all met |")
+    P("|---|---|---|---|---|---|---|")
+    met_all = 0
+    for p, m, label, xy_rms, xy_max, acc_rms, acc_w, z_max, z_above in verdicts:
+        if p == "rough":
+            ok_xy = xy_max <= XY_ROUGH_MAX
+            xy_txt = f"worst {xy_max:.2f}× (≤ {XY_ROUGH_MAX:g})"
+        else:
+            ok_xy = xy_rms <= XY_RMS_MAX and xy_max <= XY_SEED_MAX
+            xy_txt = f"rms {xy_rms:.2f}×, worst {xy_max:.2f}×"
+        ok_acc = acc_rms <= ACC_RMS_MAX and acc_w <= ACC_SEED_MAX
+        ok_z = z_above == 0
+        yn = lambda ok: "yes" if ok else "**no**"
+        met_all += ok_xy and ok_acc and ok_z
+        P(f"| {p} | {m} | {label} | {xy_txt}: {yn(ok_xy)} | rms {acc_rms:.3f}, worst {acc_w:.3f} mg: {yn(ok_acc)} | "
+          f"worst {z_max:.3f}×, {z_above} seeds above: {yn(ok_z)} | {yn(ok_xy and ok_acc and ok_z)} |")
+    P("")
+    P(f"{met_all} of {len(verdicts)} rows meet every target.")
+    P("")
+    P(MOTION_END)
+    return lines
+
+
+def write_motion_section(path, motion_lines):
+    """Replaces the motion section of `path` (or appends it), leaving the rest as it is."""
+    text = open(path).read() if os.path.exists(path) else ""
+    b, e = text.find(MOTION_BEGIN), text.find(MOTION_END)
+    block = "\n".join(motion_lines) + "\n"
+    if b >= 0 and e > b:
+        text = text[:b] + block + text[e + len(MOTION_END):].lstrip("\n")
+    else:
+        text = text.rstrip("\n") + "\n\n" + block
+    with open(path + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(path + ".tmp", path)
+
+
 def rms(xs):
     return math.sqrt(sum(x * x for x in xs) / len(xs)) if xs else float("nan")
 
@@ -227,7 +527,16 @@ def main():
     ap.add_argument("--plot", default=os.path.join(ROOT, "docs", "results-plot.png"))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--quick", action="store_true", help="one rate, fewer variants (a smoke run)")
+    ap.add_argument("--motion", action="store_true",
+                    help="only the moving-vehicle table: replaces its section of --out, keeps the rest")
+    ap.add_argument("--no-motion", action="store_true", help="leave the moving-vehicle table out")
     args = ap.parse_args()
+    seeds = list(range(1, args.seeds + 1))
+    if args.motion:
+        lines = motion_section(args.bin, seeds, args.jobs)
+        write_motion_section(args.out, lines)
+        print("\n".join(lines))
+        return
 
     work = tempfile.mkdtemp(prefix="rimu-exp-")
     runner = Runner(args.bin, work)
@@ -484,6 +793,14 @@ def main():
     runner.evaluate(jl, truth, baseline=bjl, plot=args.plot)
     P(f"![Eq. 3 error growth, increment mode, vertical axis, 100 Hz, seed 1, against the static run]({os.path.basename(args.plot)})")
     P("")
+    if not args.no_motion:
+        lines.extend(motion_section(args.bin, seeds, args.jobs))
+    elif os.path.exists(args.out):
+        # Keep the moving-vehicle section a previous run wrote.
+        old = open(args.out).read()
+        b, e = old.find(MOTION_BEGIN), old.find(MOTION_END)
+        if b >= 0 and e > b:
+            lines.extend(old[b:e + len(MOTION_END)].split("\n"))
     with open(args.out, "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -2,8 +2,13 @@
 # The paper's experiments on the simulator, one command: builds Release, then simulates
 # static / vertical-axis RM / horizontal-axis RM at 100 Hz and 40 Hz with ten seeds each,
 # replays every stream in every output mode and P, and writes the Table-2 comparison and
-# the plot to docs/results.md and docs/results-plot.png.
-#   scripts/experiments.sh [--seeds N] [--quick]
+# the plot to docs/results.md and docs/results-plot.png; then the moving-vehicle table
+# (driving profiles gentle/drive/rough × axis vertical/lateral/longitudinal × seeds,
+# standstill 150 s and 40 s, the 40 s ones also with saved installation constants).
+#   scripts/experiments.sh [--seeds N] [--quick] [--no-motion]
+#   scripts/experiments.sh --motion [--seeds N]   only the moving-vehicle table: rewrites its
+#                                                 section of docs/results.md, keeps the rest
+# At most 2 processes run at once (--jobs 1 for one).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/deps.sh

@@ -41,3 +41,15 @@ if(RIMU_SANITIZE AND TARGET GTest::gtest_main)
   target_link_libraries(realtime_nosan_test PRIVATE GTest::gtest_main Threads::Threads rimu_warnings)
   gtest_discover_tests(realtime_nosan_test TEST_PREFIX "nosan." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
+# rimuctl eval on a moving body alone (the file is part of integration_test as well; this
+# target builds in seconds: `cmake --build B --target eval_motion_test && B/bin/... `).
+add_executable(eval_motion_test EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/integration/eval_motion_test.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_process.cpp)
+target_link_libraries(eval_motion_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main rimu_warnings)
+target_include_directories(eval_motion_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(eval_motion_test PRIVATE RIMU_SHARED_DIR="${RIMU_SHARED_DIR}"
+                           RIMU_BIN_DIR="${CMAKE_BINARY_DIR}/bin" RIMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(eval_motion_test rimud rimuctl)
+if(TARGET rimu-sim)
+  add_dependencies(eval_motion_test rimu-sim)
+endif()

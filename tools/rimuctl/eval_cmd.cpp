@@ -3,20 +3,27 @@
 // The run is the `imu` messages of `rimud --replay` (JSON lines). Its error over the window
 // [a, b] is the sum of its increments minus the truth's integral over the same interval:
 //   Δω = (Σ dth − ∫ω_true dt) / (b − a),   Δa = (Σ dv − ∫f_true dt) / (b − a),
-// then Eq. (3) at T. With --truth the truth is rimu-sim's body-frame f and ω (and the
-// realised white noise, so the table can say how much of ε is the noise draw); with
+// then Eq. (3) at T. The truth is integrated over exactly the outputs' own intervals
+// [t − dt, t] (summed per output), so a moving body is scored against what it did in the
+// very spans the run covered (METHOD.md "On a moving vehicle"). With --truth the truth is
+// rimu-sim's body-frame f and ω (and the realised white noise, so the table can say how
+// much of ε is the noise draw; and the vehicle's standing flag, against which rimud's
+// vehicle_moving / vehicle_standing events are scored); with
 // --static the vehicle is taken as still: ω = 0 (the paper's assumption that a MEMS gyro
 // does not see the Earth rate) and f = the mean output over the first 10 s (the paper's
 // initial alignment).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/eval/error_growth.hpp"
+#include "core/eval/standstill_score.hpp"
 #include "tools/rimuctl/commands.hpp"
 #include "tools/rimuctl/eval_plot.hpp"
 #include "tools/rimuctl/jsonl.hpp"
@@ -39,7 +46,7 @@ struct EvalOptions {
   std::string jsonl, truth, baseline, plot;
   bool is_static = false, json = false;
   double at = 300.0;
-  std::optional<double> from;
+  std::optional<double> from, after_motion;
   std::optional<double> gyro_noise, acc_noise;
 };
 
@@ -63,14 +70,47 @@ std::optional<AxialWindow> parse_axial_window(const nlohmann::json& j) {
   return w;
 }
 
+/// A later standstill refresh of the axial bias (`axial_bias_updated`): measured over
+/// [t − standing_s, t].
+struct AxialRefresh {
+  double t = 0, standing_s = 0;
+};
+
+/// What a run says besides its increments.
+struct RunEvents {
+  std::optional<AxialWindow> axial;
+  std::vector<AxialRefresh> refreshes;
+  eval::MotionTimeline vehicle;  // the vehicle-dynamics detector's decisions
+  bool has_vehicle = false;
+};
+
+double number_or_nan(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : NAN;
+}
+
+void read_event(const nlohmann::json& j, RunEvents& ev) {
+  const std::string name = j.value("event", "");
+  const double t = number_or_nan(j, "t");
+  if (name == "axial_calibrated") {
+    if (!ev.axial) ev.axial = parse_axial_window(j);
+  } else if (name == "axial_bias_updated") {
+    const double s = number_or_nan(j, "standing_s");
+    if (std::isfinite(t) && std::isfinite(s) && s > 0) ev.refreshes.push_back({t, s});
+  } else if ((name == "vehicle_moving" || name == "vehicle_standing") && std::isfinite(t)) {
+    ev.vehicle.set(t, name == "vehicle_moving" ? eval::Motion::moving : eval::Motion::standing);
+    ev.has_vehicle = true;
+  }
+}
+
 bool load_run(const std::string& path, std::vector<ImuRecord>& out, std::string& err,
-              std::optional<AxialWindow>* axial = nullptr) {
+              RunEvents* events = nullptr) {
   return for_each_json_line(path, [&](const nlohmann::json& j) {
-    if (axial && !*axial && j.value("type", "") == "event") *axial = parse_axial_window(j);
+    if (events && j.value("type", "") == "event") read_event(j, *events);
     if (j.value("type", "") != "imu") return;
     ImuRecord r;
-    r.t = j.value("t", NAN);
-    r.dt = j.value("dt", NAN);
+    r.t = number_or_nan(j, "t");
+    r.dt = number_or_nan(j, "dt");
     r.dv = vec3(j.value("dv", nlohmann::json()));
     r.dth = vec3(j.value("dth", nlohmann::json()));
     r.rm = j.value("rm", false);
@@ -81,7 +121,10 @@ bool load_run(const std::string& path, std::vector<ImuRecord>& out, std::string&
 /// The truth a run is compared with.
 struct Truth {
   eval::CumulativeIntegral w, f, nw, nf, nb;
-  bool has_noise = false, has_drift = false;
+  eval::MotionTimeline vehicle;  // the truth's "standing" per sample, held until the next
+  bool has_noise = false, has_drift = false, has_standing = false;
+  std::optional<double> first_moving;  // the first sample that does not stand
+  double t_first = NAN, t_last = NAN;
   std::optional<double> gyro_noise, acc_noise;  // from the header, when it says
 };
 
@@ -99,9 +142,19 @@ bool load_truth(const std::string& path, Truth& truth, std::string& err) {
   return for_each_json_line(path, [&](const nlohmann::json& j) {
     const std::string type = j.value("type", "");
     if (type == "sample") {
-      const double t = j.value("t", NAN);
+      const double t = number_or_nan(j, "t");
       truth.w.add(t, vec3(j.value("w", nlohmann::json())));
       truth.f.add(t, vec3(j.value("f", nlohmann::json())));
+      if (std::isfinite(t)) {
+        if (!std::isfinite(truth.t_first)) truth.t_first = t;
+        truth.t_last = t;
+      }
+      if (const auto it = j.find("standing"); it != j.end() && it->is_boolean() && std::isfinite(t)) {
+        truth.has_standing = true;
+        const bool standing = it->get<bool>();
+        truth.vehicle.set(t, standing ? eval::Motion::standing : eval::Motion::moving);
+        if (!standing && !truth.first_moving) truth.first_moving = t;
+      }
       if (j.contains("nw") && j.contains("nf")) {
         truth.has_noise = true;
         truth.nw.add_integrated(t, vec3(j["nw"]));
@@ -123,11 +176,13 @@ bool load_truth(const std::string& path, Truth& truth, std::string& err) {
 struct RunResult {
   double a = 0, b = 0;  // covered interval
   std::size_t outputs = 0;
+  double covered = 0;   // Σ dt of the outputs in the window (b − a when they are contiguous)
   Eigen::Vector3d dw = Eigen::Vector3d::Zero(), da = Eigen::Vector3d::Zero();
   eval::ErrorGrowth at_T;
   std::optional<eval::ErrorGrowth> noise;  // the realised white noise's share
   std::optional<Eigen::Vector3d> drift_eps;  // the realised gyro bias instability's share of ε
   std::vector<CurvePoint> curve;           // ε, ΔV, ΔS against time since a
+  std::optional<AxialWindow> z_ref;        // where the axial drift is measured from
 };
 
 struct TruthSource {
@@ -163,10 +218,15 @@ double window_start(const std::vector<ImuRecord>& run, const std::optional<doubl
   return stream_start;
 }
 
-RunResult evaluate(const std::vector<ImuRecord>& run, const TruthSource& src, double start,
-                   double T, const Truth* noise_truth, const std::optional<AxialWindow>& axial = std::nullopt) {
+RunResult evaluate(const std::vector<ImuRecord>& run, const TruthSource& src, double start, double T,
+                   const Truth* noise_truth, const RunEvents* events = nullptr) {
   RunResult res;
-  Eigen::Vector3d sum_dv = Eigen::Vector3d::Zero(), sum_dth = Eigen::Vector3d::Zero();
+  // Output minus truth, each output against the truth's integral over its own [t − dt, t].
+  Eigen::Vector3d err_th = Eigen::Vector3d::Zero(), err_v = Eigen::Vector3d::Zero();
+  Eigen::Vector3d noise_th = Eigen::Vector3d::Zero(), noise_v = Eigen::Vector3d::Zero();
+  Eigen::Vector3d drift_th = Eigen::Vector3d::Zero();
+  const bool with_noise = noise_truth && noise_truth->has_noise;
+  const bool with_drift = noise_truth && noise_truth->has_drift;
   bool started = false;
   for (const ImuRecord& r : run) {
     const double r0 = r.t - r.dt;
@@ -175,29 +235,29 @@ RunResult evaluate(const std::vector<ImuRecord>& run, const TruthSource& src, do
       res.a = r0;
       started = true;
     }
-    sum_dv += r.dv;
-    sum_dth += r.dth;
-    res.b = r.t;
-    ++res.outputs;
-    const double tau = res.b - res.a;
-    if (tau > 0) {
-      const Eigen::Vector3d dw = (sum_dth - src.w(res.a, res.b)) / tau;
-      const Eigen::Vector3d da = (sum_dv - src.f(res.a, res.b)) / tau;
-      const eval::ErrorGrowth g = eval::error_growth(dw, da, tau);
-      res.curve.push_back({tau, g.eps, g.dv, g.ds});
+    err_th += r.dth - src.w(r0, r.t);
+    err_v += r.dv - src.f(r0, r.t);
+    if (with_noise) {
+      noise_th += noise_truth->nw.integral(r0, r.t);
+      noise_v += noise_truth->nf.integral(r0, r.t);
     }
-    if (tau >= T - 1e-9) break;
+    if (with_drift) drift_th += noise_truth->nb.integral(r0, r.t);
+    res.b = r.t;
+    res.covered += r.dt;
+    ++res.outputs;
+    if (res.covered > 0) {
+      const eval::ErrorGrowth g = eval::error_growth(err_th / res.covered, err_v / res.covered, res.covered);
+      res.curve.push_back({res.b - res.a, g.eps, g.dv, g.ds});
+    }
+    if (res.b - res.a >= T - 1e-9) break;
   }
-  const double tau = res.b - res.a;
+  const double tau = res.covered;
   if (res.outputs == 0 || tau <= 0) return res;
-  res.dw = (sum_dth - src.w(res.a, res.b)) / tau;
-  res.da = (sum_dv - src.f(res.a, res.b)) / tau;
+  res.dw = err_th / tau;
+  res.da = err_v / tau;
   res.at_T = eval::error_growth(res.dw, res.da, T);
-  if (noise_truth && noise_truth->has_noise) {
-    res.noise = eval::error_growth(noise_truth->nw.integral(res.a, res.b) / tau,
-                                   noise_truth->nf.integral(res.a, res.b) / tau, T);
-  }
-  if (noise_truth && noise_truth->has_drift) {
+  if (with_noise) res.noise = eval::error_growth(noise_th / tau, noise_v / tau, T);
+  if (with_drift) {
     // The drift since the start-up calibration: the window's mean bias instability minus
     // its mean from the stream's start to the first compensated output (the locked
     // interval and the first revolutions, where the axial calibration measures it).
@@ -212,19 +272,31 @@ RunResult evaluate(const std::vector<ImuRecord>& run, const TruthSource& src, do
     if (s1 > s0) ref = noise_truth->nb.integral(s0, s1) / (s1 - s0);
     // Axial: at the calibration rate the axial scale absorbs the bias drift of its
     // revolution window (METHOD item 7, docs/method-implementation.md), so the drift the
-    // output keeps is the one since that window, when the run states it.
-    if (axial && axial->t1 > axial->t0)
-      ref.z() = noise_truth->nb.integral(axial->t0, axial->t1).z() / (axial->t1 - axial->t0);
-    res.drift_eps = Eigen::Vector3d((noise_truth->nb.integral(res.a, res.b) / tau - ref) * T);
+    // output keeps is the one since that window, when the run states it — or, when a
+    // standstill refresh of the axial bias (`axial_bias_updated`) precedes the window,
+    // the one since the last refresh's standing interval [t − standing_s, t].
+    std::optional<AxialWindow> zref;
+    if (events && events->axial && events->axial->t1 > events->axial->t0) zref = events->axial;
+    if (events)
+      for (const AxialRefresh& u : events->refreshes)
+        if (u.t <= res.a + 1e-9) zref = AxialWindow{u.t - u.standing_s, u.t};
+    if (zref) {
+      res.z_ref = zref;
+      ref.z() = noise_truth->nb.integral(zref->t0, zref->t1).z() / (zref->t1 - zref->t0);
+    }
+    res.drift_eps = Eigen::Vector3d((drift_th / tau - ref) * T);
   }
   return res;
 }
 
 int usage() {
   std::fprintf(stderr,
-               "usage: rimuctl eval --jsonl FILE (--truth FILE | --static) [--at 300] [--from S]\n"
-               "                    [--baseline FILE] [--plot OUT.png] [--json]\n"
-               "                    [--gyro-noise RAD_S_RTHZ] [--acc-noise M_S2_RTHZ]\n");
+               "usage: rimuctl eval --jsonl FILE (--truth FILE | --static) [--at 300]\n"
+               "                    [--from S | --after-motion S] [--baseline FILE] [--plot OUT.png] [--json]\n"
+               "                    [--gyro-noise RAD_S_RTHZ] [--acc-noise M_S2_RTHZ]\n"
+               "  --from S          the window starts S s after the run's first output interval starts\n"
+               "  --after-motion S  the window starts S s after the truth's first sample where the\n"
+               "                    vehicle does not stand (needs --truth with \"standing\")\n");
   return 64;
 }
 
@@ -236,6 +308,30 @@ bool parse_number(const std::string& s, double& out) {
 
 nlohmann::json growth_json(const eval::ErrorGrowth& g, int axis) {
   return {{"eps_deg", g.eps[axis] / deg}, {"dv_m_s", g.dv[axis]}, {"ds_km", g.ds[axis] / 1000.0}};
+}
+
+constexpr double mg_per_m_s2 = 1000.0 / 9.80665;
+
+/// The in-plane accelerometer error of a run [mg]: the RMS over X and Y of the window's
+/// mean errors Δa (the "in-plane acc err" of docs/results.md, which takes the RMS of the
+/// per-axis acc_err_mg over seeds and both axes), and the larger of |Δa_x|, |Δa_y| (its
+/// "worst").
+double acc_inplane_mg(const RunResult& r) {
+  return std::sqrt(0.5 * (r.da.x() * r.da.x() + r.da.y() * r.da.y())) * mg_per_m_s2;
+}
+double acc_inplane_worst_mg(const RunResult& r) {
+  return std::max(std::abs(r.da.x()), std::abs(r.da.y())) * mg_per_m_s2;
+}
+
+nlohmann::json score_json(const eval::StandstillScore& s) {
+  return {{"span_s", s.span_s},
+          {"truth_standing_s", s.truth_standing_s},
+          {"truth_moving_s", s.truth_moving_s},
+          {"missed_standstill_s", s.missed_s},
+          {"missed_standstill_n", s.missed_n},
+          {"false_standstill_s", s.false_s},
+          {"false_standstill_n", s.false_n},
+          {"undecided_s", s.unknown_s}};
 }
 
 }  // namespace
@@ -271,6 +367,9 @@ int run_eval(const Args& args) {
     } else if (a == "--from") {
       if (!number(x) || x < 0) return usage();
       o.from = x;
+    } else if (a == "--after-motion") {
+      if (!number(x) || x < 0) return usage();
+      o.after_motion = x;
     } else if (a == "--gyro-noise") {
       if (!number(x) || x < 0) return usage();
       o.gyro_noise = x;
@@ -283,11 +382,19 @@ int run_eval(const Args& args) {
     }
   }
   if (o.jsonl.empty() || (o.truth.empty() == !o.is_static)) return usage();
+  if (o.from && o.after_motion) {
+    std::fprintf(stderr, "rimuctl eval: --from and --after-motion exclude each other\n");
+    return usage();
+  }
+  if (o.after_motion && o.is_static) {
+    std::fprintf(stderr, "rimuctl eval: --after-motion needs --truth (the truth says when the vehicle moves)\n");
+    return usage();
+  }
 
   std::string err;
   std::vector<ImuRecord> run, base;
-  std::optional<AxialWindow> axial, base_axial;
-  if (!load_run(o.jsonl, run, err, &axial)) {
+  RunEvents events, base_events;
+  if (!load_run(o.jsonl, run, err, &events)) {
     std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
     return 66;
   }
@@ -296,7 +403,7 @@ int run_eval(const Args& args) {
     return 1;
   }
   if (!o.baseline.empty()) {
-    if (!load_run(o.baseline, base, err, &base_axial)) {
+    if (!load_run(o.baseline, base, err, &base_events)) {
       std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
       return 66;
     }
@@ -323,8 +430,20 @@ int run_eval(const Args& args) {
   TruthSource src;
   if (!o.is_static) src.truth = &truth;
   src.static_f = alignment_f(run);
-  const double start = window_start(run, o.from);
-  const RunResult res = evaluate(run, src, start, o.at, o.is_static ? nullptr : &truth, axial);
+  std::optional<double> abs_start;  // an absolute window start (device time)
+  if (o.after_motion) {
+    if (!truth.has_standing) {
+      std::fprintf(stderr, "rimuctl eval: --after-motion: %s has no \"standing\" in its samples\n", o.truth.c_str());
+      return 1;
+    }
+    if (!truth.first_moving) {
+      std::fprintf(stderr, "rimuctl eval: --after-motion: the vehicle never moves in %s\n", o.truth.c_str());
+      return 1;
+    }
+    abs_start = *truth.first_moving + *o.after_motion;
+  }
+  const double start = abs_start.value_or(window_start(run, o.from));
+  const RunResult res = evaluate(run, src, start, o.at, o.is_static ? nullptr : &truth, &events);
   if (res.outputs == 0) {
     std::fprintf(stderr, "rimuctl eval: no output starts at or after t=%.3f\n", start);
     return 1;
@@ -333,26 +452,54 @@ int run_eval(const Args& args) {
   if (!base.empty()) {
     TruthSource bsrc = src;
     bsrc.static_f = alignment_f(base);
-    bres = evaluate(base, bsrc, window_start(base, o.from), o.at, o.is_static ? nullptr : &truth, base_axial);
+    bres = evaluate(base, bsrc, abs_start.value_or(window_start(base, o.from)), o.at,
+                    o.is_static ? nullptr : &truth, &base_events);
   }
   const double covered = res.b - res.a;
   if (covered < o.at * 0.99) {
     std::fprintf(stderr, "rimuctl eval: warning: the run covers only %.1f s of the %.1f s window; "
                          "the table extrapolates its mean errors to T\n", covered, o.at);
   }
+  const double gaps = covered - res.covered;
+  if (gaps > 1e-6 * std::max(1.0, covered)) {
+    std::fprintf(stderr, "rimuctl eval: warning: the outputs leave %.3f s of the window uncovered; "
+                         "the means are over the %.3f s they cover\n", gaps, res.covered);
+  }
+
+  // The vehicle-dynamics detector against the truth's standing flag: over the run (the
+  // span both cover) and over the window.
+  std::optional<eval::StandstillScore> det_run, det_win;
+  if (truth.has_standing && events.has_vehicle) {
+    const double r0 = std::max(run.front().t - run.front().dt, truth.t_first);
+    const double r1 = std::min(run.back().t, truth.t_last);
+    det_run = eval::score_standstill(truth.vehicle, events.vehicle, r0, r1);
+    det_win = eval::score_standstill(truth.vehicle, events.vehicle, res.a, res.b);
+  }
+  std::optional<double> truth_moving_in_window;
+  if (truth.has_standing)
+    truth_moving_in_window = eval::score_standstill(truth.vehicle, truth.vehicle, res.a, res.b).truth_moving_s;
 
   const char* names[3] = {"x", "y", "z"};
   if (o.json) {
     nlohmann::json j = {{"T", o.at}, {"from", res.a}, {"to", res.b}, {"outputs", res.outputs},
-                        {"floor", {{"eps_deg", floor.eps / deg}, {"dv_m_s", floor.dv}, {"ds_km", floor.ds / 1000.0}}}};
+                        {"covered_s", res.covered},
+                        {"floor", {{"eps_deg", floor.eps / deg}, {"dv_m_s", floor.dv}, {"ds_km", floor.ds / 1000.0}}},
+                        {"acc_inplane_mg", acc_inplane_mg(res)},
+                        {"acc_inplane_worst_mg", acc_inplane_worst_mg(res)}};
+    if (truth.first_moving) j["vehicle_first_moving"] = *truth.first_moving;
+    if (truth_moving_in_window) j["window_truth_moving_s"] = *truth_moving_in_window;
+    if (res.z_ref) j["z_drift_ref"] = {res.z_ref->t0, res.z_ref->t1};
+    if (!events.refreshes.empty()) j["axial_bias_updates"] = events.refreshes.size();
+    if (det_run) j["detector"] = {{"run", score_json(*det_run)}, {"window", score_json(*det_win)}};
     for (int k = 0; k < 3; ++k) {
       nlohmann::json ax = growth_json(res.at_T, k);
       ax["eps_over_floor"] = std::abs(res.at_T.eps[k]) / floor.eps;
       ax["dv_over_floor"] = std::abs(res.at_T.dv[k]) / floor.dv;
-      ax["acc_err_mg"] = res.da[k] / 9.80665 * 1000.0;
+      ax["acc_err_mg"] = res.da[k] * mg_per_m_s2;
       if (res.noise) {
         ax["eps_noise_deg"] = res.noise->eps[k] / deg;
         ax["eps_excess_deg"] = (res.at_T.eps[k] - res.noise->eps[k]) / deg;
+        ax["eps_excess_over_floor"] = std::abs(res.at_T.eps[k] - res.noise->eps[k]) / floor.eps;
         ax["dv_noise_m_s"] = res.noise->dv[k];
       }
       if (res.drift_eps) {
@@ -374,23 +521,38 @@ int run_eval(const Args& args) {
   } else {
     std::printf("window %.1f s from t=%.4f (%zu outputs), Eq. (3) at T=%.0f s\n", covered, res.a,
                 res.outputs, o.at);
+    if (truth.first_moving)
+      std::printf("vehicle first moves at t=%.4f; it moves %.1f s of the window\n", *truth.first_moving,
+                  truth_moving_in_window.value_or(0.0));
     std::printf("axis  eps[deg]     dV[m/s]      dS[km]   acc err[mg]  eps/floor");
-    if (res.noise) std::printf("  noise eps[deg]  excess[deg]");
+    if (res.noise) std::printf("  noise eps[deg]  excess[deg]  excess/floor");
     if (bres) std::printf("  eps ratio  dV ratio");
     std::printf("\n");
     for (int k = 0; k < 3; ++k) {
       std::printf("%-4s %9.4f %11.3f %11.4f %11.4f %10.2f", names[k], res.at_T.eps[k] / deg,
-                  res.at_T.dv[k], res.at_T.ds[k] / 1000.0, res.da[k] / 9.80665 * 1000.0,
+                  res.at_T.dv[k], res.at_T.ds[k] / 1000.0, res.da[k] * mg_per_m_s2,
                   std::abs(res.at_T.eps[k]) / floor.eps);
       if (res.noise)
-        std::printf("  %14.4f  %11.4f", res.noise->eps[k] / deg, (res.at_T.eps[k] - res.noise->eps[k]) / deg);
+        std::printf("  %14.4f  %11.4f  %12.2f", res.noise->eps[k] / deg, (res.at_T.eps[k] - res.noise->eps[k]) / deg,
+                    std::abs(res.at_T.eps[k] - res.noise->eps[k]) / floor.eps);
       if (bres)
         std::printf("  %9.4f  %8.4f", std::abs(res.at_T.eps[k]) / std::abs(bres->at_T.eps[k]),
                     std::abs(res.at_T.dv[k]) / std::abs(bres->at_T.dv[k]));
       std::printf("\n");
     }
+    std::printf("in-plane acc error: %.4f mg (rms of X, Y), worst axis %.4f mg\n", acc_inplane_mg(res),
+                acc_inplane_worst_mg(res));
     std::printf("white-noise floor: eps %.4f deg, dV %.3f m/s, dS %.4f km\n", floor.eps / deg,
                 floor.dv, floor.ds / 1000.0);
+    if (det_run) {
+      std::printf("standstill detector    truth standing[s]  truth moving[s]  missed standstill[s] (n)  "
+                  "false standstill[s] (n)  undecided[s]\n");
+      for (const auto& [label, sc] : {std::pair{"run", *det_run}, std::pair{"window", *det_win}})
+        std::printf("%-21s %18.1f %16.1f %15.2f (%d) %18.2f (%d) %13.1f\n", label, sc.truth_standing_s,
+                    sc.truth_moving_s, sc.missed_s, sc.missed_n, sc.false_s, sc.false_n, sc.unknown_s);
+    } else if (truth.has_standing) {
+      std::printf("standstill detector: the run has no vehicle_moving / vehicle_standing events\n");
+    }
   }
 
   if (!o.plot.empty()) {
