@@ -269,9 +269,9 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   }
 
   void on_motion_start(double t) {
-    // The lock just ended: its in-plane gyro mean is the coupling's reference (the vehicle
-    // standing: the lock's vibration at the noise, judged by the dynamics detector later).
-    if (o.mode != RmMode::paper && locked_gyr.n > 0.0)
+    // The lock just ended: its in-plane gyro mean is the coupling's reference, unless the
+    // vehicle was last seen moving (the mean would hold its turns).
+    if (o.mode != RmMode::paper && locked_gyr.n > 0.0 && vd.state() != VehicleState::moving)
       coupling.set_lock(locked_gyr.sum / locked_gyr.n, locked_gyr.seconds());
     locked_gyr.clear();
     if (st.state != RmState::locked) return;

@@ -53,15 +53,19 @@ nlohmann::json run_case(const TempDir& d, const Pinned& p) {
 
 TEST(ExperimentRegression, Table2FiguresSeed1) {
   const Pinned cases[] = {
-      {"static", "increment", {16.4935, -53.6698, 6.0010}, {-1.4834, 1.9621}},
+      {"static", "increment", {16.4977, -53.6698, 6.0010}, {2.8799, 1.9621}},
       // Axial calibration: bias over the whole locked time, scale over 8 revolutions
       // (31.5–50.8 s, the first closure in the spin-up ramp: its centre found in angle);
       // seed 1 is a drift draw: −3.02° drift since the scale window, +0.62° white noise in
       // it (docs/results.md, per-seed table). With time-midpoint centres it was −2.89°.
-      {"vertical", "increment", {0.1484, 0.1568, -2.4887}, {-0.3136, 0.0591}, -3.023},
-      {"vertical", "paper", {0.9605, 1.5995, 54.9676}, {-4.3319, -0.0277}},
-      {"horizontal", "increment", {0.1561, 0.1568, -2.4892}, {0.0, -0.0313}, -3.023},
-      {"horizontal", "paper", {0.9682, 1.5995, 54.9659}, {0.1564, -0.1758}},
+      // Since the moving-vehicle core: the body frame is the platform frame (the static run's
+      // x acceleration moved by g·τ, the 0.25° tilt), the bias and coupling learned from the
+      // lock and standing revolutions (X/Y), and the axial bias refreshed while standing (Z:
+      // −2.49° → −0.45°; the drift since the scale window is unchanged).
+      {"vertical", "increment", {0.1125, 0.0087, -0.4465}, {0.0081, -0.0300}, -3.023},
+      {"vertical", "paper", {0.9647, 1.5995, 54.9676}, {0.0307, -0.0283}},
+      {"horizontal", "increment", {0.1125, 0.0086, -0.4489}, {0.0099, -0.0349}, -3.023},
+      {"horizontal", "paper", {0.9647, 1.5995, 54.9659}, {0.1564, -0.1758}},
   };
   TempDir d;
   for (const Pinned& p : cases) {
