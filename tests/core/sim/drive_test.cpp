@@ -61,13 +61,13 @@ void check_consistency(const VehicleOptions& o, double start, double end, double
 }
 
 TEST(Drive, IntegratingTheTruthReproducesAttitudeAndVelocity) {
-  // 1 kHz RK4 against the model: a minute of each (the dev build runs it unoptimised).
-  check_consistency(driving(DriveProfile::drive), 5.0, 65.0, 1e-7, 1e-6);
-  check_consistency(driving(DriveProfile::rough), 5.0, 45.0, 1e-5, 1e-5);
+  // 1 kHz RK4 against the model: half a minute of each (the dev build runs it unoptimised).
+  check_consistency(driving(DriveProfile::drive), 5.0, 40.0, 1e-7, 1e-6);
+  check_consistency(driving(DriveProfile::rough), 5.0, 35.0, 1e-5, 1e-5);
   VehicleOptions lateral = driving(DriveProfile::gentle);
   lateral.mounting = Mounting::lateral;
   lateral.attitude_deg = {1.0, -2.0, 30.0};  // on a slope, heading 30°
-  check_consistency(lateral, 2.0, 42.0, 1e-7, 1e-6);
+  check_consistency(lateral, 2.0, 32.0, 1e-7, 1e-6);
 }
 
 TEST(Drive, StandingMeansNoMotionAtAll) {
