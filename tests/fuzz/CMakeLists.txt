@@ -29,4 +29,5 @@ rimu_add_fuzzer(request SOURCES
   ${_pub}/request.cpp ${_pub}/request_handler.cpp ${_pub}/error_limiter.cpp ${_pub}/token_bucket.cpp
   ${_pub}/allow_list.cpp ${_pub}/subscription_table.cpp ${_pub}/stream_set.cpp ${_pub}/reply_budget.cpp
   ${PROJECT_SOURCE_DIR}/daemon/reply_format_json.cpp ${PROJECT_SOURCE_DIR}/daemon/message_format.cpp
+  ${PROJECT_SOURCE_DIR}/daemon/event_text.cpp
   LIBS rimu_core rimu_rm Boost::boost fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
