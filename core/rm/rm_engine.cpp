@@ -584,7 +584,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       // The window is all standing when the quiet run covers its segments.
       const std::uint64_t len = sol->last_seg - sol->first_seg + 1;
       const bool standing = o.mode == RmMode::paper ||
-                            (vd.quiet_run() >= 0 && static_cast<std::uint64_t>(vd.quiet_run()) >= len && sol->last_seg == seg_id);
+                            (static_cast<std::uint64_t>(vd.quiet_run()) >= len && sol->last_seg == seg_id);
       Eigen::Vector2d gc = Eigen::Vector2d::Zero(), ac = Eigen::Vector2d::Zero();
       if (o.mode != RmMode::paper) {
         switch (o.coupling) {
