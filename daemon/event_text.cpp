@@ -62,7 +62,6 @@ std::string event_detail(const RmEvent& ev) {
     case RmEventKind::coupling_learned:
       return fmt::format("gyro rate coupling [{:+.6f}, {:+.6f}] {} ({} revolutions)", ev.value, ev.value2,
                          cause_text(ev.cause), ev.revs);
-    case RmEventKind::calibration_loaded: return "saved installation constants applied";
     case RmEventKind::rotation_stalled:
     case RmEventKind::rm_inactive:
     case RmEventKind::tracking_lost:

@@ -120,7 +120,6 @@ std::optional<BiasSolution> BiasEstimator::solve() const {
     sol.gamma_a = intercept3(h.gram_a, h.gram_a.block<3, 1>(0, 3));
     sol.gamma_g = intercept3(h.gram_g, h.gram_g.block<3, 1>(0, 3));
   }
-  sol.set_coupling(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
   sol.valid = true;
   return sol;
 }

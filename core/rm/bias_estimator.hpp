@@ -12,15 +12,11 @@
 
 namespace rimu {
 
-/// The correction of the in-plane (x/y) sensors at a sample with axial rate w:
-///   gyro  x/y −= gyr_b + gyr_c·(w − ref_g)
-///   accel x/y −= acc_b + acc_c·(w² − ref_a)
+/// One revolution window's fit of the in-plane (x/y) sensors. The correction applied to
+/// the samples (Correction, BiasTracker) is built from it: for a coupling c the bias at zero
+/// axial rate consistent with the window is b3 − c·(ref + γ).
 struct BiasSolution {
   bool valid = false;
-  Eigen::Vector2d acc_b = Eigen::Vector2d::Zero();  ///< bias consistent with acc_c
-  Eigen::Vector2d gyr_b = Eigen::Vector2d::Zero();  ///< bias consistent with gyr_c
-  Eigen::Vector2d acc_c = Eigen::Vector2d::Zero();  ///< coupling applied (set_coupling)
-  Eigen::Vector2d gyr_c = Eigen::Vector2d::Zero();
   /// The per-axis 4-parameter fit's own coefficients (METHOD.md item 5 literally).
   Eigen::Vector2d acc_c_axis = Eigen::Vector2d::Zero();
   Eigen::Vector2d gyr_c_axis = Eigen::Vector2d::Zero();
@@ -30,20 +26,11 @@ struct BiasSolution {
   /// c is ill-determined and its b noisy; b3 − c·γ with a well-determined c is not.
   Eigen::Vector2d acc_b3 = Eigen::Vector2d::Zero(), gyr_b3 = Eigen::Vector2d::Zero();
   double gamma_a = 0.0, gamma_g = 0.0;
-  void set_coupling(const Eigen::Vector2d& gc, const Eigen::Vector2d& ac) {
-    gyr_c = gc;
-    acc_c = ac;
-    gyr_b = gyr_b3 - gc * gamma_g;
-    acc_b = acc_b3 - ac * gamma_a;
-  }
   double ref_g = 0.0, ref_a = 0.0;  ///< the window means of w and w²
   double period = 0.0;              ///< duration of the window's revolution [s]
   double angle = 0.0;               ///< signed known angle the window covers [rad]
   std::uint64_t first_seg = 0, last_seg = 0;  ///< ids of the window's segments
   HarmonicSums sums;                ///< the window's sums, centred (for CouplingEstimator)
-
-  Eigen::Vector2d gyr_correction(double w) const { return gyr_b + gyr_c * (w - ref_g); }
-  Eigen::Vector2d acc_correction(double w) const { return acc_b + acc_c * (w * w - ref_a); }
 };
 
 /// Per-axis fit s = b + P·cosθ + Q·sinθ + c·q over a window, from centred sums

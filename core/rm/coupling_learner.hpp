@@ -22,7 +22,7 @@ namespace rimu {
 ///    (the bias consistent with it is off by δc·u, and a constant in S leaks a/2 of itself
 ///    into the body frame when the rate ripples with θ): 1 % of the drift.
 ///  - from the ripple (`from_ripple`, no lock seen): the joint x/y fit of CouplingEstimator
-///    over standing revolutions, accumulated without forgetting. Its cost is
+///    over standing revolutions, with a memory of `coupling_revs` (400) revolutions. Its cost is
 ///    ≈ N/√(T_learn) per axis (N the noise density), whatever the ripple.
 /// Lock-based learning stops at the first vehicle motion after the lock (or after
 /// `coupling_lock_revs`), so that a later bias change is not taken for coupling; a new
@@ -44,6 +44,11 @@ class CouplingLearner {
   int revs() const { return revs_; }
   RmCause source() const { return source_; }
   bool loaded() const { return loaded_; }
+  /// Enough behind it to count as learned (rm_quality): loaded, or 4 revolutions from the
+  /// lock, or 32 from the ripple.
+  bool confident() const {
+    return valid_ && (loaded_ || revs_ >= (source_ == RmCause::from_lock ? 4 : 32));
+  }
 
  private:
   const RmOptions& o_;

@@ -36,10 +36,11 @@ void OutputIntegrator::continuous(const BufferedSample& s, double dt, bool rm, c
 void OutputIntegrator::add_segment(const SampleBuffer& buf, const Correction& k, const PhaseSegment& seg,
                                    int magnet) {
   const double u0 = std::max(seg.t0, t_out_);
-  auto f = [&](std::size_t i) { return body_integrand(k, buf[i], segment_theta(seg, buf[i].angle, buf[i].t)); };
+  const SegmentPhase phase(seg);
+  auto f = [&](std::size_t i) { return body_integrand(k, buf[i], phase.theta(buf[i].angle, buf[i].t)); };
   acc_int_ += integrate(buf, u0, seg.t1, f);
   // Known platform turn over [u0, t1] (all of Δ unless the output began inside).
-  acc_known_ += seg.alpha0 + seg.delta - segment_theta(seg, buf.angle_at(u0), u0);
+  acc_known_ += seg.alpha0 + seg.delta - phase.theta(buf.angle_at(u0), u0);
   acc_any_ = true;
   acc_cp_ = magnet;
 }

@@ -49,8 +49,18 @@ class PhaseModel {
   bool valid_ = false;
 };
 
-/// θ of a sample inside a segment (cumulative gyro angle a, time t): the gyro phase, or the
-/// ripple model's when the segment has one (defined in ripple_profile.cpp).
-double segment_theta(const PhaseSegment& s, double a, double t);
+/// θ of the samples inside one segment (cumulative gyro angle a, time t): the gyro phase, or
+/// the ripple model's when the segment has one (its per-segment part computed once;
+/// defined in ripple_profile.cpp).
+class SegmentPhase {
+ public:
+  explicit SegmentPhase(const PhaseSegment& s);
+  double theta(double a, double t) const;
+
+ private:
+  const PhaseSegment& seg_;
+  bool model_;
+  double g0_ = 0.0, g1_ = 0.0;
+};
 
 }  // namespace rimu

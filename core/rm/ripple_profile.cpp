@@ -80,11 +80,10 @@ double RippleProfile::g(double theta) const {
   return turns * table_[kTable] + gi;
 }
 
-double RippleProfile::theta(const PhaseSegment& seg, double t) const {
+double RippleProfile::theta(const PhaseSegment& seg, double t, double g0, double g1) const {
   const double T = seg.duration();
   if (!valid_ || !(T > 0.0)) return seg.alpha0;
   const double frac = std::clamp((t - seg.t0) / T, 0.0, 1.0);
-  const double g0 = g(seg.alpha0), g1 = g(seg.alpha0 + seg.delta);
   const double target = g0 + frac * (g1 - g0);
   // G is monotonic: bisection-free inversion by Newton steps on dG/dθ = 1/r(θ).
   double th = seg.alpha0 + frac * seg.delta;
@@ -95,8 +94,15 @@ double RippleProfile::theta(const PhaseSegment& seg, double t) const {
   return th;
 }
 
-double segment_theta(const PhaseSegment& s, double a, double t) {
-  return s.ripple && s.ripple->valid() ? s.ripple->theta(s, t) : PhaseModel::theta(s, a);
+SegmentPhase::SegmentPhase(const PhaseSegment& s) : seg_(s), model_(s.ripple && s.ripple->valid()) {
+  if (model_) {
+    g0_ = s.ripple->g(s.alpha0);
+    g1_ = s.ripple->g(s.alpha0 + s.delta);
+  }
+}
+
+double SegmentPhase::theta(double a, double t) const {
+  return model_ ? seg_.ripple->theta(seg_, t, g0_, g1_) : PhaseModel::theta(seg_, a);
 }
 
 }  // namespace rimu

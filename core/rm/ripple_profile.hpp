@@ -35,8 +35,8 @@ class RippleProfile {
   bool valid() const { return valid_; }
   /// Whether more standing revolutions are still wanted.
   bool learning() const { return revs_ < kMaxRevs; }
-  /// θ at time t inside a segment (the model phase).
-  double theta(const PhaseSegment& seg, double t) const;
+  /// θ at time t inside a segment (the model phase), given the segment's G(θ0), G(θ0 + Δ).
+  double theta(const PhaseSegment& seg, double t, double g0, double g1) const;
   double g(double theta) const;  ///< G(θ), continued past 2π
   const Eigen::Matrix<double, kParams, 1>& coefficients() const { return coef_; }
 

@@ -189,8 +189,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   void update_quality(double t) {
     RmCause why = RmCause::none;
     const bool needs_coupling = o.mode != RmMode::paper && o.coupling == CouplingMethod::joint;
-    const bool coupling_ok = !needs_coupling || (coupling.valid() && (coupling.loaded() ||
-        coupling.revs() >= (coupling.source() == RmCause::from_lock ? 4 : 32)));
+    const bool coupling_ok = !needs_coupling || coupling.confident();
     const bool axial_ok = !o.axial_calibration || o.mode == RmMode::paper || axial.done() || axial.scale_loaded() ||
                           !axial.bias_valid();
     if (st.state != RmState::rotating) why = RmCause::not_rotating;
@@ -593,7 +592,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
               st.coupling_valid = true;
               st.coupling_revs = coupling.revs();
               st.coupling_source = coupling.source();
-              if (!coupling_event_sent && coupling.revs() >= (coupling.source() == RmCause::from_lock ? 4 : 32)) {
+              if (!coupling_event_sent && coupling.confident()) {
                 coupling_event_sent = true;
                 RmEvent ev = make_event(seg.t1, RmEventKind::coupling_learned, coupling.source());
                 ev.value = coupling.c().x();

@@ -24,7 +24,6 @@ const char* to_string(RmEventKind kind) {
     case RmEventKind::vehicle_standing: return "vehicle_standing";
     case RmEventKind::rm_degraded: return "rm_degraded";
     case RmEventKind::rm_good: return "rm_good";
-    case RmEventKind::calibration_loaded: return "calibration_loaded";
   }
   return "?";
 }

@@ -28,7 +28,6 @@ enum class RmEventKind : std::uint8_t {
   vehicle_standing,          ///< … standstill
   rm_degraded,               ///< cause: why (constants_unlearned | strong_motion | not_rotating | no_standstill)
   rm_good,
-  calibration_loaded,        ///< saved installation constants applied
 };
 const char* to_string(RmEventKind kind);
 /// After these the installation constants are worth saving (learned, or final at the

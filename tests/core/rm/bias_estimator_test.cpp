@@ -98,10 +98,10 @@ TEST(BiasEstimator, HarmonicRemovesGravityLeakOfTheRippleMeanDoesNot) {
     for (const auto& s : r.sums(4, 100.0)) be.add_segment(s, kPi / 2, 0.6, true);
     const auto sol = be.solve();
     ASSERT_TRUE(sol.has_value());
-    const double err = (sol->acc_b - r.b_acc).norm();
+    const double err = (sol->acc_b3 - r.b_acc).norm();  // no coupling: the bias is b3
     if (m == BiasMethod::harmonic) {
       EXPECT_LT(err, 1e-9);
-      EXPECT_LT((sol->gyr_b - r.b_gyr).norm(), 1e-12);
+      EXPECT_LT((sol->gyr_b3 - r.b_gyr).norm(), 1e-12);
     } else {
       // Eq. 12 with a 2 % ripple: ~ripple/2 of g leaks (time-mean of cosθ ≠ 0).
       EXPECT_GT(err, 0.25 * 0.01 * 9.81);
