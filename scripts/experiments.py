@@ -430,13 +430,18 @@ def motion_section(bindir, seeds, jobs):
       "`rimuctl decode` of the stream against the truth), over the same window; detector = rimud's "
       "`vehicle_moving` / `vehicle_standing` against the truth's `standing`: 'missed standstill' = truth "
       "standing, detector moving; 'false standstill' = truth moving, detector standing; seconds summed "
-      "over the seeds (number of intervals), in the window and over the whole run.")
+      "over the seeds (number of intervals), in the window and over the whole run; 'drift draws' = of the seeds "
+      "above 0.5×, those whose Z error beyond the window's white noise and the axial gyro's own bias drift "
+      "since the standstill that last refreshed the axial bias (`eps_beyond_noise_and_drift_deg`; the drift: "
+      "the simulator's realised bias instability in the window against its mean over that standstill, "
+      "what no estimate made at a standstill can know) is ≤ 0.5× static — the rule of the standing table's "
+      "'drift draws'.")
     P("")
     if not with_state:
         P("*The 'saved constants' rows are missing: this rimud has no `--state` option (`rimud --help`).*")
         P("")
     P("| profile | axis | standstill | X/Y beyond noise rms/floor | worst/floor | in-plane acc rms [mg] | worst [mg] "
-      "| Z/static rms | worst | seeds Z > 0.5× | window moving [s] | missed standstill window [s] (n) | false standstill window [s] (n) "
+      "| Z/static rms | worst | seeds Z > 0.5× (drift draws) | window moving [s] | missed standstill window [s] (n) | false standstill window [s] (n) "
       "| missed standstill run [s] (n) | false standstill run [s] (n) |")
     P("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     verdicts = []
@@ -452,6 +457,8 @@ def motion_section(bindir, seeds, jobs):
                 acc_w = max(r["acc_worst"] for r in runs)
                 zr = [r["z_ratio"] for r in runs]
                 z_above = sum(1 for x in zr if x > Z_RATIO_MAX)
+                z_draws = sum(1 for r in runs if r["z_ratio"] > Z_RATIO_MAX and r["z_beyond"] is not None and
+                              abs(r["z_beyond"]) <= Z_RATIO_MAX * r["z_static"])
                 mov = sum(r["moving_s"] or 0 for r in runs) / len(runs)
 
                 def det(span, kind):
@@ -462,20 +469,20 @@ def motion_section(bindir, seeds, jobs):
 
                 label = f"{standstill} s" + (" + saved constants" if var == "state" else "")
                 P(f"| {p} | {m} | {label} | {rms(xy):.2f} | {max(xy):.2f} | {rms(acc):.3f} | {acc_w:.3f} | "
-                  f"{rms(zr):.3f} | {max(zr):.3f} | {z_above} | {mov:.0f} | {det('window', 'missed')} | "
+                  f"{rms(zr):.3f} | {max(zr):.3f} | {z_above} ({z_draws}) | {mov:.0f} | {det('window', 'missed')} | "
                   f"{det('window', 'false')} | {det('run', 'missed')} | {det('run', 'false')} |")
-                verdicts.append((p, m, label, rms(xy), max(xy), rms(acc), acc_w, max(zr), z_above))
+                verdicts.append((p, m, label, rms(xy), max(xy), rms(acc), acc_w, max(zr), z_above, z_draws))
     P("")
     P("### Targets on a moving vehicle")
     P("")
     P(f"X/Y ε beyond the realised noise ≤ {XY_RMS_MAX:g}× floor RMS and ≤ {XY_SEED_MAX:g}× on every seed "
       f"(rough: ≤ {XY_ROUGH_MAX:g}× on every seed); in-plane acc ≤ {ACC_RMS_MAX:g} mg RMS and ≤ {ACC_SEED_MAX:g} mg "
-      f"on every seed; |ε_Z| ≤ {Z_RATIO_MAX:g}× static on every seed.")
+      f"on every seed; |ε_Z| ≤ {Z_RATIO_MAX:g}× static on every seed (or a drift draw).")
     P("")
     P("| profile | axis | standstill | X/Y | in-plane acc | Z | all met |")
     P("|---|---|---|---|---|---|---|")
     met_all = 0
-    for p, m, label, xy_rms, xy_max, acc_rms, acc_w, z_max, z_above in verdicts:
+    for p, m, label, xy_rms, xy_max, acc_rms, acc_w, z_max, z_above, z_draws in verdicts:
         if p == "rough":
             ok_xy = xy_max <= XY_ROUGH_MAX
             xy_txt = f"worst {xy_max:.2f}× (≤ {XY_ROUGH_MAX:g})"
@@ -483,11 +490,12 @@ def motion_section(bindir, seeds, jobs):
             ok_xy = xy_rms <= XY_RMS_MAX and xy_max <= XY_SEED_MAX
             xy_txt = f"rms {xy_rms:.2f}×, worst {xy_max:.2f}×"
         ok_acc = acc_rms <= ACC_RMS_MAX and acc_w <= ACC_SEED_MAX
-        ok_z = z_above == 0
+        ok_z = z_above - z_draws == 0
         yn = lambda ok: "yes" if ok else "**no**"
         met_all += ok_xy and ok_acc and ok_z
         P(f"| {p} | {m} | {label} | {xy_txt}: {yn(ok_xy)} | rms {acc_rms:.3f}, worst {acc_w:.3f} mg: {yn(ok_acc)} | "
-          f"worst {z_max:.3f}×, {z_above} seeds above: {yn(ok_z)} | {yn(ok_xy and ok_acc and ok_z)} |")
+          f"worst {z_max:.3f}×, {z_above} seeds above" + (f" ({z_draws} drift draws)" if z_above else "") +
+          f": {yn(ok_z)} | {yn(ok_xy and ok_acc and ok_z)} |")
     P("")
     P(f"{met_all} of {len(verdicts)} rows meet every target.")
     P("")
@@ -600,9 +608,10 @@ def main():
     # Every mode and P against the targets.
     P("## Every mode and P (X/Y ε in multiples of the floor)")
     P("")
-    P("| case | rate | mode | P | X/Y ε rms/floor | X/Y ε worst/floor | seeds > 3× (noise draws) | X/Y ΔV rms/floor "
+    P("| case | rate | mode | P | X/Y ε rms/floor | X/Y ε worst/floor | seeds > 3× (noise draws) "
+      "| X/Y beyond realised noise worst/floor | X/Y ΔV rms/floor "
       "| in-plane acc err rms [mg] | Z ε rms [deg] | Z ε worst/static | Z seeds > 0.5× static (drift draws) |")
-    P("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    P("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     verdicts = []
     for case in CASES[1:]:
         for rate in rates:
@@ -610,6 +619,7 @@ def main():
             for mode in MODES:
                 for p in POINTS:
                     xy_ratio, xy_dv, acc_mg, above, draws, z_ratio, z_eps = [], [], [], 0, 0, [], []
+                    xy_excess = []
                     z_above = z_draws = 0
                     for s in seeds:
                         r = results[(case, rate, s)][(mode, p)]
@@ -617,6 +627,8 @@ def main():
                             a = r["axes"][axis]
                             xy_ratio.append(a["eps_over_floor"])
                             xy_dv.append(a["dv_over_floor"])
+                            if "eps_excess_deg" in a:
+                                xy_excess.append(abs(a["eps_excess_deg"]) / floor["eps_deg"])
                             acc_mg.append(a["acc_err_mg"])
                             if a["eps_over_floor"] > 3.0:
                                 above += 1
@@ -631,11 +643,12 @@ def main():
                             if beyond is not None and abs(beyond) <= 0.5 * static_z[s]:
                                 z_draws += 1
                     row = [case, f"{rate} Hz", mode, str(p), fmt(rms(xy_ratio), 2), fmt(max(xy_ratio), 2),
-                           f"{above} ({draws})", fmt(rms(xy_dv), 2), fmt(rms(acc_mg), 3), fmt(rms(z_eps), 3),
+                           f"{above} ({draws})", fmt(max(xy_excess), 2) if xy_excess else "–", fmt(rms(xy_dv), 2), fmt(rms(acc_mg), 3), fmt(rms(z_eps), 3),
                            fmt(max(z_ratio), 3), f"{z_above} ({z_draws})"]
                     P("| " + " | ".join(row) + " |")
                     verdicts.append(((case, rate, mode, p), rms(xy_ratio), max(xy_ratio), above - draws,
-                                     rms(xy_dv), max(abs(x) for x in acc_mg), max(z_ratio), z_above - z_draws))
+                                     rms(xy_dv), max(abs(x) for x in acc_mg), max(z_ratio), z_above - z_draws,
+                                     max(xy_excess) if xy_excess else None))
     P("")
     P("## Axial (Z) error per seed (`increment`, P = 4)")
     P("")
@@ -694,7 +707,7 @@ def main():
     def target(name, measured, ok):
         P(f"| {name} | {measured} | {'yes' if ok else '**no**'} |")
 
-    for (case, rate, mode, p), r_rms, r_max, shortfalls, dv_rms, acc_max, z_max, z_short in verdicts:
+    for (case, rate, mode, p), r_rms, r_max, shortfalls, dv_rms, acc_max, z_max, z_short, xs_max in verdicts:
         if mode == "increment" and p == 4:
             target(f"`increment` {case} {rate} Hz: X/Y ε rms ≤ 1.5× floor, every seed ≤ 3× (or a noise draw)",
                    f"rms {r_rms:.2f}×, worst {r_max:.2f}×, {shortfalls} shortfalls", r_rms <= 1.5 and shortfalls == 0)
@@ -702,6 +715,12 @@ def main():
             target(f"`increment` {case} {rate} Hz: Z ε ≤ 0.5× static on every seed", f"worst {z_max:.3f}×", z_max <= 0.5)
             target(f"`increment` {case} {rate} Hz: Z ε beyond the realised white noise and axial bias drift ≤ 0.5× static on every seed",
                    f"{z_short} shortfalls", z_short == 0)
+            if xs_max is not None:
+                target(f"`increment` {case} {rate} Hz: X/Y ε beyond the realised noise ≤ 0.5× floor on every seed "
+                       "(issue 9's sharper goal)", f"worst {xs_max:.2f}×", xs_max <= 0.5)
+            if case == "vertical":
+                target(f"`increment` vertical {rate} Hz: in-plane acc error ≤ 0.1 mg (issue 9)", f"worst {acc_max:.3f} mg",
+                       acc_max <= 0.1)
             if case == "horizontal":
                 target(f"`increment` horizontal {rate} Hz: in-plane acc error ≤ 0.5 mg", f"worst {acc_max:.3f} mg", acc_max <= 0.5)
         elif mode == "paper" and p == 4:

@@ -443,8 +443,14 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       process_segment(seg, usable, p0, p1, d.magnet);
     }
     // Calibrations that work on whole revolutions: only from revolutions of a standing
-    // vehicle (the body's turns would enter the gyro angles).
-    const bool still_ok = segment_ok && (o.mode == RmMode::paper || vd.last_quiet());
+    // vehicle (the body's turns would enter the gyro angles). After motion, not merely a
+    // quiet segment but the standstill confirmed: the last seconds of a braking can look
+    // quiet segment by segment, and with the axis along the vehicle's lateral axis their
+    // pitch is a turn about the axis — it moved the magnet angles by 0.01–0.02° (in-plane acc
+    // error g·0.01° = 0.17 mg) before the confirmation was required here. At the start
+    // (state unknown) quiet segments count, so the spin-up's revolutions are used.
+    const bool still_ok = segment_ok && (o.mode == RmMode::paper ||
+                                         (vd.last_quiet() && vd.state() != VehicleState::moving));
     if (mag.on_control_point(p1, obs.angle, still_ok)) {
       refresh_magnets();
       if (!magnets_event_sent) {
@@ -516,6 +522,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     SegmentMotion m = sum.result();
     m.has_means = corr.valid;
     m.has_axial = corr.valid && (axial.done() || axial.scale_loaded());
+    m.magnets_known = o.magnet_calibration && mag.revolutions() >= 2;
     m.gyr_mean.z() -= seg.delta / seg.duration();
     return m;
   }

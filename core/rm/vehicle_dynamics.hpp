@@ -3,6 +3,7 @@
 // Judged per segment (control point to control point) from the compensated signals.
 #include <Eigen/Core>
 #include <array>
+#include <utility>
 
 #include "core/rm/rm_options.hpp"
 #include "core/rm/rm_status.hpp"
@@ -21,6 +22,7 @@ struct SegmentMotion {
   double acc_var = 0.0;           ///< accelerometers (body frame), mean of x, y, z [m²/s⁴]
   bool has_means = false;         ///< the means below are valid (a bias solution existed)
   bool has_axial = false;         ///< the axial mean rate is valid (axial scale known)
+  bool magnets_known = false;     ///< the magnet angles are calibrated: a segment's axial mean is the body's turn
   Eigen::Vector3d acc_mean = Eigen::Vector3d::Zero();  ///< body-frame mean specific force
   Eigen::Vector3d gyr_mean = Eigen::Vector3d::Zero();  ///< body-frame mean rate (z: beyond the platform's turn)
 };
@@ -85,7 +87,12 @@ class VehicleDynamics {
   std::array<Eigen::Vector3d, kSlots> f_ref_{};
   std::array<Eigen::Vector3d, kSlots> w_ref_{};
   std::array<int, kSlots> f_ref_n_{};
-  double axial_avg_ = 0.0;
+  std::array<int, kSlots> ref_axial_n_{};  ///< axial means in w_ref_ (made with the axial calibration)
+  bool ref_axial_ = false;
+  // the newest revolution's axial segment means (sum of rate·samples, samples)
+  std::array<std::pair<double, int>, kSlots> axial_ring_{};
+  double axial_sum_ = 0.0;
+  int axial_cnt_ = 0;
   int axial_n_ = 0;
   double strong_avg_ = 0.0;
   bool rough_ = false;

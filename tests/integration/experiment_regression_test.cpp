@@ -61,10 +61,12 @@ TEST(ExperimentRegression, Table2FiguresSeed1) {
       // Since the moving-vehicle core: the body frame is the platform frame (the static run's
       // x acceleration moved by g·τ, the 0.25° tilt), the bias and coupling learned from the
       // lock and standing revolutions (X/Y), and the axial bias refreshed while standing (Z:
-      // −2.49° → −0.45°; the drift since the scale window is unchanged).
-      {"vertical", "increment", {0.1125, 0.0087, -0.4465}, {0.0081, -0.0300}, -3.023},
+      // −2.49° → −0.45°; the drift since the scale window is unchanged). The detector then no
+      // longer took the axial calibration's arrival for a turn (a false vehicle_moving at
+      // 51 s): the standstill updates start 5 s earlier, Z −0.45° → −0.53° (a drift draw).
+      {"vertical", "increment", {0.1125, 0.0087, -0.5341}, {0.0081, -0.0300}, -3.023},
       {"vertical", "paper", {0.9647, 1.5995, 54.9676}, {0.0307, -0.0283}},
-      {"horizontal", "increment", {0.1125, 0.0086, -0.4489}, {0.0099, -0.0349}, -3.023},
+      {"horizontal", "increment", {0.1125, 0.0086, -0.5364}, {0.0099, -0.0349}, -3.023},
       {"horizontal", "paper", {0.9647, 1.5995, 54.9659}, {0.1564, -0.1758}},
   };
   TempDir d;

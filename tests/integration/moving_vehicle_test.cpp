@@ -101,6 +101,13 @@ TEST(MovingVehicle, StateDirectoryKeepsTheInstallation) {
   const nlohmann::json saved = nlohmann::json::parse(std::ifstream(state / "calibration.json"));
   EXPECT_GT(saved["coupling_revs"].get<int>(), 4);
   EXPECT_EQ(saved["axial_scale_revs"].get<int>(), 8);
+  // The magnet angles (sim-drive.json: reed.angle_error_deg 0, 0.3, −0.5, 0.2) hold through
+  // the stops: with this axis along the vehicle's lateral axis the suspension's pitch after
+  // each stop is a turn about the axis, and revolutions before the standstill was confirmed
+  // moved them by 0.01–0.02° (g·0.01° = 0.17 mg of in-plane acc error).
+  const double truth_deg[4] = {0.0, 90.3, 179.5, 270.2};
+  for (int k = 0; k < 4; ++k)
+    EXPECT_NEAR(saved["magnet_angles_deg"][k].get<double>(), truth_deg[k], 0.004) << "magnet " << k;
   // The next start (another drive of the same installation) applies it.
   simulate(d, "next", "drive", "lateral", 40.0, 5);
   const auto next = replay(d, "next", "{}", {"--state", state.string()});

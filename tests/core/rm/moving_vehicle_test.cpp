@@ -83,6 +83,82 @@ TEST(VehicleDynamics, SlowMotionShowsInTheMeans) {
   EXPECT_EQ(vd.state(), VehicleState::moving);
 }
 
+TEST(VehicleDynamics, ATurnAboutTheAxisIsForgottenOnceItEnds) {
+  // Braking with the axis along the vehicle's lateral axis: the suspension's pitch swings
+  // back at a few °/s, a turn about the axis (here 4 °/s for one segment). Once it ends,
+  // standing follows after exactly `standstill_revs` quiet revolutions — the axial check
+  // averages the revolution since the motion, not a running mean that still remembers the
+  // braking (which kept the next three segments from counting as quiet).
+  RmOptions o;
+  VehicleDynamics vd(o);
+  vd.set_sample_interval(0.01);
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < 12; ++k) vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4));
+  ASSERT_EQ(vd.state(), VehicleState::standing);
+  const Eigen::Vector3d up(0, 0, 9.81);
+  vd.on_segment(noisy_segment(rng, o, 60, 0.0, 0, up, Eigen::Vector3d(0, 0, 4.0 * std::numbers::pi / 180)));
+  EXPECT_EQ(vd.state(), VehicleState::moving);
+  const int needed = static_cast<int>(o.standstill_revs * o.magnets);
+  for (int k = 1; k < needed; ++k) {
+    vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4));
+    EXPECT_TRUE(vd.last_quiet()) << "segment " << k << " after the turn";
+  }
+  EXPECT_EQ(vd.state(), VehicleState::moving);
+  vd.on_segment(noisy_segment(rng, o, 60, 0.0, needed % 4));
+  EXPECT_EQ(vd.state(), VehicleState::standing);
+  // A slow turn about the axis that lasts (0.6 °/s) is motion.
+  for (int k = 0; k < 6; ++k)
+    vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4, up, Eigen::Vector3d(0, 0, 0.6 * std::numbers::pi / 180)));
+  EXPECT_EQ(vd.state(), VehicleState::moving);
+}
+
+TEST(VehicleDynamics, WithTheMagnetsKnownASegmentsOwnAxialTurnIsMotion) {
+  // Right after motion there is no standstill reference yet; with the magnet angles known a
+  // single segment's axial mean is checked like the in-plane rates (still_rate_rad_s).
+  RmOptions o;
+  VehicleDynamics vd(o);
+  vd.set_sample_interval(0.01);
+  std::mt19937_64 rng(12);
+  const Eigen::Vector3d up(0, 0, 9.81), turn(0, 0, 0.5 * std::numbers::pi / 180);
+  auto known = [&](int slot, const Eigen::Vector3d& w) {
+    SegmentMotion m = noisy_segment(rng, o, 60, 0.0, slot, up, w);
+    m.magnets_known = true;
+    return m;
+  };
+  for (int k = 0; k < 8; ++k) vd.on_segment(known(k % 4, Eigen::Vector3d::Zero()));
+  ASSERT_EQ(vd.state(), VehicleState::standing);
+  vd.on_segment(noisy_segment(rng, o, 60, 3.0, 0));  // vibration: moving, references gone
+  ASSERT_EQ(vd.state(), VehicleState::moving);
+  vd.on_segment(known(1, turn));
+  EXPECT_FALSE(vd.last_quiet()) << "0.5 °/s about the axis in one segment";
+  // Without known magnets the same segment can only be judged over a revolution.
+  VehicleDynamics blind(o);
+  blind.set_sample_interval(0.01);
+  blind.on_segment(noisy_segment(rng, o, 60, 0.0, 1, up, turn));
+  EXPECT_TRUE(blind.last_quiet());
+}
+
+TEST(VehicleDynamics, TheAxialCalibrationArrivingIsNotATurn) {
+  // Before the axial scale is known the axial means carry its error (0.15 % of 150 °/s); the
+  // standstill's references made then must not be compared with the calibrated means.
+  RmOptions o;
+  VehicleDynamics vd(o);
+  vd.set_sample_interval(0.01);
+  std::mt19937_64 rng(13);
+  const Eigen::Vector3d up(0, 0, 9.81), scale_error(0, 0, 0.004);
+  for (int k = 0; k < 12; ++k) {
+    SegmentMotion m = noisy_segment(rng, o, 60, 0.0, k % 4, up, scale_error);
+    m.has_axial = false;
+    vd.on_segment(m);
+  }
+  ASSERT_EQ(vd.state(), VehicleState::standing);
+  for (int k = 0; k < 12; ++k) {
+    vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4));
+    EXPECT_TRUE(vd.last_quiet()) << "segment " << k << " after the axial calibration";
+  }
+  EXPECT_EQ(vd.state(), VehicleState::standing);
+}
+
 TEST(VehicleDynamics, LockedNoiseSetsTheStandingLevel) {
   RmOptions o;
   VehicleDynamics vd(o);
