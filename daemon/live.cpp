@@ -7,6 +7,7 @@
 #include <optional>
 #include <system_error>
 
+#include "daemon/exit_status.hpp"
 #include "daemon/live_daemon.hpp"
 #include "daemon/log_setup.hpp"
 #include "daemon/service/signal_fd.hpp"
@@ -21,7 +22,7 @@ int run_live(const config::DaemonConfig& config, const std::string& config_path)
     signals.emplace();
   } catch (const std::system_error& e) {
     std::fprintf(stderr, "rimud: %s\n", e.what());
-    return 71;
+    return EX_OSERR;
   }
   std::signal(SIGPIPE, SIG_IGN);  // a vanished TCP peer is an error code, not a death
   setup_logging(config.log);

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "daemon/device_link.hpp"
+#include "daemon/exit_status.hpp"
 #include "daemon/live_summary.hpp"
 #include "daemon/log_setup.hpp"
 #include "daemon/output_pump.hpp"
@@ -41,8 +42,6 @@ namespace {
 constexpr std::size_t input_queue_capacity = 8192;   // ≥ 8 s at 1 kHz
 constexpr std::size_t output_queue_capacity = 4096;
 constexpr std::size_t record_queue_chunks = 256;     // 1 MiB
-constexpr int exit_config = 78;
-constexpr int exit_os = 71;
 
 /// A queue as the stages' sink.
 template <class Event, class Sink>
@@ -100,7 +99,7 @@ struct LiveDaemon::Impl {
   std::optional<service::WatchdogGate> watchdog;
   std::uint64_t watchdog_samples = 0;
   std::string last_status;
-  int exit_code = 0;
+  int exit_code = EX_OK;
   bool stopping = false;
   std::unique_ptr<hotplug::HotplugWatcher> hotplug;
 
@@ -146,14 +145,14 @@ int LiveDaemon::Impl::run() {
     settings = publish::PublishSettings::from_options(cfg.publish);
   } catch (const std::invalid_argument& e) {
     spdlog::error("{}: {}", path, e.what());
-    return exit_config;
+    return EX_CONFIG;
   }
   reply_format = std::make_unique<JsonReplyFormat>([this] { return pump ? pump->status_text() : std::string(); });
   try {
     publisher = std::make_unique<publish::Publisher>(pub_io, settings, *reply_format);
   } catch (const std::system_error& e) {
     spdlog::error("{} — is another rimud running? check publish.control", e.what());
-    return exit_os;
+    return EX_OSERR;
   }
 
   if (!cfg.record.directory.empty()) {
@@ -182,13 +181,13 @@ int LiveDaemon::Impl::run() {
     link = std::make_unique<DeviceLink>(io, cfg, *stage, [this](const std::string& reason) {
       asio::post(main_io, [this, reason] {
         spdlog::error("device unavailable, device.retries ({}) exhausted: {}", cfg.device.retries, reason);
-        exit_code = transport::exit_device_unavailable;
+        exit_code = EX_UNAVAILABLE;
         begin_stop();
       });
     });
   } catch (const std::invalid_argument& e) {
     spdlog::error("{}: /device: {}", path, e.what());
-    return exit_config;
+    return EX_CONFIG;
   }
   pump = std::make_unique<OutputPump>(*publisher, stats, summary, link->description());
   publisher->on_subscribers_changed([this](std::size_t n) {

@@ -13,13 +13,10 @@
 #include "config/daemon_config.hpp"
 #include "config/json_reader.hpp"
 #include "daemon/live.hpp"
+#include "daemon/exit_status.hpp"
 #include "daemon/replay.hpp"
 
 namespace {
-
-constexpr int exit_usage = 64;
-constexpr int exit_noinput = 66;
-constexpr int exit_config = 78;
 
 int usage(const char* why) {
   if (why) std::fprintf(stderr, "rimud: %s\n", why);
@@ -28,7 +25,7 @@ int usage(const char* why) {
                "       rimud [--config FILE] --replay IN [--jsonl OUT] [--state DIR]\n"
                "       rimud --check-config FILE\n"
                "       rimud --version\n");
-  return exit_usage;
+  return EX_USAGE;
 }
 
 /// Loads the config or reports why not; returns the exit code on failure.
@@ -38,10 +35,10 @@ std::optional<rimu::config::DaemonConfig> load(const std::string& path, int& cod
   } catch (const rimu::config::ConfigError& e) {
     if (e.pointer.empty() && e.message.rfind("cannot read", 0) == 0) {
       std::fprintf(stderr, "rimud: %s: %s\n", e.message.c_str(), std::strerror(ENOENT));
-      code = exit_noinput;
+      code = EX_NOINPUT;
     } else {
       std::fprintf(stderr, "rimud: %s: %s\n", path.c_str(), e.what());
-      code = exit_config;
+      code = EX_CONFIG;
     }
   }
   return std::nullopt;
@@ -60,10 +57,10 @@ int main(int argc, char** argv) {
     };
     if (a == "--version") {
       std::printf("rimud %s (protocol %d)\n", RIMU_VERSION, 1);
-      return 0;
+      return EX_OK;
     } else if (a == "--help" || a == "-h") {
       usage(nullptr);
-      return 0;
+      return EX_OK;
     } else if (a == "--config") {
       if (!value(config)) return usage("--config needs a file");
     } else if (a == "--replay") {
@@ -85,7 +82,7 @@ int main(int argc, char** argv) {
     const auto c = load(*check, code);
     if (!c) return code;
     std::printf("%s\n", rimu::config::daemon_config_to_json(*c).dump(2).c_str());
-    return 0;
+    return EX_OK;
   }
 
   rimu::config::DaemonConfig cfg;
@@ -102,7 +99,7 @@ int main(int argc, char** argv) {
       in = std::fopen(replay_in->c_str(), "rb");
       if (!in) {
         std::fprintf(stderr, "rimud: cannot open %s: %s\n", replay_in->c_str(), std::strerror(errno));
-        return exit_noinput;
+        return EX_NOINPUT;
       }
     }
     std::FILE* out = stdout;
@@ -110,7 +107,7 @@ int main(int argc, char** argv) {
       out = std::fopen(jsonl_out->c_str(), "w");
       if (!out) {
         std::fprintf(stderr, "rimud: cannot write %s: %s\n", jsonl_out->c_str(), std::strerror(errno));
-        return 73;  // EX_CANTCREAT
+        return EX_CANTCREAT;
       }
     }
     rimu::ReplayOptions o;
@@ -121,7 +118,7 @@ int main(int argc, char** argv) {
       struct stat sb {};
       if (::stat(state_dir->c_str(), &sb) != 0 || !S_ISDIR(sb.st_mode)) {
         std::fprintf(stderr, "rimud: --state %s: not a directory\n", state_dir->c_str());
-        return exit_noinput;
+        return EX_NOINPUT;
       }
       o.state_dir = *state_dir;
     }
@@ -131,9 +128,9 @@ int main(int argc, char** argv) {
     if (out != stdout) std::fclose(out);
     if (!write_ok) {
       std::fprintf(stderr, "rimud: writing the output failed: %s\n", std::strerror(errno));
-      return 74;  // EX_IOERR
+      return EX_IOERR;
     }
-    return 0;
+    return EX_OK;
   }
   if (jsonl_out) return usage("--jsonl goes with --replay");
   if (state_dir) return usage("--state goes with --replay (the service uses state.directory)");

@@ -18,9 +18,6 @@
 
 namespace rimu::transport {
 
-/// Exit status of rimud when a bounded number of retries is exhausted (INTERFACES.md).
-inline constexpr int exit_device_unavailable = 69;
-
 /// Options of the Reconnector (config section device.reconnect, with the backoff).
 struct ReconnectOptions {
   BackoffOptions backoff{};
@@ -37,7 +34,7 @@ struct LinkCallbacks {
   /// A (re)open failed; the next attempt follows after `delay`. `attempt` counts the
   /// consecutive failures from 1.
   std::function<void(std::uint32_t attempt, std::chrono::milliseconds delay, const std::string& reason)> on_retry;
-  /// max_retries consecutive attempts failed; the Reconnector stopped (exit 69).
+  /// max_retries consecutive attempts failed; the Reconnector stopped (rimud then exits EX_UNAVAILABLE).
   std::function<void(const std::string& reason)> on_give_up;
   /// When set, the Reconnector reads the link itself and hands over every chunk; a read
   /// error or end of stream takes the link down. When empty, the owner reads and calls

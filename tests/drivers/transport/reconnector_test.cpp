@@ -115,7 +115,6 @@ TEST(Reconnector, BoundedRetriesGiveUpWithTheReason) {
   EXPECT_EQ(reconnector.state(), LinkState::gave_up);
   EXPECT_EQ(reconnector.failures(), 3u);
   EXPECT_NE(rec.give_ups[0].find("cannot open /dev/ttyUSB-rimu-missing"), std::string::npos);
-  EXPECT_EQ(exit_device_unavailable, 69);
 }
 
 TEST(Reconnector, ReconnectNowSkipsTheBackoff) {
