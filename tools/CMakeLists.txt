@@ -1,12 +1,15 @@
 # tools/: rimu-sim (simulated rotating MTi-1) and rimuctl (client, decode, eval, plot).
+# rimu_cli: their command lines' shared CLI11 setup (exit statuses, strict number options).
+rimu_add_library(rimu_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli CLI11::CLI11)
+
 file(GLOB _sim_src CONFIGURE_DEPENDS rimu-sim/*.cpp)
 if(_sim_src)
   add_executable(rimu-sim ${_sim_src})
-  target_link_libraries(rimu-sim PRIVATE rimu_sim rimu_xbus rimu_transport rimu_config rimu_warnings)
+  target_link_libraries(rimu-sim PRIVATE rimu_cli rimu_sim rimu_xbus rimu_transport rimu_config rimu_warnings)
   install(TARGETS rimu-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
 file(GLOB _ctl_src CONFIGURE_DEPENDS rimuctl/*.cpp)
 add_executable(rimuctl ${_ctl_src})
-target_link_libraries(rimuctl PRIVATE rimu_daemon rimu_eval rimu_xbus rimu_config nlohmann_json::nlohmann_json rimu_warnings)
+target_link_libraries(rimuctl PRIVATE rimu_cli rimu_daemon rimu_eval rimu_xbus rimu_config nlohmann_json::nlohmann_json rimu_warnings)
 install(TARGETS rimuctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,148 +1,111 @@
 #include "tools/rimu-sim/cli.hpp"
 
-#include <charconv>
-#include <cmath>
-
+#include "daemon/exit_status.hpp"
 #include "drivers/xbus/messages.hpp"
+#include "tools/cli/app.hpp"
+#include "tools/cli/number_option.hpp"
 
 namespace rimu::sim {
+namespace {
 
-const char* usage() {
-  return "usage: rimu-sim [--config FILE] [--set KEY=VALUE ...] [--seed N] --out FILE [--truth FILE]\n"
-         "       rimu-sim [...] (--pty PATH | --tcp HOST:PORT) [--speed X] [--loop] [--baud N]\n"
-         "                [--wake-window S] [--port-file FILE] [--truth FILE]\n"
-         "       rimu-sim [--config FILE] [--set KEY=VALUE ...] --print-config\n"
-         "Writes a simulated rotating MTi-1's Xbus stream (with bridge ReedEdge frames) as fast as\n"
-         "possible. FILE '-' is stdout. KEY is a dotted config path, e.g. platform.rate_dps=100.\n"
-         "--pty links PATH to a pseudo-terminal, --tcp listens (port 0: any free port, see\n"
-         "--port-file); both play the stream in real time (X times faster with --speed) and\n"
-         "answer the MTi-1 configuration protocol. SIGTERM/SIGINT stop them (exit 0).\n"
-         "Exit: 0 ok, 64 bad command line, 66 config unreadable, 71 pty/socket cannot be set up,\n"
-         "73 output not writable, 74 write error, 78 bad config.\n";
+constexpr const char* description =
+    "rimu-sim: a simulated rotating MTi-1 (reed switch and bridge included).\n"
+    "  rimu-sim [--config FILE] [--set KEY=VALUE ...] [--seed N] --out FILE [--truth FILE]\n"
+    "  rimu-sim [...] (--pty PATH | --tcp HOST:PORT) [--speed X] [--loop] [--baud N]\n"
+    "           [--wake-window S] [--port-file FILE] [--truth FILE]\n"
+    "  rimu-sim [--config FILE] [--set KEY=VALUE ...] --print-config\n"
+    "Writes the Xbus stream (with bridge ReedEdge frames) as fast as possible. FILE '-' is\n"
+    "stdout. --pty links PATH to a pseudo-terminal, --tcp listens (port 0: any free port, see\n"
+    "--port-file); both play the stream in real time (X times faster with --speed) and answer\n"
+    "the MTi-1 configuration protocol. SIGTERM/SIGINT stop them (exit 0).";
+
+constexpr const char* footer =
+    "Exit: 0 ok, 64 bad command line, 66 config unreadable, 71 pty/socket cannot be set up,\n"
+    "73 output not writable, 74 write error, 78 bad config.";
+
+/// A text option whose value goes to an optional.
+CLI::Option* add_text(CLI::App& app, const std::string& name, std::optional<std::string>& target,
+                      const std::string& type, const std::string& help) {
+  return app.add_option_function<std::string>(name, [&target](const std::string& v) { target = v; }, help)
+      ->type_name(type);
 }
 
-std::optional<CommandLine> parse_command_line(const std::vector<std::string>& args, std::string& error) {
+/// --baud: a rate of the MTi baud table.
+CLI::Validator baud_table() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto b = cli::to_integer<std::uint32_t>(text);
+        if (b && xbus::baud_code_of_rate(*b)) return {};
+        return "expects a baud rate of the MTi baud table (e.g. 115200, 921600), got \"" + text + "\"";
+      },
+      "");
+}
+
+void add_stream_options(CLI::App& app, CommandLine& cl) {
+  add_text(app, "--config", cl.config, "FILE", "JSON config (// comments allowed); absent keys keep their defaults");
+  app.add_option("--set", cl.sets, "override one config key by its dotted path, after the file (repeatable),\n"
+                                   "e.g. platform.rate_dps=100; VALUE is JSON if it parses, else a string")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  cli::add_integer<std::uint64_t>(app, "--seed", cl.seed, 0, std::numeric_limits<std::uint64_t>::max(),
+                                  "override the config's seed (the run is deterministic for a given seed)");
+  app.add_flag("--print-config", cl.print_config, "print the effective config (defaults filled in) and exit");
+  add_text(app, "--truth", cl.truth, "FILE", "write the truth as JSON lines: a header with every parameter,\n"
+                                             "then per sample and per reed closure");
+}
+
+void add_output_options(CLI::App& app, CommandLine& cl) {
+  auto* out = add_text(app, "--out", cl.out, "FILE", "write the whole stream as fast as possible ('-': stdout)");
+  auto* pty = add_text(app, "--pty", cl.pty, "PATH", "play in real time on a pseudo-terminal linked at PATH");
+  auto* tcp = add_text(app, "--tcp", cl.tcp, "HOST:PORT", "play in real time to one TCP client at a time\n"
+                                                          "([::1]:4001 for IPv6; port 0: any free port)");
+  out->excludes(pty)->excludes(tcp);
+  pty->excludes(tcp);
+  add_text(app, "--port-file", cl.port_file, "FILE", "with --tcp: write the bound port to FILE once listening")
+      ->needs(tcp);
+}
+
+void add_live_options(CLI::App& app, CommandLine& cl) {
+  cli::add_number(app, "--speed", cl.speed, cli::positive, "with --pty/--tcp: play X times faster than real time (default 1)");
+  app.add_flag("--loop", cl.loop, "with --pty/--tcp: start the stream again at its end")
+      ->excludes(app.get_option("--truth"));
+  cli::add_integer<std::uint32_t>(app, "--baud", cl.baud, 0, std::numeric_limits<std::uint32_t>::max(),
+                                  "with --pty/--tcp: the emulated device's line rate at start (default 115200)")
+      ->check(baud_table());
+  cli::add_number(app, "--wake-window", cl.wake_window_s, {0.0, 3600.0, false, "seconds between 0 and 3600"},
+                  "with --pty/--tcp: how long after power-on the device waits for WakeUpAck\n"
+                  "(default 0.5)")
+      ->type_name("S");
+}
+
+/// The rules between options that CLI11's excludes/needs cannot say; throws what is wrong.
+void check_combination(const CLI::App& app, const CommandLine& cl) {
+  if (!cl.print_config && !cl.out && !cl.live())
+    throw CLI::ValidationError("--out FILE is required (or --pty PATH, --tcp HOST:PORT)");
+  if (!cl.live())
+    for (const char* flag : {"--speed", "--loop", "--baud", "--wake-window"})
+      if (app.count(flag) > 0) throw CLI::ValidationError(flag, "needs --pty or --tcp");
+  if (cl.out && cl.truth && *cl.out == "-" && *cl.truth == "-")
+    throw CLI::ValidationError("--out and --truth cannot both be stdout");
+}
+
+}  // namespace
+
+std::optional<CommandLine> parse_command_line(int argc, const char* const* argv, int& exit_status) {
   CommandLine cl;
-  std::string live_only;  // the last option that needs --pty or --tcp
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](const char* name) -> std::optional<std::string> {
-      if (i + 1 >= args.size()) {
-        error = std::string(name) + " needs a value";
-        return std::nullopt;
-      }
-      return args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      cl.help = true;
-    } else if (a == "--version") {
-      cl.version = true;
-    } else if (a == "--print-config") {
-      cl.print_config = true;
-    } else if (a == "--config") {
-      auto v = value("--config");
-      if (!v) return std::nullopt;
-      cl.config = *v;
-    } else if (a == "--set") {
-      auto v = value("--set");
-      if (!v) return std::nullopt;
-      cl.sets.push_back(*v);
-    } else if (a == "--out") {
-      auto v = value("--out");
-      if (!v) return std::nullopt;
-      cl.out = *v;
-    } else if (a == "--truth") {
-      auto v = value("--truth");
-      if (!v) return std::nullopt;
-      cl.truth = *v;
-    } else if (a == "--seed") {
-      auto v = value("--seed");
-      if (!v) return std::nullopt;
-      std::uint64_t n = 0;
-      const auto r = std::from_chars(v->data(), v->data() + v->size(), n);
-      if (r.ec != std::errc() || r.ptr != v->data() + v->size()) {
-        error = "--seed expects an unsigned integer, got \"" + *v + "\"";
-        return std::nullopt;
-      }
-      cl.seed = n;
-    } else if (a == "--pty") {
-      auto v = value("--pty");
-      if (!v) return std::nullopt;
-      cl.pty = *v;
-    } else if (a == "--tcp") {
-      auto v = value("--tcp");
-      if (!v) return std::nullopt;
-      cl.tcp = *v;
-    } else if (a == "--port-file") {
-      auto v = value("--port-file");
-      if (!v) return std::nullopt;
-      cl.port_file = *v;
-    } else if (a == "--loop") {
-      cl.loop = true;
-      live_only = a;
-    } else if (a == "--speed") {
-      auto v = value("--speed");
-      if (!v) return std::nullopt;
-      double x = 0.0;
-      const auto r = std::from_chars(v->data(), v->data() + v->size(), x);
-      if (r.ec != std::errc() || r.ptr != v->data() + v->size() || !std::isfinite(x) || x <= 0.0) {
-        error = "--speed expects a positive number, got \"" + *v + "\"";
-        return std::nullopt;
-      }
-      cl.speed = x;
-      live_only = a;
-    } else if (a == "--wake-window") {
-      auto v = value("--wake-window");
-      if (!v) return std::nullopt;
-      double x = 0.0;
-      const auto r = std::from_chars(v->data(), v->data() + v->size(), x);
-      if (r.ec != std::errc() || r.ptr != v->data() + v->size() || !std::isfinite(x) || x < 0.0 || x > 3600.0) {
-        error = "--wake-window expects seconds between 0 and 3600, got \"" + *v + "\"";
-        return std::nullopt;
-      }
-      cl.wake_window_s = x;
-      live_only = a;
-    } else if (a == "--baud") {
-      auto v = value("--baud");
-      if (!v) return std::nullopt;
-      std::uint32_t b = 0;
-      const auto r = std::from_chars(v->data(), v->data() + v->size(), b);
-      if (r.ec != std::errc() || r.ptr != v->data() + v->size() || !xbus::baud_code_of_rate(b)) {
-        error = "--baud expects a baud rate of the MTi baud table (e.g. 115200, 921600), got \"" + *v + "\"";
-        return std::nullopt;
-      }
-      cl.baud = b;
-      live_only = a;
-    } else {
-      error = "unknown argument \"" + a + "\"";
-      return std::nullopt;
-    }
-  }
-  const int outputs = (cl.out ? 1 : 0) + (cl.pty ? 1 : 0) + (cl.tcp ? 1 : 0);
-  if (!cl.help && !cl.version && !cl.print_config && outputs == 0) {
-    error = "--out FILE is required";
+  CLI::App app(description, "rimu-sim");
+  cli::configure(app);
+  app.set_version_flag("--version", std::string("rimu-sim ") + RIMU_VERSION, "print the version");
+  app.footer(footer);
+  add_stream_options(app, cl);
+  add_output_options(app, cl);
+  add_live_options(app, cl);
+  app.callback([&] { check_combination(app, cl); });
+  if (const std::optional<int> status = cli::parse(app, argc, argv)) {
+    exit_status = *status;
     return std::nullopt;
   }
-  if (outputs > 1) {
-    error = "choose one of --out, --pty and --tcp";
-    return std::nullopt;
-  }
-  if (!live_only.empty() && !cl.live()) {
-    error = live_only + " needs --pty or --tcp";
-    return std::nullopt;
-  }
-  if (cl.port_file && !cl.tcp) {
-    error = "--port-file needs --tcp";
-    return std::nullopt;
-  }
-  if (cl.loop && cl.truth) {
-    error = "--loop cannot be combined with --truth";
-    return std::nullopt;
-  }
-  if (cl.out && cl.truth && *cl.out == "-" && *cl.truth == "-") {
-    error = "--out and --truth cannot both be stdout";
-    return std::nullopt;
-  }
+  exit_status = EX_OK;
   return cl;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// rimu-sim's command line.
+// rimu-sim's command line (INTERFACES.md "rimu-sim"), parsed with CLI11.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -21,16 +21,13 @@ struct CommandLine {
   std::uint32_t baud = 115200;        ///< --baud N: the emulated device's line rate at start
   double wake_window_s = 0.5;         ///< --wake-window S: WakeUpAck window after power-on / Reset
   bool print_config = false;          ///< --print-config: effective config to stdout, exit
-  bool help = false;
-  bool version = false;
 
   /// --pty or --tcp: real-time play with the MTi config protocol.
   bool live() const { return pty.has_value() || tcp.has_value(); }
 };
 
-/// Parses argv; on error returns nullopt and sets `error`.
-std::optional<CommandLine> parse_command_line(const std::vector<std::string>& args, std::string& error);
-
-const char* usage();
+/// Parses argv. nullopt: end at once with `exit_status` — EX_OK after --help or --version
+/// (printed), EX_USAGE after a command-line error (reported on stderr, naming the flag).
+std::optional<CommandLine> parse_command_line(int argc, const char* const* argv, int& exit_status);
 
 }  // namespace rimu::sim

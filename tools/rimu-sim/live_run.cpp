@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "daemon/exit_status.hpp"
 #include "tools/rimu-sim/pty_endpoint.hpp"
 #include "tools/rimu-sim/realtime_player.hpp"
 #include "tools/rimu-sim/tcp_endpoint.hpp"
@@ -15,9 +16,6 @@
 
 namespace rimu::sim {
 namespace {
-
-constexpr int exit_cant_create = 73;
-constexpr int exit_io = 74;
 
 volatile std::sig_atomic_t stop_requested = 0;
 
@@ -75,14 +73,14 @@ int run_live(const CommandLine& cl, const SimOptions& options, const nlohmann::j
       std::fprintf(stderr, "rimu-sim: listening on %s\n", tcp->describe().c_str());
       if (cl.port_file && !write_port_file(*cl.port_file, tcp->port())) {
         std::fprintf(stderr, "rimu-sim: cannot write %s\n", cl.port_file->c_str());
-        return exit_cant_create;
+        return EX_CANTCREAT;
       }
     }
     endpoint = std::move(tcp);
   }
   if (!endpoint) {
     std::fprintf(stderr, "rimu-sim: %s\n", error.c_str());
-    return exit_os_error;
+    return EX_OSERR;
   }
 
   std::unique_ptr<std::FILE, FileCloser> truth_file;
@@ -90,7 +88,7 @@ int run_live(const CommandLine& cl, const SimOptions& options, const nlohmann::j
     truth_file.reset(*cl.truth == "-" ? stdout : std::fopen(cl.truth->c_str(), "wb"));
     if (!truth_file) {
       std::fprintf(stderr, "rimu-sim: cannot create %s\n", cl.truth->c_str());
-      return exit_cant_create;
+      return EX_CANTCREAT;
     }
   }
 
@@ -118,7 +116,7 @@ int run_live(const CommandLine& cl, const SimOptions& options, const nlohmann::j
                static_cast<unsigned long long>(s.garbled));
   if (!ok) {
     std::fprintf(stderr, "rimu-sim: truth write error\n");
-    return exit_io;
+    return EX_IOERR;
   }
   return 0;
 }

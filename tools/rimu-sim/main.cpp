@@ -7,18 +7,13 @@
 #include "config/json_reader.hpp"
 #include "config/sim_config.hpp"
 #include "core/sim/simulator.hpp"
+#include "daemon/exit_status.hpp"
 #include "tools/rimu-sim/cli.hpp"
 #include "tools/rimu-sim/live_run.hpp"
 #include "tools/rimu-sim/stream_encoder.hpp"
 #include "tools/rimu-sim/truth_writer.hpp"
 
 namespace {
-
-constexpr int exit_usage = 64;
-constexpr int exit_no_input = 66;
-constexpr int exit_cant_create = 73;
-constexpr int exit_io = 74;
-constexpr int exit_config = 78;
 
 struct FileCloser {
   void operator()(std::FILE* f) const {
@@ -43,7 +38,7 @@ int run(const rimu::sim::CommandLine& cl) {
       const std::optional<std::string> text = config::read_text_file(*cl.config);
       if (!text) {
         std::fprintf(stderr, "rimu-sim: cannot read config file %s\n", cl.config->c_str());
-        return exit_no_input;
+        return EX_NOINPUT;
       }
       doc = config::parse_json_with_comments(*text, *cl.config);
     }
@@ -54,18 +49,18 @@ int run(const rimu::sim::CommandLine& cl) {
       options = config::load_sim_options(effective);
     }
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "rimu-sim: %s\n%s", e.what(), sim::usage());
-    return exit_usage;
+    std::fprintf(stderr, "rimu-sim: %s\n(see rimu-sim --help)\n", e.what());
+    return EX_USAGE;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "rimu-sim: %s\n", e.what());
-    return exit_config;
+    return EX_CONFIG;
   }
   if (cl.seed) options.seed = *cl.seed;
   const nlohmann::json effective = config::sim_options_to_json(options);
 
   if (cl.print_config) {
     std::printf("%s\n", effective.dump(2).c_str());
-    return 0;
+    return EX_OK;
   }
 
   if (cl.live()) return sim::run_live(cl, options, effective);
@@ -73,14 +68,14 @@ int run(const rimu::sim::CommandLine& cl) {
   File out = open_output(*cl.out);
   if (!out) {
     std::fprintf(stderr, "rimu-sim: cannot create %s\n", cl.out->c_str());
-    return exit_cant_create;
+    return EX_CANTCREAT;
   }
   File truth_file;
   if (cl.truth) {
     truth_file = open_output(*cl.truth);
     if (!truth_file) {
       std::fprintf(stderr, "rimu-sim: cannot create %s\n", cl.truth->c_str());
-      return exit_cant_create;
+      return EX_CANTCREAT;
     }
   }
 
@@ -110,28 +105,16 @@ int run(const rimu::sim::CommandLine& cl) {
   if (truth) ok = truth->flush() && ok;
   if (!ok) {
     std::fprintf(stderr, "rimu-sim: write error\n");
-    return exit_io;
+    return EX_IOERR;
   }
-  return 0;
+  return EX_OK;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  std::string error;
-  const std::optional<rimu::sim::CommandLine> cl = rimu::sim::parse_command_line(args, error);
-  if (!cl) {
-    std::fprintf(stderr, "rimu-sim: %s\n%s", error.c_str(), rimu::sim::usage());
-    return exit_usage;
-  }
-  if (cl->help) {
-    std::fputs(rimu::sim::usage(), stdout);
-    return 0;
-  }
-  if (cl->version) {
-    std::printf("rimu-sim %s\n", RIMU_VERSION);
-    return 0;
-  }
+  int exit_status = EX_OK;
+  const std::optional<rimu::sim::CommandLine> cl = rimu::sim::parse_command_line(argc, argv, exit_status);
+  if (!cl) return exit_status;
   return run(*cl);
 }
