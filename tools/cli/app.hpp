@@ -19,4 +19,7 @@ void configure(CLI::App& app);
 /// (on stderr: the program and subcommand, what is wrong, and where the help is).
 std::optional<int> parse(CLI::App& app, int argc, const char* const* argv);
 
+/// A check that a file name or other text value is not empty ("--jsonl ''").
+CLI::Validator non_empty();
+
 }  // namespace rimu::cli

@@ -2,76 +2,49 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <numbers>
 #include <string>
 
 #include "config/calibration_file.hpp"
 #include "config/daemon_config.hpp"
 #include "daemon/calibration_store.hpp"
+#include "daemon/exit_status.hpp"
+#include "tools/cli/number_option.hpp"
 #include "tools/rimuctl/commands.hpp"
 
 namespace rimu::ctl {
 namespace {
 
-int usage(const char* why) {
-  if (why) std::fprintf(stderr, "rimuctl calibration: %s\n", why);
-  std::fprintf(why ? stderr : stdout,
-               "usage: rimuctl calibration show|reset [--state DIR] [--magnets N]\n"
-               "  show   print the saved installation constants (DIR/calibration.json), validated\n"
-               "  reset  delete them: the next start learns afresh\n"
-               "  DIR    default: $STATE_DIRECTORY, else /var/lib/rimu (rimud@NAME: /var/lib/rimu/NAME)\n");
-  return why ? 64 : 0;
+struct CalibrationOptions {
+  std::string action;  // show | reset
+  std::string dir;     // --state; empty: $STATE_DIRECTORY, else /var/lib/rimu
+  int magnets = 4;
+};
+
+int reset(const std::string& path) {
+  if (std::remove(path.c_str()) != 0) {
+    if (errno == ENOENT) {
+      std::printf("%s: nothing saved\n", path.c_str());
+      return EX_OK;
+    }
+    std::fprintf(stderr, "rimuctl calibration: cannot delete %s: %s\n", path.c_str(), std::strerror(errno));
+    return EXIT_FAILURE;
+  }
+  std::printf("%s: deleted; the next start learns the installation constants afresh\n", path.c_str());
+  return EX_OK;
 }
 
-}  // namespace
-
-int run_calibration(const Args& args) {
-  std::string action, dir;
-  int magnets = 4;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") return usage(nullptr);
-    if (a == "--state") {
-      if (i + 1 >= args.size()) return usage("--state needs a directory");
-      dir = args[++i];
-    } else if (a == "--magnets") {
-      if (i + 1 >= args.size()) return usage("--magnets needs a number");
-      char* end = nullptr;
-      const long m = std::strtol(args[++i].c_str(), &end, 10);
-      if (!end || *end || m < 2 || m > 16) return usage("--magnets: expected 2..16");
-      magnets = static_cast<int>(m);
-    } else if (action.empty() && (a == "show" || a == "reset")) {
-      action = a;
-    } else {
-      return usage(("unknown argument '" + a + "'").c_str());
-    }
-  }
-  if (action.empty()) return usage("show or reset?");
-  if (dir.empty()) dir = resolve_state_directory(config::StateOptions{});
-  if (dir.empty()) dir = "/var/lib/rimu";
-  const std::string path = dir + "/" + config::calibration_file_name;
-  if (action == "reset") {
-    if (std::remove(path.c_str()) != 0) {
-      if (errno == ENOENT) {
-        std::printf("%s: nothing saved\n", path.c_str());
-        return 0;
-      }
-      std::fprintf(stderr, "rimuctl calibration: cannot delete %s: %s\n", path.c_str(), std::strerror(errno));
-      return 1;
-    }
-    std::printf("%s: deleted; the next start learns the installation constants afresh\n", path.c_str());
-    return 0;
-  }
+int show(const std::string& dir, const std::string& path, int magnets) {
   const config::CalibrationLoad l = config::load_calibration(dir, magnets);
   if (!l.present) {
     std::fprintf(stderr, "rimuctl calibration: %s: nothing saved yet\n", path.c_str());
-    return 66;
+    return EX_NOINPUT;
   }
   if (!l.calibration) {
     std::fprintf(stderr, "rimuctl calibration: %s\n", l.problem.c_str());
-    return 1;
+    return EXIT_FAILURE;
   }
   const InstallationCalibration& c = *l.calibration;
   constexpr double deg = 180.0 / std::numbers::pi;
@@ -83,7 +56,31 @@ int run_calibration(const Args& args) {
   std::printf("  gyro coupling  [%+.6f, %+.6f] = tilt %.4f deg (%d standing revolutions)\n", c.gyr_coupling.x(),
               c.gyr_coupling.y(), std::atan(c.gyr_coupling.norm()) * deg, c.coupling_revs);
   std::printf("%s\n", config::calibration_to_json(c).dump(2).c_str());
-  return 0;
+  return EX_OK;
+}
+
+int run_calibration(const CalibrationOptions& o) {
+  std::string dir = o.dir;
+  if (dir.empty()) dir = resolve_state_directory(config::StateOptions{});
+  if (dir.empty()) dir = "/var/lib/rimu";
+  const std::string path = dir + "/" + config::calibration_file_name;
+  return o.action == "reset" ? reset(path) : show(dir, path, o.magnets);
+}
+
+}  // namespace
+
+Command add_calibration(CLI::App& app) {
+  auto* sub = app.add_subcommand("calibration", "the saved installation constants (calibration.json)");
+  sub->footer("show prints DIR/calibration.json, validated (exit 66 when nothing is saved); reset deletes\n"
+              "it, so that the next start learns afresh. DIR: default $STATE_DIRECTORY, else\n"
+              "/var/lib/rimu (rimud@NAME: /var/lib/rimu/NAME).");
+  auto o = std::make_shared<CalibrationOptions>();
+  sub->add_option("ACTION", o->action, "show: print the constants; reset: delete them")
+      ->required()
+      ->check(CLI::IsMember({"show", "reset"}));
+  sub->add_option("--state", o->dir, "the state directory that holds calibration.json")->type_name("DIR");
+  cli::add_integer(*sub, "--magnets", o->magnets, 2, 16, "magnets per revolution the file must match (default 4)");
+  return {sub, [o] { return run_calibration(*o); }};
 }
 
 }  // namespace rimu::ctl

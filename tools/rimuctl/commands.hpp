@@ -1,17 +1,24 @@
 #pragma once
-// rimuctl subcommands: each `int run_X(args)` gets the words after the subcommand name
-// and returns the process exit code (0 ok, 1 failure, 64 bad command line, 66 no input).
-#include <string>
-#include <vector>
+// rimuctl subcommands. Each `add_X(app)` defines its subcommand on rimuctl's CLI11 app —
+// its options, positionals and help — and returns it with the function that runs it once
+// the command line has parsed; that function returns the process exit status
+// (daemon/exit_status.hpp: EX_OK, EXIT_FAILURE, EX_NOINPUT, …).
+#include <CLI/CLI.hpp>
+
+#include <functional>
 
 namespace rimu::ctl {
 
-using Args = std::vector<std::string>;
+/// One defined subcommand: its CLI11 app (parsed() says it was chosen) and its run.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
 
-int run_decode(const Args& args);  // rimuctl decode IN            (decode_cmd.cpp)
-int run_eval(const Args& args);    // rimuctl eval --jsonl FILE …  (eval_cmd.cpp)
-int run_watch(const Args& args);   // rimuctl watch [--daemon …]   (watch_cmd.cpp)
-int run_status(const Args& args);  // rimuctl status [--daemon …]  (status_cmd.cpp)
-int run_calibration(const Args& args);  // rimuctl calibration show|reset [--state DIR] (calibration_cmd.cpp)
+Command add_watch(CLI::App& app);        // rimuctl watch [--daemon …]   (watch_cmd.cpp)
+Command add_status(CLI::App& app);       // rimuctl status [--daemon …]  (status_cmd.cpp)
+Command add_decode(CLI::App& app);       // rimuctl decode IN            (decode_cmd.cpp)
+Command add_eval(CLI::App& app);         // rimuctl eval --jsonl FILE …  (eval_cmd.cpp)
+Command add_calibration(CLI::App& app);  // rimuctl calibration show|reset [--state DIR] (calibration_cmd.cpp)
 
 }  // namespace rimu::ctl

@@ -2,27 +2,18 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "daemon/exit_status.hpp"
 #include "drivers/xbus/decode_json.hpp"
 #include "drivers/xbus/frame_parser.hpp"
+#include "tools/cli/app.hpp"
 #include "tools/rimuctl/commands.hpp"
 
 namespace rimu::ctl {
 namespace {
-
-constexpr int exit_ok = 0;
-constexpr int exit_failure = 1;
-constexpr int exit_usage = 64;
-constexpr int exit_no_input = 66;
-
-void decode_usage(std::FILE* to) {
-  std::fprintf(to,
-               "usage: rimuctl decode IN\n"
-               "  IN  an Xbus byte stream (a file, or - for stdin); prints one JSON line per\n"
-               "      message and a final summary line\n");
-}
 
 /// Writes `text` to stdout; false on a write error.
 bool flush(std::string& text) {
@@ -31,25 +22,15 @@ bool flush(std::string& text) {
   return ok;
 }
 
-}  // namespace
-
-int run_decode(const Args& args) {
-  if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
-    decode_usage(stdout);
-    return exit_ok;
-  }
-  if (args.size() != 1 || args[0].empty() || (args[0].size() > 1 && args[0][0] == '-')) {
-    decode_usage(stderr);
-    return exit_usage;
-  }
-  const std::string& in_path = args[0];
+/// Decodes the stream at `in_path` ("-": stdin) to stdout.
+int run_decode(const std::string& in_path) {
   std::FILE* in = stdin;
   if (in_path != "-") {
     in = std::fopen(in_path.c_str(), "rb");
     if (in == nullptr) {
       std::fprintf(stderr, "rimuctl decode: cannot open %s: %s\n", in_path.c_str(),
                    std::strerror(errno));
-      return exit_no_input;
+      return EX_NOINPUT;
     }
   }
 
@@ -73,13 +54,27 @@ int run_decode(const Args& args) {
   write_ok = std::fflush(stdout) == 0 && write_ok;
   if (read_error) {
     std::fprintf(stderr, "rimuctl decode: read error on %s\n", in_path.c_str());
-    return exit_failure;
+    return EXIT_FAILURE;
   }
   if (!write_ok) {
     std::fprintf(stderr, "rimuctl decode: write error on stdout\n");
-    return exit_failure;
+    return EXIT_FAILURE;
   }
-  return exit_ok;
+  return EX_OK;
+}
+
+}  // namespace
+
+Command add_decode(CLI::App& app) {
+  auto* sub = app.add_subcommand("decode", "every Xbus message of a byte stream as one JSON line");
+  sub->footer("Prints one JSON line per message (offset, MID, name, the fields by their XDI names)\n"
+              "and a final summary line. Exit 66 when IN cannot be opened.");
+  auto in = std::make_shared<std::string>();
+  sub->add_option("IN", *in, "an Xbus byte stream: a file, or - for stdin")
+      ->type_name("FILE")
+      ->required()
+      ->check(cli::non_empty());
+  return {sub, [in] { return run_decode(*in); }};
 }
 
 }  // namespace rimu::ctl

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -24,6 +25,9 @@
 
 #include "core/eval/error_growth.hpp"
 #include "core/eval/standstill_score.hpp"
+#include "daemon/exit_status.hpp"
+#include "tools/cli/app.hpp"
+#include "tools/cli/number_option.hpp"
 #include "tools/rimuctl/commands.hpp"
 #include "tools/rimuctl/eval_plot.hpp"
 #include "tools/rimuctl/jsonl.hpp"
@@ -289,23 +293,6 @@ RunResult evaluate(const std::vector<ImuRecord>& run, const TruthSource& src, do
   return res;
 }
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: rimuctl eval --jsonl FILE (--truth FILE | --static) [--at 300]\n"
-               "                    [--from S | --after-motion S] [--baseline FILE] [--plot OUT.png] [--json]\n"
-               "                    [--gyro-noise RAD_S_RTHZ] [--acc-noise M_S2_RTHZ]\n"
-               "  --from S          the window starts S s after the run's first output interval starts\n"
-               "  --after-motion S  the window starts S s after the truth's first sample where the\n"
-               "                    vehicle does not stand (needs --truth with \"standing\")\n");
-  return 64;
-}
-
-bool parse_number(const std::string& s, double& out) {
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return end && *end == '\0' && !s.empty() && std::isfinite(out);
-}
-
 nlohmann::json growth_json(const eval::ErrorGrowth& g, int axis) {
   return {{"eps_deg", g.eps[axis] / deg}, {"dv_m_s", g.dv[axis]}, {"ds_km", g.ds[axis] / 1000.0}};
 }
@@ -334,93 +321,38 @@ nlohmann::json score_json(const eval::StandstillScore& s) {
           {"undecided_s", s.unknown_s}};
 }
 
-}  // namespace
-
-int run_eval(const Args& args) {
-  EvalOptions o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](std::string& out) {
-      if (i + 1 >= args.size()) return false;
-      out = args[++i];
-      return true;
-    };
-    auto number = [&](double& out) {
-      std::string s;
-      return value(s) && parse_number(s, out);
-    };
-    double x = 0;
-    if (a == "--jsonl") {
-      if (!value(o.jsonl)) return usage();
-    } else if (a == "--truth") {
-      if (!value(o.truth)) return usage();
-    } else if (a == "--baseline") {
-      if (!value(o.baseline)) return usage();
-    } else if (a == "--plot") {
-      if (!value(o.plot)) return usage();
-    } else if (a == "--static") {
-      o.is_static = true;
-    } else if (a == "--json") {
-      o.json = true;
-    } else if (a == "--at") {
-      if (!number(o.at) || o.at <= 0) return usage();
-    } else if (a == "--from") {
-      if (!number(x) || x < 0) return usage();
-      o.from = x;
-    } else if (a == "--after-motion") {
-      if (!number(x) || x < 0) return usage();
-      o.after_motion = x;
-    } else if (a == "--gyro-noise") {
-      if (!number(x) || x < 0) return usage();
-      o.gyro_noise = x;
-    } else if (a == "--acc-noise") {
-      if (!number(x) || x < 0) return usage();
-      o.acc_noise = x;
-    } else {
-      std::fprintf(stderr, "rimuctl eval: unknown option '%s'\n", a.c_str());
-      return usage();
-    }
-  }
-  if (o.jsonl.empty() || (o.truth.empty() == !o.is_static)) return usage();
-  if (o.from && o.after_motion) {
-    std::fprintf(stderr, "rimuctl eval: --from and --after-motion exclude each other\n");
-    return usage();
-  }
-  if (o.after_motion && o.is_static) {
-    std::fprintf(stderr, "rimuctl eval: --after-motion needs --truth (the truth says when the vehicle moves)\n");
-    return usage();
-  }
-
+/// Loads the run, the baseline and the truth, scores them and prints the table.
+int run_eval(const EvalOptions& o) {
   std::string err;
   std::vector<ImuRecord> run, base;
   RunEvents events, base_events;
   if (!load_run(o.jsonl, run, err, &events)) {
     std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
-    return 66;
+    return EX_NOINPUT;
   }
   if (run.empty()) {
     std::fprintf(stderr, "rimuctl eval: %s has no imu messages\n", o.jsonl.c_str());
-    return 1;
+    return EXIT_FAILURE;
   }
   if (!o.baseline.empty()) {
     if (!load_run(o.baseline, base, err, &base_events)) {
       std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
-      return 66;
+      return EX_NOINPUT;
     }
     if (base.empty()) {
       std::fprintf(stderr, "rimuctl eval: baseline %s has no imu messages\n", o.baseline.c_str());
-      return 1;
+      return EXIT_FAILURE;
     }
   }
   Truth truth;
   if (!o.truth.empty()) {
     if (!load_truth(o.truth, truth, err)) {
       std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
-      return 66;
+      return EX_NOINPUT;
     }
     if (truth.w.empty()) {
       std::fprintf(stderr, "rimuctl eval: %s has no sample records\n", o.truth.c_str());
-      return 1;
+      return EXIT_FAILURE;
     }
   }
   const double ng = o.gyro_noise.value_or(truth.gyro_noise.value_or(mti1_gyro_noise));
@@ -434,11 +366,11 @@ int run_eval(const Args& args) {
   if (o.after_motion) {
     if (!truth.has_standing) {
       std::fprintf(stderr, "rimuctl eval: --after-motion: %s has no \"standing\" in its samples\n", o.truth.c_str());
-      return 1;
+      return EXIT_FAILURE;
     }
     if (!truth.first_moving) {
       std::fprintf(stderr, "rimuctl eval: --after-motion: the vehicle never moves in %s\n", o.truth.c_str());
-      return 1;
+      return EXIT_FAILURE;
     }
     abs_start = *truth.first_moving + *o.after_motion;
   }
@@ -446,7 +378,7 @@ int run_eval(const Args& args) {
   const RunResult res = evaluate(run, src, start, o.at, o.is_static ? nullptr : &truth, &events);
   if (res.outputs == 0) {
     std::fprintf(stderr, "rimuctl eval: no output starts at or after t=%.3f\n", start);
-    return 1;
+    return EXIT_FAILURE;
   }
   std::optional<RunResult> bres;
   if (!base.empty()) {
@@ -561,10 +493,71 @@ int run_eval(const Args& args) {
     if (bres) base_series = PlotSeries{o.baseline, bres->curve};
     if (!write_eval_plot(o.plot, run_series, base_series, floor, err)) {
       std::fprintf(stderr, "rimuctl eval: plot failed: %s\n", err.c_str());
-      return 1;
+      return EXIT_FAILURE;
     }
   }
-  return 0;
+  return EX_OK;
+}
+
+/// The rule between options that CLI11's excludes/needs cannot say: a truth is needed.
+void check_truth_given(const EvalOptions& o) {
+  if (o.truth.empty() && !o.is_static) throw CLI::RequiredError("--truth FILE or --static");
+}
+
+void add_inputs(CLI::App& sub, EvalOptions& o) {
+  sub.add_option("--jsonl", o.jsonl, "the run: the imu lines of rimud --replay (or rimuctl watch --json)")
+      ->type_name("FILE")
+      ->required()
+      ->check(cli::non_empty());
+  auto* truth = sub.add_option("--truth", o.truth, "the truth to score against: rimu-sim --truth")
+                    ->type_name("FILE")
+                    ->check(cli::non_empty());
+  sub.add_flag("--static", o.is_static, "score against a body at rest instead: w = 0, f = the mean output of\n"
+                                         "the first 10 s")
+      ->excludes(truth);
+  sub.add_option("--baseline", o.baseline, "another run: the table adds the ratios to it")->type_name("FILE");
+}
+
+void add_window(CLI::App& sub, EvalOptions& o) {
+  cli::add_number(sub, "--at", o.at, cli::positive, "Eq. (3) at T seconds (default 300)")->type_name("T");
+  auto* from = cli::add_number(sub, "--from", o.from, cli::non_negative,
+                               "the window starts S s after the run's first output interval starts\n"
+                               "(default: 20 s after the first compensated output)")
+                   ->type_name("S");
+  cli::add_number(sub, "--after-motion", o.after_motion, cli::non_negative,
+                  "the window starts S s after the truth's first sample where the vehicle\n"
+                  "does not stand (needs --truth with \"standing\")")
+      ->type_name("S")
+      ->excludes(from)
+      ->needs(sub.get_option("--truth"));
+}
+
+void add_outputs(CLI::App& sub, EvalOptions& o) {
+  sub.add_option("--plot", o.plot, "a PNG of the error growth (needs python3-matplotlib)")->type_name("OUT.png");
+  sub.add_flag("--json", o.json, "the table as one JSON object");
+  cli::add_number(sub, "--gyro-noise", o.gyro_noise, cli::non_negative,
+                  "gyro white-noise density of the floor (default: the truth's header, else\n"
+                  "the MTi-1's 0.007 deg/s/sqrt(Hz))")
+      ->type_name("RAD_S_RTHZ");
+  cli::add_number(sub, "--acc-noise", o.acc_noise, cli::non_negative,
+                  "accelerometer white-noise density of the floor (default: the truth's\n"
+                  "header, else the MTi-1's 120 ug/sqrt(Hz))")
+      ->type_name("M_S2_RTHZ");
+}
+
+}  // namespace
+
+Command add_eval(CLI::App& app) {
+  auto* sub = app.add_subcommand("eval", "the Eq. (3) error table of a run");
+  sub->footer("Per axis the angle, velocity and position errors after T s (eps, dV, dS), with the\n"
+              "white-noise floor and, with --baseline, the ratio to the baseline run. Exit 66 when an\n"
+              "input cannot be read, 1 when it holds nothing to score.");
+  auto o = std::make_shared<EvalOptions>();
+  add_inputs(*sub, *o);
+  add_window(*sub, *o);
+  add_outputs(*sub, *o);
+  sub->callback([o] { check_truth_given(*o); });
+  return {sub, [o] { return run_eval(*o); }};
 }
 
 }  // namespace rimu::ctl

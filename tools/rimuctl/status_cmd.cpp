@@ -1,8 +1,10 @@
 // rimuctl status [--daemon HOST:PORT]: one `status` reply, pretty-printed (INTERFACES.md).
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <string>
 
+#include "daemon/exit_status.hpp"
 #include "tools/rimuctl/commands.hpp"
 #include "tools/rimuctl/daemon_client.hpp"
 
@@ -11,52 +13,41 @@ namespace {
 
 constexpr auto status_timeout = std::chrono::milliseconds(2000);
 
-void status_usage(std::FILE* to) {
-  std::fprintf(to,
-               "usage: rimuctl status [--daemon HOST:PORT]\n"
-               "  asks rimud (default %s) for one status message and prints it as indented JSON;\n"
-               "  exit 1 when no reply comes within %g s\n",
-               default_daemon, static_cast<double>(status_timeout.count()) / 1000.0);
-}
-
-}  // namespace
-
-int run_status(const Args& args) {
-  std::string daemon = default_daemon;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--help" || args[i] == "-h") {
-      status_usage(stdout);
-      return 0;
-    }
-    if (args[i] == "--daemon" && i + 1 < args.size()) {
-      daemon = args[++i];
-    } else {
-      std::fprintf(stderr, "rimuctl status: unexpected argument '%s'\n", args[i].c_str());
-      status_usage(stderr);
-      return 64;
-    }
-  }
+/// Asks `daemon` for one status and prints it.
+int run_status(const std::string& daemon) {
   try {
     DaemonClient client(daemon);
     const auto reply = client.request(R"({"cmd":"status"})", status_timeout);
     if (!reply) {
       std::fprintf(stderr, "rimuctl status: %s\n", no_reply_message(client, status_timeout).c_str());
-      return 1;
+      return EXIT_FAILURE;
     }
     if (reply->value("type", "") == "error") {
       std::fprintf(stderr, "rimuctl status: rimud refused: %s %s\n", reply->value("code", "?").c_str(),
                    reply->value("msg", "").c_str());
-      return 1;
+      return EXIT_FAILURE;
     }
     std::printf("%s\n", reply->dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
-    return std::fflush(stdout) == 0 ? 0 : 1;
+    return std::fflush(stdout) == 0 ? EX_OK : EXIT_FAILURE;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "rimuctl status: --daemon %s\n", e.what());
-    return 64;
+    return EX_USAGE;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rimuctl status: %s\n", e.what());
-    return 1;
+    return EXIT_FAILURE;
   }
+}
+
+}  // namespace
+
+Command add_status(CLI::App& app) {
+  auto* sub = app.add_subcommand("status", "one status of rimud, pretty-printed");
+  sub->footer("Asks rimud for one status message and prints it as indented JSON; exit 1 when no reply\n"
+              "comes within " + std::to_string(status_timeout.count() / 1000) + " s.");
+  auto daemon = std::make_shared<std::string>(default_daemon);
+  sub->add_option("--daemon", *daemon, std::string("rimud's control address (default ") + default_daemon + ")")
+      ->type_name("HOST:PORT");
+  return {sub, [daemon] { return run_status(*daemon); }};
 }
 
 }  // namespace rimu::ctl

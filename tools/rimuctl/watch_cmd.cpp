@@ -10,11 +10,15 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "daemon/exit_status.hpp"
+#include "tools/cli/number_option.hpp"
 #include "tools/rimuctl/commands.hpp"
 #include "tools/rimuctl/daemon_client.hpp"
 #include "tools/rimuctl/watch_view.hpp"
@@ -32,19 +36,6 @@ constexpr auto reply_timeout = 2000ms;
 volatile std::sig_atomic_t interrupted = 0;
 extern "C" void on_signal(int) { interrupted = 1; }
 
-void watch_usage(std::FILE* to) {
-  std::fprintf(to,
-               "usage: rimuctl watch [--daemon HOST:PORT] [--streams imu,status,event] [--json] [--count N]\n"
-               "                     [--lines]\n"
-               "  subscribes to rimud (default %s) and prints what it publishes. On a terminal:\n"
-               "  a live line refreshed in place (state, device time, revolution, period, bias\n"
-               "  estimates, imu rate) under permanent lines for events, state changes and a\n"
-               "  status every 10 s of device time. Otherwise, or with --lines: one line per\n"
-               "  status and per event, imu summarised to one line per 5 s. --json: every\n"
-               "  message as it came. --count N exits after N messages; Ctrl-C unsubscribes and exits\n",
-               default_daemon);
-}
-
 std::optional<std::vector<std::string>> parse_streams(const std::string& text) {
   std::vector<std::string> out;
   std::stringstream ss(text);
@@ -57,64 +48,34 @@ std::optional<std::vector<std::string>> parse_streams(const std::string& text) {
   return out;
 }
 
-}  // namespace
-
-int run_watch(const Args& args) {
+struct WatchOptions {
   std::string daemon = default_daemon;
   std::vector<std::string> streams = {"imu", "status", "event"};
   bool json = false;
   bool lines = false;
   std::optional<unsigned long> count;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const bool has_value = i + 1 < args.size();
-    if (a == "--help" || a == "-h") {
-      watch_usage(stdout);
-      return 0;
-    } else if (a == "--json") {
-      json = true;
-    } else if (a == "--lines") {
-      lines = true;
-    } else if (a == "--daemon" && has_value) {
-      daemon = args[++i];
-    } else if (a == "--streams" && has_value) {
-      const auto s = parse_streams(args[++i]);
-      if (!s) {
-        std::fprintf(stderr, "rimuctl watch: --streams takes a comma list of imu, status, event\n");
-        return 64;
-      }
-      streams = *s;
-    } else if (a == "--count" && has_value) {
-      try {
-        std::size_t used = 0;
-        count = std::stoul(args[++i], &used);
-        if (used != args[i].size() || *count == 0) throw std::invalid_argument("count");
-      } catch (const std::exception&) {
-        std::fprintf(stderr, "rimuctl watch: --count takes a positive integer\n");
-        return 64;
-      }
-    } else {
-      std::fprintf(stderr, "rimuctl watch: unexpected argument '%s'\n", a.c_str());
-      watch_usage(stderr);
-      return 64;
-    }
-  }
-  const std::string subscribe = nlohmann::json{{"cmd", "subscribe"}, {"streams", streams}, {"lease_s", lease_s}}.dump();
+};
+
+/// Subscribes and prints until interrupted or o.count messages.
+int run_watch(const WatchOptions& o) {
+  const std::string& daemon = o.daemon;
+  const std::optional<unsigned long>& count = o.count;
+  const std::string subscribe = nlohmann::json{{"cmd", "subscribe"}, {"streams", o.streams}, {"lease_s", lease_s}}.dump();
   try {
     DaemonClient client(daemon);
     const auto ack = client.request(subscribe, reply_timeout);
     if (!ack) {
       std::fprintf(stderr, "rimuctl watch: %s\n", no_reply_message(client, reply_timeout).c_str());
-      return 1;
+      return EXIT_FAILURE;
     }
     if (ack->value("type", "") != "ack") {
       std::fprintf(stderr, "rimuctl watch: rimud refused the subscription: %s %s\n", ack->value("code", "?").c_str(),
                    ack->value("msg", "").c_str());
-      return 1;
+      return EXIT_FAILURE;
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    const bool tty = !lines && ::isatty(STDOUT_FILENO) == 1;
+    const bool tty = !o.lines && ::isatty(STDOUT_FILENO) == 1;
     int width = 0;
     if (tty) {
       winsize ws{};
@@ -135,7 +96,7 @@ int run_watch(const Args& args) {
       const std::string type = m.value("type", "");
       if (type == "ack" || type == "error") continue;  // replies to renewals
       ++seen;
-      if (json) {
+      if (o.json) {
         std::fwrite(d->data(), 1, d->size(), stdout);
         std::fputc('\n', stdout);
         std::fflush(stdout);
@@ -145,14 +106,47 @@ int run_watch(const Args& args) {
     }
     view.finish();
     client.request(R"({"cmd":"unsubscribe"})", 300ms);
-    return 0;
+    return EX_OK;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "rimuctl watch: --daemon %s\n", e.what());
-    return 64;
+    return EX_USAGE;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rimuctl watch: %s\n", e.what());
-    return 1;
+    return EXIT_FAILURE;
   }
+}
+
+/// --streams: a comma list of imu, status, event.
+CLI::Validator stream_list() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        return parse_streams(text) ? "" : "takes a comma list of imu, status, event, got \"" + text + "\"";
+      },
+      "");
+}
+
+}  // namespace
+
+Command add_watch(CLI::App& app) {
+  auto* sub = app.add_subcommand("watch", "subscribe to rimud and print what it publishes");
+  sub->footer(std::string("Subscribes to rimud and prints what it publishes. On a terminal: a live line refreshed\n"
+              "in place (state, device time, revolution, period, bias estimates, imu rate) under\n"
+              "permanent lines for events, state changes and a status every 10 s of device time.\n"
+              "Otherwise, or with --lines: one line per status and per event, imu summarised to one\n"
+              "line per 5 s. Ctrl-C unsubscribes and exits."));
+  auto o = std::make_shared<WatchOptions>();
+  sub->add_option("--daemon", o->daemon, std::string("rimud's control address (default ") + default_daemon + ")")
+      ->type_name("HOST:PORT");
+  sub->add_option_function<std::string>(
+         "--streams", [o](const std::string& text) { o->streams = *parse_streams(text); },
+         "the streams to subscribe to (default imu,status,event)")
+      ->type_name("imu,status,event")
+      ->check(stream_list());
+  sub->add_flag("--json", o->json, "print every message as it came, one JSON object a line");
+  cli::add_integer<unsigned long>(*sub, "--count", o->count, 1, std::numeric_limits<unsigned long>::max(),
+                                  "exit after N messages");
+  sub->add_flag("--lines", o->lines, "plain lines even on a terminal (no live line)");
+  return {sub, [o] { return run_watch(*o); }};
 }
 
 }  // namespace rimu::ctl
