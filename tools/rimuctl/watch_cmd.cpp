@@ -58,11 +58,9 @@ struct WatchOptions {
 
 /// Subscribes and prints until interrupted or o.count messages.
 int run_watch(const WatchOptions& o) {
-  const std::string& daemon = o.daemon;
-  const std::optional<unsigned long>& count = o.count;
   const std::string subscribe = nlohmann::json{{"cmd", "subscribe"}, {"streams", o.streams}, {"lease_s", lease_s}}.dump();
   try {
-    DaemonClient client(daemon);
+    DaemonClient client(o.daemon);
     const auto ack = client.request(subscribe, reply_timeout);
     if (!ack) {
       std::fprintf(stderr, "rimuctl watch: %s\n", no_reply_message(client, reply_timeout).c_str());
@@ -84,7 +82,7 @@ int run_watch(const WatchOptions& o) {
     WatchView view(stdout, tty, width);
     unsigned long seen = 0;
     auto last_renewal = Clock::now();
-    while (!interrupted && (!count || seen < *count)) {
+    while (!interrupted && (!o.count || seen < *o.count)) {
       if (Clock::now() - last_renewal >= renew_every) {
         client.send(subscribe);
         last_renewal = Clock::now();
@@ -129,11 +127,11 @@ CLI::Validator stream_list() {
 
 Command add_watch(CLI::App& app) {
   auto* sub = app.add_subcommand("watch", "subscribe to rimud and print what it publishes");
-  sub->footer(std::string("Subscribes to rimud and prints what it publishes. On a terminal: a live line refreshed\n"
+  sub->footer("Subscribes to rimud and prints what it publishes. On a terminal: a live line refreshed\n"
               "in place (state, device time, revolution, period, bias estimates, imu rate) under\n"
               "permanent lines for events, state changes and a status every 10 s of device time.\n"
               "Otherwise, or with --lines: one line per status and per event, imu summarised to one\n"
-              "line per 5 s. Ctrl-C unsubscribes and exits."));
+              "line per 5 s. Ctrl-C unsubscribes and exits.");
   auto o = std::make_shared<WatchOptions>();
   sub->add_option("--daemon", o->daemon, std::string("rimud's control address (default ") + default_daemon + ")")
       ->type_name("HOST:PORT");
