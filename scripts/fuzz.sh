@@ -9,6 +9,8 @@
 #            and tests/fuzz/seeds/config/
 #   request  datagrams into the control socket's request handler; seeds: the protocol's
 #            requests in shared/spec/INTERFACES.md and tests/fuzz/seeds/request/
+#   rm       operations (samples, reed edges, gaps, time jumps) into the RM engine;
+#            seeds: tests/fuzz/seeds/rm/ (spin-ups in each mode, a broken stream)
 # Seeds, corpus and crash artifacts live under build/fuzz/, never in the repository.
 # Environment: RIMU_FUZZ_ARGS adds libFuzzer flags (e.g. "-runs=10000000" to stop at a count).
 # Exits non-zero when a fuzzer finds a crash or an invariant violation (all named targets
@@ -16,7 +18,7 @@
 set -euo pipefail
 export LC_ALL=C  # byte-wise strings (the request seeds carry 0xFF separators)
 
-targets_all=(xbus config request)
+targets_all=(xbus config request rm)
 usage() { echo "usage: $0 --list | $0 [SECONDS [TARGET...]]   (targets: ${targets_all[*]})" >&2; exit 64; }
 
 if [ "${1:-}" = "--list" ]; then
@@ -74,6 +76,10 @@ seed_config() {
   done
 }
 
+seed_rm() {
+  cp tests/fuzz/seeds/rm/* "$1/"
+}
+
 seed_request() {
   local seeds="$1" spec="$shared/spec/INTERFACES.md" n=0 all="" req
   if [ -f "$spec" ]; then
@@ -95,6 +101,7 @@ max_len() {
   case "$1" in
     xbus|config) echo 8192 ;;
     request) echo 4096 ;;  # beyond the 1024-byte request limit, several datagrams an input
+    rm) echo 2048 ;;       # 400 operations at most (rm_fuzz.cpp), some with value bytes
   esac
 }
 

@@ -31,3 +31,9 @@ rimu_add_fuzzer(request SOURCES
   ${PROJECT_SOURCE_DIR}/daemon/reply_format_json.cpp ${PROJECT_SOURCE_DIR}/daemon/message_format.cpp
   ${PROJECT_SOURCE_DIR}/daemon/event_text.cpp
   LIBS rimu_core rimu_rm Boost::boost fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
+
+# rm: a byte-driven sequence of samples, reed edges, gaps and time jumps into RmEngine
+# (core/rm/*.cpp instrumented).
+file(GLOB _rm_src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/core/rm/*.cpp)
+rimu_add_fuzzer(rm SOURCES ${_rm_src} LIBS rimu_core Eigen3::Eigen)
+target_compile_options(rm_fuzz PRIVATE -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignore.txt)
