@@ -33,7 +33,8 @@ class OutputIntegrator {
   void set_theta_hold(double theta) { theta_hold_ = theta; }
   bool pending() const { return acc_any_; }
 
-  /// rm:false outputs over [t_out, t_end], each at most passthrough_period_s long.
+  /// rm:false outputs over [t_out, t_end], each at most passthrough_period_s long, except
+  /// that one output spans a gap in the samples (from t_out to the sample after it).
   void passthrough_until(const SampleBuffer& buf, const Correction& k, double t_end, std::uint64_t rev, Emit& e);
   /// `continuous`: the newest sample, corrected and rotated with the extrapolated phase.
   void continuous(const BufferedSample& s, double dt, bool rm, const PhaseModel& phase, const Correction& k,

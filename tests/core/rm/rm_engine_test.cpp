@@ -91,6 +91,32 @@ TEST(RmEngine, PassThroughWhileLocked) {
   EXPECT_EQ(eng.status().state, RmState::locked);
 }
 
+// A forward jump of the device time (a SampleTimeFine wrap taken wrongly, a sensor reset)
+// while not rotating: the pass-through output that spans the gap is one output, not one
+// per passthrough_period_s (found by tests/fuzz/rm_fuzz.cpp: 10⁶ s gave 2 million outputs
+// in one push_sample; at t ≳ 10¹⁶ s, where t + 0.5 rounds to t, the loop never ended).
+TEST(RmEngine, TimeJumpWhileLockedIsOneOutput) {
+  for (const double jump : {1.0e6, 1.0e17}) {
+    Synth s;
+    RmEngine eng(opts(RmMode::increment));
+    Collect c;
+    for (int i = 0; i < 100; ++i) eng.push_sample(s.sample(s.t_start + 0.01 * i), c);
+    const std::size_t before = c.out.size();
+    const double t_last = s.t_start + 0.99;
+    const double t_jump = t_last + jump;
+    eng.push_sample(s.sample(t_jump), c);
+    ASSERT_LE(c.out.size(), before + 2) << "jump " << jump;
+    ASSERT_GT(c.out.size(), before) << "jump " << jump;
+    EXPECT_EQ(c.out.back().t, t_jump);
+    EXPECT_TRUE(c.out.back().acc.allFinite());
+    const double h = jump < 1e10 ? 0.01 : 16.0;  // 16 s: one ulp at 10¹⁷ s
+    for (int i = 1; i < 100; ++i) eng.push_sample(s.sample(t_jump + h * i), c);
+    eng.finish(c);
+    EXPECT_EQ(eng.status().counters.gaps, jump < 1e10 ? 1u : 100u);
+    if (jump < 1e10) expect_tiling(c.out, s.t_start, t_jump + h * 99, RmMode::increment);
+  }
+}
+
 TEST(RmEngine, RippleTiltLeverMagnetOffsetsAxialErrors) {
   Synth s;
   s.f_body = {9.81, 0.0, 0.0};
