@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/rm/installation.hpp"
+
 namespace rimu {
 
 // ---------------------------------------------------------------- LockedMean
@@ -154,7 +156,17 @@ bool AxialCalibration::on_control_point(std::int64_t p, int magnets, double t, d
   const double truth = 2.0 * std::numbers::pi * static_cast<double>(d) / magnets;
   const bool last = d == need || d == -need;
   if (loaded_ && !last) return false;  // the saved scale holds until the whole window is in
-  scale_ = g / truth - 1.0;
+  const double s = g / truth - 1.0;
+  if (!(std::abs(s) < InstallationCalibration::max_axial_scale)) {
+    // No gyro is that wrong: a control point of the window was (a spurious closure taken
+    // for a magnet). The window starts again here; installation() would save what
+    // InstallationCalibration::validate refuses (found by tests/fuzz/rm_fuzz.cpp).
+    s_p0_ = p;
+    s_t0_ = t;
+    s_a0_ = a;
+    return false;
+  }
+  scale_ = s;
   s_t1_ = t;
   s_revs_ = static_cast<int>((d < 0 ? -d : d) / magnets);
   scale_valid_ = true;

@@ -2,7 +2,15 @@
 
 #include <cmath>
 
+#include "core/rm/installation.hpp"
+
 namespace rimu {
+
+namespace {
+bool possible(const Eigen::Vector2d& c) {
+  return c.allFinite() && c.norm() < InstallationCalibration::max_gyr_coupling;
+}
+}  // namespace
 
 CouplingLearner::CouplingLearner(const RmOptions& o) : o_(o), ripple_(o.coupling_revs) {}
 
@@ -46,13 +54,16 @@ bool CouplingLearner::add_standing_window(const BiasSolution& sol) {
     c_ = (sud_ + su_ * v) / suu_;
     revs_ = lock_revs_;
     source_ = RmCause::from_lock;
-    valid_ = c_.allFinite();
+    valid_ = possible(c_);
     if (!valid_) c_.setZero();
     return valid_;
   }
   if (!ripple_.add_window(sol.sums)) return false;
   ++ripple_revs_;
   if (loaded_ && ripple_revs_ < revs_) return false;  // the saved value knows more
+  // Without rate ripple c is unobservable and the fit follows the noise: an impossible c
+  // is not taken (installation() would save what InstallationCalibration::validate refuses).
+  if (!possible(ripple_.c())) return false;
   c_ = ripple_.c();
   revs_ = ripple_revs_;
   source_ = RmCause::from_ripple;

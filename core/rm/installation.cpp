@@ -22,9 +22,9 @@ std::optional<std::string> InstallationCalibration::validate(int expected_magnet
                std::to_string(k * 360.0 / magnets) + "°";
     }
   }
-  if (axial_scale_revs > 0 && !(std::isfinite(axial_scale) && std::abs(axial_scale) < 0.05))
+  if (axial_scale_revs > 0 && !(std::isfinite(axial_scale) && std::abs(axial_scale) < max_axial_scale))
     return "axial_scale: must be within ±5 %";
-  if (coupling_revs > 0 && !(gyr_coupling.allFinite() && gyr_coupling.norm() < 0.1))
+  if (coupling_revs > 0 && !(gyr_coupling.allFinite() && gyr_coupling.norm() < max_gyr_coupling))
     return "gyr_coupling: must be below 0.1 (5.7°)";
   return std::nullopt;
 }

@@ -12,6 +12,10 @@ namespace rimu {
 /// validity and the number of standing revolutions behind it (its confidence).
 struct InstallationCalibration {
   static constexpr int max_magnets = 16;
+  /// The largest gyro rate coupling |c| accepted (5.7° of tilt); larger is no installation.
+  static constexpr double max_gyr_coupling = 0.1;
+  /// The largest axial gyro scale error |s| accepted.
+  static constexpr double max_axial_scale = 0.05;
   int magnets = 4;
   /// Magnet angles [rad] (magnet 0 = 0), from `magnet_revs` revolutions (0: not learned).
   std::array<double, max_magnets> magnet_angles{};

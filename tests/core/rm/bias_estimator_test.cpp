@@ -6,6 +6,8 @@
 
 #include "core/rm/bias_estimator.hpp"
 #include "core/rm/coupling_estimator.hpp"
+#include "core/rm/coupling_learner.hpp"
+#include "core/rm/installation.hpp"
 #include "core/rm/harmonic_sums.hpp"
 
 namespace rimu {
@@ -167,4 +169,39 @@ TEST(CouplingEstimator, JointFitFindsTheTiltWherePerAxisCannot) {
 }
 
 }  // namespace
+// A coupling no installation has (|c| ≥ 0.1, InstallationCalibration::validate's limit) is
+// not learned, neither from the ripple fit nor from the lock: installation() would save it,
+// and the daemon ignores a calibration file that fails validation whole (magnet angles and
+// axial scale with it). The ripple fit produces one from noise alone on a steady platform
+// rate, where c is unobservable (found by tests/fuzz/rm_fuzz.cpp); here the data says so.
+TEST(CouplingLearner, AnImpossibleCouplingIsNotLearned) {
+  for (const double cx : {0.0044, 0.3}) {
+    Rev r;
+    r.c_gyr = {cx, -0.002};
+    RmOptions o;
+    CouplingLearner ripple(o);
+    for (int rev = 0; rev < 3; ++rev) {
+      BiasSolution sol;
+      sol.valid = true;
+      sol.first_seg = sol.last_seg = static_cast<std::uint64_t>(rev + 1);
+      for (const auto& seg : r.sums(4, 100.0, rev * 2 * kPi / r.omega)) sol.sums.merge(seg);
+      sol.sums.centre();
+      EXPECT_EQ(ripple.add_standing_window(sol), cx < 0.1) << cx;
+    }
+    EXPECT_EQ(ripple.valid(), cx < 0.1) << cx;
+    if (ripple.valid()) EXPECT_NEAR(ripple.c().x(), cx, 1e-9);
+
+    CouplingLearner lock(o);
+    lock.set_lock(r.b_gyr, 30.0);
+    BiasSolution sol;
+    sol.valid = true;
+    sol.first_seg = sol.last_seg = 1;
+    sol.ref_g = r.omega;
+    sol.gyr_b3 = r.b_gyr + r.c_gyr * r.omega;
+    EXPECT_EQ(lock.add_standing_window(sol), cx < 0.1) << cx;
+    EXPECT_EQ(lock.valid(), cx < 0.1) << cx;
+    EXPECT_LT(lock.c().norm(), InstallationCalibration::max_gyr_coupling);
+  }
+}
+
 }  // namespace rimu

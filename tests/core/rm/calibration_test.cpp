@@ -86,6 +86,30 @@ TEST(AxialCalibration, RecoversBiasAndScale) {
   EXPECT_NEAR(ax.correct(bias + (1 + scale) * 2.5), 2.5, 1e-12);
 }
 
+// A window whose angle is 10 % off (a spurious closure taken for a magnet) gives no scale
+// (|s| ≥ 5 % is no gyro; installation() would save what validate refuses, found by
+// tests/fuzz/rm_fuzz.cpp); the window starts again there and the next one counts.
+TEST(AxialCalibration, AnImpossibleScaleStartsTheWindowAgain) {
+  const RmOptions o = axial_opts();
+  AxialCalibration ax(o);
+  for (int i = 0; i < 1000; ++i) ax.add_locked(i * 0.01, {0.0, 0.0, 9.81}, 0.002);
+  ASSERT_TRUE(ax.freeze_bias(10.0));
+  const std::int64_t need = static_cast<std::int64_t>(o.axial_scale_revs) * 4;
+  ax.on_control_point(0, 4, 20.0, 0.0, true);
+  for (std::int64_t p = 1; p <= need; ++p)
+    EXPECT_FALSE(ax.on_control_point(p, 4, 20.0 + 0.6 * p, 1.1 * p * kPi / 2, true)) << p;
+  EXPECT_FALSE(ax.scale_valid());
+  EXPECT_FALSE(ax.done());
+  // From the last of them, whole revolutions with a 0.1 % scale error.
+  const double a0 = 1.1 * need * kPi / 2;
+  bool last = false;
+  for (std::int64_t p = need + 1; p <= 2 * need; ++p)
+    last = ax.on_control_point(p, 4, 20.0 + 0.6 * p, a0 + 1.001 * (p - need) * kPi / 2, true);
+  EXPECT_TRUE(last);
+  EXPECT_TRUE(ax.done());
+  EXPECT_NEAR(ax.scale(), 0.001, 1e-12);
+}
+
 TEST(AxialCalibration, KeepsTheEarthRateWithLatitudeAndVerticalAxis) {
   RmOptions o = axial_opts();
   o.latitude_deg = 50.0;
