@@ -81,7 +81,10 @@ TrackDecision ControlPointTracker::on_closure(const ClosureObservation& c) {
 
   // Step since the previous control point (or since rest), in true platform angle.
   const double step = (c.angle - last_a_) / scale_;
-  const auto n0 = static_cast<std::int64_t>(std::llround(step / spacing_));
+  // A step beyond any count of magnets (an absurd rate or time jump: 10²⁰ rad, ∞, NaN) fits
+  // none; llround would overflow (found by tests/fuzz/rm_fuzz.cpp: LLONG_MIN − 1 below).
+  const double steps = step / spacing_;
+  const auto n0 = std::abs(steps) < 1e15 ? static_cast<std::int64_t>(std::llround(steps)) : 0;
   std::int64_t best_n = n0;
   double best_res = step - mag_.separation(pos_, n0);
   for (std::int64_t n = n0 - 1; n <= n0 + 1; n += 2) {

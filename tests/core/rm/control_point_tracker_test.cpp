@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <numbers>
 
 namespace rimu {
@@ -38,6 +39,20 @@ TEST(ControlPointTracker, StartFromRestCountsUpAndWraps) {
   }
   EXPECT_EQ(f.trk.position(), 9);
   EXPECT_EQ(f.trk.direction(), 1);
+}
+
+// A closure at an angle no step count can express (an absurd rate or time jump) is off
+// every magnet, never an integer overflow (found by tests/fuzz/rm_fuzz.cpp, UBSan).
+TEST(ControlPointTracker, AnAbsurdStepIsSpuriousAndThenLost) {
+  for (const double angle : {1e300, -1e300, 1e19, std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN()}) {
+    Fixture f;
+    f.trk.start_from_rest(0.0);
+    ASSERT_EQ(f.at(kQ).kind, Kind::acquired);
+    EXPECT_EQ(f.at(angle).kind, Kind::spurious) << angle;
+    EXPECT_EQ(f.at(angle).kind, Kind::spurious) << angle;
+    EXPECT_EQ(f.at(angle).kind, Kind::lost) << angle;
+  }
 }
 
 TEST(ControlPointTracker, BackwardsFromRestIsTheLastMagnet) {
