@@ -53,3 +53,26 @@ add_dependencies(eval_motion_test rimud rimuctl)
 if(TARGET rimu-sim)
   add_dependencies(eval_motion_test rimu-sim)
 endif()
+
+# ThreadSanitizer subset (the `tsan` presets, RIMU_SANITIZE_THREAD; scripts/test.sh runs it
+# after the dev tests): `cmake --build --preset tsan` builds only the target tsan_subset,
+# `ctest --preset tsan` runs the tests of what was built (the other executables' *_NOT_BUILT
+# placeholders are filtered out in CMakePresets.json).
+#   daemon_test      the pipeline stages, the publisher's request handling, the recorder thread
+#   service_test     signal fd, sd_notify, the watchdog, scheduling
+#   tsan_live_test   the real rimud (built with TSan) fed by a TCP "device" and driven over
+#                    UDP: its I/O, core, publisher and main threads, reconnects, SIGHUP
+#                    reloads, SIGTERM. The same sources are in integration_test; the TSan
+#                    reports of rimud come back through the tests (TSAN_OPTIONS exitcode).
+if(RIMU_SANITIZE_THREAD AND TARGET GTest::gtest_main)
+  set(_int ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+  add_executable(tsan_live_test EXCLUDE_FROM_ALL ${_int}/live_harness.cpp ${_int}/run_process.cpp
+    ${_int}/live_publish_test.cpp ${_int}/live_control_test.cpp ${_int}/live_link_test.cpp
+    ${_int}/live_service_test.cpp)
+  target_include_directories(tsan_live_test PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(tsan_live_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads rimu_warnings)
+  target_compile_definitions(tsan_live_test PRIVATE RIMU_SHARED_DIR="${RIMU_SHARED_DIR}"
+                             RIMU_BIN_DIR="${CMAKE_BINARY_DIR}/bin" RIMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(tsan_live_test TEST_PREFIX "tsan." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  add_custom_target(tsan_subset DEPENDS daemon_test service_test tsan_live_test rimud rimu-sim)
+endif()
