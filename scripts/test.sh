@@ -11,7 +11,10 @@
 #   4. fuzz      a short libFuzzer smoke of every fuzz target (scripts/fuzz.sh --list),
 #                RIMU_FUZZ_SECONDS each (default 4: the smoke shows the targets build and
 #                run their seeds; long runs are scripts/fuzz.sh SECONDS on their own).
-# Budget: the whole run under 20 minutes on 2 cores. Non-zero on any failure.
+# Budget: the whole run under 20 minutes on 2 cores (before the tsan stage: ~19 min: dev
+# build ~10 min, ctest ~370 s, fuzz build + smoke ~3 min). Measured for the tsan stage on a
+# 2-core machine shared with two other builds (load 6-10, so an upper bound): cold build of
+# tsan_subset (177 steps) 2665 s, ctest --preset tsan 32 s (102 tests). Non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

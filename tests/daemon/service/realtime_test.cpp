@@ -64,10 +64,11 @@ TEST(Realtime, FifoWithoutPermissionSaysWhatToGrant) {
             "in the unit (ulimit -r outside systemd)");
 }
 
-#if defined(__SANITIZE_ADDRESS__)
+// ThreadSanitizer (the tsan preset) intercepts mlockall() the same way.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 constexpr bool kAsan = true;
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
 constexpr bool kAsan = true;
 #else
 constexpr bool kAsan = false;
@@ -84,7 +85,7 @@ static_assert(!kAsan, "realtime_nosan_test must be built without AddressSanitize
 
 TEST(Realtime, MlockallWithoutPermissionSaysWhatToGrant) {
   if (kAsan) {
-    GTEST_SKIP() << "AddressSanitizer intercepts mlockall() as a no-op that succeeds; this test runs in "
+    GTEST_SKIP() << "AddressSanitizer (and ThreadSanitizer) intercept mlockall() as a no-op that succeeds; this test runs in "
                     "realtime_nosan_test (ctest: nosan.Realtime.*) and in builds without RIMU_SANITIZE";
   }
   const std::string error = in_unprivileged_child({CAP_IPC_LOCK}, RLIMIT_MEMLOCK, [] { return lock_all_memory(); });
