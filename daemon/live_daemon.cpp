@@ -24,6 +24,7 @@
 #include "daemon/pipeline/input_stage.hpp"
 #include "daemon/publish/host_port.hpp"
 #include "daemon/publish/publisher.hpp"
+#include "daemon/publisher_sink.hpp"
 #include "daemon/record/recorder.hpp"
 #include "daemon/reload_plan.hpp"
 #include "daemon/reply_format_json.hpp"
@@ -132,6 +133,7 @@ struct LiveDaemon::Impl {
   asio::io_context pub_io;
   std::unique_ptr<JsonReplyFormat> reply_format;
   std::unique_ptr<publish::Publisher> publisher;
+  std::unique_ptr<PublisherSink> publisher_sink;
   std::unique_ptr<OutputPump> pump;
   asio::posix::stream_descriptor out_bell{pub_io};
   asio::steady_timer overflow_timer{pub_io};
@@ -190,7 +192,8 @@ int LiveDaemon::Impl::run() {
     spdlog::error("{}: /device: {}", path, e.what());
     return exit_config;
   }
-  pump = std::make_unique<OutputPump>(*publisher, stats, summary, link->description());
+  publisher_sink = std::make_unique<PublisherSink>(*publisher);
+  pump = std::make_unique<OutputPump>(*publisher_sink, stats, summary, OutputPumpOptions{link->description()});
   publisher->on_subscribers_changed([this](std::size_t n) {
     summary.subscribers.store(n, std::memory_order_relaxed);
     spdlog::info("{} subscriber{}", n, n == 1 ? "" : "s");

@@ -37,9 +37,12 @@ std::string_view ImuFormatter::format(const Output& out, std::uint64_t seq,
   return {buf_.data(), buf_.size()};
 }
 
-nlohmann::json status_message(double t, const RmStatus& st) {
-  nlohmann::json j = {{"type", "status"}, {"v", message_version}, {"t", t},
-                      {"state", to_string(st.state)}, {"rev", st.rev}};
+nlohmann::json status_message(const StatusFacts& f) {
+  const RmStatus& st = f.rm;
+  const bool no_data = !f.link_up || f.since_sample_s < 0 || f.since_sample_s > no_data_after_s;
+  const char* state = f.configuring ? "configuring" : no_data ? "no_data" : to_string(st.state);
+  nlohmann::json j = {{"type", "status"}, {"v", message_version}, {"state", state}, {"rev", st.rev}};
+  if (f.since_sample_s >= 0) j["t"] = f.t;
   if (st.period_s > 0.0) {
     j["period_s"] = st.period_s;
     j["rate_rad_s"] = st.rate_rad_s;
@@ -69,16 +72,58 @@ nlohmann::json status_message(double t, const RmStatus& st) {
   if (st.axial_bias_updates > 0) inst["axial_bias_updates"] = st.axial_bias_updates;
   if (st.motion_ratio > 0.0) inst["vibration_ratio"] = st.motion_ratio;
   j["installation"] = std::move(inst);
-  const RmCounters& c = st.counters;
-  j["counters"] = {{"samples", c.samples},
-                   {"edges", c.edges},
-                   {"edges_ok", c.edges_ok},
-                   {"edges_missed", c.closures_missed},
-                   {"edges_spurious", c.closures_spurious},
-                   {"edges_debounced", c.edges_debounced},
-                   {"edges_lost", c.edges_lost},
-                   {"tracking_lost", c.tracking_lost},
-                   {"outputs", c.outputs}};
+
+  const RmCounters& rc = st.counters;
+  const PipelineCounters& pc = f.pipeline;
+  nlohmann::json c = {{"samples", rc.samples},
+                      {"edges", rc.edges},
+                      {"edges_ok", rc.edges_ok},
+                      {"edges_missed", rc.closures_missed},
+                      {"edges_spurious", rc.closures_spurious},
+                      {"edges_debounced", rc.edges_debounced},
+                      {"edges_lost", rc.edges_lost},
+                      {"tracking_lost", rc.tracking_lost},
+                      {"outputs", rc.outputs},
+                      {"frames", f.frames.frames},
+                      {"bad_checksum", f.frames.bad_checksum},
+                      {"resyncs", f.frames.resyncs},
+                      {"bytes_skipped", f.frames.bytes_skipped},
+                      {"oversize", f.frames.oversize},
+                      {"samples_lost", f.stream.lost_samples},
+                      {"mtdata2_errors", f.stream.mtdata2_errors},
+                      {"mtdata2_skipped", f.stream.no_time + f.stream.no_motion},
+                      {"bridge_edges_lost", f.stream.lost_edges},
+                      {"bridge_bad", f.stream.bad_edges},
+                      {"queue_drops", pc.input_drops + pc.output_drops},
+                      {"record_drops", pc.record_drops},
+                      {"subscribers", pc.subscribers},
+                      {"published", pc.published},
+                      {"send_errors", pc.send_errors}};
+  if (f.host_edges > 0 || f.host_edges_dropped > 0) {
+    c["host_edges"] = f.host_edges;
+    c["host_edges_dropped"] = f.host_edges_dropped;
+  }
+  if (f.service) {
+    const ServiceFacts& s = *f.service;
+    j["host_time"] = s.host_time;
+    c["input_drops"] = pc.input_drops;
+    c["output_drops"] = pc.output_drops;
+    c["record_errors"] = s.record_errors;
+    c["requests"] = s.requests;
+    c["request_errors"] = s.request_errors;
+    c["errors_suppressed"] = s.errors_suppressed;
+    c["refused_sources"] = s.refused_sources;
+    c["imu_messages"] = s.imu_messages;
+  }
+  j["counters"] = std::move(c);
+
+  const LinkInfo& link = f.link;
+  nlohmann::json l = {{"transport", link.transport}, {"connected", link.connected}};
+  if (!link.device_id.empty()) l["device_id"] = link.device_id;
+  if (!link.product_code.empty()) l["product_code"] = link.product_code;
+  if (!link.firmware.empty()) l["firmware"] = link.firmware;
+  if (!link.last_error.empty()) l["last_error"] = link.last_error;
+  j["link"] = std::move(l);
   return j;
 }
 

@@ -12,6 +12,7 @@
 
 #include "core/output.hpp"
 #include "core/rm/rm_status.hpp"
+#include "daemon/status_report.hpp"
 
 namespace rimu {
 
@@ -29,9 +30,11 @@ class ImuFormatter {
   fmt::memory_buffer buf_;
 };
 
-/// `status`: the RM core's state and estimates; `extra` (counters, link, …) is merged in
-/// by the layer that owns those facts.
-nlohmann::json status_message(double t, const RmStatus& st);
+/// `status`, the one builder (live and replay): the RM core's state and estimates, the
+/// counters, the link, and what only the service knows when `facts.service` is set.
+/// `state` is `configuring` while the session configures the device, `no_data` while the
+/// link is down or no sample came for no_data_after_s (then also no `t` before the first).
+nlohmann::json status_message(const StatusFacts& facts);
 
 /// `event` on a state change.
 nlohmann::json event_message(const RmEvent& ev);

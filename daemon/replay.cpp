@@ -1,100 +1,70 @@
 #include "daemon/replay.hpp"
 
 #include <cmath>
+#include <optional>
 #include <vector>
 
-#include "core/rm/rm_engine.hpp"
 #include "daemon/calibration_store.hpp"
-#include "daemon/message_format.hpp"
-#include "daemon/status_report.hpp"
+#include "daemon/jsonl_sink.hpp"
+#include "daemon/live_summary.hpp"
+#include "daemon/output_pump.hpp"
+#include "daemon/pipeline/core_stage.hpp"
+#include "daemon/pipeline/input_stage.hpp"
 
 namespace rimu {
 namespace {
 
-/// The single-threaded wiring: decoder sink → engine → JSON lines.
-class ReplayWiring final : public xbus::StreamSink, public RmSink {
+/// Saves learned constants to the state directory (like the live daemon's), each new
+/// failure said once on stderr.
+class StateSaver final : public pipeline::InstallationSink {
  public:
-  ReplayWiring(std::FILE* out, const std::string& source, const ReplayOptions& o,
-               const std::optional<InstallationCalibration>& saved)
-      : out_(out), options_(o), decoder_(*this, o.stream), engine_(o.rm, saved ? &*saved : nullptr),
-        store_(o.state_dir) {
-    link_.transport = "file:" + source;
-    link_.connected = true;
-  }
-
-  void feed(std::span<const std::uint8_t> bytes) { decoder_.feed(bytes); }
-
-  void finish() {
-    decoder_.finish();
-    engine_.finish(*this);
-    write_status(last_t_);
-    save();
-  }
-
-  /// A line for the state directory's news (no device time yet: no "t").
-  void state_event(const char* name, const std::string& detail) {
-    write_line(event_message(NAN, name, detail).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-  }
-
-  const ReplayResult& result() const { return result_; }
-
-  // xbus::StreamSink
-  void on_sample(const ImuSample& s) override {
-    ++result_.samples;
-    last_t_ = s.t;
-    engine_.push_sample(s, *this);
-    if (options_.status_period_s > 0.0) {
-      if (!std::isfinite(next_status_t_)) next_status_t_ = s.t + options_.status_period_s;
-      if (s.t >= next_status_t_) {
-        write_status(s.t);
-        next_status_t_ += options_.status_period_s * std::floor((s.t - next_status_t_) / options_.status_period_s + 1.0);
-      }
+  explicit StateSaver(const CalibrationStore& store) : store_(store) {}
+  void on_installation(const InstallationCalibration& c) override {
+    const std::string err = store_.save(c);
+    if (!err.empty() && err != last_error_) {
+      std::fprintf(stderr, "rimud: state: %s (learned constants not saved)\n", err.c_str());
+      last_error_ = err;
     }
-  }
-  void on_edge(const ReedEdge& e) override { engine_.push_edge(e, *this); }
-
-  // RmSink
-  void on_output(const Output& out) override {
-    ++result_.outputs;
-    write_line(imu_.format(out, seq_++));
-  }
-  void on_event(const RmEvent& ev) override {
-    write_line(event_message(ev).dump());
-    if (teaches_installation(ev.kind)) save();
   }
 
  private:
-  void write_status(double t) {
-    write_line(status_report(t, engine_.status(), decoder_.frame_counters(), decoder_.counters(),
-                             pipeline_, link_)
-                   .dump());
-  }
-  void save() {
-    const std::string err = store_.save(engine_.installation());
-    if (!err.empty() && err != last_save_error_) {
-      std::fprintf(stderr, "rimud: state: %s (learned constants not saved)\n", err.c_str());
-      last_save_error_ = err;
-    }
-  }
-  void write_line(std::string_view line) {
-    std::fwrite(line.data(), 1, line.size(), out_);
-    std::fputc('\n', out_);
-    ++result_.messages;
-  }
+  const CalibrationStore& store_;
+  std::string last_error_;
+};
 
-  std::FILE* out_;
-  ReplayOptions options_;
-  xbus::StreamDecoder decoder_;
-  RmEngine engine_;
-  ImuFormatter imu_;
-  PipelineCounters pipeline_;
-  LinkInfo link_;
-  ReplayResult result_;
-  std::uint64_t seq_ = 0;
-  double last_t_ = 0.0;
+/// The input stage's sink: the core stage, called at once. Paces `status` by device time:
+/// after each sample past the next status time, the input stage's counters go in too
+/// (they come back out of the core stage as `status`, after that sample's outputs).
+class CoreFeed final : public pipeline::InputSink {
+ public:
+  CoreFeed(pipeline::CoreStage& core, double status_period_s) : core_(core), period_(status_period_s) {}
+  void attach(pipeline::InputStage& stage) { stage_ = &stage; }
+
+  bool push(const pipeline::InputEvent& e) override {
+    core_.handle(e);
+    if (const auto* s = std::get_if<pipeline::SampleIn>(&e)) {
+      ++samples_;
+      if (period_ > 0.0) {
+        const double t = s->sample.t;
+        if (!std::isfinite(next_status_t_)) next_status_t_ = t + period_;
+        if (t >= next_status_t_) {
+          status();
+          next_status_t_ += period_ * std::floor((t - next_status_t_) / period_ + 1.0);
+        }
+      }
+    }
+    return true;
+  }
+  /// A `status` now (no host clock: "since the last sample" is 0 once there was one).
+  void status() { stage_->publish_counters(0.0, false); }
+  std::uint64_t samples() const { return samples_; }
+
+ private:
+  pipeline::CoreStage& core_;
+  pipeline::InputStage* stage_ = nullptr;
+  double period_;
   double next_status_t_ = NAN;
-  CalibrationStore store_;
-  std::string last_save_error_;
+  std::uint64_t samples_ = 0;
 };
 
 }  // namespace
@@ -104,22 +74,45 @@ ReplayResult replay(std::FILE* in, std::FILE* out, const std::string& source_nam
   const CalibrationStore store(options.state_dir);
   std::string report;
   const std::optional<InstallationCalibration> saved = store.load(options.rm.magnets, report);
-  ReplayWiring wiring(out, source_name, options, saved);
+
+  JsonlSink jsonl(out);
+  pipeline::PipelineStats stats;
+  LiveSummary summary;
+  OutputPumpOptions po;
+  po.link_events = false;
+  OutputPump pump(jsonl, stats, summary, po);
+  StateSaver saver(store);
+  pipeline::CoreStage core(options.rm, pump, stats, saved ? &*saved : nullptr, &saver);
+  CoreFeed feed(core, options.status_period_s);
+  pipeline::InputStageOptions io;
+  io.stream = options.stream;
+  io.host_clock = false;
+  pipeline::InputStage stage(io, feed, stats, nullptr);
+  feed.attach(stage);
+
   if (!report.empty()) {
     std::fprintf(stderr, "rimud: state: %s\n", report.c_str());
-    wiring.state_event(saved ? "calibration_loaded" : "calibration_rejected", report);
+    pump.daemon_event(saved ? "calibration_loaded" : "calibration_rejected", report);
   }
+  stage.link_up("file:" + source_name);
   std::vector<std::uint8_t> buf(1 << 20);
   std::uint64_t bytes = 0;
   for (;;) {
     const std::size_t n = std::fread(buf.data(), 1, buf.size(), in);
     if (n == 0) break;
     bytes += n;
-    wiring.feed(std::span<const std::uint8_t>(buf.data(), n));
+    stage.feed(std::span<const std::uint8_t>(buf.data(), n), pipeline::ArrivalTime{});
   }
-  wiring.finish();
-  ReplayResult r = wiring.result();
+  stage.finish_input();
+  core.finish();
+  feed.status();
+  saver.on_installation(core.installation());
+
+  ReplayResult r;
   r.bytes = bytes;
+  r.samples = feed.samples();
+  r.outputs = pump.imu_messages();
+  r.messages = jsonl.lines();
   return r;
 }
 

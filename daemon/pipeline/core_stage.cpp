@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
 
 namespace rimu::pipeline {
@@ -33,7 +32,16 @@ void CoreStage::handle(const InputEvent& event) {
   if (const auto* s = std::get_if<SampleIn>(&event)) {
     sample(*s);
   } else if (const auto* e = std::get_if<EdgeIn>(&event)) {
-    engine_->push_edge(e->edge, *this);
+    if (!holding_) {
+      edge(e->edge);
+    } else {
+      if (held_edge_count_ == max_held_edges) resolve(false);  // no sample to decide: a damaged frame's
+      if (holding_) {
+        held_edges_[held_edge_count_++] = e->edge;
+      } else {
+        edge(e->edge);
+      }
+    }
   } else if (const auto* c = std::get_if<CountersIn>(&event)) {
     StatusOut st;
     st.t = have_t_ ? last_t_ : 0.0;
@@ -41,6 +49,7 @@ void CoreStage::handle(const InputEvent& event) {
     st.input = *c;
     push(st);
   } else if (const auto* l = std::get_if<LinkIn>(&event)) {
+    if (holding_) resolve(false);  // the link ends before anything confirmed it
     if (l->change == LinkChange::up) after_link_up_ = true;
     LinkOut out;
     out.link = *l;
@@ -50,20 +59,49 @@ void CoreStage::handle(const InputEvent& event) {
 }
 
 void CoreStage::sample(const SampleIn& in) {
+  if (holding_) {
+    // The sample after one that went back decides: does it continue the new time line?
+    resolve(in.sample.t >= held_.sample.t && in.sample.t < last_t_);
+  }
   if (after_link_up_) {
     after_link_up_ = false;
-    if (have_t_ && in.sample.t < last_t_) {
-      engine_->finish(*this);
-      EventOut ev;
-      ev.t = in.sample.t;
-      ev.event = "stream_restarted";
-      ev.detail = fmt::format("device time went back from {:.4f} s to {:.4f} s on the new link: RM restarted",
-                              last_t_, in.sample.t);
-      push(ev);
-      const InstallationCalibration known = engine_->installation();  // what the installation taught so far
-      engine_ = std::make_unique<RmEngine>(options_, &known);
-    }
+    if (have_t_ && in.sample.t < last_t_) restart(in.sample.t, "on the new link");
+  } else if (have_t_ && in.sample.t < last_t_) {
+    holding_ = true;
+    held_ = in;
+    held_edge_count_ = 0;
+    return;
   }
+  feed(in);
+}
+
+void CoreStage::resolve(bool restarted) {
+  holding_ = false;
+  if (restarted) {
+    restart(held_.sample.t, "and went on from there");
+    feed(held_);
+  } else {
+    engine_->push_sample(held_.sample, *this);  // out of order: the engine drops and counts it
+    PipelineStats::bump(stats_.samples_in);
+  }
+  for (std::size_t i = 0; i < held_edge_count_; ++i) edge(held_edges_[i]);
+  held_edge_count_ = 0;
+}
+
+void CoreStage::restart(double t, const char* how) {
+  engine_->finish(*this);
+  EventOut ev;
+  ev.t = t;
+  ev.event = "stream_restarted";
+  ev.detail = fmt::format("device time went back from {:.4f} s to {:.4f} s {}: the device restarted, RM starts afresh",
+                          last_t_, t, how);
+  push(ev);
+  const InstallationCalibration known = engine_->installation();  // what the installation taught so far
+  engine_ = std::make_unique<RmEngine>(options_, &known);
+  fresh_engine_ = true;
+}
+
+void CoreStage::feed(const SampleIn& in) {
   if (in.has_time_map) {
     unix_offset_ = in.unix_offset;
     has_time_map_ = true;
@@ -71,13 +109,24 @@ void CoreStage::sample(const SampleIn& in) {
   last_t_ = in.sample.t;
   have_t_ = true;
   engine_->push_sample(in.sample, *this);
-  PipelineStats::add(stats_.samples_in);
-  stats_.last_sample_ns.store(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count(),
-      std::memory_order_relaxed);
+  PipelineStats::bump(stats_.samples_in);
 }
 
-void CoreStage::finish() { engine_->finish(*this); }
+void CoreStage::edge(const ReedEdge& e) {
+  if (fresh_engine_) {
+    fresh_engine_ = false;
+    ReedEdge first = e;
+    first.lost_before = 0;
+    engine_->push_edge(first, *this);
+    return;
+  }
+  engine_->push_edge(e, *this);
+}
+
+void CoreStage::finish() {
+  if (holding_) resolve(false);
+  engine_->finish(*this);
+}
 
 void CoreStage::on_output(const Output& out) {
   ImuOut o;

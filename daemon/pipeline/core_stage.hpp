@@ -1,13 +1,30 @@
 #pragma once
 // The core thread's stage: InputEvents → RmEngine → OutputEvents. Plain object (the
-// thread around it is only wiring).
+// thread around it is only wiring; `rimud --replay` calls it directly).
 //
 // - imu outputs get the next seq (assigned here, so a drop further on shows as a gap) and
 //   host_time = t + the UNIX−device offset of the latest sample that carried one;
 // - CountersIn becomes a StatusOut with the engine's status;
-// - link changes pass through in order; after a link comes up, a first sample *older*
-//   than the last one means the device restarted (its clock started over): the engine is
-//   finished and started afresh, with a `stream_restarted` event.
+// - link changes pass through in order.
+//
+// Device restarts. The device's clock starting over shows as device time going back. The
+// engine is then finished and started afresh (learned installation constants carried
+// over), with a `stream_restarted` event, so output resumes instead of every sample being
+// dropped as out of order:
+// - after a link came up, at once when its first sample is older than the last one (a
+//   reconnect to a device that restarted meanwhile);
+// - within one link, when a sample older than the last one is *followed* by a sample that
+//   continues from it (not older than it, still older than the last one before the jump).
+//   The sample that went back is held until the next sample decides (edges that come
+//   meanwhile are held with it, up to a few): a lone sample that went back — a damaged
+//   frame — is given to the old engine, which drops it as out of order.
+// The second rule is what a recording shows of a live run across a reconnection (the
+// recorder keeps the bytes of every link, not where one ended), so `rimud --replay` of a
+// recording restarts where the live daemon did, and a device that restarts behind a bridge
+// that keeps the link is caught too. Live and replay run this same stage: the same bytes
+// give the same messages. After a restart, the first edge's `lost_before` is cleared (the
+// fresh engine has lost nothing; a new link's fresh decoder reports none either).
+#include <array>
 #include <cstdint>
 #include <memory>
 
@@ -48,13 +65,23 @@ class CoreStage final : private RmSink {
   void finish();
 
   const RmStatus& status() const { return engine_->status(); }
+  /// What the installation has taught so far (for the state directory).
+  InstallationCalibration installation() const { return engine_->installation(); }
   std::uint64_t next_seq() const { return seq_; }
 
  private:
+  /// Edges held with a sample that went back, at most.
+  static constexpr std::size_t max_held_edges = 8;
+
   void on_output(const Output& out) override;
   void on_event(const RmEvent& ev) override;
   void push(const OutputEvent& e);
   void sample(const SampleIn& in);
+  void feed(const SampleIn& in);
+  void edge(const ReedEdge& e);
+  void restart(double t, const char* how);
+  /// The held sample (and its edges): a restart, or out of order for the old engine.
+  void resolve(bool restart);
 
   RmOptions options_;
   OutputSink& sink_;
@@ -67,6 +94,11 @@ class CoreStage final : private RmSink {
   double last_t_ = 0.0;
   bool have_t_ = false;
   bool after_link_up_ = false;
+  bool fresh_engine_ = false;  ///< restarted, no edge yet
+  bool holding_ = false;       ///< held_: a sample that went back, waiting for the next
+  SampleIn held_;
+  std::array<ReedEdge, max_held_edges> held_edges_{};
+  std::size_t held_edge_count_ = 0;
 };
 
 }  // namespace rimu::pipeline

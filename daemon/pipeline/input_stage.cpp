@@ -137,11 +137,23 @@ void InputStage::feed(std::span<const std::uint8_t> bytes, ArrivalTime at) {
 
 // ---- the decoder's output ------------------------------------------------------------
 
+void InputStage::finish_input() {
+  if (!decoder_) return;
+  if (options_.host_edges && !carry_.empty()) {  // the bytes held back for splicing
+    emit(carry_);
+    emitted_ += carry_.size();
+    carry_offset_ += carry_.size();
+    carry_.clear();
+    if (tap_) tap_->flush();
+  }
+  decoder_->finish();
+}
+
 void InputStage::on_sample(const ImuSample& s) {
-  clock_.observe(s.t, arrival_.mono_s);
   SampleIn in;
   in.sample = s;
-  if (clock_.ready()) {
+  if (options_.host_clock) clock_.observe(s.t, arrival_.mono_s);
+  if (options_.host_clock && clock_.ready()) {
     in.unix_offset = clock_.offset_at(s.t) + (arrival_.unix_s - arrival_.mono_s);
     in.has_time_map = true;
   }

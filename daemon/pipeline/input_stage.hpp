@@ -51,6 +51,9 @@ struct InputStageOptions {
   xbus::StreamDecoderOptions stream;
   /// Reed edges come from a host source (gpio / modem): splice them into the stream.
   bool host_edges = false;
+  /// Map device time to the host clock from the arrivals (SampleIn::unix_offset). Off in
+  /// `rimud --replay`: a file's reads say nothing of when the device sent it.
+  bool host_clock = true;
   clock::DeviceClockOptions clock;
   /// Host edges waiting for the MTData2 frame they precede.
   std::size_t max_pending_edges = 64;
@@ -75,6 +78,9 @@ class InputStage final : private xbus::StreamSink {
 
   /// Bytes read from the link at `at`.
   void feed(std::span<const std::uint8_t> bytes, ArrivalTime at);
+  /// End of input on the link (replay's end of file): the decoder decodes what its framing
+  /// still holds back. The link stays up (its counters stay in status).
+  void finish_input();
 
   /// A host-timed edge (on this thread). Dropped (and counted) while the link is down or
   /// the clock model has seen no sample yet.

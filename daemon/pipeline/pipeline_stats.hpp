@@ -13,12 +13,16 @@ struct PipelineStats {
   std::atomic<std::uint64_t> output_drops{0};  ///< core → publisher queue full
   std::atomic<std::uint64_t> record_drops{0};  ///< recorder queue full (chunks)
   std::atomic<std::uint64_t> record_errors{0}; ///< recorder write/open failures
-  std::atomic<std::uint64_t> samples_in{0};    ///< samples the core has processed
-  std::atomic<std::int64_t> last_sample_ns{0}; ///< steady clock of the last sample the core processed
+  std::atomic<std::uint64_t> samples_in{0};    ///< samples the core has processed (written by the core only)
 
   static void add(std::atomic<std::uint64_t>& c, std::uint64_t n = 1) { c.fetch_add(n, std::memory_order_relaxed); }
   static std::uint64_t get(const std::atomic<std::uint64_t>& c) { return c.load(std::memory_order_relaxed); }
-  /// The drop counters as status_report wants them (subscribers etc. are filled by the caller).
+  /// add() for a counter with one writer: a plain load and store, no locked instruction
+  /// (the core stage counts every sample).
+  static void bump(std::atomic<std::uint64_t>& c) {
+    c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  }
+  /// The drop counters for `status` (subscribers etc. are filled by the MessageSink).
   PipelineCounters snapshot() const;
 };
 

@@ -1,5 +1,6 @@
 // CoreStage: seq numbering, host_time from the sample's mapping, status from counters,
-// link changes in order, and a fresh engine when the device restarted on a new link.
+// link changes in order, and a fresh engine when the device restarted (on a new link, or
+// within one link when device time goes back and goes on from there).
 #include <gtest/gtest.h>
 
 #include "daemon/pipeline/core_stage.hpp"
@@ -38,7 +39,6 @@ TEST(CoreStage, NumbersOutputsAndStampsHostTime) {
     EXPECT_DOUBLE_EQ(imu[i].host_time, imu[i].out.t + 1.7e9);
   }
   EXPECT_EQ(PipelineStats::get(stats.samples_in), 50u);
-  EXPECT_NE(stats.last_sample_ns.load(), 0);
 }
 
 TEST(CoreStage, NoMappingNoHostTime) {
@@ -74,23 +74,31 @@ TEST(CoreStage, CountersBecomeStatusAndLinksPassInOrder) {
   EXPECT_EQ(st[0].input.stream.samples, 1u);
 }
 
+bool restarted(const CaptureOutput& out) {
+  for (const EventOut& e : out.all<EventOut>())
+    if (e.event.view() == "stream_restarted") return true;
+  return false;
+}
+
 TEST(CoreStage, ADeviceRestartOnANewLinkStartsTheEngineAfresh) {
   CaptureOutput out;
   PipelineStats stats;
   CoreStage core(continuous(), out, stats);
   for (int k = 0; k < 100; ++k) core.handle(sample(50.0 + 0.01 * k));
   EXPECT_EQ(core.status().counters.samples, 100u);
-  // Time going back without a new link: the engine drops it (counted), no restart.
+  // One sample going back, then the old time line again: a damaged frame, dropped by the
+  // engine (counted) once the next sample shows it; no restart.
   core.handle(sample(1.0));
+  core.handle(sample(51.0));
   EXPECT_EQ(core.status().counters.samples_out_of_order, 1u);
+  EXPECT_EQ(core.status().counters.samples, 102u);  // every sample received counts
+  EXPECT_FALSE(restarted(out));
   LinkIn up;
   up.change = LinkChange::up;
   core.handle(up);
   core.handle(sample(0.5));
   EXPECT_EQ(core.status().counters.samples, 1u);
-  bool restarted = false;
-  for (const EventOut& e : out.all<EventOut>()) restarted |= e.event.view() == "stream_restarted";
-  EXPECT_TRUE(restarted);
+  EXPECT_TRUE(restarted(out));
   // seq continues across the restart.
   const auto imu = out.all<ImuOut>();
   for (std::size_t i = 1; i < imu.size(); ++i) EXPECT_EQ(imu[i].seq, imu[i - 1].seq + 1);
@@ -98,6 +106,57 @@ TEST(CoreStage, ADeviceRestartOnANewLinkStartsTheEngineAfresh) {
   core.handle(up);
   core.handle(sample(0.51));
   EXPECT_EQ(core.status().counters.samples, 2u);
+}
+
+TEST(CoreStage, DeviceTimeGoingBackAndOnWithinALinkRestartsTheEngine) {
+  CaptureOutput out;
+  PipelineStats stats;
+  CoreStage core(continuous(), out, stats);
+  for (int k = 0; k < 100; ++k) core.handle(sample(5000.0 + 0.01 * k));
+  ReedEdge held;
+  held.t = 0.005;
+  held.closed = true;
+  held.lost_before = 7;  // the bridge's seq gap across the restart
+  core.handle(sample(0.0));  // held until the next sample decides
+  core.handle(EdgeIn{held});
+  EXPECT_FALSE(restarted(out));
+  core.handle(sample(0.01));  // goes on from the sample that went back: a restart
+  EXPECT_TRUE(restarted(out));
+  EXPECT_EQ(core.status().counters.samples, 2u);
+  EXPECT_EQ(core.status().counters.samples_out_of_order, 0u);
+  EXPECT_EQ(core.status().counters.edges, 1u);
+  EXPECT_EQ(core.status().counters.edges_lost, 0u) << "the fresh engine lost nothing";
+  const auto st = [&] {
+    core.handle(CountersIn{});
+    return out.all<StatusOut>().back();
+  }();
+  EXPECT_DOUBLE_EQ(st.t, 0.01);
+  // The restart's event comes after the old engine's last outputs, before the new ones.
+  std::size_t event_at = 0, last_old = 0, first_new = out.events.size();
+  for (std::size_t i = 0; i < out.events.size(); ++i) {
+    if (const auto* e = std::get_if<EventOut>(&out.events[i]); e && e->event.view() == "stream_restarted") event_at = i;
+    if (const auto* o = std::get_if<ImuOut>(&out.events[i])) {
+      if (o->out.t > 1000.0) last_old = i;
+      else first_new = std::min(first_new, i);
+    }
+  }
+  EXPECT_LT(last_old, event_at);
+  EXPECT_LT(event_at, first_new);
+}
+
+TEST(CoreStage, ASampleGoingBackAtTheEndOrBeforeALinkChangeIsOutOfOrder) {
+  CaptureOutput out;
+  PipelineStats stats;
+  CoreStage core(continuous(), out, stats);
+  for (int k = 0; k < 10; ++k) core.handle(sample(10.0 + 0.01 * k));
+  core.handle(sample(1.0));
+  LinkIn down;
+  down.change = LinkChange::down;
+  core.handle(down);
+  EXPECT_EQ(core.status().counters.samples_out_of_order, 1u);
+  core.handle(sample(1.0));
+  core.finish();
+  EXPECT_FALSE(restarted(out));
 }
 
 TEST(CoreStage, AFullQueueCountsOutputDrops) {

@@ -88,7 +88,7 @@ const Subscriber* find(const SubscriptionTable& t, const udp::endpoint& ep) {
 
 /// The status message of a daemon that has not seen data yet: a real, large `status`.
 const std::string& status_text() {
-  static const std::string text = rimu::status_message(0.0, rimu::RmStatus{}).dump();
+  static const std::string text = rimu::status_message(rimu::StatusFacts{}).dump();
   return text;
 }
 

@@ -1,0 +1,11 @@
+#include "daemon/jsonl_sink.hpp"
+
+namespace rimu {
+
+void JsonlSink::send(publish::Stream, std::string_view message) {
+  std::fwrite(message.data(), 1, message.size(), out_);
+  std::fputc('\n', out_);
+  ++lines_;
+}
+
+}  // namespace rimu
