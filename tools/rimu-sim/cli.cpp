@@ -10,7 +10,7 @@ namespace rimu::sim {
 const char* usage() {
   return "usage: rimu-sim [--config FILE] [--set KEY=VALUE ...] [--seed N] --out FILE [--truth FILE]\n"
          "       rimu-sim [...] (--pty PATH | --tcp HOST:PORT) [--speed X] [--loop] [--baud N]\n"
-         "                [--wake-window S] [--port-file FILE] [--truth FILE]\n"
+         "                [--wake-window S] [--port-file FILE] [--truth FILE] [--play FILE]\n"
          "       rimu-sim [--config FILE] [--set KEY=VALUE ...] --print-config\n"
          "Writes a simulated rotating MTi-1's Xbus stream (with bridge ReedEdge frames) as fast as\n"
          "possible. FILE '-' is stdout. KEY is a dotted config path, e.g. platform.rate_dps=100.\n"
@@ -77,6 +77,11 @@ std::optional<CommandLine> parse_command_line(const std::vector<std::string>& ar
       auto v = value("--port-file");
       if (!v) return std::nullopt;
       cl.port_file = *v;
+    } else if (a == "--play") {  // a recorded stream instead of the simulation
+      auto v = value("--play");
+      if (!v) return std::nullopt;
+      cl.play = *v;
+      live_only = a;
     } else if (a == "--loop") {
       cl.loop = true;
       live_only = a;

@@ -18,6 +18,7 @@ struct CommandLine {
   double speed = 1.0;                 ///< --speed X: real time × X (--pty/--tcp)
   std::optional<std::string> port_file;  ///< --port-file FILE: the bound TCP port, written once listening
   bool loop = false;                  ///< --loop: restart the stream at its end (--pty/--tcp)
+  std::optional<std::string> play;    ///< --play FILE: play a recorded stream instead (--pty/--tcp)
   std::uint32_t baud = 115200;        ///< --baud N: the emulated device's line rate at start
   double wake_window_s = 0.5;         ///< --wake-window S: WakeUpAck window after power-on / Reset
   bool print_config = false;          ///< --print-config: effective config to stdout, exit

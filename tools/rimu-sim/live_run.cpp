@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "tools/rimu-sim/file_player.hpp"
 #include "tools/rimu-sim/pty_endpoint.hpp"
 #include "tools/rimu-sim/realtime_player.hpp"
 #include "tools/rimu-sim/tcp_endpoint.hpp"
@@ -84,6 +85,8 @@ int run_live(const CommandLine& cl, const SimOptions& options, const nlohmann::j
     std::fprintf(stderr, "rimu-sim: %s\n", error.c_str());
     return exit_os_error;
   }
+
+  if (cl.play) return play_file(cl, options, *endpoint, stop_requested, wait_mask);
 
   std::unique_ptr<std::FILE, FileCloser> truth_file;
   if (cl.truth) {

@@ -1,0 +1,179 @@
+// One chain: a stream with a device restart (two simulated streams joined, SampleTimeFine
+// going back), a gap and reed faults. Replayed, RM comes back after the restart (event
+// `stream_restarted`, rm:true again); played live through the real rimud (rimu-sim --pty
+// --play), the same bytes give the same imu messages as replayed, every field but
+// host_time.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/integration/background_process.hpp"
+#include "tests/integration/live_harness.hpp"
+#include "tests/integration/run_process.hpp"
+
+namespace rimu::test {
+namespace {
+
+/// A bound against hanging on a loaded machine with ASan builds, not an expected speed.
+constexpr auto patience = 60s;
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+/// The joined stream, built once: run A (device time from 5000 s, reed closures missed at
+/// 3 %, 1.5 s of bytes cut out three quarters in: a gap, the cut landing mid-frame), then
+/// run B from SampleTimeFine 0: the device restarted.
+const std::string& restart_stream(const std::string& dir) {
+  static const std::string bytes = [&] {
+    const std::string cfg = std::string(RIMU_SOURCE_DIR) + "/config/examples/sim-vertical.json";
+    const std::vector<std::string> common = {"--config", cfg, "--set", "platform.locked_s=5"};
+    auto sim = [&](const std::string& name, std::vector<std::string> extra) {
+      std::vector<std::string> args = common;
+      args.insert(args.end(), extra.begin(), extra.end());
+      args.insert(args.end(), {"--out", dir + "/" + name});
+      const ProcessResult r = run_process(bin("rimu-sim"), args);
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+      return read_file(dir + "/" + name);
+    };
+    const std::string a = sim("a.bin", {"--set", "duration_s=100", "--set", "output.sample_time_fine_start=50000000",
+                                        "--set", "reed.miss_probability=0.03", "--seed", "3"});
+    const std::string b = sim("b.bin", {"--set", "duration_s=80", "--seed", "4"});
+    const std::size_t cut = a.size() * 3 / 4 + 17, gap = a.size() * 15 / 1000;
+    return a.substr(0, cut) + a.substr(cut + gap) + b;
+  }();
+  return bytes;
+}
+
+std::vector<nlohmann::json> of_type(const std::vector<nlohmann::json>& lines, const std::string& type) {
+  std::vector<nlohmann::json> v;
+  for (const nlohmann::json& j : lines)
+    if (j.value("type", "") == type) v.push_back(j);
+  return v;
+}
+
+/// Index of the first imu message after device time went back.
+std::size_t restart_index(const std::vector<nlohmann::json>& imu) {
+  for (std::size_t i = 1; i < imu.size(); ++i)
+    if (imu[i]["t"].get<double>() < imu[i - 1]["t"].get<double>()) return i;
+  return imu.size();
+}
+
+TEST(ReplayRestart, RmComesBackAfterADeviceRestartWithAGapAndReedFaults) {
+  TempDir d;
+  const std::string& stream = restart_stream(d.file(""));
+  const std::vector<nlohmann::json> lines = replay(stream, "");
+  const auto imu = of_type(lines, "imu");
+  const std::size_t r = restart_index(imu);
+  ASSERT_LT(r, imu.size()) << "no output after the restart";
+  std::size_t rm_before = 0, rm_after = 0;
+  for (std::size_t i = 0; i < imu.size(); ++i) (i < r ? rm_before : rm_after) += imu[i]["rm"].get<bool>() ? 1 : 0;
+  EXPECT_GT(rm_before, 50u);
+  // Run B is 80 s against A's 100 s: RM must be back for most of it, as it was in A.
+  EXPECT_GT(rm_after, rm_before / 2) << "rm:true before the restart " << rm_before << ", after " << rm_after;
+  std::size_t restarts = 0;
+  for (const auto& e : of_type(lines, "event")) {
+    if (e["event"] != "stream_restarted") continue;
+    ++restarts;
+    EXPECT_NEAR(e["t"].get<double>(), 0.0, 0.02) << e.dump();
+  }
+  EXPECT_EQ(restarts, 1u);
+  const auto status = of_type(lines, "status");
+  ASSERT_FALSE(status.empty());
+  const nlohmann::json& last = status.back();
+  EXPECT_EQ(last["state"], "rotating");
+  EXPECT_GT(last["counters"]["samples_lost"].get<int>(), 100) << "the gap";
+  EXPECT_GT(last["counters"]["resyncs"].get<int>(), 0) << "the cut mid-frame";
+  EXPECT_FALSE(last.contains("host_time")) << "offline";
+  EXPECT_EQ(last["link"]["connected"], true);
+  for (const auto& e : of_type(lines, "event")) EXPECT_NE(e["event"], "link_up") << "a file is one link";
+}
+
+/// Numbers within 1e-9 relative, everything else equal.
+::testing::AssertionResult same_json(const nlohmann::json& a, const nlohmann::json& b, const std::string& path = "") {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    if (x == y || std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y))) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << path << ": " << a << " vs " << b;
+  }
+  if (a.type() != b.type()) return ::testing::AssertionFailure() << path << ": " << a << " vs " << b;
+  if (a.is_object()) {
+    if (a.size() != b.size()) return ::testing::AssertionFailure() << path << ": " << a.dump() << " vs " << b.dump();
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      if (!b.contains(it.key())) return ::testing::AssertionFailure() << path << "/" << it.key() << " missing";
+      if (auto r = same_json(it.value(), b[it.key()], path + "/" + it.key()); !r) return r;
+    }
+    return ::testing::AssertionSuccess();
+  }
+  if (a.is_array()) {
+    if (a.size() != b.size()) return ::testing::AssertionFailure() << path << ": " << a.dump() << " vs " << b.dump();
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (auto r = same_json(a[i], b[i], path + "/" + std::to_string(i)); !r) return r;
+    return ::testing::AssertionSuccess();
+  }
+  if (a == b) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << path << ": " << a << " vs " << b;
+}
+
+TEST(LiveReplay, TheSameBytesGiveTheSameImuMessagesLiveAndReplayed) {
+  TempDir d;
+  const std::string file = d.file("joined.bin");
+  {
+    std::ofstream f(file, std::ios::binary);
+    f << restart_stream(d.file(""));
+  }
+  const std::string link = d.file("mti");
+  BackgroundProcess sim(bin("rimu-sim"), {"--pty", link, "--play", file, "--speed", "20"}, d.file("sim.log"));
+  ASSERT_TRUE(wait_until([&] { return std::filesystem::exists(link) || !sim.running(); }, patience)) << sim.log();
+  ASSERT_TRUE(sim.running()) << sim.log();
+  UdpClient dest;
+  Collector c(dest);
+  const nlohmann::json config = {
+      {"device",
+       {{"transport", "serial"},
+        {"serial", {{"path", link}, {"baud", 115200}}},
+        {"configure", false},
+        {"usb_hotplug", false},
+        {"backoff_initial_s", 0.1},
+        {"backoff_max_s", 0.3}}},
+      {"rm", {{"mode", "increment"}}},
+      {"publish",
+       {{"control", "127.0.0.1:" + std::to_string(free_udp_port())},
+        {"destinations", {"127.0.0.1:" + std::to_string(dest.port())}},
+        {"destination_streams", {"imu", "event"}}}},
+      {"log", {{"level", "debug"}}},
+  };
+  Daemon daemon(d, config);
+  // The file plays once (9 s at 20×), then rimu-sim exits and the link goes down.
+  ASSERT_EQ(sim.wait(patience), 0) << sim.log();
+  EXPECT_NE(sim.log().find("file played"), std::string::npos) << sim.log();
+  ASSERT_TRUE(c.wait_event("link_down", 10s)) << daemon.log();
+  daemon.signal(SIGTERM);  // the engine finishes: what it still holds is published too
+  ASSERT_EQ(daemon.wait(5s), 0) << daemon.log();
+  c.wait_quiet("imu", 300ms, 3s);
+  const auto live = without_host_time(c.messages("imu"));
+
+  const auto replayed = of_type(replay(restart_stream(d.file("")), R"({"rm":{"mode":"increment"}})"), "imu");
+  ASSERT_GT(replayed.size(), 100u);
+  EXPECT_LT(restart_index(replayed), replayed.size());
+  ASSERT_EQ(live.size(), replayed.size()) << daemon.log() << "\n--- rimu-sim:\n" << sim.log();
+  for (std::size_t i = 0; i < live.size(); ++i) ASSERT_TRUE(same_json(live[i], replayed[i])) << "imu message " << i;
+  bool restarted = false;
+  for (const auto& e : c.messages("event")) restarted |= e["event"] == "stream_restarted";
+  EXPECT_TRUE(restarted) << "live: no stream_restarted";
+}
+
+}  // namespace
+}  // namespace rimu::test
