@@ -67,7 +67,7 @@ const std::vector<HelpCase> help_cases = {
     {{"rimuctl", {"calibration"}}, {"--help", "ACTION", "show", "reset", "--state", "--magnets"}},
     {{"rimu-sim", {}},
      {"--help", "--version", "--config", "--set", "--seed", "--out", "--truth", "--print-config", "--pty", "--tcp",
-      "--port-file", "--speed", "--loop", "--baud", "--wake-window"}},
+      "--port-file", "--speed", "--loop", "--baud", "--wake-window", "--play"}},
 };
 
 TEST(CliHelp, EveryCommandsHelpExits0AndListsItsOptions) {
@@ -175,6 +175,8 @@ TEST(CliErrors, MissingOrConflictingOptionsExit64AndNameThem) {
       {{"rimu-sim", with(sim_ok, {"--port-file", "p"})}, {"--port-file", "--tcp"}},
       {{"rimu-sim", {"--pty", "/tmp/x", "--loop", "--truth", "t"}}, {"--loop", "--truth"}},
       {{"rimu-sim", {"--out", "-", "--truth", "-"}}, {"--out", "--truth"}},
+      {{"rimu-sim", with(sim_ok, {"--play", "rec.bin"})}, {"--play", "--pty"}},
+      {{"rimu-sim", {"--pty", "/tmp/x", "--play", "rec.bin", "--truth", "t"}}, {"--play", "--truth"}},
   };
   for (const UsageCase& u : cases) expect_usage_error(u);
 }

@@ -12,7 +12,7 @@ constexpr const char* description =
     "rimu-sim: a simulated rotating MTi-1 (reed switch and bridge included).\n"
     "  rimu-sim [--config FILE] [--set KEY=VALUE ...] [--seed N] --out FILE [--truth FILE]\n"
     "  rimu-sim [...] (--pty PATH | --tcp HOST:PORT) [--speed X] [--loop] [--baud N]\n"
-    "           [--wake-window S] [--port-file FILE] [--truth FILE]\n"
+    "           [--wake-window S] [--port-file FILE] [--truth FILE] [--play FILE]\n"
     "  rimu-sim [--config FILE] [--set KEY=VALUE ...] --print-config\n"
     "Writes the Xbus stream (with bridge ReedEdge frames) as fast as possible. FILE '-' is\n"
     "stdout. --pty links PATH to a pseudo-terminal, --tcp listens (port 0: any free port, see\n"
@@ -76,6 +76,10 @@ void add_live_options(CLI::App& app, CommandLine& cl) {
                   "with --pty/--tcp: how long after power-on the device waits for WakeUpAck\n"
                   "(default 0.5)")
       ->type_name("S");
+  add_text(app, "--play", cl.play, "FILE", "with --pty/--tcp: play a recorded Xbus stream (rimu-sim --out, a rimud\n"
+                                           "recording) in real time instead of the simulation")
+      ->excludes(app.get_option("--loop"))
+      ->excludes(app.get_option("--truth"));
 }
 
 /// The rules between options that CLI11's excludes/needs cannot say; throws what is wrong.
@@ -83,7 +87,7 @@ void check_combination(const CLI::App& app, const CommandLine& cl) {
   if (!cl.print_config && !cl.out && !cl.live())
     throw CLI::ValidationError("--out FILE is required (or --pty PATH, --tcp HOST:PORT)");
   if (!cl.live())
-    for (const char* flag : {"--speed", "--loop", "--baud", "--wake-window"})
+    for (const char* flag : {"--speed", "--loop", "--baud", "--wake-window", "--play"})
       if (app.count(flag) > 0) throw CLI::ValidationError(flag, "needs --pty or --tcp");
   if (cl.out && cl.truth && *cl.out == "-" && *cl.truth == "-")
     throw CLI::ValidationError("--out and --truth cannot both be stdout");
