@@ -12,7 +12,7 @@
 
 #include "core/output.hpp"
 #include "core/rm/rm_status.hpp"
-#include "daemon/status_report.hpp"
+#include "daemon/status_facts.hpp"
 
 namespace rimu {
 

@@ -5,7 +5,7 @@
 #include <string_view>
 
 #include "daemon/publish/stream_set.hpp"
-#include "daemon/status_report.hpp"
+#include "daemon/status_facts.hpp"
 
 namespace rimu {
 

@@ -25,22 +25,6 @@ double clock_s(clockid_t id) {
 
 ArrivalTime ArrivalTime::now() { return {clock_s(CLOCK_MONOTONIC), clock_s(CLOCK_REALTIME)}; }
 
-std::optional<std::uint32_t> peek_sample_time_fine(std::span<const std::uint8_t> p) {
-  std::size_t i = 0;
-  while (i + 3 <= p.size()) {
-    const std::uint16_t id = static_cast<std::uint16_t>(p[i] << 8 | p[i + 1]);
-    const std::size_t len = p[i + 2];
-    if (i + 3 + len > p.size()) return std::nullopt;
-    if (id == xbus::xdi::sample_time_fine && len == 4) {
-      const std::uint8_t* d = p.data() + i + 3;
-      return static_cast<std::uint32_t>(d[0]) << 24 | static_cast<std::uint32_t>(d[1]) << 16 |
-             static_cast<std::uint32_t>(d[2]) << 8 | static_cast<std::uint32_t>(d[3]);
-    }
-    i += 3 + len;
-  }
-  return std::nullopt;
-}
-
 InputStage::InputStage(const InputStageOptions& options, InputSink& sink, PipelineStats& stats, ByteSink* tap)
     : options_(options),
       sink_(sink),
@@ -58,7 +42,31 @@ InputStage::InputStage(const InputStageOptions& options, InputSink& sink, Pipeli
 InputStage::~InputStage() = default;
 
 void InputStage::push(const InputEvent& e) {
-  if (!sink_.push(e)) PipelineStats::add(stats_.input_drops);
+  // Link changes queued behind a full queue go first, so that nothing overtakes them.
+  if (!flush_links() || !sink_.push(e)) PipelineStats::add(stats_.input_drops);
+}
+
+bool InputStage::flush_links() {
+  while (links_size_ > 0) {
+    if (!sink_.push(links_[links_head_])) return false;
+    links_head_ = (links_head_ + 1) % links_.size();
+    --links_size_;
+  }
+  return true;
+}
+
+void InputStage::push_link(const LinkIn& l) {
+  // A link change is state, not data: when the queue is full (the core behind, a stream
+  // faster than it computes) it waits here instead of being dropped, and goes out before
+  // the next event. Only a backlog beyond its capacity loses the oldest (counted).
+  if (flush_links() && sink_.push(l)) return;
+  if (links_size_ == links_.size()) {
+    links_head_ = (links_head_ + 1) % links_.size();
+    --links_size_;
+    PipelineStats::add(stats_.input_drops);
+  }
+  links_[(links_head_ + links_size_) % links_.size()] = l;
+  ++links_size_;
 }
 
 void InputStage::link_up(std::string_view description) {
@@ -72,7 +80,7 @@ void InputStage::link_up(std::string_view description) {
   LinkIn l;
   l.change = LinkChange::up;
   l.text = description;
-  push(l);
+  push_link(l);
 }
 
 void InputStage::link_down(std::string_view reason) {
@@ -91,16 +99,16 @@ void InputStage::link_down(std::string_view reason) {
   LinkIn l;
   l.change = LinkChange::down;
   l.text = reason;
-  push(l);
+  push_link(l);
 }
 
-void InputStage::link_note(const LinkIn& note) { push(note); }
+void InputStage::link_note(const LinkIn& note) { push_link(note); }
 
 void InputStage::link_note(LinkChange change, std::string_view text) {
   LinkIn l;
   l.change = change;
   l.text = text;
-  push(l);
+  push_link(l);
 }
 
 xbus::FrameParserCounters InputStage::frame_counters() const {
@@ -203,7 +211,7 @@ void InputStage::feed_spliced(std::span<const std::uint8_t> bytes) {
 
 void InputStage::on_outer_frame(const xbus::Frame& f) {
   if (pending_size_ == 0 || f.mid != xbus::mtdata2_mid) return;
-  const std::optional<std::uint32_t> stf = peek_sample_time_fine(f.payload);
+  const std::optional<std::uint32_t> stf = xbus::peek_sample_time_fine(f.payload);
   if (!stf) return;
   emit_upto(f.offset);  // the decoder now knows every frame before this one
   double t = static_cast<double>(*stf) / 10000.0;

@@ -8,6 +8,7 @@
 // not older than the edge. The decoder and the recorder both see that one stream, so the
 // edge reaches the RM core in time order, and `rimud --replay` of the recording
 // reproduces exactly what the live daemon computed.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -102,6 +103,8 @@ class InputStage final : private xbus::StreamSink {
   void on_edge(const ReedEdge& e) override;
 
   void push(const InputEvent& e);
+  void push_link(const LinkIn& l);
+  bool flush_links();  ///< false while the queue is still full
   void feed_spliced(std::span<const std::uint8_t> bytes);
   void on_outer_frame(const xbus::Frame& f);
   void emit_upto(std::uint64_t offset);
@@ -128,6 +131,8 @@ class InputStage final : private xbus::StreamSink {
   std::span<const std::uint8_t> chunk_;     ///< the read being fed
   std::uint64_t chunk_offset_ = 0;          ///< input offset of chunk_[0]
   std::uint64_t emitted_ = 0;               ///< input bytes passed on so far
+  std::array<LinkIn, 8> links_{};           ///< link changes waiting for room in the queue (ring)
+  std::size_t links_head_ = 0, links_size_ = 0;
   std::vector<ReedEdge> pending_;           ///< ring of edges waiting, capacity fixed
   std::size_t pending_head_ = 0, pending_size_ = 0;
   std::vector<std::uint8_t> frame_scratch_; ///< one bridge frame
@@ -136,7 +141,5 @@ class InputStage final : private xbus::StreamSink {
   std::uint64_t host_edges_dropped_ = 0;
 };
 
-/// SampleTimeFine of an MTData2 payload without decoding the rest; nullopt when absent.
-std::optional<std::uint32_t> peek_sample_time_fine(std::span<const std::uint8_t> payload);
 
 }  // namespace rimu::pipeline

@@ -4,7 +4,7 @@
 #include <atomic>
 #include <cstdint>
 
-#include "daemon/status_report.hpp"
+#include "daemon/status_facts.hpp"
 
 namespace rimu::pipeline {
 

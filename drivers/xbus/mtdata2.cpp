@@ -275,4 +275,14 @@ Expected<Mtdata2Value> decode_item(const Mtdata2Item& item) {
   return size_error(info, item.xdi, item.offset, size);
 }
 
+std::optional<std::uint32_t> peek_sample_time_fine(std::span<const std::uint8_t> p) {
+  for (std::size_t i = 0; i + 3 <= p.size();) {
+    const std::size_t len = p[i + 2];
+    if (i + 3 + len > p.size()) return std::nullopt;
+    if (load_be16(&p[i]) == xdi::sample_time_fine && len == 4) return load_be32(&p[i + 3]);
+    i += 3 + len;
+  }
+  return std::nullopt;
+}
+
 }  // namespace rimu::xbus

@@ -82,6 +82,11 @@ struct Mtdata2Sample {
  */
 Expected<std::size_t> decode_mtdata2(std::span<const std::uint8_t> payload, Mtdata2Sample& out);
 
+/// The SampleTimeFine of an MTData2 payload without decoding the rest (the input stage
+/// orders spliced edges by it, rimu-sim --play paces by it); nullopt when absent or when the
+/// items run past the payload before it.
+std::optional<std::uint32_t> peek_sample_time_fine(std::span<const std::uint8_t> payload);
+
 // ---- item walk (rimuctl decode, diagnostics) -------------------------------------------
 
 /// One raw item of an MTData2 payload, viewed in place.

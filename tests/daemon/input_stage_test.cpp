@@ -218,18 +218,49 @@ TEST(InputStage, AFullQueueCountsDrops) {
   InputStage stage({}, sink, stats, nullptr);
   stage.link_up("x");
   stage.feed(test::synthetic_stream(10, 100.0, 0, false), ArrivalTime::now());
-  EXPECT_EQ(PipelineStats::get(stats.input_drops), 11u);  // link_up + 10 samples
+  EXPECT_EQ(PipelineStats::get(stats.input_drops), 10u);  // the samples; link_up waits
+}
+
+TEST(InputStage, LinkChangesWaitForRoomAndKeepTheirOrder) {
+  // Under overload (the core behind) samples may be dropped, link changes not: they wait
+  // and go out before anything newer, so the daemon never misses a link_down.
+  CaptureInput sink;
+  PipelineStats stats;
+  InputStage stage({}, sink, stats, nullptr);
+  stage.link_up("tcp:x");
+  sink.accept = false;
+  stage.feed(test::synthetic_stream(10, 100.0, 0, false), ArrivalTime::now());
+  stage.link_down("gone");
+  stage.link_up("tcp:x");
+  EXPECT_EQ(PipelineStats::get(stats.input_drops), 10u);
+  sink.accept = true;
+  stage.feed(test::synthetic_stream(3, 100.0, 0, false), ArrivalTime::now());
+  std::vector<int> kinds;  // 0 sample, 1 up, 2 down
+  for (const InputEvent& e : sink.events) {
+    if (const auto* l = std::get_if<LinkIn>(&e)) kinds.push_back(l->change == LinkChange::up ? 1 : 2);
+    else if (std::holds_alternative<SampleIn>(e)) kinds.push_back(0);
+  }
+  EXPECT_EQ(kinds, (std::vector<int>{1, 2, 1, 0, 0, 0}));
+  // A backlog beyond its capacity (8) loses the oldest, counted.
+  sink.accept = false;
+  for (int i = 0; i < 12; ++i) stage.link_note(LinkChange::configuring, "again");
+  EXPECT_EQ(PipelineStats::get(stats.input_drops), 14u);
+  sink.accept = true;
+  sink.events.clear();
+  stage.publish_counters(ArrivalTime::now().mono_s, false);
+  ASSERT_EQ(sink.events.size(), 9u);  // 8 waiting, then the counters
+  EXPECT_TRUE(std::holds_alternative<CountersIn>(sink.events.back()));
 }
 
 TEST(PeekSampleTimeFine, FindsTheItem) {
   xbus::Mtdata2Writer w;
   w.add_u16(xbus::xdi::packet_counter, 1).add_u32(xbus::xdi::sample_time_fine, 0x01020304);
-  EXPECT_EQ(peek_sample_time_fine(w.payload()), 0x01020304u);
+  EXPECT_EQ(xbus::peek_sample_time_fine(w.payload()), 0x01020304u);
   w.clear();
   w.add_u16(xbus::xdi::packet_counter, 1);
-  EXPECT_FALSE(peek_sample_time_fine(w.payload()));
+  EXPECT_FALSE(xbus::peek_sample_time_fine(w.payload()));
   const std::uint8_t broken[] = {0x10, 0x60, 0x09, 1, 2};
-  EXPECT_FALSE(peek_sample_time_fine(broken));
+  EXPECT_FALSE(xbus::peek_sample_time_fine(broken));
 }
 
 }  // namespace

@@ -2,8 +2,10 @@
 // Where the real-time device's bytes go: a pseudo-terminal or a TCP listener, each with at
 // most one reader at a time. Non-blocking, driven by the player's poll loop.
 #include <poll.h>
+#include <signal.h>
 
 #include <cstddef>
+#include <cstdio>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -43,5 +45,12 @@ class Endpoint {
   /// For messages: "pty /tmp/mti -> /dev/pts/3", "tcp 127.0.0.1:40123".
   virtual std::string describe() const = 0;
 };
+
+/// One wait of a player's loop: ppoll on the endpoint's descriptors (writing too when
+/// `want_write`) until `wait_until` (Pacer time), with the signals of `wait_mask` let
+/// through, then service(): the bytes received are appended to `in`. `fds` is scratch. A
+/// failed poll other than a signal is reported to `log` and returns none.
+LinkEvent wait_and_service(Endpoint& endpoint, std::vector<pollfd>& fds, bool want_write, double wait_until,
+                           const sigset_t& wait_mask, std::vector<std::uint8_t>& in, std::FILE* log);
 
 }  // namespace rimu::sim

@@ -3,8 +3,6 @@
 #include <poll.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <optional>
@@ -12,6 +10,7 @@
 
 #include "core/sim/sim_options.hpp"
 #include "daemon/exit_status.hpp"
+#include "drivers/xbus/mtdata2.hpp"
 #include "drivers/xbus/mtdata2_writer.hpp"
 #include "drivers/xbus/xdi.hpp"
 
@@ -21,23 +20,6 @@ namespace {
 constexpr double idle_wait_s = 0.02;     ///< longest wait (notices readers, stop requests)
 constexpr double final_drain_s = 5.0;    ///< at the end: time left to hand over the queue
 constexpr std::size_t max_piece = 4096;  ///< bytes queued at once
-
-/// SampleTimeFine of an MTData2 payload (nullopt when absent).
-std::optional<std::uint32_t> sample_time_fine(std::span<const std::uint8_t> p) {
-  std::size_t i = 0;
-  while (i + 3 <= p.size()) {
-    const auto id = static_cast<std::uint16_t>(p[i] << 8 | p[i + 1]);
-    const std::size_t len = p[i + 2];
-    if (i + 3 + len > p.size()) return std::nullopt;
-    if (id == xbus::xdi::sample_time_fine && len == 4) {
-      const std::uint8_t* d = p.data() + i + 3;
-      return static_cast<std::uint32_t>(d[0]) << 24 | static_cast<std::uint32_t>(d[1]) << 16 |
-             static_cast<std::uint32_t>(d[2]) << 8 | static_cast<std::uint32_t>(d[3]);
-    }
-    i += 3 + len;
-  }
-  return std::nullopt;
-}
 
 }  // namespace
 
@@ -59,7 +41,7 @@ void FilePlayer::cut_steps() {
   std::size_t end = 0;
   parser.feed(bytes_, [&](const xbus::Frame& f) {
     if (f.mid != xbus::mtdata2_mid) return;
-    const std::optional<std::uint32_t> stf = sample_time_fine(f.payload);
+    const std::optional<std::uint32_t> stf = xbus::peek_sample_time_fine(f.payload);
     if (stf) {
       if (last) {
         const auto forward = static_cast<std::uint32_t>(*stf - *last);  // mod 2^32
@@ -143,16 +125,8 @@ bool FilePlayer::run(const volatile std::sig_atomic_t& stop, const sigset_t& wai
 }
 
 void FilePlayer::serve(double wait_until, const sigset_t& wait_mask) {
-  fds_.clear();
-  endpoint_.add_waits(fds_, !tx_.empty());
-  const timespec timeout = Pacer::until(wait_until);
-  const int n = ::ppoll(fds_.data(), fds_.size(), &timeout, &wait_mask);
-  if (n < 0) {
-    if (errno != EINTR) std::fprintf(log_, "rimu-sim: poll failed: %s\n", std::strerror(errno));
-    return;
-  }
   in_.clear();
-  const LinkEvent event = endpoint_.service(fds_, in_);
+  const LinkEvent event = wait_and_service(endpoint_, fds_, !tx_.empty(), wait_until, wait_mask, in_, log_);
   if (event == LinkEvent::connected) {
     connected_at_ = Pacer::now();
     std::fprintf(log_, "rimu-sim: reader connected (%s), device in %s state\n", endpoint_.describe().c_str(),

@@ -3,9 +3,7 @@
 #include <poll.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <string>
 
@@ -120,16 +118,8 @@ void RealtimePlayer::restart_stream() {
 }
 
 void RealtimePlayer::serve(double wait_until, const sigset_t& wait_mask) {
-  fds_.clear();
-  endpoint_.add_waits(fds_, !tx_.empty());
-  const timespec timeout = Pacer::until(wait_until);
-  const int n = ::ppoll(fds_.data(), fds_.size(), &timeout, &wait_mask);
-  if (n < 0) {
-    if (errno != EINTR) std::fprintf(log_, "rimu-sim: poll failed: %s\n", std::strerror(errno));
-    return;
-  }
   in_.clear();
-  const LinkEvent event = endpoint_.service(fds_, in_);
+  const LinkEvent event = wait_and_service(endpoint_, fds_, !tx_.empty(), wait_until, wait_mask, in_, log_);
   if (event != LinkEvent::none) on_link(event);
   if (!in_.empty()) on_input(Pacer::now());
   flush();
