@@ -1,11 +1,15 @@
 #include "config/daemon_config.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <stdexcept>
 
 #include "config/json_reader.hpp"
+#include "drivers/net/cidr.hpp"
+#include "drivers/net/host_port.hpp"
 
 namespace rimu::config {
 namespace {
@@ -72,20 +76,6 @@ void read_device(ObjectReader& r, DeviceOptions& d) {
   r.read_number("backoff_max_s", d.backoff_max_s, NumberRange::closed(0.01, 3600));
   r.read("usb_hotplug", d.usb_hotplug);
   r.read("usb_id", d.usb_id);
-  if (d.backoff_max_s < d.backoff_initial_s)
-    throw ConfigError(r.pointer_of("backoff_max_s"), "must not be below backoff_initial_s");
-  const std::string bad = transport::validate(d.link);
-  if (!bad.empty()) {
-    const std::string field = bad.substr(0, bad.find(':'));
-    std::string ptr = r.pointer();
-    for (std::size_t a = 0; a <= field.size();) {  // "serial.baud" → /device/serial/baud
-      const std::size_t b = std::min(field.find('.', a), field.size());
-      ptr = pointer_append(ptr, field.substr(a, b - a));
-      a = b + 1;
-    }
-    const std::size_t colon = bad.find(':');
-    throw ConfigError(ptr, colon == std::string::npos ? bad : bad.substr(colon + 2));
-  }
 }
 
 void read_reed(ObjectReader& r, ReedSourceOptions& s, RmOptions& rm, xbus::StreamDecoderOptions& stream) {
@@ -167,10 +157,71 @@ void read_publish(ObjectReader& r, PublishOptions& p) {
   r.read_number("status_period_s", p.status_period_s, NumberRange::closed(0.05, 3600));
   r.read_number("error_rate_per_s", p.error_rate_per_s, NumberRange::closed(0, 10000));
   r.read_unsigned("multicast_ttl", p.multicast_ttl, 255u);
-  if (p.control.empty()) throw ConfigError(r.pointer_of("control"), "must be HOST:PORT");
+}
+
+/// A section's validate() result ("<field>: <reason>", the field a path below the
+/// section) as the ConfigError a loader throws.
+void throw_if_bad(const std::string& section, const std::optional<std::string>& bad) {
+  if (!bad) return;
+  const std::size_t colon = bad->find(':');
+  if (colon == std::string::npos) throw ConfigError(section, *bad);
+  const std::size_t reason = bad->find_first_not_of(' ', colon + 1);
+  throw ConfigError(section + "/" + bad->substr(0, colon), reason == std::string::npos ? "" : bad->substr(reason));
 }
 
 }  // namespace
+
+std::optional<std::string> DeviceOptions::validate() const {
+  if (backoff_max_s < backoff_initial_s) return "backoff_max_s: must not be below backoff_initial_s";
+  std::string bad = transport::validate(link);  // "serial.baud: …"
+  if (!bad.empty()) {
+    const std::size_t colon = bad.find(':');
+    for (std::size_t i = 0; i < colon && i < bad.size(); ++i)
+      if (bad[i] == '.') bad[i] = '/';
+    return bad;
+  }
+  if (configure) {
+    const std::string bad_rate = session::validate_rate(high_rate ? high_rate_hz : output_rate_hz);
+    if (!bad_rate.empty()) return std::string(high_rate ? "high_rate_hz: " : "output_rate_hz: ") + bad_rate;
+  }
+  bad = session::validate(session_options());
+  if (!bad.empty()) return bad;
+  return std::nullopt;
+}
+
+session::SessionOptions DeviceOptions::session_options() const {
+  session::SessionOptions s;
+  s.configure = configure;
+  if (configure && session::validate_rate(high_rate ? high_rate_hz : output_rate_hz).empty())
+    s.output = session::output_settings(output_rate_hz, high_rate, high_rate_hz);
+  s.line_baud = link.kind == transport::TransportKind::serial ? link.serial.baud : 0;
+  s.set_baud = set_baud;
+  s.step_timeout = std::chrono::milliseconds(std::llround(step_timeout_s * 1000.0));
+  s.step_tries = std::max(1, step_retries);
+  return s;
+}
+
+std::optional<std::string> PublishOptions::validate() const {
+  if (control.empty()) return "control: must be HOST:PORT";
+  if (const std::string bad = net::validate_host_port(control); !bad.empty()) return "control: " + bad;
+  for (std::size_t i = 0; i < allow.size(); ++i) {
+    try {
+      (void)net::Cidr::parse(allow[i]);
+    } catch (const std::invalid_argument& e) {
+      return "allow/" + std::to_string(i) + ": " + e.what();
+    }
+  }
+  for (std::size_t i = 0; i < destinations.size(); ++i)
+    if (const std::string bad = net::validate_host_port(destinations[i]); !bad.empty())
+      return "destinations/" + std::to_string(i) + ": " + bad;
+  for (std::size_t i = 0; i < destination_streams.size(); ++i) {
+    const std::string& s = destination_streams[i];
+    if (s != "imu" && s != "status" && s != "event")
+      return "destination_streams/" + std::to_string(i) + ": expected one of imu, status, event, got " +
+             describe(nlohmann::json(s));
+  }
+  return std::nullopt;
+}
 
 const char* to_string(ReedSource s) {
   switch (s) {
@@ -250,6 +301,10 @@ DaemonConfig load_daemon_config(const nlohmann::json& doc) {
     r.read("mlockall", c.realtime.mlockall);
   });
   top.finish();
+  // What a start checks beyond the types and ranges, but without the world: the same
+  // functions the start runs (DeviceLink, PublishSettings), so --check-config says it too.
+  throw_if_bad("/device", c.device.validate());
+  throw_if_bad("/publish", c.publish.validate());
   if (auto bad = c.rm.validate()) {
     const std::size_t colon = bad->find(':');
     const std::string field = bad->substr(0, colon);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/rm/rm_options.hpp"
+#include "drivers/session/session_options.hpp"
 #include "drivers/transport/transport_options.hpp"
 #include "drivers/xbus/stream_decoder.hpp"
 
@@ -29,6 +30,13 @@ struct DeviceOptions {
   double backoff_max_s = 10.0;
   bool usb_hotplug = true;           ///< libusb hotplug: reconnect at once on arrival
   std::string usb_id = "2639:0300";  ///< VID:PID watched (the Xsens development kit)
+
+  /// Empty when a start can use it (as far as can be told without opening the device);
+  /// otherwise "<field>: <what is wrong>", the field a path below `device` ("serial/baud").
+  std::optional<std::string> validate() const;
+  /// What the device session asks for on connect (validate() first). The line rate is
+  /// the serial baud; DeviceLink corrects line_baud / set_baud for the link it has.
+  session::SessionOptions session_options() const;
 };
 
 enum class ReedSource { bridge, gpio, modem };
@@ -57,6 +65,11 @@ struct PublishOptions {
   double status_period_s = 1.0;
   double error_rate_per_s = 20.0;  ///< error replies per second at most (all sources)
   unsigned multicast_ttl = 1;
+
+  /// Empty when a start can use it, as far as can be told without resolving host names
+  /// or binding the port; otherwise "<field>: <what is wrong>", the field a path below
+  /// `publish` ("control", "allow/2", "destinations/0").
+  std::optional<std::string> validate() const;
 };
 
 /// `record`: raw input bytes to size-rotated files.

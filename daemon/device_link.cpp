@@ -62,19 +62,11 @@ DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config,
   reconnector_ = std::make_unique<transport::Reconnector>(
       io_, make_link_opener(io_, config_.device.link, serial_opener_), reconnect_options(config_.device), std::move(cb));
   const config::DeviceOptions& d = config_.device;
-  session_options_.configure = d.configure;
-  if (d.configure) {
-    const std::string bad_rate = session::validate_rate(d.high_rate ? d.high_rate_hz : d.output_rate_hz);
-    if (!bad_rate.empty())
-      throw std::invalid_argument((d.high_rate ? "/device/high_rate_hz: " : "/device/output_rate_hz: ") + bad_rate);
-    session_options_.output = session::output_settings(d.output_rate_hz, d.high_rate, d.high_rate_hz);
-  }
+  // The config loader ran the same check (DeviceOptions::validate): this only guards a
+  // DaemonConfig built in code.
+  if (const auto bad = d.validate()) throw std::invalid_argument("/device/" + *bad);
+  session_options_ = d.session_options();
   session_options_.line_baud = line_rate_.line_baud();
-  session_options_.set_baud = d.set_baud;
-  session_options_.step_timeout = std::chrono::milliseconds(std::llround(d.step_timeout_s * 1000.0));
-  session_options_.step_tries = std::max(1, d.step_retries);
-  const std::string bad = session::validate(session_options_);
-  if (!bad.empty()) throw std::invalid_argument("/device/" + bad);
   session_options_.set_baud = line_rate_.set_baud();
   if (d.configure && d.set_baud != 0 && serial_opener_ == nullptr) {
     spdlog::warn("device.set_baud {} ignored: a {} link has no line rate rimud could switch (set it on the bridge)",

@@ -189,7 +189,8 @@ int LiveDaemon::Impl::run() {
       });
     });
   } catch (const std::invalid_argument& e) {
-    spdlog::error("{}: /device: {}", path, e.what());
+    const std::string what = e.what();  // DeviceOptions::validate names the key itself
+    spdlog::error("{}: {}{}", path, what.rfind("/device", 0) == 0 ? "" : "/device: ", what);
     return exit_config;
   }
   publisher_sink = std::make_unique<PublisherSink>(*publisher);

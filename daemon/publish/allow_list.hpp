@@ -4,29 +4,15 @@
 // nothing at all — no reply, no error.
 #include <boost/asio/ip/address.hpp>
 
-#include <array>
-#include <cstdint>
 #include <string>
-#include <string_view>
 #include <vector>
+
+#include "drivers/net/cidr.hpp"
 
 namespace rimu::publish {
 
-/// One prefix. IPv4-mapped IPv6 sources (::ffff:a.b.c.d, as a dual-stack socket sees
-/// IPv4 clients) are matched as the IPv4 address they carry.
-class Cidr {
- public:
-  /// Parses "ADDR/LEN" or "ADDR". Throws std::invalid_argument with a short reason.
-  static Cidr parse(std::string_view text);
-
-  bool contains(const boost::asio::ip::address& a) const;
-  std::string to_string() const;
-
- private:
-  bool v4_ = true;
-  std::array<std::uint8_t, 16> bytes_{};  ///< network address (4 or 16 bytes used)
-  unsigned prefix_ = 0;                   ///< bits
-};
+/// One prefix (drivers/net: parsed without the world, so the config checks it too).
+using net::Cidr;
 
 /// The whole list. Empty: no source is served.
 class AllowList {

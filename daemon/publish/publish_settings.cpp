@@ -7,6 +7,9 @@
 namespace rimu::publish {
 
 PublishSettings PublishSettings::from_options(const config::PublishOptions& o) {
+  // The config loader ran the same check (PublishOptions::validate); what is left here
+  // needs the world (name resolution).
+  if (const auto bad = o.validate()) throw std::invalid_argument("/publish/" + *bad);
   PublishSettings s;
   try {
     s.control = resolve_udp_endpoint(o.control);

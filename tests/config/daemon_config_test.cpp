@@ -136,6 +136,35 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"log":{"level":"loud"}})", "/log/level"},
         BadCase{R"({"extra":{}})", "/extra"}));
 
+// What a start used to find only when it got there (PublishSettings, DeviceLink): the
+// loader runs the same checks, so --check-config finds them too (INTERFACES.md).
+INSTANTIATE_TEST_SUITE_P(
+    StartChecks, BadConfig,
+    ::testing::Values(
+        BadCase{R"({"publish":{"control":"nowhere"}})", "/publish/control"},
+        BadCase{R"({"publish":{"control":"localhost:99999"}})", "/publish/control"},
+        BadCase{R"({"publish":{"control":"300.1.1.1:47830"}})", "/publish/control"},
+        BadCase{R"({"publish":{"control":"[nowhere]:47830"}})", "/publish/control"},
+        BadCase{R"({"publish":{"control":""}})", "/publish/control"},
+        BadCase{R"({"publish":{"destinations":["127.0.0.1:9","nowhere"]}})", "/publish/destinations/1"},
+        BadCase{R"({"publish":{"destinations":["127.0.0.1:0"]}})", "/publish/destinations/0"},
+        BadCase{R"({"publish":{"allow":["127.0.0.0/8","/99"]}})", "/publish/allow/1"},
+        BadCase{R"({"publish":{"allow":["10.0.0.0/33"]}})", "/publish/allow/0"},
+        BadCase{R"({"device":{"output_rate_hz":100.5}})", "/device/output_rate_hz"},
+        BadCase{R"({"device":{"high_rate":true,"high_rate_hz":400.5}})", "/device/high_rate_hz"},
+        BadCase{R"({"device":{"set_baud":12345}})", "/device/set_baud"},
+        BadCase{R"({"device":{"backoff_initial_s":5,"backoff_max_s":1}})", "/device/backoff_max_s"},
+        BadCase{R"({"device":{"serial":{"baud":1234}}})", "/device/serial/baud"},
+        BadCase{R"({"device":{"transport":"rfcomm","rfcomm":{"address":"00:11"}}})", "/device/rfcomm/address"}));
+
+TEST(DaemonConfig, StartChecksAreNotTheWorlds) {
+  // Names are resolved at the start, not by the loader; a fractional rate is fine when
+  // rimud does not configure the device.
+  EXPECT_NO_THROW(load_text(R"({"publish":{"control":"no.such.host.invalid:47830","destinations":["localhost:9"]}})"));
+  EXPECT_NO_THROW(load_text(R"({"device":{"configure":false,"output_rate_hz":100.5}})"));
+  EXPECT_NO_THROW(load_text(R"({"publish":{"control":"[::1]:47830","allow":["10.0.0.1","::/0"]}})"));
+}
+
 TEST(DaemonConfig, SyntaxErrorsSayWhere) {
   try {
     load_text("{\n  \"rm\": { \"mode\": \"paper\", }\n}");

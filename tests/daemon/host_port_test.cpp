@@ -22,8 +22,26 @@ TEST(HostPort, LiteralsOfBothFamilies) {
 
 TEST(HostPort, BadTexts) {
   for (const char* bad : {"127.0.0.1", "127.0.0.1:", "127.0.0.1:0", "127.0.0.1:65536", ":80", "[::1:80", "[::1]80",
-                          "::1:80", "127.0.0.1:8x", "no.such.host.invalid:80"})
+                          "::1:80", "127.0.0.1:8x", "no.such.host.invalid:80", "300.1.1.1:47830", "1.2.3:80",
+                          "[nowhere]:80"})
     EXPECT_THROW(resolve_udp_endpoint(bad), std::invalid_argument) << bad;
+}
+
+TEST(HostPort, ValidateSaysWhatIsWrongWithoutResolving) {
+  EXPECT_EQ(net::validate_host_port("nowhere"), "\"nowhere\": expected HOST:PORT");
+  EXPECT_EQ(net::validate_host_port("localhost:99999"), "\"localhost:99999\": port must be 1-65535");
+  EXPECT_EQ(net::validate_host_port("300.1.1.1:47830"),
+            "\"300.1.1.1:47830\": 300.1.1.1 is not an IPv4 address (a.b.c.d, each 0-255)");
+  EXPECT_EQ(net::validate_host_port("no.such.host.invalid:80"), "");  // only the world can tell
+  EXPECT_EQ(net::validate_host_port("[::1]:9"), "");
+  EXPECT_EQ(net::validate_host_port("239.1.2.3:5000"), "");
+  // The start says the same (resolve_udp_endpoint checks first).
+  try {
+    resolve_udp_endpoint("300.1.1.1:47830");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), net::validate_host_port("300.1.1.1:47830"));
+  }
 }
 
 TEST(PublishSettings, FromTheDefaults) {

@@ -21,13 +21,13 @@ rimu_add_fuzzer(xbus SOURCES ${_xbus_src} LIBS Eigen3::Eigen)
 # config: JSON text into the rimud and rimu-sim config loaders (config/*.cpp instrumented).
 file(GLOB _config_src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/*.cpp)
 rimu_add_fuzzer(config SOURCES ${_config_src}
-  LIBS rimu_core rimu_rm rimu_sim rimu_xbus rimu_transport nlohmann_json::nlohmann_json)
+  LIBS rimu_core rimu_rm rimu_sim rimu_xbus rimu_transport rimu_session rimu_net nlohmann_json::nlohmann_json)
 
 # request: datagrams into the control socket's request handler, with the daemon's replies.
 set(_pub ${PROJECT_SOURCE_DIR}/daemon/publish)
 rimu_add_fuzzer(request SOURCES
   ${_pub}/request.cpp ${_pub}/request_handler.cpp ${_pub}/error_limiter.cpp ${_pub}/token_bucket.cpp
-  ${_pub}/allow_list.cpp ${_pub}/subscription_table.cpp ${_pub}/stream_set.cpp ${_pub}/reply_budget.cpp
+  ${_pub}/allow_list.cpp ${PROJECT_SOURCE_DIR}/drivers/net/cidr.cpp ${_pub}/subscription_table.cpp ${_pub}/stream_set.cpp ${_pub}/reply_budget.cpp
   ${PROJECT_SOURCE_DIR}/daemon/reply_format_json.cpp ${PROJECT_SOURCE_DIR}/daemon/message_format.cpp
   ${PROJECT_SOURCE_DIR}/daemon/event_text.cpp
   LIBS rimu_core rimu_rm Boost::boost fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
