@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "config/json_reader.hpp"
+#include "config/schema.hpp"
 #include "drivers/net/cidr.hpp"
 #include "drivers/net/host_port.hpp"
 
@@ -29,134 +30,173 @@ std::string rm_field_pointer(const std::string& field) {
   return it != where.end() ? it->second : "/rm/" + field;
 }
 
-double ms_to_s(double ms) { return ms / 1000.0; }
+// ---- the descriptions: one per section, read and written by the same lines ----------
 
-void read_device(ObjectReader& r, DeviceOptions& d) {
-  r.read_enum("transport", d.link.kind,
-              {{"serial", TransportKind::serial}, {"rfcomm", TransportKind::rfcomm}, {"tcp", TransportKind::tcp}});
-  r.read_object("serial", [&](ObjectReader& s) {
-    s.read("path", d.link.serial.path);
-    s.read_unsigned("baud", d.link.serial.baud, 4000000u);
-    s.read("exclusive", d.link.serial.exclusive);
-    s.read("low_latency", d.link.serial.low_latency);
-    s.read("rtscts", d.link.serial.rtscts);
-    if (d.link.serial.path.empty()) throw ConfigError(s.pointer_of("path"), "must not be empty");
-    if (d.link.serial.baud < 1200) throw ConfigError(s.pointer_of("baud"), "must be at least 1200");
-  });
-  r.read_object("rfcomm", [&](ObjectReader& s) {
-    s.read("address", d.link.rfcomm.address);
-    unsigned ch = d.link.rfcomm.channel;
-    s.read_unsigned("channel", ch, 30u);
-    if (ch < 1) throw ConfigError(s.pointer_of("channel"), "must be 1..30");
-    d.link.rfcomm.channel = static_cast<std::uint8_t>(ch);
-    double t = static_cast<double>(d.link.rfcomm.connect_timeout.count());
-    s.read_number("connect_timeout_ms", t, NumberRange::closed(100, 120000));
-    d.link.rfcomm.connect_timeout = std::chrono::milliseconds(static_cast<long>(t));
-  });
-  r.read_object("tcp", [&](ObjectReader& s) {
-    s.read("host", d.link.tcp.host);
-    unsigned port = d.link.tcp.port;
-    s.read_unsigned("port", port, 65535u);
-    if (port < 1) throw ConfigError(s.pointer_of("port"), "must be 1..65535");
-    d.link.tcp.port = static_cast<std::uint16_t>(port);
-    double t = static_cast<double>(d.link.tcp.connect_timeout.count());
-    s.read_number("connect_timeout_ms", t, NumberRange::closed(100, 120000));
-    d.link.tcp.connect_timeout = std::chrono::milliseconds(static_cast<long>(t));
-    if (d.link.tcp.host.empty()) throw ConfigError(s.pointer_of("host"), "must not be empty");
-  });
-  r.read("configure", d.configure);
-  r.read_number("output_rate_hz", d.output_rate_hz, NumberRange::closed(1, 400));
-  r.read("high_rate", d.high_rate);
-  r.read_number("high_rate_hz", d.high_rate_hz, NumberRange::closed(1, 1000));
-  r.read_unsigned("set_baud", d.set_baud, 4000000u);
-  r.read_number("step_timeout_s", d.step_timeout_s, NumberRange::closed(0.05, 60));
-  r.read_integer("step_retries", d.step_retries, 0, 100);
-  r.read_integer("retries", d.retries, 0, 1000000);
-  r.read_number("backoff_initial_s", d.backoff_initial_s, NumberRange::closed(0.01, 600));
-  r.read_number("backoff_max_s", d.backoff_max_s, NumberRange::closed(0.01, 3600));
-  r.read("usb_hotplug", d.usb_hotplug);
-  r.read("usb_id", d.usb_id);
-}
+using schema::Names;
+using schema::Unit;
 
-void read_reed(ObjectReader& r, ReedSourceOptions& s, RmOptions& rm, xbus::StreamDecoderOptions& stream) {
-  r.read_enum("source", s.source, {{"bridge", ReedSource::bridge}, {"gpio", ReedSource::gpio}, {"modem", ReedSource::modem}});
-  r.read_integer("magnets", rm.magnets, 2, 16);
-  r.read_enum("index", rm.index, {{"start", IndexAcquisition::start}, {"wide", IndexAcquisition::wide}});
-  unsigned mid = s.bridge_mid;
-  r.read_unsigned("bridge_mid", mid, 255u);
-  s.bridge_mid = static_cast<std::uint8_t>(mid);
-  stream.bridge_mid = s.bridge_mid;
-  double debounce_ms = rm.debounce_s * 1000.0;
-  r.read_number("debounce_ms", debounce_ms, NumberRange::closed(0, 100));
-  rm.debounce_s = ms_to_s(debounce_ms);
-  r.read_number("stall_factor", rm.stall_factor, NumberRange::closed(1.1, 100));
-  r.read_number("index_tolerance", rm.index_tolerance, NumberRange::closed(0.01, 0.45));
-  r.read_number("wide_ratio", rm.wide_ratio, NumberRange::closed(1.1, 10));
-  r.read_object("gpio", [&](ObjectReader& g) {
-    g.read("chip", s.gpio_chip);
-    g.read_unsigned("line", s.gpio_line, 1023u);
-    g.read("active_low", s.gpio_active_low);
-    g.read_unsigned("debounce_us", s.gpio_debounce_us, 1000000u);
-    if (s.gpio_chip.empty()) throw ConfigError(g.pointer_of("chip"), "must not be empty");
+const Names<TransportKind> transport_names = {
+    {"serial", TransportKind::serial}, {"rfcomm", TransportKind::rfcomm}, {"tcp", TransportKind::tcp}};
+const Names<ReedSource> reed_source_names = {
+    {"bridge", ReedSource::bridge}, {"gpio", ReedSource::gpio}, {"modem", ReedSource::modem}};
+const Names<IndexAcquisition> index_names = {{"start", IndexAcquisition::start}, {"wide", IndexAcquisition::wide}};
+const Names<RmMode> mode_names = {{"paper", RmMode::paper}, {"increment", RmMode::increment}, {"continuous", RmMode::continuous}};
+const Names<BiasMethod> bias_names = {{"harmonic", BiasMethod::harmonic}, {"mean", BiasMethod::mean}};
+const Names<CouplingMethod> coupling_names = {
+    {"joint", CouplingMethod::joint}, {"axis", CouplingMethod::axis}, {"none", CouplingMethod::none}};
+const Names<reed::ModemLine> modem_line_names = {
+    {"cts", reed::ModemLine::cts}, {"dsr", reed::ModemLine::dsr}, {"dcd", reed::ModemLine::dcd}, {"ri", reed::ModemLine::ri}};
+const Names<std::string> level_names = {{"trace", "trace"}, {"debug", "debug"}, {"info", "info"},
+                                        {"warn", "warn"},   {"error", "error"}};
+
+// Units of the file that are not the struct's.
+constexpr Unit milliseconds{[](double s) { return s * 1000.0; }, [](double ms) { return ms / 1000.0; }};
+constexpr Unit deg_per_s{[](double rad) { return rad * 180.0 / std::numbers::pi; },
+                         [](double deg) { return deg * std::numbers::pi / 180.0; }};
+constexpr Unit micro_g{[](double m_s2) { return m_s2 / 9.80665e-6; }, [](double ug) { return ug * 9.80665e-6; }};
+
+// Checks of a present value beyond its range (kept with their messages).
+std::string not_empty(const std::string& s) { return s.empty() ? "must not be empty" : ""; }
+std::string baud_at_least_1200(const unsigned& b) { return b < 1200 ? "must be at least 1200" : ""; }
+std::string channel_1_30(const std::uint8_t& c) { return c < 1 ? "must be 1..30" : ""; }
+std::string port_1_65535(const std::uint16_t& p) { return p < 1 ? "must be 1..65535" : ""; }
+std::string points_1_2_4(const int& p) { return p == 3 ? "expected 1, 2 or 4, got 3" : ""; }
+
+template <class V, class Link>
+void describe_link(V& v, Link& link) {  // transport::TransportOptions, the driver's struct
+  v.choice("transport", link.kind, transport_names);
+  v.object("serial", [&](auto& s) {
+    s.text("path", link.serial.path, not_empty);
+    s.count("baud", link.serial.baud, 4000000u, baud_at_least_1200);
+    s.flag("exclusive", link.serial.exclusive);
+    s.flag("low_latency", link.serial.low_latency);
+    s.flag("rtscts", link.serial.rtscts);
   });
-  r.read_object("modem", [&](ObjectReader& m) {
-    m.read("path", s.modem_path);
-    const nlohmann::json* line = m.get("line");
-    if (line) {
-      std::string v;
-      m.read("line", v);
-      if (v != "cts" && v != "dsr" && v != "dcd" && v != "ri")
-        throw ConfigError(m.pointer_of("line"), "expected one of cts, dsr, dcd, ri, got " + describe(*line));
-      s.modem_line = v;
-    }
-    m.read("active_low", s.modem_active_low);
-    if (s.modem_path.empty()) throw ConfigError(m.pointer_of("path"), "must not be empty");
+  v.object("rfcomm", [&](auto& s) {
+    s.text("address", link.rfcomm.address);
+    s.count("channel", link.rfcomm.channel, std::uint8_t{30}, channel_1_30);
+    s.millis("connect_timeout_ms", link.rfcomm.connect_timeout, NumberRange::closed(100, 120000));
+  });
+  v.object("tcp", [&](auto& s) {
+    s.text("host", link.tcp.host, not_empty);
+    s.count("port", link.tcp.port, std::uint16_t{65535}, port_1_65535);
+    s.millis("connect_timeout_ms", link.tcp.connect_timeout, NumberRange::closed(100, 120000));
   });
 }
 
-void read_rm(ObjectReader& r, RmOptions& rm) {
-  r.read_enum("mode", rm.mode, {{"paper", RmMode::paper}, {"increment", RmMode::increment}, {"continuous", RmMode::continuous}});
-  const nlohmann::json* p = r.get("points");
-  if (p) {
-    r.read_integer("points", rm.points, 1, 4);
-    if (rm.points == 3) throw ConfigError(r.pointer_of("points"), "expected 1, 2 or 4, got 3");
-  }
-  r.read_enum("bias", rm.bias, {{"harmonic", BiasMethod::harmonic}, {"mean", BiasMethod::mean}});
-  r.read("axial_calibration", rm.axial_calibration);
-  r.read("magnet_calibration", rm.magnet_calibration);
-  r.read_enum("coupling", rm.coupling, {{"joint", CouplingMethod::joint}, {"axis", CouplingMethod::axis}, {"none", CouplingMethod::none}});
-  r.read_integer("coupling_revs", rm.coupling_revs, 1, 100000);
-  r.read_integer("coupling_lock_revs", rm.coupling_lock_revs, 1, 100000);
-  r.read_integer("bias_revs", rm.bias_revs, 1, 100000);
-  r.read("axial_zupt", rm.axial_zupt);
-  r.read("ripple_phase", rm.ripple_phase);
-  r.read_number("axial_zupt_window_s", rm.axial_zupt_window_s, NumberRange::closed(1, 3600));
-  r.read_number("standstill_revs", rm.standstill_revs, NumberRange::closed(0.25, 100));
-  r.read_number("passthrough_period_s", rm.passthrough_period_s, NumberRange::closed(0.001, 60));
-  r.read_number("axial_bias_window_s", rm.axial_bias_window_s, NumberRange::closed(0.1, 3600));
-  r.read_number("axial_bias_margin_s", rm.axial_bias_margin_s, NumberRange::closed(0, 5));
-  r.read_integer("axial_scale_revs", rm.axial_scale_revs, 1, 1000);
-  r.read_number("max_sample_rate_hz", rm.max_sample_rate_hz, NumberRange::closed(1, 10000));
-  r.read_number("max_rev_period_s", rm.max_rev_period_s, NumberRange::closed(0.01, 100));
+template <class V, class Device>
+void describe_device(V& v, Device& d) {  // DeviceOptions
+  describe_link(v, d.link);
+  v.flag("configure", d.configure);
+  v.number("output_rate_hz", d.output_rate_hz, NumberRange::closed(1, 400));
+  v.flag("high_rate", d.high_rate);
+  v.number("high_rate_hz", d.high_rate_hz, NumberRange::closed(1, 1000));
+  v.count("set_baud", d.set_baud, 4000000u);
+  v.number("step_timeout_s", d.step_timeout_s, NumberRange::closed(0.05, 60));
+  v.integer("step_retries", d.step_retries, 0, 100);
+  v.integer("retries", d.retries, 0, 1000000);
+  v.number("backoff_initial_s", d.backoff_initial_s, NumberRange::closed(0.01, 600));
+  v.number("backoff_max_s", d.backoff_max_s, NumberRange::closed(0.01, 3600));
+  v.flag("usb_hotplug", d.usb_hotplug);
+  v.text("usb_id", d.usb_id);
 }
 
-void read_publish(ObjectReader& r, PublishOptions& p) {
-  r.read("control", p.control);
-  r.read_strings("allow", p.allow);
-  r.read_unsigned("max_subscribers", p.max_subscribers, 1024u);
-  r.read_strings("destinations", p.destinations);
-  if (const nlohmann::json* v = r.get("destination_streams")) {
-    r.read_strings("destination_streams", p.destination_streams);
-    for (std::size_t i = 0; i < p.destination_streams.size(); ++i) {
-      const std::string& s = p.destination_streams[i];
-      if (s != "imu" && s != "status" && s != "event")
-        throw ConfigError(pointer_append(r.pointer_of("destination_streams"), std::to_string(i)),
-                          "expected one of imu, status, event, got " + describe((*v)[i]));
-    }
-  }
-  r.read_number("status_period_s", p.status_period_s, NumberRange::closed(0.05, 3600));
-  r.read_number("error_rate_per_s", p.error_rate_per_s, NumberRange::closed(0, 10000));
-  r.read_unsigned("multicast_ttl", p.multicast_ttl, 255u);
+/// `reed`: where the edges come from (ReedSourceOptions) and what the RM core reads of them.
+template <class V, class Reed, class Rm>
+void describe_reed(V& v, Reed& s, Rm& rm) {
+  v.choice("source", s.source, reed_source_names);
+  v.integer("magnets", rm.magnets, 2, 16);
+  v.choice("index", rm.index, index_names);
+  v.count("bridge_mid", s.bridge_mid, std::uint8_t{255});
+  v.scaled("debounce_ms", rm.debounce_s, NumberRange::closed(0, 100), milliseconds);
+  v.number("stall_factor", rm.stall_factor, NumberRange::closed(1.1, 100));
+  v.number("index_tolerance", rm.index_tolerance, NumberRange::closed(0.01, 0.45));
+  v.number("wide_ratio", rm.wide_ratio, NumberRange::closed(1.1, 10));
+  v.object("gpio", [&](auto& g) {  // reed::GpioOptions
+    g.text("chip", s.gpio.chip, not_empty);
+    g.count("line", s.gpio.line, 1023u);
+    g.flag("active_low", s.gpio.active_low);
+    g.count("debounce_us", s.gpio.debounce_us, 1000000u);
+  });
+  v.object("modem", [&](auto& m) {  // reed::ModemOptions
+    m.text("path", s.modem.path, not_empty);
+    m.word("line", s.modem.line, modem_line_names);
+    m.flag("active_low", s.modem.invert);
+  });
+}
+
+template <class V, class Rm>
+void describe_rm(V& v, Rm& rm) {  // RmOptions, the `rm` section
+  v.choice("mode", rm.mode, mode_names);
+  v.integer("points", rm.points, 1, 4, points_1_2_4);
+  v.choice("bias", rm.bias, bias_names);
+  v.flag("axial_calibration", rm.axial_calibration);
+  v.flag("magnet_calibration", rm.magnet_calibration);
+  v.choice("coupling", rm.coupling, coupling_names);
+  v.integer("coupling_revs", rm.coupling_revs, 1, 100000);
+  v.integer("coupling_lock_revs", rm.coupling_lock_revs, 1, 100000);
+  v.integer("bias_revs", rm.bias_revs, 1, 100000);
+  v.flag("axial_zupt", rm.axial_zupt);
+  v.flag("ripple_phase", rm.ripple_phase);
+  v.number("axial_zupt_window_s", rm.axial_zupt_window_s, NumberRange::closed(1, 3600));
+  v.number("standstill_revs", rm.standstill_revs, NumberRange::closed(0.25, 100));
+  v.number("passthrough_period_s", rm.passthrough_period_s, NumberRange::closed(0.001, 60));
+  v.number("axial_bias_window_s", rm.axial_bias_window_s, NumberRange::closed(0.1, 3600));
+  v.number("axial_bias_margin_s", rm.axial_bias_margin_s, NumberRange::closed(0, 5));
+  v.integer("axial_scale_revs", rm.axial_scale_revs, 1, 1000);
+  v.number("max_sample_rate_hz", rm.max_sample_rate_hz, NumberRange::closed(1, 10000));
+  v.number("max_rev_period_s", rm.max_rev_period_s, NumberRange::closed(0.01, 100));
+}
+
+template <class V, class Publish>
+void describe_publish(V& v, Publish& p) {  // PublishOptions
+  v.text("control", p.control);
+  v.strings("allow", p.allow);
+  v.count("max_subscribers", p.max_subscribers, 1024u);
+  v.strings("destinations", p.destinations);
+  v.words("destination_streams", p.destination_streams, {"imu", "status", "event"});
+  v.number("status_period_s", p.status_period_s, NumberRange::closed(0.05, 3600));
+  v.number("error_rate_per_s", p.error_rate_per_s, NumberRange::closed(0, 10000));
+  v.count("multicast_ttl", p.multicast_ttl, 255u);
+}
+
+/// The whole file, section by section (in the order errors are found).
+template <class V, class Config>
+void describe_config(V& v, Config& c) {  // DaemonConfig
+  v.object("device", [&](auto& s) { describe_device(s, c.device); });
+  v.object("reed", [&](auto& s) { describe_reed(s, c.reed, c.rm); });
+  v.object("bridge", [&](auto& s) {
+    s.number("frame_delay_us", c.stream.frame_delay_us, NumberRange::closed(-1e6, 1e6));
+  });
+  v.object("rm", [&](auto& s) { describe_rm(s, c.rm); });
+  v.object("site", [&](auto& s) {
+    s.optional_number("latitude_deg", c.rm.latitude_deg, NumberRange::closed(-90, 90));
+    s.optional_number("axis_azimuth_deg", c.rm.axis_azimuth_deg, NumberRange::closed(-360, 360));
+  });
+  v.object("sensor", [&](auto& s) {  // the same keys as rimu-sim's sensor section (datasheet units)
+    s.object("gyro", [&](auto& g) {
+      g.scaled("noise_density_dps_rthz", c.rm.gyro_noise_density, NumberRange::closed(1e-6, 10), deg_per_s);
+    });
+    s.object("acc", [&](auto& a) {
+      a.scaled("noise_density_ug_rthz", c.rm.acc_noise_density, NumberRange::closed(0.01, 1e6), micro_g);
+    });
+  });
+  v.object("state", [&](auto& s) { s.optional_text("directory", c.state.directory); });
+  v.object("publish", [&](auto& s) { describe_publish(s, c.publish); });
+  v.object("record", [&](auto& s) {
+    s.text("directory", c.record.directory);
+    s.number("rotate_mb", c.record.rotate_mb, NumberRange::closed(0.01, 1e6));
+    s.count("max_files", c.record.max_files, 1000000u);
+  });
+  v.object("log", [&](auto& s) {
+    s.choice("level", c.log.level, level_names);
+    s.flag("journald", c.log.journald);
+  });
+  v.object("realtime", [&](auto& s) {
+    s.integer("priority", c.realtime.priority, 0, 99);
+    s.integers("cpus", c.realtime.cpus, 1024, NumberRange::closed(0, 1023));
+    s.flag("mlockall", c.realtime.mlockall);
+  });
 }
 
 /// A section's validate() result ("<field>: <reason>", the field a path below the
@@ -235,71 +275,9 @@ const char* to_string(ReedSource s) {
 DaemonConfig load_daemon_config(const nlohmann::json& doc) {
   DaemonConfig c;
   ObjectReader top(doc, "");
-  top.read_object("device", [&](ObjectReader& r) { read_device(r, c.device); });
-  top.read_object("reed", [&](ObjectReader& r) { read_reed(r, c.reed, c.rm, c.stream); });
-  top.read_object("bridge", [&](ObjectReader& r) {
-    r.read_number("frame_delay_us", c.stream.frame_delay_us, NumberRange::closed(-1e6, 1e6));
-  });
-  top.read_object("rm", [&](ObjectReader& r) { read_rm(r, c.rm); });
-  top.read_object("site", [&](ObjectReader& r) {
-    if (r.has("latitude_deg")) {
-      double lat = 0;
-      r.read_number("latitude_deg", lat, NumberRange::closed(-90, 90));
-      c.rm.latitude_deg = lat;
-    }
-    if (r.has("axis_azimuth_deg")) {
-      double az = 0;
-      r.read_number("axis_azimuth_deg", az, NumberRange::closed(-360, 360));
-      c.rm.axis_azimuth_deg = az;
-    }
-  });
-  top.read_object("sensor", [&](ObjectReader& r) {
-    // The same keys as rimu-sim's sensor section (datasheet units).
-    r.read_object("gyro", [&](ObjectReader& g) {
-      double n = c.rm.gyro_noise_density * 180.0 / std::numbers::pi;
-      g.read_number("noise_density_dps_rthz", n, NumberRange::closed(1e-6, 10));
-      c.rm.gyro_noise_density = n * std::numbers::pi / 180.0;
-    });
-    r.read_object("acc", [&](ObjectReader& a) {
-      double n = c.rm.acc_noise_density / 9.80665e-6;
-      a.read_number("noise_density_ug_rthz", n, NumberRange::closed(0.01, 1e6));
-      c.rm.acc_noise_density = n * 9.80665e-6;
-    });
-  });
-  top.read_object("state", [&](ObjectReader& r) {
-    if (r.has("directory")) {
-      std::string d;
-      r.read("directory", d);
-      c.state.directory = d;
-    }
-  });
-  top.read_object("publish", [&](ObjectReader& r) { read_publish(r, c.publish); });
-  top.read_object("record", [&](ObjectReader& r) {
-    r.read("directory", c.record.directory);
-    r.read_number("rotate_mb", c.record.rotate_mb, NumberRange::closed(0.01, 1e6));
-    r.read_unsigned("max_files", c.record.max_files, 1000000u);
-  });
-  top.read_object("log", [&](ObjectReader& r) {
-    r.read_enum("level", c.log.level, {{"trace", std::string("trace")}, {"debug", std::string("debug")},
-                                        {"info", std::string("info")}, {"warn", std::string("warn")},
-                                        {"error", std::string("error")}});
-    r.read("journald", c.log.journald);
-  });
-  top.read_object("realtime", [&](ObjectReader& r) {
-    r.read_integer("priority", c.realtime.priority, 0, 99);
-    if (const nlohmann::json* v = r.get("cpus")) {
-      std::vector<double> cpus;
-      r.read_numbers("cpus", cpus, 0, 1024, NumberRange::closed(0, 1023));
-      c.realtime.cpus.clear();
-      for (std::size_t i = 0; i < cpus.size(); ++i) {
-        if (cpus[i] != std::floor(cpus[i]))
-          throw ConfigError(pointer_append(r.pointer_of("cpus"), std::to_string(i)),
-                            "expected unsigned integer, got " + describe((*v)[i]));
-        c.realtime.cpus.push_back(static_cast<int>(cpus[i]));
-      }
-    }
-    r.read("mlockall", c.realtime.mlockall);
-  });
+  schema::Reader r(top);
+  describe_config(r, c);
+  c.stream.bridge_mid = c.reed.bridge_mid;  // the decoder reads the bridge's edge messages
   top.finish();
   // What a start checks beyond the types and ranges, but without the world: the same
   // functions the start runs (DeviceLink, PublishSettings), so --check-config says it too.
@@ -320,52 +298,9 @@ DaemonConfig load_daemon_config_file(const std::string& path) {
 }
 
 nlohmann::json daemon_config_to_json(const DaemonConfig& c) {
-  const DeviceOptions& d = c.device;
-  nlohmann::json j;
-  j["device"] = {
-      {"transport", transport::to_string(d.link.kind)},
-      {"serial", {{"path", d.link.serial.path}, {"baud", d.link.serial.baud}, {"exclusive", d.link.serial.exclusive},
-                  {"low_latency", d.link.serial.low_latency}, {"rtscts", d.link.serial.rtscts}}},
-      {"rfcomm", {{"address", d.link.rfcomm.address}, {"channel", d.link.rfcomm.channel},
-                  {"connect_timeout_ms", d.link.rfcomm.connect_timeout.count()}}},
-      {"tcp", {{"host", d.link.tcp.host}, {"port", d.link.tcp.port}, {"connect_timeout_ms", d.link.tcp.connect_timeout.count()}}},
-      {"configure", d.configure}, {"output_rate_hz", d.output_rate_hz}, {"high_rate", d.high_rate},
-      {"high_rate_hz", d.high_rate_hz}, {"set_baud", d.set_baud}, {"step_timeout_s", d.step_timeout_s},
-      {"step_retries", d.step_retries}, {"retries", d.retries}, {"backoff_initial_s", d.backoff_initial_s},
-      {"backoff_max_s", d.backoff_max_s}, {"usb_hotplug", d.usb_hotplug}, {"usb_id", d.usb_id}};
-  const ReedSourceOptions& s = c.reed;
-  j["reed"] = {{"source", to_string(s.source)}, {"magnets", c.rm.magnets}, {"index", to_string(c.rm.index)},
-               {"bridge_mid", s.bridge_mid}, {"debounce_ms", c.rm.debounce_s * 1000.0},
-               {"stall_factor", c.rm.stall_factor}, {"index_tolerance", c.rm.index_tolerance},
-               {"wide_ratio", c.rm.wide_ratio},
-               {"gpio", {{"chip", s.gpio_chip}, {"line", s.gpio_line}, {"active_low", s.gpio_active_low},
-                         {"debounce_us", s.gpio_debounce_us}}},
-               {"modem", {{"path", s.modem_path}, {"line", s.modem_line}, {"active_low", s.modem_active_low}}}};
-  j["bridge"] = {{"frame_delay_us", c.stream.frame_delay_us}};
-  j["rm"] = {{"mode", to_string(c.rm.mode)}, {"points", c.rm.points}, {"bias", to_string(c.rm.bias)},
-             {"axial_calibration", c.rm.axial_calibration}, {"magnet_calibration", c.rm.magnet_calibration},
-             {"coupling", to_string(c.rm.coupling)}, {"coupling_revs", c.rm.coupling_revs},
-             {"coupling_lock_revs", c.rm.coupling_lock_revs}, {"bias_revs", c.rm.bias_revs},
-             {"axial_zupt", c.rm.axial_zupt}, {"ripple_phase", c.rm.ripple_phase}, {"axial_zupt_window_s", c.rm.axial_zupt_window_s},
-             {"standstill_revs", c.rm.standstill_revs}, {"passthrough_period_s", c.rm.passthrough_period_s},
-             {"axial_bias_window_s", c.rm.axial_bias_window_s}, {"axial_bias_margin_s", c.rm.axial_bias_margin_s},
-             {"axial_scale_revs", c.rm.axial_scale_revs},
-             {"max_sample_rate_hz", c.rm.max_sample_rate_hz}, {"max_rev_period_s", c.rm.max_rev_period_s}};
-  j["site"] = nlohmann::json::object();
-  if (c.rm.latitude_deg) j["site"]["latitude_deg"] = *c.rm.latitude_deg;
-  if (c.rm.axis_azimuth_deg) j["site"]["axis_azimuth_deg"] = *c.rm.axis_azimuth_deg;
-  const PublishOptions& p = c.publish;
-  j["publish"] = {{"control", p.control}, {"allow", p.allow}, {"max_subscribers", p.max_subscribers},
-                  {"destinations", p.destinations}, {"destination_streams", p.destination_streams},
-                  {"status_period_s", p.status_period_s}, {"error_rate_per_s", p.error_rate_per_s},
-                  {"multicast_ttl", p.multicast_ttl}};
-  j["record"] = {{"directory", c.record.directory}, {"rotate_mb", c.record.rotate_mb}, {"max_files", c.record.max_files}};
-  j["log"] = {{"level", c.log.level}, {"journald", c.log.journald}};
-  j["realtime"] = {{"priority", c.realtime.priority}, {"cpus", c.realtime.cpus}, {"mlockall", c.realtime.mlockall}};
-  j["sensor"] = {{"gyro", {{"noise_density_dps_rthz", c.rm.gyro_noise_density * 180.0 / std::numbers::pi}}},
-                 {"acc", {{"noise_density_ug_rthz", c.rm.acc_noise_density / 9.80665e-6}}}};
-  j["state"] = nlohmann::json::object();
-  if (c.state.directory) j["state"]["directory"] = *c.state.directory;
+  nlohmann::json j = nlohmann::json::object();
+  schema::Writer w(j);
+  describe_config(w, c);
   return j;
 }
 

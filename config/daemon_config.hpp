@@ -1,7 +1,9 @@
 #pragma once
-// rimud's config file (INTERFACES.md "Config"): every section, its defaults and its
-// validation. Sections owned by core/ and drivers/ are their own option structs; the
-// daemon-only sections (publish, record, log, realtime) are defined here.
+// rimud's config file (INTERFACES.md "Config"): every section and its defaults. Sections
+// owned by core/ and drivers/ are their own option structs; the daemon-only sections
+// (publish, record, log, realtime) are defined here. Each section has one JSON description
+// (config/daemon_config.cpp, over config/schema.hpp) that both reads and writes it; what a
+// value means beyond its type and range is the struct's own validate().
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -9,6 +11,8 @@
 #include <vector>
 
 #include "core/rm/rm_options.hpp"
+#include "drivers/reed/gpio_line_request.hpp"
+#include "drivers/reed/modem_line.hpp"
 #include "drivers/session/session_options.hpp"
 #include "drivers/transport/transport_options.hpp"
 #include "drivers/xbus/stream_decoder.hpp"
@@ -42,17 +46,16 @@ struct DeviceOptions {
 enum class ReedSource { bridge, gpio, modem };
 const char* to_string(ReedSource s);
 
-/// `reed` beyond what the RM core reads: where the edges come from.
+/// `reed` beyond what the RM core reads: where the edges come from. The sources' own
+/// option structs (drivers/reed), with rimud's defaults.
 struct ReedSourceOptions {
   ReedSource source = ReedSource::bridge;
   std::uint8_t bridge_mid = 0xF1;
-  std::string gpio_chip = "/dev/gpiochip0";
-  unsigned gpio_line = 0;
-  bool gpio_active_low = true;        ///< a reed switch pulling the line to ground when closed
-  unsigned gpio_debounce_us = 1000;   ///< the kernel's debounce attribute (0: off)
-  std::string modem_path = "/dev/ttyUSB1";
-  std::string modem_line = "cts";     ///< cts | dsr | dcd | ri
-  bool modem_active_low = false;
+  /// `reed.gpio` {chip, line, active_low, debounce_us}: a reed switch pulling the line to
+  /// ground when closed, the kernel's debounce attribute 1 ms (0: off).
+  reed::GpioOptions gpio{.active_low = true, .debounce_us = 1000};
+  /// `reed.modem` {path, line, active_low (the driver's invert)}.
+  reed::ModemOptions modem{.path = "/dev/ttyUSB1", .line = reed::ModemLine::cts};
 };
 
 /// `publish`: the UDP control address and where streams go.

@@ -187,18 +187,9 @@ void DeviceLink::start_reed_source() {
   cb.on_error = [](const std::string& reason) { spdlog::error("reed source stopped: {}", reason); };
   try {
     if (r.source == config::ReedSource::gpio) {
-      reed::GpioOptions g;
-      g.chip = r.gpio_chip;
-      g.line = r.gpio_line;
-      g.active_low = r.gpio_active_low;
-      g.debounce_us = r.gpio_debounce_us;
-      gpio_ = std::make_unique<reed::GpioReedSource>(g, std::move(cb));
+      gpio_ = std::make_unique<reed::GpioReedSource>(r.gpio, std::move(cb));
     } else {
-      reed::ModemOptions m;
-      m.path = r.modem_path;
-      m.line = reed::parse_modem_line(r.modem_line).value_or(reed::ModemLine::cts);
-      m.invert = r.modem_active_low;
-      modem_ = std::make_unique<reed::ModemReedSource>(m, std::move(cb));
+      modem_ = std::make_unique<reed::ModemReedSource>(r.modem, std::move(cb));
     }
   } catch (const std::exception& e) {
     spdlog::error("reed source {}: {} — running without reed edges (no rotation compensation)",

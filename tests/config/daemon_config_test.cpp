@@ -59,7 +59,7 @@ TEST(DaemonConfig, ReadsTheDocumentedExample) {
   ASSERT_TRUE(c.rm.axis_azimuth_deg.has_value());
   EXPECT_DOUBLE_EQ(*c.rm.axis_azimuth_deg, 180.0);
   EXPECT_EQ(c.reed.source, ReedSource::gpio);
-  EXPECT_EQ(c.reed.gpio_line, 17u);
+  EXPECT_EQ(c.reed.gpio.line, 17u);
   EXPECT_EQ(c.rm.magnets, 8);
   EXPECT_EQ(c.rm.index, IndexAcquisition::wide);
   EXPECT_EQ(c.stream.bridge_mid, 242);

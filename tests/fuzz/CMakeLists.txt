@@ -21,7 +21,7 @@ rimu_add_fuzzer(xbus SOURCES ${_xbus_src} LIBS Eigen3::Eigen)
 # config: JSON text into the rimud and rimu-sim config loaders (config/*.cpp instrumented).
 file(GLOB _config_src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/*.cpp)
 rimu_add_fuzzer(config SOURCES ${_config_src}
-  LIBS rimu_core rimu_rm rimu_sim rimu_xbus rimu_transport rimu_session rimu_net nlohmann_json::nlohmann_json)
+  LIBS rimu_core rimu_rm rimu_sim rimu_xbus rimu_transport rimu_session rimu_reed rimu_net nlohmann_json::nlohmann_json)
 
 # request: datagrams into the control socket's request handler, with the daemon's replies.
 set(_pub ${PROJECT_SOURCE_DIR}/daemon/publish)
