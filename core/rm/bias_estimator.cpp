@@ -40,7 +40,7 @@ Eigen::Vector4d fit_axis(const Eigen::Matrix4d& gram, const Eigen::Vector4d& mom
   return x;
 }
 
-BiasEstimator::BiasEstimator(BiasMethod method, int magnets) : method_(method), m_(magnets) {}
+BiasEstimator::BiasEstimator(BiasMethod method) : method_(method) {}
 
 void BiasEstimator::reset() {
   head_ = 0;

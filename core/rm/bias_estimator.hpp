@@ -45,7 +45,7 @@ Eigen::Vector4d fit_axis(const Eigen::Matrix4d& gram, const Eigen::Vector4d& mom
 /// `harmonic` takes the window as it is (its cos/sin terms absorb a partial turn).
 class BiasEstimator {
  public:
-  BiasEstimator(BiasMethod method, int magnets);
+  explicit BiasEstimator(BiasMethod method);
 
   /// A closed segment. usable = false (gap, clipping, overflow, direction change, first
   /// segment after acquisition) breaks the window. Returns its id.
@@ -66,7 +66,6 @@ class BiasEstimator {
   std::size_t window_length(double* angle) const;
 
   BiasMethod method_;
-  int m_;
   static constexpr std::size_t kSegs = 40;  // ≥ 2M + margin
   std::array<Seg, kSegs> segs_{};
   std::size_t head_ = 0, size_ = 0;  // consecutive usable segments only

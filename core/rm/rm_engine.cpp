@@ -68,7 +68,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         mag(o.magnets, o.magnet_calibration),
         trk(o, mag),
         axial(o),
-        bias(o.bias, o.magnets),
+        bias(o.bias),
         tracker(o.bias_revs, o.magnets),
         coupling(o),
         zupt(o),

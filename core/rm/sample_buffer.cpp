@@ -65,11 +65,12 @@ double SampleBuffer::time_at_angle(double target, double t_lo, double t_hi) cons
 }
 
 void SampleBuffer::drop_before(double t) {
-  const std::size_t j = upper_index(t);  // samples [0, j) have t_i ≤ t
-  if (j <= 1) return;
-  const std::size_t drop = j - 1;
-  head_ = (head_ + drop) % data_.size();
-  size_ -= drop;
+  // Keeps the last sample with t_i ≤ t. Called for every sample, which usually drops one
+  // or none: popping from the front is amortised O(1) (a binary search cost 11 % of replay).
+  while (size_ >= 2 && (*this)[1].t <= t) {
+    head_ = head_ + 1 == data_.size() ? 0 : head_ + 1;
+    --size_;
+  }
 }
 
 }  // namespace rimu

@@ -77,7 +77,9 @@ TEST(MovingVehicle, DetectorStatusAndQuality) {
     standing |= j.value("vehicle", "") == "standing";
     moving |= j.value("vehicle", "") == "moving";
     quality |= j.contains("rm_quality");
-    if (j.value("rm_quality", "") == "degraded") EXPECT_TRUE(j.contains("rm_quality_reason")) << j.dump();
+    if (j.value("rm_quality", "") == "degraded") {
+      EXPECT_TRUE(j.contains("rm_quality_reason")) << j.dump();
+    }
   }
   EXPECT_TRUE(standing && moving && quality);
   // Rough roads: rm_quality says degraded (strong motion) while they last.

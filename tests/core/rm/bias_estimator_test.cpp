@@ -96,7 +96,7 @@ TEST(BiasEstimator, HarmonicRemovesGravityLeakOfTheRippleMeanDoesNot) {
   r.c_gyr.setZero();
   r.lever.setZero();
   for (BiasMethod m : {BiasMethod::harmonic, BiasMethod::mean}) {
-    BiasEstimator be(m, 4);
+    BiasEstimator be(m);
     for (const auto& s : r.sums(4, 100.0)) be.add_segment(s, kPi / 2, 0.6, true);
     const auto sol = be.solve();
     ASSERT_TRUE(sol.has_value());
@@ -116,7 +116,7 @@ TEST(BiasEstimator, HarmonicRemovesGravityLeakOfTheRippleMeanDoesNot) {
 TEST(BiasEstimator, WindowNeedsARevolutionAndBreaks) {
   const Rev r;
   const auto s = r.sums(4, 100.0);
-  BiasEstimator be(BiasMethod::harmonic, 4);
+  BiasEstimator be(BiasMethod::harmonic);
   for (int k = 0; k < 3; ++k) be.add_segment(s[static_cast<std::size_t>(k)], kPi / 2, 0.6, true);
   EXPECT_FALSE(be.window_complete());
   EXPECT_FALSE(be.solve().has_value());
@@ -125,7 +125,7 @@ TEST(BiasEstimator, WindowNeedsARevolutionAndBreaks) {
   be.add_segment(s[0], kPi / 2, 0.6, false);  // a gap
   EXPECT_FALSE(be.window_complete());
   // mean: 2π + one spacing (missed closure on the boundary) → no solution; harmonic: yes.
-  BiasEstimator mean(BiasMethod::mean, 4), harm(BiasMethod::harmonic, 4);
+  BiasEstimator mean(BiasMethod::mean), harm(BiasMethod::harmonic);
   for (BiasEstimator* b : {&mean, &harm}) {
     b->add_segment(s[0], kPi, 1.2, true);
     b->add_segment(s[1], kPi / 2, 0.6, true);
@@ -134,7 +134,7 @@ TEST(BiasEstimator, WindowNeedsARevolutionAndBreaks) {
   EXPECT_FALSE(mean.solve().has_value());
   EXPECT_TRUE(harm.solve().has_value());
   // Direction change breaks the window.
-  BiasEstimator d(BiasMethod::harmonic, 4);
+  BiasEstimator d(BiasMethod::harmonic);
   for (int k = 0; k < 3; ++k) d.add_segment(s[static_cast<std::size_t>(k)], kPi / 2, 0.6, true);
   d.add_segment(s[3], -kPi / 2, 0.6, true);
   EXPECT_FALSE(d.window_complete());
@@ -189,7 +189,9 @@ TEST(CouplingLearner, AnImpossibleCouplingIsNotLearned) {
       EXPECT_EQ(ripple.add_standing_window(sol), cx < 0.1) << cx;
     }
     EXPECT_EQ(ripple.valid(), cx < 0.1) << cx;
-    if (ripple.valid()) EXPECT_NEAR(ripple.c().x(), cx, 1e-9);
+    if (ripple.valid()) {
+      EXPECT_NEAR(ripple.c().x(), cx, 1e-9);
+    }
 
     CouplingLearner lock(o);
     lock.set_lock(r.b_gyr, 30.0);
