@@ -3,6 +3,13 @@ add_library(rimu_warnings INTERFACE)
 target_compile_options(rimu_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
   -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wimplicit-fallthrough)
 
+# RIMU_CORE_FLAGS: extra compile options for the libraries under core/ (after the build
+# type's, so "-O1" wins over -O0). The dev preset sets -O1: the simulator and the RM engine
+# are what most tests spend their time in, and at -O0 they run 3-5x slower; the sanitizers
+# stay on. Empty elsewhere.
+set(RIMU_CORE_FLAGS "" CACHE STRING "Extra compile options for the core/ libraries (the dev preset: -O1)")
+set(RIMU_CORE_DIR "${PROJECT_SOURCE_DIR}/core")
+
 # rimu_add_library(NAME DIR DEPS...): a static library from every .cpp directly in DIR.
 # Folders own their file lists this way, so adding a source never touches a shared file.
 function(rimu_add_library name dir)
@@ -16,6 +23,11 @@ function(rimu_add_library name dir)
   add_library(${name} STATIC ${_src})
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${ARGN} PRIVATE rimu_warnings)
+  cmake_path(IS_PREFIX RIMU_CORE_DIR "${dir}" NORMALIZE _in_core)
+  if(_in_core AND RIMU_CORE_FLAGS)
+    separate_arguments(_core_flags UNIX_COMMAND "${RIMU_CORE_FLAGS}")
+    target_compile_options(${name} PRIVATE ${_core_flags})
+  endif()
 endfunction()
 
 # rimu_add_gtest(NAME DIR DEPS...): one test program from every .cpp in DIR (tests and their helpers).

@@ -11,8 +11,10 @@
 #            requests in shared/spec/INTERFACES.md and tests/fuzz/seeds/request/
 #   rm       operations (samples, reed edges, gaps, time jumps) into the RM engine;
 #            seeds: tests/fuzz/seeds/rm/ (spin-ups in each mode, a broken stream)
-# Seeds, corpus and crash artifacts live under build/fuzz/, never in the repository.
-# Environment: RIMU_FUZZ_ARGS adds libFuzzer flags (e.g. "-runs=10000000" to stop at a count).
+# Seeds, corpus and crash artifacts live under build/<preset>/, never in the repository.
+# Environment: RIMU_FUZZ_ARGS adds libFuzzer flags (e.g. "-runs=10000000" to stop at a count);
+#   RIMU_FUZZ_PRESET picks the CMake preset: fuzz (default: optimised, for long runs) or
+#   fuzz-smoke (-O0, quicker to build: CI's smoke), each in its own build/<preset>/.
 # Exits non-zero when a fuzzer finds a crash or an invariant violation (all named targets
 # still run; the summary names the ones that failed).
 set -euo pipefail
@@ -44,11 +46,16 @@ done
 
 root="$(cd "$(dirname "$0")/.." && pwd)"
 shared="${RIMU_SHARED_DIR:-$root/../shared}"
-build="$root/build/fuzz"
+preset="${RIMU_FUZZ_PRESET:-fuzz}"
+case "$preset" in
+  fuzz|fuzz-smoke) ;;
+  *) echo "fuzz.sh: RIMU_FUZZ_PRESET must be fuzz or fuzz-smoke, got \"$preset\"" >&2; exit 64 ;;
+esac
+build="$root/build/$preset"
 
 cd "$root"
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz --target "${targets[@]/%/_fuzz}"
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset" --target "${targets[@]/%/_fuzz}"
 
 # hex "FA FF 30 00 D1" -> printf escapes; the two leading control bytes pick chunk sizes.
 to_bytes() { printf '%b' "$(sed -E 's/[[:space:]]+$//; s/([0-9A-Fa-f]{2}) ?/\\x\1/g' <<<"$1")"; }

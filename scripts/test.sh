@@ -29,7 +29,7 @@ cmake --build --preset dev
 ctest --preset dev
 stage dev
 
-if [ "${RIMU_TSAN:-0}" != 0 ]; then
+if [ "${RIMU_TSAN:-1}" != 0 ]; then
   logs=build/tsan/tsan-logs
   cmake --preset tsan >/dev/null
   cmake --build --preset tsan
@@ -46,6 +46,6 @@ if [ "${RIMU_TSAN:-0}" != 0 ]; then
 fi
 
 if [ -x scripts/fuzz.sh ]; then
-  scripts/fuzz.sh "${RIMU_FUZZ_SECONDS:-4}"
+  RIMU_FUZZ_PRESET="${RIMU_FUZZ_PRESET:-fuzz-smoke}" scripts/fuzz.sh "${RIMU_FUZZ_SECONDS:-4}"
   stage fuzz
 fi

@@ -131,13 +131,17 @@ TEST(MovingVehicle, StateDirectoryKeepsTheInstallation) {
 }
 
 // First do no harm: on every profile, each estimate leaves the output no worse than the
-// same run without it (same sensor draws), within what a single draw scatters.
-TEST(MovingVehicle, NoEstimateMakesTheOutputWorse) {
+// same run without it (same sensor draws), within what a single draw scatters. One test a
+// profile, so that ctest runs them side by side.
+struct HarmRun {
+  const char* profile;
+  const char* mounting;
+};
+class NoEstimateMakesTheOutputWorse : public testing::TestWithParam<HarmRun> {};
+
+TEST_P(NoEstimateMakesTheOutputWorse, OnThisProfile) {
   TempDir d;
-  const struct {
-    const char* profile;
-    const char* mounting;
-  } runs[] = {{"none", "vertical"}, {"gentle", "lateral"}, {"drive", "vertical"}, {"rough", "longitudinal"}};
+  const HarmRun r = GetParam();
   const struct {
     const char* name;
     const char* config;
@@ -145,24 +149,29 @@ TEST(MovingVehicle, NoEstimateMakesTheOutputWorse) {
                  {"axial_zupt", R"({"rm":{"axial_zupt":false}})"},
                  {"magnet_calibration", R"({"rm":{"magnet_calibration":false}})"},
                  {"axial_calibration", R"({"rm":{"axial_calibration":false}})"}};
-  for (const auto& r : runs) {
-    const std::string name = std::string(r.profile) + "-" + r.mounting;
-    simulate(d, name, r.profile, r.mounting, 40.0);
-    replay(d, name, "{}");
-    const Score with = evaluate(d, name, name, 40.0);
-    EXPECT_LT(with.xy, 3.0 * 0.121 * std::sqrt(120.0 / 300.0)) << name;  // the target, scaled to 120 s
-    EXPECT_LT(with.acc, 0.2) << name;
-    for (const auto& w : without) {
-      const std::string run = name + "-no-" + w.name;
-      std::filesystem::copy_file(d.file(name + ".bin"), d.file(run + ".bin"));
-      replay(d, run, w.config);
-      const Score off = evaluate(d, run, name, 40.0);
-      EXPECT_LE(with.xy, off.xy + 0.03) << name << " without " << w.name;
-      EXPECT_LE(with.acc, off.acc + 0.01) << name << " without " << w.name;
-      EXPECT_LE(with.z, off.z + 0.3) << name << " without " << w.name;
-    }
+  const std::string name = std::string(r.profile) + "-" + r.mounting;
+  simulate(d, name, r.profile, r.mounting, 40.0);
+  replay(d, name, "{}");
+  const Score with = evaluate(d, name, name, 40.0);
+  EXPECT_LT(with.xy, 3.0 * 0.121 * std::sqrt(120.0 / 300.0)) << name;  // the target, scaled to 120 s
+  EXPECT_LT(with.acc, 0.2) << name;
+  for (const auto& w : without) {
+    const std::string run = name + "-no-" + w.name;
+    std::filesystem::copy_file(d.file(name + ".bin"), d.file(run + ".bin"));
+    replay(d, run, w.config);
+    const Score off = evaluate(d, run, name, 40.0);
+    EXPECT_LE(with.xy, off.xy + 0.03) << name << " without " << w.name;
+    EXPECT_LE(with.acc, off.acc + 0.01) << name << " without " << w.name;
+    EXPECT_LE(with.z, off.z + 0.3) << name << " without " << w.name;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(MovingVehicle, NoEstimateMakesTheOutputWorse,
+                         testing::Values(HarmRun{"none", "vertical"}, HarmRun{"gentle", "lateral"},
+                                         HarmRun{"drive", "vertical"}, HarmRun{"rough", "longitudinal"}),
+                         [](const testing::TestParamInfo<HarmRun>& i) {
+                           return std::string(i.param.profile) + "_" + i.param.mounting;
+                         });
 
 }  // namespace
 }  // namespace rimu::test
