@@ -4,10 +4,10 @@
 
 #include <cmath>
 #include <cstring>
-#include <numbers>
 #include <random>
 #include <vector>
 
+#include "core/units.hpp"
 #include "drivers/xbus/bridge_edge.hpp"
 #include "drivers/xbus/frame.hpp"
 #include "drivers/xbus/frame_parser.hpp"
@@ -33,7 +33,7 @@ const Stream& mti1_stream() {
     std::normal_distribution<double> acc_noise(0.0, 0.012);
     std::normal_distribution<double> gyr_noise(0.0, 0.0012);
     Mtdata2Writer w;
-    const double rate = 150.0 * std::numbers::pi / 180.0;
+    const double rate = 150.0 * rimu::deg_to_rad;
     std::uint32_t stf = 123456;
     std::uint16_t seq = 0;
     for (std::uint32_t i = 0; out.bytes.size() < (10u << 20) + 4096; ++i) {

@@ -4,13 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <numbers>
 
 #include "config/json_reader.hpp"
+#include "core/units.hpp"
 
 namespace rimu::config {
 namespace {
-constexpr double deg = 180.0 / std::numbers::pi;
 constexpr const char* format_name = "rimu-calibration";
 }  // namespace
 
@@ -21,7 +20,7 @@ nlohmann::json calibration_to_json(const InstallationCalibration& c) {
   j["magnets"] = c.magnets;
   nlohmann::json a = nlohmann::json::array();
   for (int k = 0; k < c.magnets && k < InstallationCalibration::max_magnets; ++k)
-    a.push_back(c.magnet_angles[static_cast<std::size_t>(k)] * deg);
+    a.push_back(c.magnet_angles[static_cast<std::size_t>(k)] * rad_to_deg);
   j["magnet_angles_deg"] = a;
   j["magnet_revs"] = c.magnet_revs;
   j["axial_scale"] = c.axial_scale;
@@ -44,7 +43,7 @@ InstallationCalibration calibration_from_json(const nlohmann::json& doc) {
   std::vector<double> angles;
   r.read_numbers("magnet_angles_deg", angles, static_cast<std::size_t>(c.magnets), static_cast<std::size_t>(c.magnets),
                  NumberRange::closed(-360, 720));
-  for (std::size_t k = 0; k < angles.size(); ++k) c.magnet_angles[k] = angles[k] / deg;
+  for (std::size_t k = 0; k < angles.size(); ++k) c.magnet_angles[k] = angles[k] / rad_to_deg;
   r.read_integer("magnet_revs", c.magnet_revs, 0, 1 << 30);
   r.read_number("axial_scale", c.axial_scale, NumberRange::closed(-0.05, 0.05));
   r.read_integer("axial_scale_revs", c.axial_scale_revs, 0, 1 << 30);

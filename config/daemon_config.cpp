@@ -4,11 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <map>
-#include <numbers>
 #include <stdexcept>
 
 #include "config/json_reader.hpp"
 #include "config/schema.hpp"
+#include "core/units.hpp"
 #include "drivers/net/cidr.hpp"
 #include "drivers/net/host_port.hpp"
 
@@ -51,9 +51,8 @@ const Names<std::string> level_names = {{"trace", "trace"}, {"debug", "debug"}, 
 
 // Units of the file that are not the struct's.
 constexpr Unit milliseconds{[](double s) { return s * 1000.0; }, [](double ms) { return ms / 1000.0; }};
-constexpr Unit deg_per_s{[](double rad) { return rad * 180.0 / std::numbers::pi; },
-                         [](double deg) { return deg * std::numbers::pi / 180.0; }};
-constexpr Unit micro_g{[](double m_s2) { return m_s2 / 9.80665e-6; }, [](double ug) { return ug * 9.80665e-6; }};
+constexpr Unit deg_per_s{[](double rad) { return deg_from_rad(rad); }, [](double deg) { return rad_from_deg(deg); }};
+constexpr Unit micro_g_unit{[](double m_s2) { return m_s2 / micro_g; }, [](double ug) { return ug * micro_g; }};
 
 // Checks of a present value beyond its range (kept with their messages).
 std::string not_empty(const std::string& s) { return s.empty() ? "must not be empty" : ""; }
@@ -178,7 +177,7 @@ void describe_config(V& v, Config& c) {  // DaemonConfig
       g.scaled("noise_density_dps_rthz", c.rm.gyro_noise_density, NumberRange::closed(1e-6, 10), deg_per_s);
     });
     s.object("acc", [&](auto& a) {
-      a.scaled("noise_density_ug_rthz", c.rm.acc_noise_density, NumberRange::closed(0.01, 1e6), micro_g);
+      a.scaled("noise_density_ug_rthz", c.rm.acc_noise_density, NumberRange::closed(0.01, 1e6), micro_g_unit);
     });
   });
   v.object("state", [&](auto& s) { s.optional_text("directory", c.state.directory); });

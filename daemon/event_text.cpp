@@ -3,12 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <numbers>
+
+#include "core/units.hpp"
 
 namespace rimu {
 namespace {
-
-constexpr double deg_h = 180.0 / std::numbers::pi * 3600.0;
 
 const char* cause_text(RmCause c) {
   switch (c) {
@@ -50,14 +49,14 @@ std::string event_detail(const RmEvent& ev) {
       return fmt::format("{}: first control point at magnet {}", cause_text(ev.cause), ev.magnet);
     case RmEventKind::direction_changed: return ev.direction > 0 ? "now turning positive" : "now turning negative";
     case RmEventKind::axial_bias_estimated:
-      return fmt::format("axial gyro bias {:+.3f} deg/h from {:.3f} s locked{}", ev.value * deg_h, ev.seconds,
+      return fmt::format("axial gyro bias {:+.3f} deg/h from {:.3f} s locked{}", ev.value * rad_s_to_deg_h, ev.seconds,
                          ev.earth_kept ? " (Earth's rate kept)" : "");
     case RmEventKind::axial_calibrated:
       return fmt::format("axial bias {:+.3f} deg/h, scale error {:+.5f} % over {} revolutions from t={:.4f} s to t={:.4f} s",
-                         ev.value * deg_h, ev.value2 * 100.0, ev.revs, ev.t0, ev.t1);
+                         ev.value * rad_s_to_deg_h, ev.value2 * 100.0, ev.revs, ev.t0, ev.t1);
     case RmEventKind::axial_bias_updated:
-      return fmt::format("axial bias {:+.3f} deg/h ({:+.3f} deg/h) at a standstill, from {:.1f} s standing", ev.value * deg_h,
-                         ev.value2 * deg_h, ev.seconds);
+      return fmt::format("axial bias {:+.3f} deg/h ({:+.3f} deg/h) at a standstill, from {:.1f} s standing", ev.value * rad_s_to_deg_h,
+                         ev.value2 * rad_s_to_deg_h, ev.seconds);
     case RmEventKind::magnets_calibrated: return fmt::format("magnet angles from {} revolution(s)", ev.revs);
     case RmEventKind::coupling_learned:
       return fmt::format("gyro rate coupling [{:+.6f}, {:+.6f}] {} ({} revolutions)", ev.value, ev.value2,

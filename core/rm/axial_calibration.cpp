@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "core/rm/installation.hpp"
+#include "core/units.hpp"
 
 namespace rimu {
 
@@ -115,20 +115,19 @@ bool AxialCalibration::freeze_bias(double t) {
   }
   const double g = m.acc.norm();
   vertical_ = g > 0.0 &&
-              std::abs(m.acc.z()) >= g * std::cos(o_.vertical_tolerance_deg * std::numbers::pi / 180.0);
+              std::abs(m.acc.z()) >= g * std::cos(rad_from_deg(o_.vertical_tolerance_deg));
   earth_z_ = 0.0;
-  constexpr double rad = std::numbers::pi / 180.0;
   if (o_.latitude_deg && o_.axis_azimuth_deg && g > 0.0) {
     // Any axis with a known azimuth: f = −gravity points up, so f_z/|f| = sin(el) of +z;
     // the Earth's rate is ω_ie·(cos φ·north + sin φ·up).
-    const double lat = *o_.latitude_deg * rad, az = *o_.axis_azimuth_deg * rad;
+    const double lat = *o_.latitude_deg * deg_to_rad, az = *o_.axis_azimuth_deg * deg_to_rad;
     const double sin_el = std::clamp(m.acc.z() / g, -1.0, 1.0);
     const double cos_el = std::sqrt(1.0 - sin_el * sin_el);
-    earth_z_ = kEarthRate * (std::sin(lat) * sin_el + std::cos(lat) * cos_el * std::cos(az));
+    earth_z_ = rimu::earth_rate * (std::sin(lat) * sin_el + std::cos(lat) * cos_el * std::cos(az));
     earth_kept_ = true;
   } else if (vertical_ && o_.latitude_deg) {
     // f = −gravity: f_z > 0 when z points up; the Earth's rate along up is ω_ie·sin(lat).
-    earth_z_ = (m.acc.z() > 0 ? 1.0 : -1.0) * kEarthRate * std::sin(*o_.latitude_deg * rad);
+    earth_z_ = (m.acc.z() > 0 ? 1.0 : -1.0) * rimu::earth_rate * std::sin(*o_.latitude_deg * deg_to_rad);
     earth_kept_ = true;
   }
   bias_ = m.wz - earth_z_;
@@ -153,7 +152,7 @@ bool AxialCalibration::on_control_point(std::int64_t p, int magnets, double t, d
   // a integrates ω_z − b; the Earth's part e left in it is constant: remove it too.
   // s = ∫(ω_z − b − e) dt / (N·2π) − 1 (the joint solution in the header).
   const double g = (a - s_a0_) - earth_z_ * (t - s_t0_);
-  const double truth = 2.0 * std::numbers::pi * static_cast<double>(d) / magnets;
+  const double truth = two_pi * static_cast<double>(d) / magnets;
   const bool last = d == need || d == -need;
   if (loaded_ && !last) return false;  // the saved scale holds until the whole window is in
   const double s = g / truth - 1.0;

@@ -82,7 +82,6 @@ class LockedMean {
 /// 9.6 °/h at 50°: 0.8° over 300 s).
 class AxialCalibration {
  public:
-  static constexpr double kEarthRate = 7.2921150e-5;  ///< [rad/s]
   explicit AxialCalibration(const RmOptions& o);
 
   /// A locked sample (platform not turning).

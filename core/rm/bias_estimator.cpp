@@ -2,13 +2,10 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
-#include <numbers>
+
+#include "core/units.hpp"
 
 namespace rimu {
-
-namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-}
 
 namespace {
 // Intercept of the 3-parameter fit [1, cosθ, sinθ].
@@ -71,7 +68,7 @@ std::size_t BiasEstimator::window_length(double* angle) const {
   double a = 0.0;
   for (std::size_t k = 1; k <= size_; ++k) {
     a += segs_[(head_ + size_ - k) % kSegs].angle;
-    if (std::abs(a) >= kTwoPi * (1.0 - 1e-9)) {
+    if (std::abs(a) >= two_pi * (1.0 - 1e-9)) {
       if (angle) *angle = a;
       return k;
     }
@@ -86,7 +83,7 @@ std::optional<BiasSolution> BiasEstimator::solve() const {
   const std::size_t len = window_length(&angle);
   if (len == 0) return std::nullopt;
   // Eq. 12 averages over exactly one revolution.
-  if (method_ == BiasMethod::mean && std::abs(std::abs(angle) - kTwoPi) > 1e-6) return std::nullopt;
+  if (method_ == BiasMethod::mean && std::abs(std::abs(angle) - two_pi) > 1e-6) return std::nullopt;
   BiasSolution sol;
   double duration = 0.0;
   for (std::size_t k = len; k >= 1; --k) {
@@ -100,7 +97,7 @@ std::optional<BiasSolution> BiasEstimator::solve() const {
   const HarmonicSums& h = sol.sums;
   sol.ref_g = h.ref_g;
   sol.ref_a = h.ref_a;
-  sol.period = duration * kTwoPi / std::abs(angle);
+  sol.period = duration * two_pi / std::abs(angle);
   sol.angle = angle;
   if (method_ == BiasMethod::mean) {
     sol.acc_b3 = Eigen::Vector2d(h.m_ax(0), h.m_ay(0)) / h.n;  // Eq. 12

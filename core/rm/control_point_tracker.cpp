@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "core/units.hpp"
 
 namespace rimu {
 
 ControlPointTracker::ControlPointTracker(const RmOptions& o, const MagnetCalibration& magnets)
-    : o_(o), mag_(magnets), m_(magnets.magnets()), spacing_(2.0 * std::numbers::pi / m_) {}
+    : o_(o), mag_(magnets), m_(magnets.magnets()), spacing_(two_pi / m_) {}
 
 void ControlPointTracker::start_from_rest(double angle) {
   acquired_ = true;

@@ -1,12 +1,12 @@
 #include "core/rm/installation.hpp"
 
 #include <cmath>
-#include <numbers>
+
+#include "core/units.hpp"
 
 namespace rimu {
 
 std::optional<std::string> InstallationCalibration::validate(int expected_magnets) const {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
   if (magnets != expected_magnets)
     return "magnets: the file is for " + std::to_string(magnets) + " magnets, the config has " +
            std::to_string(expected_magnets);

@@ -1,12 +1,12 @@
 #include "core/rm/magnet_calibration.hpp"
 
 #include <cmath>
-#include <numbers>
+
+#include "core/units.hpp"
 
 namespace rimu {
 
 namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 std::int64_t floor_div(std::int64_t a, std::int64_t b) {
   std::int64_t q = a / b;
   if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
@@ -22,13 +22,13 @@ double MagnetCalibration::angle(int k) const {
   if (k == 0) return 0.0;
   if (enabled_ && count_[static_cast<std::size_t>(k)] > 0)
     return sum_[static_cast<std::size_t>(k)] / count_[static_cast<std::size_t>(k)];
-  return kTwoPi * k / m_;
+  return two_pi * k / m_;
 }
 
 double MagnetCalibration::position(std::int64_t p) const {
   const std::int64_t turns = floor_div(p, m_);
   const int k = static_cast<int>(p - turns * m_);
-  return angle(k) + kTwoPi * static_cast<double>(turns);
+  return angle(k) + two_pi * static_cast<double>(turns);
 }
 
 bool MagnetCalibration::on_control_point(std::int64_t p, double a, bool segment_ok) {
@@ -52,8 +52,8 @@ bool MagnetCalibration::on_control_point(std::int64_t p, double a, bool segment_
       for (int i = 0; i < n_pts_; ++i) {
         const std::size_t iu = static_cast<std::size_t>(i);
         const double frac = (pts_a_[iu] - a0_) / g_rev;  // (0, 1)
-        double ang = std::fmod(dir * kTwoPi * frac, kTwoPi);
-        if (ang < 0) ang += kTwoPi;
+        double ang = std::fmod(dir * two_pi * frac, two_pi);
+        if (ang < 0) ang += two_pi;
         const std::int64_t k = pts_p_[iu] - floor_div(pts_p_[iu], m_) * m_;
         sum_[static_cast<std::size_t>(k)] += ang;
         ++count_[static_cast<std::size_t>(k)];

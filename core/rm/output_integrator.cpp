@@ -1,7 +1,8 @@
 #include "core/rm/output_integrator.hpp"
 
 #include <algorithm>
-#include <numbers>
+
+#include "core/units.hpp"
 
 namespace rimu {
 
@@ -73,10 +74,10 @@ void OutputIntegrator::emit_paper(const SampleBuffer& buf, const Correction& k, 
   Eigen::Vector3d gyr = (1.0 - w) * a.gyr + w * b.gyr;
   acc.head<2>() -= k.acc_b0;
   gyr.head<2>() -= k.gyr_b0;
-  const double nominal = 2.0 * std::numbers::pi * magnet / o_.magnets;
+  const double nominal = two_pi * magnet / o_.magnets;
   acc = rotate_z(nominal, acc);
   gyr = rotate_z(nominal, gyr);
-  gyr.z() -= dir * 2.0 * std::numbers::pi / period;
+  gyr.z() -= dir * two_pi / period;
   const double dt = t1 - t_out_;
   Output out;
   out.t = t1;

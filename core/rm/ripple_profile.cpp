@@ -2,11 +2,11 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
-#include <numbers>
+
+#include "core/units.hpp"
 
 namespace rimu {
 namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 Eigen::Matrix<double, RippleProfile::kParams, 1> basis(double theta) {
   Eigen::Matrix<double, RippleProfile::kParams, 1> b;
@@ -57,12 +57,12 @@ void RippleProfile::build() {
   // A ripple the motor could not have (r ≤ 0.5 anywhere) is a fit gone wrong: not used.
   std::array<double, kTable + 1> inv{};
   for (int i = 0; i <= kTable; ++i) {
-    const double r = basis(kTwoPi * i / kTable).dot(c);
+    const double r = basis(two_pi * i / kTable).dot(c);
     if (!(r > 0.5)) return;
     inv[static_cast<std::size_t>(i)] = 1.0 / r;
   }
   table_[0] = 0.0;
-  const double h = kTwoPi / kTable;
+  const double h = two_pi / kTable;
   for (int i = 1; i <= kTable; ++i)
     table_[static_cast<std::size_t>(i)] = table_[static_cast<std::size_t>(i - 1)] +
                                            0.5 * h * (inv[static_cast<std::size_t>(i - 1)] + inv[static_cast<std::size_t>(i)]);
@@ -71,8 +71,8 @@ void RippleProfile::build() {
 }
 
 double RippleProfile::g(double theta) const {
-  const double turns = std::floor(theta / kTwoPi);
-  const double u = (theta - turns * kTwoPi) / kTwoPi * kTable;
+  const double turns = std::floor(theta / two_pi);
+  const double u = (theta - turns * two_pi) / two_pi * kTable;
   const int i = std::min(static_cast<int>(u), kTable - 1);
   const double f = u - i;
   const double gi = table_[static_cast<std::size_t>(i)] +

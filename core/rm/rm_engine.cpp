@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include "core/rm/axial_calibration.hpp"
 #include "core/rm/axial_zupt.hpp"
@@ -21,15 +20,15 @@
 #include "core/rm/sample_buffer.hpp"
 #include "core/rm/turn_detector.hpp"
 #include "core/rm/vehicle_dynamics.hpp"
+#include "core/units.hpp"
 
 namespace rimu {
 
 namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 double wrap_2pi(double a) {
-  a = std::fmod(a, kTwoPi);
-  return a < 0 ? a + kTwoPi : a;
+  a = std::fmod(a, two_pi);
+  return a < 0 ? a + two_pi : a;
 }
 std::int64_t floor_div(std::int64_t a, std::int64_t b) {
   std::int64_t q = a / b;
@@ -75,7 +74,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         vd(o),
         turn(o.motion_threshold_rad_s),
         out(o),
-        spacing(kTwoPi / o.magnets) {
+        spacing(two_pi / o.magnets) {
     st.magnets = o.magnets;
     if (saved && saved->any() && !saved->validate(o.magnets)) load(*saved);
     refresh_magnets();
@@ -312,7 +311,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     const double g = std::abs(ic.cum() - trk.last_angle()) / (1.0 + axial.scale());
     const double t_int = spacing / last_rate_est;
     const bool stuck = since > o.stall_factor * t_int && g < spacing * (1.0 + o.index_tolerance);
-    const bool silent = g > kTwoPi + spacing;
+    const bool silent = g > two_pi + spacing;
     if (stuck || silent)
       set_state(RmState::stalled, t, RmEventKind::rotation_stalled,
                 stuck ? RmCause::no_control_point : RmCause::no_closure);
@@ -503,7 +502,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   SegmentMotion segment_pass(const PhaseSegment& seg, std::size_t i0, std::size_t i1, bool motion, HarmonicSums& hs) {
     SegmentMotionSum sum;
     // The ripple profile learns from the gyro phase (kept only if the segment was standing).
-    const double omega = st.period_s > 0.0 ? (seg.delta > 0 ? 1.0 : -1.0) * kTwoPi / st.period_s : 0.0;
+    const double omega = st.period_s > 0.0 ? (seg.delta > 0 ? 1.0 : -1.0) * two_pi / st.period_s : 0.0;
     const bool learn = motion && omega != 0.0 && ripple.learning();
     for (std::size_t i = i0; i < i1; ++i) {
       const BufferedSample& s = buf[i];

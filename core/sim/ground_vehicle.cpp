@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "core/sim/rotations.hpp"
+#include "core/units.hpp"
 
 namespace rimu::sim {
 namespace {
 
-constexpr double two_pi = 2.0 * std::numbers::pi;
 constexpr double keep_s = 5.0;  // how far back at() can go without starting again
 
 struct WaveSum {

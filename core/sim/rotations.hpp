@@ -5,12 +5,9 @@
 #include <cmath>
 #include <numbers>
 
-namespace rimu::sim {
+#include "core/units.hpp"
 
-inline constexpr double deg_to_rad = std::numbers::pi / 180.0;
-inline constexpr double rad_to_deg = 180.0 / std::numbers::pi;
-inline constexpr double standard_gravity = 9.80665;  ///< [m/s^2]; also the unit of "g" and "mg"
-inline constexpr double earth_rate = 7.292115e-5;   ///< [rad/s] (WGS-84)
+namespace rimu::sim {
 
 /// Right-handed rotation about x by `a` [rad]: the frame turned by a, C_rotated^original.
 inline Eigen::Matrix3d rot_x(double a) {
@@ -54,7 +51,6 @@ inline Eigen::Matrix3d body_to_level(double roll, double pitch, double yaw) {
 
 /// `a` wrapped to [−π, π).
 inline double wrap_pi(double a) {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
   double w = std::fmod(a + std::numbers::pi, two_pi);
   if (w < 0) w += two_pi;
   return w - std::numbers::pi;

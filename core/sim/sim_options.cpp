@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "core/sim/rotations.hpp"
+#include "core/units.hpp"
 
 namespace rimu::sim {
 namespace {
@@ -139,7 +139,7 @@ std::vector<double> magnet_angles_rad(const ReedOptions& reed) {
   std::vector<double> a(static_cast<std::size_t>(std::max(reed.magnets, 0)));
   for (std::size_t k = 0; k < a.size(); ++k) {
     const double error = k < reed.angle_error_deg.size() ? reed.angle_error_deg[k] : 0.0;
-    a[k] = (2.0 * std::numbers::pi * static_cast<double>(k)) / static_cast<double>(a.size()) +
+    a[k] = (two_pi * static_cast<double>(k)) / static_cast<double>(a.size()) +
            error * deg_to_rad;
   }
   return a;
@@ -205,7 +205,7 @@ std::optional<OptionError> validate(const SimOptions& o) {
     const std::vector<double> m = magnet_angles_rad(r);
     const double hw = r.half_width_deg * deg_to_rad;
     for (std::size_t k = 0; k < m.size(); ++k) {
-      const double next = k + 1 < m.size() ? m[k + 1] : m[0] + 2.0 * std::numbers::pi;
+      const double next = k + 1 < m.size() ? m[k + 1] : m[0] + two_pi;
       if (next - m[k] <= 2.0 * hw) {
         return OptionError{"/reed/half_width_deg",
                            "closure windows of magnets " + std::to_string(k) + " and " +

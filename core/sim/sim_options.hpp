@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/units.hpp"
+
 namespace rimu::sim {
 
 /// Gyroscope triad errors (defaults: MTi-1, paper Table 1; turn-on biases as the paper's
@@ -111,7 +113,7 @@ struct VehicleOptions {
   /// attitude at rest (roll/pitch of the ground, initial heading).
   std::array<double, 3> attitude_deg{0.0, 0.0, 0.0};
   double latitude_deg = 50.45;
-  double gravity_mps2 = 9.80665;
+  double gravity_mps2 = standard_gravity;
   bool earth_rate = true;
   double yaw_ramp_s = 1.0;
   std::vector<RateChange> yaw_changes;  ///< yaw rate about local up; empty: static (profile none only)

@@ -10,6 +10,7 @@
 #include "config/calibration_file.hpp"
 #include "config/daemon_config.hpp"
 #include "config/json_reader.hpp"
+#include "core/units.hpp"
 
 namespace rimu::config {
 namespace {
@@ -102,8 +103,8 @@ TEST(DaemonConfig, SensorAndStateSections) {
   const DaemonConfig c = load_daemon_config(nlohmann::json::parse(
       R"({"sensor":{"gyro":{"noise_density_dps_rthz":0.01},"acc":{"noise_density_ug_rthz":200}},
           "state":{"directory":"/var/lib/rimu/x"},"rm":{"axial_zupt":false,"bias_revs":4}})"));
-  EXPECT_NEAR(c.rm.gyro_noise_density, 0.01 * std::numbers::pi / 180.0, 1e-15);
-  EXPECT_NEAR(c.rm.acc_noise_density, 200 * 9.80665e-6, 1e-15);
+  EXPECT_NEAR(c.rm.gyro_noise_density, 0.01 * deg_to_rad, 1e-15);
+  EXPECT_NEAR(c.rm.acc_noise_density, 200 * micro_g, 1e-15);
   ASSERT_TRUE(c.state.directory);
   EXPECT_EQ(*c.state.directory, "/var/lib/rimu/x");
   EXPECT_FALSE(c.rm.axial_zupt);

@@ -19,12 +19,13 @@
 #include <tuple>
 #include <vector>
 
+#include "core/units.hpp"
 #include "tests/integration/run_process.hpp"
 
 namespace rimu::test {
 namespace {
 
-constexpr double deg = M_PI / 180.0;
+constexpr double deg = deg_to_rad;
 constexpr double interval_s = 0.6;
 constexpr int per_interval = 60;  // samples at 100 Hz
 constexpr double after_motion_s = 5.0;
@@ -192,7 +193,7 @@ TEST_F(EvalMotion, TheDriveReallyMovesAndStopsInTheWindow) {
     const Sample& s = samples()[i];
     if (s.t < fm + after_motion_s || s.t >= fm + after_motion_s + T) continue;
     w_max = std::max(w_max, std::hypot(s.w[0], s.w[1], s.w[2]));
-    f_dev = std::max(f_dev, std::abs(std::hypot(s.f[0], s.f[1], s.f[2]) - 9.80665));
+    f_dev = std::max(f_dev, std::abs(std::hypot(s.f[0], s.f[1], s.f[2]) - standard_gravity));
     if (s.standing) standing_s += samples()[i + 1].t - s.t;
   }
   EXPECT_GT(w_max, 5 * deg);

@@ -26,14 +26,15 @@
 #include <utility>
 #include <vector>
 
+#include "core/units.hpp"
 #include "tests/integration/background_process.hpp"
 #include "tests/integration/live_harness.hpp"
 
 namespace rimu::test {
 namespace {
 
-constexpr double deg_h = 180.0 / M_PI * 3600.0;
-constexpr double mg = 1000.0 / 9.80665;
+constexpr double deg_h = rad_s_to_deg_h;
+constexpr double mg = m_s2_to_mg;
 
 
 std::string read_file(const std::string& path) {

@@ -4,11 +4,11 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
-#include <numbers>
 #include <string>
 
 #include "config/calibration_file.hpp"
 #include "config/daemon_config.hpp"
+#include "core/units.hpp"
 #include "daemon/calibration_store.hpp"
 #include "daemon/exit_status.hpp"
 #include "tools/cli/number_option.hpp"
@@ -47,14 +47,13 @@ int show(const std::string& dir, const std::string& path, int magnets) {
     return EXIT_FAILURE;
   }
   const InstallationCalibration& c = *l.calibration;
-  constexpr double deg = 180.0 / std::numbers::pi;
   std::printf("%s\n", path.c_str());
   std::printf("  magnets        %d, angles", c.magnets);
-  for (int k = 0; k < c.magnets; ++k) std::printf(" %.3f", c.magnet_angles[static_cast<std::size_t>(k)] * deg);
+  for (int k = 0; k < c.magnets; ++k) std::printf(" %.3f", c.magnet_angles[static_cast<std::size_t>(k)] * rad_to_deg);
   std::printf(" deg (%d revolutions)\n", c.magnet_revs);
   std::printf("  axial scale    %+.1f ppm (%d revolutions)\n", c.axial_scale * 1e6, c.axial_scale_revs);
   std::printf("  gyro coupling  [%+.6f, %+.6f] = tilt %.4f deg (%d standing revolutions)\n", c.gyr_coupling.x(),
-              c.gyr_coupling.y(), std::atan(c.gyr_coupling.norm()) * deg, c.coupling_revs);
+              c.gyr_coupling.y(), std::atan(c.gyr_coupling.norm()) * rad_to_deg, c.coupling_revs);
   std::printf("%s\n", config::calibration_to_json(c).dump(2).c_str());
   return EX_OK;
 }

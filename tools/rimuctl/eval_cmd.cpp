@@ -25,6 +25,7 @@
 
 #include "core/eval/error_growth.hpp"
 #include "core/eval/standstill_score.hpp"
+#include "core/units.hpp"
 #include "daemon/exit_status.hpp"
 #include "tools/cli/app.hpp"
 #include "tools/cli/number_option.hpp"
@@ -35,9 +36,8 @@
 namespace rimu::ctl {
 namespace {
 
-constexpr double deg = M_PI / 180.0;
-constexpr double mti1_gyro_noise = 0.007 * deg;         // rad/s/√Hz (paper Table 1)
-constexpr double mti1_acc_noise = 120e-6 * 9.80665;     // m/s²/√Hz
+constexpr double mti1_gyro_noise = 0.007 * deg_to_rad;       // rad/s/√Hz (paper Table 1)
+constexpr double mti1_acc_noise = 120e-6 * standard_gravity;  // m/s²/√Hz
 constexpr double alignment_s = 10.0;
 
 struct ImuRecord {
@@ -294,20 +294,18 @@ RunResult evaluate(const std::vector<ImuRecord>& run, const TruthSource& src, do
 }
 
 nlohmann::json growth_json(const eval::ErrorGrowth& g, int axis) {
-  return {{"eps_deg", g.eps[axis] / deg}, {"dv_m_s", g.dv[axis]}, {"ds_km", g.ds[axis] / 1000.0}};
+  return {{"eps_deg", g.eps[axis] / deg_to_rad}, {"dv_m_s", g.dv[axis]}, {"ds_km", g.ds[axis] / 1000.0}};
 }
-
-constexpr double mg_per_m_s2 = 1000.0 / 9.80665;
 
 /// The in-plane accelerometer error of a run [mg]: the RMS over X and Y of the window's
 /// mean errors Δa (the "in-plane acc err" of docs/results.md, which takes the RMS of the
 /// per-axis acc_err_mg over seeds and both axes), and the larger of |Δa_x|, |Δa_y| (its
 /// "worst").
 double acc_inplane_mg(const RunResult& r) {
-  return std::sqrt(0.5 * (r.da.x() * r.da.x() + r.da.y() * r.da.y())) * mg_per_m_s2;
+  return std::sqrt(0.5 * (r.da.x() * r.da.x() + r.da.y() * r.da.y())) * m_s2_to_mg;
 }
 double acc_inplane_worst_mg(const RunResult& r) {
-  return std::max(std::abs(r.da.x()), std::abs(r.da.y())) * mg_per_m_s2;
+  return std::max(std::abs(r.da.x()), std::abs(r.da.y())) * m_s2_to_mg;
 }
 
 nlohmann::json score_json(const eval::StandstillScore& s) {
@@ -415,7 +413,7 @@ int run_eval(const EvalOptions& o) {
   if (o.json) {
     nlohmann::json j = {{"T", o.at}, {"from", res.a}, {"to", res.b}, {"outputs", res.outputs},
                         {"covered_s", res.covered},
-                        {"floor", {{"eps_deg", floor.eps / deg}, {"dv_m_s", floor.dv}, {"ds_km", floor.ds / 1000.0}}},
+                        {"floor", {{"eps_deg", floor.eps / deg_to_rad}, {"dv_m_s", floor.dv}, {"ds_km", floor.ds / 1000.0}}},
                         {"acc_inplane_mg", acc_inplane_mg(res)},
                         {"acc_inplane_worst_mg", acc_inplane_worst_mg(res)}};
     if (truth.first_moving) j["vehicle_first_moving"] = *truth.first_moving;
@@ -427,19 +425,19 @@ int run_eval(const EvalOptions& o) {
       nlohmann::json ax = growth_json(res.at_T, k);
       ax["eps_over_floor"] = std::abs(res.at_T.eps[k]) / floor.eps;
       ax["dv_over_floor"] = std::abs(res.at_T.dv[k]) / floor.dv;
-      ax["acc_err_mg"] = res.da[k] * mg_per_m_s2;
+      ax["acc_err_mg"] = res.da[k] * m_s2_to_mg;
       if (res.noise) {
-        ax["eps_noise_deg"] = res.noise->eps[k] / deg;
-        ax["eps_excess_deg"] = (res.at_T.eps[k] - res.noise->eps[k]) / deg;
+        ax["eps_noise_deg"] = res.noise->eps[k] / deg_to_rad;
+        ax["eps_excess_deg"] = (res.at_T.eps[k] - res.noise->eps[k]) / deg_to_rad;
         ax["eps_excess_over_floor"] = std::abs(res.at_T.eps[k] - res.noise->eps[k]) / floor.eps;
         ax["dv_noise_m_s"] = res.noise->dv[k];
       }
       if (res.drift_eps) {
         // The axial gyro's bias drift is not modulated: no RM can remove what it does
         // after the start-up calibration. Reported so a Z figure can be read against it.
-        ax["eps_drift_deg"] = (*res.drift_eps)[k] / deg;
+        ax["eps_drift_deg"] = (*res.drift_eps)[k] / deg_to_rad;
         if (res.noise)
-          ax["eps_beyond_noise_and_drift_deg"] = (res.at_T.eps[k] - res.noise->eps[k] - (*res.drift_eps)[k]) / deg;
+          ax["eps_beyond_noise_and_drift_deg"] = (res.at_T.eps[k] - res.noise->eps[k] - (*res.drift_eps)[k]) / deg_to_rad;
       }
       if (bres && bres->outputs > 0) {
         ax["baseline"] = growth_json(bres->at_T, k);
@@ -461,11 +459,11 @@ int run_eval(const EvalOptions& o) {
     if (bres) std::printf("  eps ratio  dV ratio");
     std::printf("\n");
     for (int k = 0; k < 3; ++k) {
-      std::printf("%-4s %9.4f %11.3f %11.4f %11.4f %10.2f", names[k], res.at_T.eps[k] / deg,
-                  res.at_T.dv[k], res.at_T.ds[k] / 1000.0, res.da[k] * mg_per_m_s2,
+      std::printf("%-4s %9.4f %11.3f %11.4f %11.4f %10.2f", names[k], res.at_T.eps[k] / deg_to_rad,
+                  res.at_T.dv[k], res.at_T.ds[k] / 1000.0, res.da[k] * m_s2_to_mg,
                   std::abs(res.at_T.eps[k]) / floor.eps);
       if (res.noise)
-        std::printf("  %14.4f  %11.4f  %12.2f", res.noise->eps[k] / deg, (res.at_T.eps[k] - res.noise->eps[k]) / deg,
+        std::printf("  %14.4f  %11.4f  %12.2f", res.noise->eps[k] / deg_to_rad, (res.at_T.eps[k] - res.noise->eps[k]) / deg_to_rad,
                     std::abs(res.at_T.eps[k] - res.noise->eps[k]) / floor.eps);
       if (bres)
         std::printf("  %9.4f  %8.4f", std::abs(res.at_T.eps[k]) / std::abs(bres->at_T.eps[k]),
@@ -474,7 +472,7 @@ int run_eval(const EvalOptions& o) {
     }
     std::printf("in-plane acc error: %.4f mg (rms of X, Y), worst axis %.4f mg\n", acc_inplane_mg(res),
                 acc_inplane_worst_mg(res));
-    std::printf("white-noise floor: eps %.4f deg, dV %.3f m/s, dS %.4f km\n", floor.eps / deg,
+    std::printf("white-noise floor: eps %.4f deg, dV %.3f m/s, dS %.4f km\n", floor.eps / deg_to_rad,
                 floor.dv, floor.ds / 1000.0);
     if (det_run) {
       std::printf("standstill detector    truth standing[s]  truth moving[s]  missed standstill[s] (n)  "

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/units.hpp"
+
 namespace rimu::ctl {
 namespace {
 
@@ -61,7 +63,7 @@ bool write_curve(const std::filesystem::path& path, const std::vector<CurvePoint
   for (const CurvePoint& p : c) {
     f << p.tau;
     for (const Eigen::Vector3d* v : {&p.eps, &p.dv, &p.ds})
-      for (int k = 0; k < 3; ++k) f << ',' << (*v)[k] * (v == &p.eps ? 180.0 / M_PI : 1.0);
+      for (int k = 0; k < 3; ++k) f << ',' << (*v)[k] * (v == &p.eps ? rad_to_deg : 1.0);
     f << '\n';
   }
   return static_cast<bool>(f);
@@ -93,7 +95,7 @@ bool write_eval_plot(const std::string& png, const PlotSeries& run,
   }
   const double T = run.curve.empty() ? 300.0 : run.curve.back().tau;
   std::vector<std::string> argv_s = {"/usr/bin/python3", script.string(), png,
-                                     std::to_string(floor_at_T.eps * 180.0 / M_PI),
+                                     std::to_string(deg_from_rad(floor_at_T.eps)),
                                      std::to_string(floor_at_T.dv), std::to_string(floor_at_T.ds),
                                      std::to_string(T), "run=" + (dir / "run.csv").string()};
   if (baseline) argv_s.push_back("baseline=" + (dir / "base.csv").string());

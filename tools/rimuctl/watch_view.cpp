@@ -5,15 +5,13 @@
 #include <cmath>
 #include <ctime>
 
+#include "core/units.hpp"
+
 namespace rimu::ctl {
 namespace {
 
 using namespace std::chrono_literals;
 
-constexpr double rad_to_deg = 180.0 / 3.14159265358979323846;
-constexpr double rad_s_to_deg_h = rad_to_deg * 3600.0;
-constexpr double g0 = 9.80665;
-constexpr double m_s2_to_mg = 1000.0 / g0;
 
 constexpr auto imu_line_every = 5s;       ///< lines: one imu summary line per 5 s at most
 constexpr auto live_redraw_every = 100ms;  ///< tty: the live line at most 10 times a second

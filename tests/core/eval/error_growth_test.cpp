@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "core/units.hpp"
+
 namespace rimu::eval {
 namespace {
 
@@ -21,16 +23,16 @@ TEST(ErrorGrowth, MatchesEquation3) {
 
 TEST(ErrorGrowth, PaperStaticColumnIsConsistent) {
   // Table 2, static X: ε = 16.35° gives ΔV ≈ 415 m/s when Δω dominates.
-  const double dw = 16.35 * M_PI / 180.0 / 300.0;
+  const double dw = 16.35 * deg_to_rad / 300.0;
   const ErrorGrowth e = error_growth(Eigen::Vector3d(dw, 0, 0), Eigen::Vector3d::Zero(), 300.0);
   EXPECT_NEAR(e.dv.x(), 415.37, 6.0);
   EXPECT_NEAR(e.ds.x() / 1000.0, 41.46, 0.6);
 }
 
 TEST(NoiseFloor, MtiGyroFloorAt300s) {
-  const double ng = 0.007 * M_PI / 180.0;  // 0.007 °/s/√Hz
-  const NoiseFloor f = noise_floor(ng, 120e-6 * 9.80665, 300.0);
-  EXPECT_NEAR(f.eps * 180.0 / M_PI, 0.1212, 0.0005);
+  const double ng = 0.007 * deg_to_rad;  // 0.007 °/s/√Hz
+  const NoiseFloor f = noise_floor(ng, 120e-6 * standard_gravity, 300.0);
+  EXPECT_NEAR(f.eps * rad_to_deg, 0.1212, 0.0005);
   EXPECT_GT(f.dv, f.eps * 9.81 * 150.0);
 }
 

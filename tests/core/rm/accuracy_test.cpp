@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/units.hpp"
 #include "synth.hpp"
 
 namespace rimu::test {
@@ -76,7 +77,7 @@ TEST(Accuracy, IncrementNearTheWhiteNoiseFloor) {
       const double rms_z = std::sqrt(az / seeds);
       std::printf("[ measure  ] %3.0f Hz P=%d: eps_xy RMS %.3f deg = %.2f x floor, eps_z RMS %.3f deg, "
                   "max |acc err| %.3f mg\n",
-                  hz, points, rms / kDeg, rms / floor, rms_z / kDeg, amax / 9.81e-3);
+                  hz, points, rms / kDeg, rms / floor, rms_z / kDeg, amax * m_s2_to_mg);
       // Target 1.5× (P=4) with tilt × ripple coupling: measured ~1.7× (see docs); 3× for P=1.
       EXPECT_LT(rms, (points == 4 ? 2.0 : 3.0) * floor);
       EXPECT_LT(amax, 0.5e-3 * 9.81);

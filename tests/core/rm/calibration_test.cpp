@@ -7,12 +7,13 @@
 
 #include "core/rm/axial_calibration.hpp"
 #include "core/rm/magnet_calibration.hpp"
+#include "core/units.hpp"
 
 namespace rimu {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180;
+constexpr double kDeg = deg_to_rad;
 
 TEST(MagnetCalibration, ConvergesToScriptedOffsetsWhateverTheGyroScale) {
   const double truth[4] = {0.0, 90.5 * kDeg, 179.6 * kDeg, 270.3 * kDeg};
@@ -113,7 +114,7 @@ TEST(AxialCalibration, AnImpossibleScaleStartsTheWindowAgain) {
 TEST(AxialCalibration, KeepsTheEarthRateWithLatitudeAndVerticalAxis) {
   RmOptions o = axial_opts();
   o.latitude_deg = 50.0;
-  const double earth = AxialCalibration::kEarthRate * std::sin(50.0 * kDeg);
+  const double earth = earth_rate * std::sin(50.0 * kDeg);
   for (double fz : {9.81, -9.81}) {
     AxialCalibration ax(o);
     const double sgn = fz > 0 ? 1.0 : -1.0;
@@ -144,7 +145,7 @@ TEST(AxialCalibration, KeepsTheEarthRateOfAnAxisWithKnownAzimuth) {
   o.latitude_deg = 50.45;
   o.axis_azimuth_deg = 180.0;
   const double lat = 50.45 * kDeg;
-  const double e_south = -AxialCalibration::kEarthRate * std::cos(lat);
+  const double e_south = -earth_rate * std::cos(lat);
   EXPECT_NEAR(e_south / kDeg * 3600.0, -9.577, 0.001);
   AxialCalibration h(o);
   for (int i = 0; i < 1000; ++i) h.add_locked(i * 0.01, {0.0, 9.81, 0.0}, 0.003 + e_south);
@@ -154,7 +155,7 @@ TEST(AxialCalibration, KeepsTheEarthRateOfAnAxisWithKnownAzimuth) {
   // Elevated 30° towards north-east (azimuth 45°).
   o.axis_azimuth_deg = 45.0;
   const double el = 30.0 * kDeg;
-  const double e = AxialCalibration::kEarthRate *
+  const double e = earth_rate *
                    (std::sin(lat) * std::sin(el) + std::cos(lat) * std::cos(el) * std::cos(45.0 * kDeg));
   AxialCalibration t(o);
   for (int i = 0; i < 1000; ++i)

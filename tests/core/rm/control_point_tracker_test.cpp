@@ -5,12 +5,14 @@
 #include <limits>
 #include <numbers>
 
+#include "core/units.hpp"
+
 namespace rimu {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kQ = kPi / 2;  // 90°
-constexpr double kW = 4.0 * kPi / 180;  // closure width
+constexpr double kW = 4.0 * deg_to_rad;  // closure width
 using Kind = TrackDecision::Kind;
 
 struct Fixture {
@@ -126,7 +128,7 @@ TEST(ControlPointTracker, UsesCalibratedMagnetAngles) {
   o.index_tolerance = 0.05;
   MagnetCalibration mag(4, true);
   // Teach the calibration magnet 1 at 100°: one revolution 0 → 0.
-  const double m1 = 100.0 * kPi / 180;
+  const double m1 = 100.0 * deg_to_rad;
   mag.on_control_point(0, 0.0, true);
   mag.on_control_point(1, m1, true);
   mag.on_control_point(2, kPi, true);

@@ -74,7 +74,7 @@ TEST(VehicleDynamics, SlowMotionShowsInTheMeans) {
   for (int k = 0; k < 12; ++k) vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4, f_at(k % 4)));
   ASSERT_EQ(vd.state(), VehicleState::standing);
   // A turn of 0.5 °/s: moving.
-  vd.on_segment(noisy_segment(rng, o, 60, 0.0, 0, f_at(0), Eigen::Vector3d(0, 0, 0.5 * std::numbers::pi / 180)));
+  vd.on_segment(noisy_segment(rng, o, 60, 0.0, 0, f_at(0), Eigen::Vector3d(0, 0, 0.5 * kDeg)));
   EXPECT_EQ(vd.state(), VehicleState::moving);
   for (int k = 1; k < 13; ++k) vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4, f_at(k % 4)));
   ASSERT_EQ(vd.state(), VehicleState::standing);
@@ -96,7 +96,7 @@ TEST(VehicleDynamics, ATurnAboutTheAxisIsForgottenOnceItEnds) {
   for (int k = 0; k < 12; ++k) vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4));
   ASSERT_EQ(vd.state(), VehicleState::standing);
   const Eigen::Vector3d up(0, 0, 9.81);
-  vd.on_segment(noisy_segment(rng, o, 60, 0.0, 0, up, Eigen::Vector3d(0, 0, 4.0 * std::numbers::pi / 180)));
+  vd.on_segment(noisy_segment(rng, o, 60, 0.0, 0, up, Eigen::Vector3d(0, 0, 4.0 * kDeg)));
   EXPECT_EQ(vd.state(), VehicleState::moving);
   const int needed = static_cast<int>(o.standstill_revs * o.magnets);
   for (int k = 1; k < needed; ++k) {
@@ -108,7 +108,7 @@ TEST(VehicleDynamics, ATurnAboutTheAxisIsForgottenOnceItEnds) {
   EXPECT_EQ(vd.state(), VehicleState::standing);
   // A slow turn about the axis that lasts (0.6 °/s) is motion.
   for (int k = 0; k < 6; ++k)
-    vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4, up, Eigen::Vector3d(0, 0, 0.6 * std::numbers::pi / 180)));
+    vd.on_segment(noisy_segment(rng, o, 60, 0.0, k % 4, up, Eigen::Vector3d(0, 0, 0.6 * kDeg)));
   EXPECT_EQ(vd.state(), VehicleState::moving);
 }
 
@@ -119,7 +119,7 @@ TEST(VehicleDynamics, WithTheMagnetsKnownASegmentsOwnAxialTurnIsMotion) {
   VehicleDynamics vd(o);
   vd.set_sample_interval(0.01);
   std::mt19937_64 rng(12);
-  const Eigen::Vector3d up(0, 0, 9.81), turn(0, 0, 0.5 * std::numbers::pi / 180);
+  const Eigen::Vector3d up(0, 0, 9.81), turn(0, 0, 0.5 * kDeg);
   auto known = [&](int slot, const Eigen::Vector3d& w) {
     SegmentMotion m = noisy_segment(rng, o, 60, 0.0, slot, up, w);
     m.magnets_known = true;

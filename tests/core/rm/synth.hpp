@@ -13,11 +13,12 @@
 #include "core/imu_sample.hpp"
 #include "core/reed_edge.hpp"
 #include "core/rm/rm_engine.hpp"
+#include "core/units.hpp"
 
 namespace rimu::test {
 
 inline constexpr double kPi = std::numbers::pi;
-inline constexpr double kDeg = kPi / 180.0;
+inline constexpr double kDeg = deg_to_rad;
 
 struct Synth {
   double rate_hz = 100.0;

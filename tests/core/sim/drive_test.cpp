@@ -175,7 +175,7 @@ TEST(Drive, ProfilesStayWithinTheirLimits) {
 }
 
 TEST(Drive, MountingsPutTheAxisAlongTheVehicleAxes) {
-  const double g = 9.80665;
+  const double g = standard_gravity;
   struct Case {
     Mounting m;
     Eigen::Vector3d f;        // level, standing
@@ -217,7 +217,7 @@ TEST(Drive, SimulatorTruthCarriesStandingAndSpeed) {
     ASSERT_EQ(s.gyr, b.samples[i].gyr);
     if (s.t_sim < 11.5) {  // locked, spin-up and standstill
       ASSERT_TRUE(s.standing) << s.t_sim;
-      ASSERT_EQ(s.true_f, Eigen::Vector3d(0, -9.80665, 0));
+      ASSERT_EQ(s.true_f, Eigen::Vector3d(0, -standard_gravity, 0));
     }
     if (!s.standing) moved = true;
     ASSERT_GE(s.speed, 0.0);

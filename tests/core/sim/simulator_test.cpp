@@ -110,7 +110,7 @@ TEST(Simulator, TruthIsInThePlatformFrameWhateverTheTilt) {
     Eigen::Vector3d iw = Eigen::Vector3d::Zero();
     while (sim.next(step)) {
       const SimSample& s = step.sample;
-      ASSERT_EQ(s.true_f, Eigen::Vector3d(0, 0, 9.80665)) << tilt;
+      ASSERT_EQ(s.true_f, Eigen::Vector3d(0, 0, standard_gravity)) << tilt;
       const Eigen::Matrix3d c_sb = geometry.sensor_to_body(s.angle);
       ASSERT_TRUE((c_sb * s.acc).isApprox(s.true_f, 1e-12)) << s.t;
       const Eigen::Vector3d w_b = c_sb * s.gyr - s.platform_rate * Eigen::Vector3d::UnitZ();
@@ -141,7 +141,7 @@ TEST(Simulator, LeverArmAddsCentripetalAcceleration) {
 TEST(Simulator, ClippingSetsTheStatusBits) {
   SimOptions o = test::quiet_options(3.0);
   o.platform.rate_dps = 2100.0;       // beyond ±2000 °/s on z
-  o.vehicle.gravity_mps2 = 17.0 * 9.80665;  // beyond ±16 g on z
+  o.vehicle.gravity_mps2 = 17.0 * standard_gravity;  // beyond ±16 g on z
   const test::Run r = test::run(o);
   const SimSample& still = r.samples[10];
   EXPECT_EQ(still.status, status_bits::acc_clip_z | status_bits::clipping);
