@@ -5,6 +5,13 @@
 #include <string>
 
 namespace rimu::clock {
+namespace {
+// The buckets of the longest window, and two more (the one closing, one partly out).
+std::size_t bucket_capacity(const DeviceClockOptions& o) {
+  const double window = std::max(o.drift_window_s, o.offset_window_s);
+  return static_cast<std::size_t>(std::ceil(window / o.bucket_s)) + 2;
+}
+}  // namespace
 
 std::string validate(const DeviceClockOptions& o) {
   if (!(o.bucket_s > 0.0)) return "bucket_s: must be > 0";
@@ -20,17 +27,14 @@ std::string validate(const DeviceClockOptions& o) {
   return {};
 }
 
-DeviceClockModel::DeviceClockModel(DeviceClockOptions options) : options_(options) {
-  const double window = std::max(options_.drift_window_s, options_.offset_window_s);
-  const auto capacity = static_cast<std::size_t>(std::ceil(window / options_.bucket_s)) + 2;
-  ring_.resize(capacity);
-  ordered_.reserve(capacity);
-  hull_.reserve(capacity);
+DeviceClockModel::DeviceClockModel(DeviceClockOptions options)
+    : options_(options), ring_(bucket_capacity(options)) {
+  ordered_.reserve(ring_.capacity());
+  hull_.reserve(ring_.capacity());
 }
 
 void DeviceClockModel::reset() {
-  ring_head_ = 0;
-  ring_size_ = 0;
+  ring_.clear();
   open_valid_ = false;
   slope_valid_ = false;
   slope_ = 0.0;
@@ -71,29 +75,17 @@ void DeviceClockModel::observe(double device_t, double host_t) {
 }
 
 void DeviceClockModel::close_bucket() {
-  const std::size_t capacity = ring_.size();
-  if (ring_size_ == capacity) {
-    ring_head_ = (ring_head_ + 1) % capacity;
-    --ring_size_;
-  }
-  ring_[(ring_head_ + ring_size_) % capacity] = open_;
-  ++ring_size_;
+  ring_.push_back(open_);  // full: the oldest goes
   open_valid_ = false;
   // Drop buckets older than the longest window.
   const double window = std::max(options_.drift_window_s, options_.offset_window_s);
-  while (ring_size_ > 1 && ring_[ring_head_].x < open_.x - window) {
-    ring_head_ = (ring_head_ + 1) % capacity;
-    --ring_size_;
-  }
+  while (ring_.size() > 1 && ring_.front().x < open_.x - window) ring_.pop_front();
   refit();
 }
 
 void DeviceClockModel::refit() {
-  const std::size_t capacity = ring_.size();
   ordered_.clear();
-  for (std::size_t i = 0; i < ring_size_; ++i) {
-    ordered_.push_back(ring_[(ring_head_ + i) % capacity]);
-  }
+  for (std::size_t i = 0; i < ring_.size(); ++i) ordered_.push_back(ring_[i]);
   const double newest = ordered_.back().x;
   if (options_.estimate_drift) {
     // The drift window's buckets.

@@ -3,6 +3,7 @@
 // from when the device's samples arrive on the host. Used to put host-timestamped reed
 // edges (GPIO line, serial modem line) on the device's time axis.
 #include "core/clock/lower_envelope.hpp"
+#include "core/fixed_ring.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -88,9 +89,7 @@ class DeviceClockModel {
   double slope() const { return slope_valid_ ? slope_ : 0.0; }
 
   DeviceClockOptions options_;
-  std::vector<EnvelopePoint> ring_;     // closed buckets, relative to (x_ref_, y_ref_)
-  std::size_t ring_head_ = 0;           // index of the oldest bucket
-  std::size_t ring_size_ = 0;
+  FixedRing<EnvelopePoint> ring_;       // closed buckets, relative to (x_ref_, y_ref_), oldest first
   std::vector<EnvelopePoint> ordered_;  // scratch: the ring in time order
   std::vector<EnvelopePoint> hull_;     // scratch for the envelope fit
   EnvelopePoint open_{};                // the bucket being filled (its least-delayed point)

@@ -17,31 +17,19 @@ void LockedMean::Block::merge(const Block& x) {
   sum_acc += x.sum_acc;
 }
 
-template <std::size_t N>
-LockedMean::Block LockedMean::Ring<N>::pop_front() {
-  Block x = at(0);
-  head = (head + 1) % N;
-  --size;
-  return x;
-}
-
-template <std::size_t N>
-void LockedMean::Ring<N>::push_back(const Block& x) {
-  b[(head + size) % N] = x;
-  ++size;
-}
-
 LockedMean::LockedMean(double window_s, double margin_s)
     : window_s_(window_s), margin_s_(margin_s), coarse_s_(window_s / 48.0) {}
 
 void LockedMean::add(double t, const Eigen::Vector3d& acc, double wz) {
-  if (fine_.size == 0 || t - fine_.back().t0 >= kFineS) {
-    if (fine_.size == kFine) {
+  if (fine_.empty() || t - fine_.back().t0 >= kFineS) {
+    if (fine_.full()) {
       // The oldest fine block moves into the coarse ring.
-      const Block old = fine_.pop_front();
-      if (coarse_.size == 0 || old.t0 - coarse_.back().t0 >= coarse_s_) {
-        if (coarse_.size == kCoarse) {
-          const Block gone = coarse_.pop_front();
+      const Block old = fine_.front();
+      fine_.pop_front();
+      if (coarse_.empty() || old.t0 - coarse_.back().t0 >= coarse_s_) {
+        if (coarse_.full()) {
+          const Block gone = coarse_.front();
+          coarse_.pop_front();
           total_.n -= gone.n;
           total_.sum_wz -= gone.sum_wz;
           total_.sum_acc -= gone.sum_acc;
@@ -76,8 +64,8 @@ LockedMean::Mean LockedMean::mean_before(double cut) const {
     acc += b.sum_acc;
     m.t0 = b.t0;
   };
-  for (std::size_t i = fine_.size; i-- > 0;) take(fine_.at(i));
-  for (std::size_t i = coarse_.size; i-- > 0;) take(coarse_.at(i));
+  for (std::size_t i = fine_.size(); i-- > 0;) take(fine_[i]);
+  for (std::size_t i = coarse_.size(); i-- > 0;) take(coarse_[i]);
   if (n == 0.0) return m;
   m.n = n;
   m.t1 = t_last;

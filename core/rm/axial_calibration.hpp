@@ -1,10 +1,10 @@
 #pragma once
 // Start-up axial gyro bias and scale (METHOD.md item 7).
 #include <Eigen/Core>
-#include <array>
 #include <cstdint>
 #include <optional>
 
+#include "core/fixed_ring.hpp"
 #include "core/rm/rm_options.hpp"
 
 namespace rimu {
@@ -36,22 +36,9 @@ class LockedMean {
     Eigen::Vector3d sum_acc = Eigen::Vector3d::Zero();
     void merge(const Block& b);
   };
-  template <std::size_t N>
-  struct Ring {
-    std::array<Block, N> b{};
-    std::size_t head = 0, size = 0;
-    Block& at(std::size_t i) { return b[(head + i) % N]; }
-    const Block& at(std::size_t i) const { return b[(head + i) % N]; }
-    Block& back() { return at(size - 1); }
-    Block pop_front();
-    void push_back(const Block& x);
-    static constexpr std::size_t capacity = N;
-  };
-  static constexpr std::size_t kFine = 128;   // 6.4 s ≥ the largest margin (5 s)
-  static constexpr std::size_t kCoarse = 64;  // 48 span the window, plus spares
   double window_s_, margin_s_, coarse_s_;
-  Ring<kFine> fine_;
-  Ring<kCoarse> coarse_;
+  FixedRing<Block, 128> fine_;   // 6.4 s ≥ the largest margin (5 s)
+  FixedRing<Block, 64> coarse_;  // 48 span the window, plus spares
   Block total_;  // running sums of both rings (motion reference)
 };
 

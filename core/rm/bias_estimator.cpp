@@ -39,10 +39,7 @@ Eigen::Vector4d fit_axis(const Eigen::Matrix4d& gram, const Eigen::Vector4d& mom
 
 BiasEstimator::BiasEstimator(BiasMethod method) : method_(method) {}
 
-void BiasEstimator::reset() {
-  head_ = 0;
-  size_ = 0;
-}
+void BiasEstimator::reset() { segs_.clear(); }
 
 std::uint64_t BiasEstimator::add_segment(const HarmonicSums& sums, double known_angle,
                                          double duration, bool usable) {
@@ -51,23 +48,15 @@ std::uint64_t BiasEstimator::add_segment(const HarmonicSums& sums, double known_
     reset();
     return id;
   }
-  if (size_ > 0) {
-    const Seg& last = segs_[(head_ + size_ - 1) % kSegs];
-    if ((last.angle > 0) != (known_angle > 0)) reset();  // direction changed
-  }
-  if (size_ == kSegs) {
-    head_ = (head_ + 1) % kSegs;
-    --size_;
-  }
-  segs_[(head_ + size_) % kSegs] = Seg{sums, known_angle, duration, id};
-  ++size_;
+  if (!segs_.empty() && (segs_.back().angle > 0) != (known_angle > 0)) reset();  // direction changed
+  segs_.push_back(Seg{sums, known_angle, duration, id});  // full: the oldest goes
   return id;
 }
 
 std::size_t BiasEstimator::window_length(double* angle) const {
   double a = 0.0;
-  for (std::size_t k = 1; k <= size_; ++k) {
-    a += segs_[(head_ + size_ - k) % kSegs].angle;
+  for (std::size_t k = 1; k <= segs_.size(); ++k) {
+    a += segs_[segs_.size() - k].angle;
     if (std::abs(a) >= two_pi * (1.0 - 1e-9)) {
       if (angle) *angle = a;
       return k;
@@ -87,7 +76,7 @@ std::optional<BiasSolution> BiasEstimator::solve() const {
   BiasSolution sol;
   double duration = 0.0;
   for (std::size_t k = len; k >= 1; --k) {
-    const Seg& s = segs_[(head_ + size_ - k) % kSegs];
+    const Seg& s = segs_[segs_.size() - k];
     sol.sums.merge(s.sums);
     duration += s.duration;
     if (k == len) sol.first_seg = s.id;

@@ -2,11 +2,11 @@
 // In-plane sensor errors from the last revolution: Eq. 12 (`mean`) or the harmonic
 // least-squares fit of METHOD.md item 5 (`harmonic`).
 #include <Eigen/Core>
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 
+#include "core/fixed_ring.hpp"
 #include "core/rm/harmonic_sums.hpp"
 #include "core/rm/rm_options.hpp"
 
@@ -66,9 +66,7 @@ class BiasEstimator {
   std::size_t window_length(double* angle) const;
 
   BiasMethod method_;
-  static constexpr std::size_t kSegs = 40;  // ≥ 2M + margin
-  std::array<Seg, kSegs> segs_{};
-  std::size_t head_ = 0, size_ = 0;  // consecutive usable segments only
+  FixedRing<Seg, 40> segs_;  // consecutive usable segments only; 40 ≥ 2M + margin
   std::uint64_t next_id_ = 1;
 };
 

@@ -1,6 +1,7 @@
 #include "core/rm/control_point_tracker.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/units.hpp"
@@ -32,32 +33,26 @@ int ControlPointTracker::magnet() const {
 }
 
 double ControlPointTracker::median_width() const {
-  if (n_widths_ == 0) return 0.0;
-  std::array<double, kWidths> w = widths_;
-  const std::size_t mid = (n_widths_ - 1) / 2;  // lower median: with 2 widths, the narrower
-  std::nth_element(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(mid),
-                   w.begin() + static_cast<std::ptrdiff_t>(n_widths_));
+  const std::size_t n = widths_.size();
+  if (n == 0) return 0.0;
+  std::array<double, kWidths> w{};
+  for (std::size_t i = 0; i < n; ++i) w[i] = widths_[i];
+  const std::size_t mid = (n - 1) / 2;  // lower median: with 2 widths, the narrower
+  std::nth_element(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(mid), w.begin() + static_cast<std::ptrdiff_t>(n));
   return w[mid];
 }
 
 bool ControlPointTracker::is_wide(double w) const {
-  return n_widths_ + 1 >= static_cast<std::size_t>(m_) && w >= o_.wide_ratio * median_width();
+  return widths_.size() + 1 >= static_cast<std::size_t>(m_) && w >= o_.wide_ratio * median_width();
 }
 
-void ControlPointTracker::add_width(double w) {
-  if (n_widths_ < kWidths) {
-    widths_[n_widths_++] = w;
-  } else {
-    widths_[w_head_] = w;
-    w_head_ = (w_head_ + 1) % kWidths;
-  }
-}
+void ControlPointTracker::add_width(double w) { widths_.push_back(w); }
 
 TrackDecision ControlPointTracker::on_closure(const ClosureObservation& c) {
   TrackDecision d;
   const bool wide = o_.index == IndexAcquisition::wide && is_wide(c.width);
   d.wide = wide;
-  const bool narrow = n_widths_ >= 3 && c.width < o_.min_width_ratio * median_width();
+  const bool narrow = widths_.size() >= 3 && c.width < o_.min_width_ratio * median_width();
   if (!wide && !narrow) add_width(c.width);
 
   if (!acquired_) {

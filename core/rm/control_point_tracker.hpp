@@ -1,9 +1,9 @@
 #pragma once
 // Closures → control points with a magnet index, by incremental tracking (METHOD.md item 3).
-#include <array>
 #include <cstddef>
 #include <cstdint>
 
+#include "core/fixed_ring.hpp"
 #include "core/rm/magnet_calibration.hpp"
 #include "core/rm/rm_options.hpp"
 
@@ -89,8 +89,7 @@ class ControlPointTracker {
   int dir_ = 0;
   int rejects_ = 0;
   static constexpr std::size_t kWidths = 16;
-  std::array<double, kWidths> widths_{};
-  std::size_t n_widths_ = 0, w_head_ = 0;
+  FixedRing<double, kWidths> widths_;  ///< the newest closure widths
 };
 
 }  // namespace rimu

@@ -3,12 +3,7 @@
 namespace rimu {
 
 void ReedDebouncer::enqueue(const Closure& c) {
-  if (q_size_ == kQueue) {  // cannot happen with sane input; count, never crash
-    ++dropped_;
-    return;
-  }
-  queue_[(q_head_ + q_size_) % kQueue] = c;
-  ++q_size_;
+  if (!queue_.try_push_back(c)) ++dropped_;  // cannot happen with sane input; count, never crash
 }
 
 void ReedDebouncer::finish_pending() {
@@ -59,10 +54,9 @@ void ReedDebouncer::push(const ReedEdge& e) {
 
 std::optional<Closure> ReedDebouncer::poll(double t) {
   if (state_ == State::opening && t - cur_.t_open >= debounce_s_) finish_pending();
-  if (q_size_ == 0) return std::nullopt;
-  const Closure c = queue_[q_head_];
-  q_head_ = (q_head_ + 1) % kQueue;
-  --q_size_;
+  if (queue_.empty()) return std::nullopt;
+  const Closure c = queue_.front();
+  queue_.pop_front();
   return c;
 }
 

@@ -1,11 +1,11 @@
 #pragma once
 // Reed-switch edges → debounced closures (METHOD.md item 1). The engine finds a closure's
 // centre from the gyro angle at its two edges (rm_engine.cpp, handle_closure).
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 
+#include "core/fixed_ring.hpp"
 #include "core/reed_edge.hpp"
 
 namespace rimu {
@@ -47,9 +47,7 @@ class ReedDebouncer {
   double debounce_s_;
   State state_ = State::open;
   Closure cur_;
-  static constexpr std::size_t kQueue = 8;
-  std::array<Closure, kQueue> queue_{};
-  std::size_t q_head_ = 0, q_size_ = 0;
+  FixedRing<Closure, 8> queue_;
   std::uint64_t debounced_ = 0, lost_ = 0, dropped_ = 0;
 };
 

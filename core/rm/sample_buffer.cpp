@@ -4,21 +4,11 @@ namespace rimu {
 
 SampleBuffer::SampleBuffer(std::size_t capacity) : data_(capacity < 4 ? 4 : capacity) {}
 
-bool SampleBuffer::push(const BufferedSample& s) {
-  bool ok = true;
-  if (size_ == data_.size()) {
-    head_ = (head_ + 1) % data_.size();
-    --size_;
-    ok = false;
-  }
-  data_[(head_ + size_) % data_.size()] = s;
-  ++size_;
-  return ok;
-}
+bool SampleBuffer::push(const BufferedSample& s) { return data_.push_back(s); }
 
 std::size_t SampleBuffer::upper_index(double t) const {
   std::size_t lo = 0;
-  std::size_t hi = size_;
+  std::size_t hi = size();
   while (lo < hi) {
     const std::size_t mid = lo + (hi - lo) / 2;
     if ((*this)[mid].t > t) hi = mid; else lo = mid + 1;
@@ -27,10 +17,10 @@ std::size_t SampleBuffer::upper_index(double t) const {
 }
 
 double SampleBuffer::angle_at(double t) const {
-  if (size_ == 0) return 0.0;
+  if (empty()) return 0.0;
   if (t <= front().t) return front().angle;
   if (t >= back().t) return back().angle;
-  const std::size_t j = upper_index(t);  // 1 ≤ j < size_
+  const std::size_t j = upper_index(t);  // 1 ≤ j < size()
   const BufferedSample& a = (*this)[j - 1];
   const BufferedSample& b = (*this)[j];
   const double h = b.t - a.t;
@@ -40,7 +30,7 @@ double SampleBuffer::angle_at(double t) const {
 }
 
 double SampleBuffer::rate_at(double t) const {
-  if (size_ == 0) return 0.0;
+  if (empty()) return 0.0;
   if (t <= front().t) return front().rate;
   if (t >= back().t) return back().rate;
   const std::size_t j = upper_index(t);
@@ -67,10 +57,7 @@ double SampleBuffer::time_at_angle(double target, double t_lo, double t_hi) cons
 void SampleBuffer::drop_before(double t) {
   // Keeps the last sample with t_i ≤ t. Called for every sample, which usually drops one
   // or none: popping from the front is amortised O(1) (a binary search cost 11 % of replay).
-  while (size_ >= 2 && (*this)[1].t <= t) {
-    head_ = head_ + 1 == data_.size() ? 0 : head_ + 1;
-    --size_;
-  }
+  while (data_.size() >= 2 && data_[1].t <= t) data_.pop_front();
 }
 
 }  // namespace rimu

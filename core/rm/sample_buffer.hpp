@@ -3,7 +3,8 @@
 // between two control points can be revisited once its closing control point is known.
 #include <Eigen/Core>
 #include <cstddef>
-#include <vector>
+
+#include "core/fixed_ring.hpp"
 
 namespace rimu {
 
@@ -28,20 +29,20 @@ class SampleBuffer {
 
   /// Appends; when full the oldest sample is dropped first and false is returned.
   bool push(const BufferedSample& s);
-  void clear() { head_ = 0; size_ = 0; }
+  void clear() { data_.clear(); }
 
-  std::size_t size() const { return size_; }
-  std::size_t capacity() const { return data_.size(); }
-  bool empty() const { return size_ == 0; }
+  std::size_t size() const { return data_.size(); }
+  std::size_t capacity() const { return data_.capacity(); }
+  bool empty() const { return data_.empty(); }
   /// i = 0 is the oldest.
-  const BufferedSample& operator[](std::size_t i) const { return data_[(head_ + i) % data_.size()]; }
-  const BufferedSample& front() const { return (*this)[0]; }
-  const BufferedSample& back() const { return (*this)[size_ - 1]; }
+  const BufferedSample& operator[](std::size_t i) const { return data_[i]; }
+  const BufferedSample& front() const { return data_.front(); }
+  const BufferedSample& back() const { return data_.back(); }
 
   /// First index whose t is > t (size() if none).
   std::size_t upper_index(double t) const;
   /// True when t lies within [front().t, back().t].
-  bool covers(double t) const { return size_ > 0 && t >= front().t && t <= back().t; }
+  bool covers(double t) const { return !empty() && t >= front().t && t <= back().t; }
   /// Cumulative angle at t (t inside the buffer; clamped otherwise).
   double angle_at(double t) const;
   /// Axial rate at t, linear between samples (clamped outside).
@@ -54,9 +55,7 @@ class SampleBuffer {
   void drop_before(double t);
 
  private:
-  std::vector<BufferedSample> data_;
-  std::size_t head_ = 0;
-  std::size_t size_ = 0;
+  FixedRing<BufferedSample> data_;
 };
 
 }  // namespace rimu

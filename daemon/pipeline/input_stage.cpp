@@ -31,10 +31,10 @@ InputStage::InputStage(const InputStageOptions& options, InputSink& sink, Pipeli
       stats_(stats),
       tap_(tap),
       clock_(options.clock),
-      outer_(xbus::FrameParserOptions{options.stream.max_payload}) {
+      outer_(xbus::FrameParserOptions{options.stream.max_payload}),
+      pending_(options.host_edges ? std::max<std::size_t>(1, options.max_pending_edges) : 1) {
   if (options_.host_edges) {
     carry_.reserve(2 * (options_.stream.max_payload + 16));
-    pending_.resize(std::max<std::size_t>(1, options_.max_pending_edges));
     frame_scratch_.reserve(32);
   }
 }
@@ -47,10 +47,9 @@ void InputStage::push(const InputEvent& e) {
 }
 
 bool InputStage::flush_links() {
-  while (links_size_ > 0) {
-    if (!sink_.push(links_[links_head_])) return false;
-    links_head_ = (links_head_ + 1) % links_.size();
-    --links_size_;
+  while (!links_.empty()) {
+    if (!sink_.push(links_.front())) return false;
+    links_.pop_front();
   }
   return true;
 }
@@ -60,13 +59,7 @@ void InputStage::push_link(const LinkIn& l) {
   // faster than it computes) it waits here instead of being dropped, and goes out before
   // the next event. Only a backlog beyond its capacity loses the oldest (counted).
   if (flush_links() && sink_.push(l)) return;
-  if (links_size_ == links_.size()) {
-    links_head_ = (links_head_ + 1) % links_.size();
-    --links_size_;
-    PipelineStats::add(stats_.input_drops);
-  }
-  links_[(links_head_ + links_size_) % links_.size()] = l;
-  ++links_size_;
+  if (!links_.push_back(l)) PipelineStats::add(stats_.input_drops);  // full: the oldest went
 }
 
 void InputStage::link_up(std::string_view description) {
@@ -76,7 +69,7 @@ void InputStage::link_up(std::string_view description) {
   outer_.reset();
   carry_.clear();
   carry_offset_ = chunk_offset_ = emitted_ = 0;
-  pending_head_ = pending_size_ = 0;
+  pending_.clear();
   LinkIn l;
   l.change = LinkChange::up;
   l.text = description;
@@ -94,8 +87,8 @@ void InputStage::link_down(std::string_view reason) {
     tap_->flush();
   }
   carry_.clear();
-  host_edges_dropped_ += pending_size_;
-  pending_head_ = pending_size_ = 0;
+  host_edges_dropped_ += pending_.size();
+  pending_.clear();
   LinkIn l;
   l.change = LinkChange::down;
   l.text = reason;
@@ -182,13 +175,7 @@ void InputStage::host_edge(const reed::HostEdge& edge) {
     ++host_edges_dropped_;
     return;
   }
-  if (pending_size_ == pending_.size()) {  // full: the oldest goes
-    pending_head_ = (pending_head_ + 1) % pending_.size();
-    --pending_size_;
-    ++host_edges_dropped_;
-  }
-  pending_[(pending_head_ + pending_size_) % pending_.size()] = *mapped;
-  ++pending_size_;
+  if (!pending_.push_back(*mapped)) ++host_edges_dropped_;  // full: the oldest went
 }
 
 void InputStage::feed_spliced(std::span<const std::uint8_t> bytes) {
@@ -210,7 +197,7 @@ void InputStage::feed_spliced(std::span<const std::uint8_t> bytes) {
 }
 
 void InputStage::on_outer_frame(const xbus::Frame& f) {
-  if (pending_size_ == 0 || f.mid != xbus::mtdata2_mid) return;
+  if (pending_.empty() || f.mid != xbus::mtdata2_mid) return;
   const std::optional<std::uint32_t> stf = xbus::peek_sample_time_fine(f.payload);
   if (!stf) return;
   emit_upto(f.offset);  // the decoder now knows every frame before this one
@@ -222,10 +209,9 @@ void InputStage::on_outer_frame(const xbus::Frame& f) {
       t = forward < 0x80000000u ? last_t_ + forward / 10000.0 : last_t_ - (*last - *stf) / 10000.0;
     }
   }
-  while (pending_size_ > 0 && pending_[pending_head_].t <= t) {
-    const ReedEdge e = pending_[pending_head_];
-    pending_head_ = (pending_head_ + 1) % pending_.size();
-    --pending_size_;
+  while (!pending_.empty() && pending_.front().t <= t) {
+    const ReedEdge e = pending_.front();
+    pending_.pop_front();
     splice(e);
   }
 }

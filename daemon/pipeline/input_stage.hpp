@@ -8,7 +8,6 @@
 // not older than the edge. The decoder and the recorder both see that one stream, so the
 // edge reaches the RM core in time order, and `rimud --replay` of the recording
 // reproduces exactly what the live daemon computed.
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "core/clock/device_clock_model.hpp"
+#include "core/fixed_ring.hpp"
 #include "daemon/pipeline/pipeline_events.hpp"
 #include "daemon/pipeline/pipeline_stats.hpp"
 #include "drivers/reed/host_edge.hpp"
@@ -131,10 +131,8 @@ class InputStage final : private xbus::StreamSink {
   std::span<const std::uint8_t> chunk_;     ///< the read being fed
   std::uint64_t chunk_offset_ = 0;          ///< input offset of chunk_[0]
   std::uint64_t emitted_ = 0;               ///< input bytes passed on so far
-  std::array<LinkIn, 8> links_{};           ///< link changes waiting for room in the queue (ring)
-  std::size_t links_head_ = 0, links_size_ = 0;
-  std::vector<ReedEdge> pending_;           ///< ring of edges waiting, capacity fixed
-  std::size_t pending_head_ = 0, pending_size_ = 0;
+  FixedRing<LinkIn, 8> links_;              ///< link changes waiting for room in the queue
+  FixedRing<ReedEdge> pending_;             ///< host edges waiting for their MTData2 frame
   std::vector<std::uint8_t> frame_scratch_; ///< one bridge frame
   std::uint16_t host_seq_ = 0;
   std::uint64_t host_edges_ = 0;
