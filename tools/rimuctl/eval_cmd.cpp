@@ -1,11 +1,8 @@
 // rimuctl eval — the Eq. (3) table of a run (INTERFACES.md "rimuctl eval").
 //
-// The run is the `imu` messages of `rimud --replay` (JSON lines). Its error over the window
-// [a, b] is the sum of its increments minus the truth's integral over the same interval:
-//   Δω = (Σ dth − ∫ω_true dt) / (b − a),   Δa = (Σ dv − ∫f_true dt) / (b − a),
-// then Eq. (3) at T. The truth is integrated over exactly the outputs' own intervals
-// [t − dt, t] (summed per output), so a moving body is scored against what it did in the
-// very spans the run covered (METHOD.md "On a moving vehicle"). With --truth the truth is
+// The run is the `imu` messages of `rimud --replay` (JSON lines); core/eval/run_evaluation
+// scores it (its error over the window: the sum of its increments minus the truth's
+// integral over the outputs' own intervals, then Eq. (3) at T). With --truth the truth is
 // rimu-sim's body-frame f and ω (and the realised white noise, so the table can say how
 // much of ε is the noise draw; and the vehicle's standing flag, against which rimud's
 // vehicle_moving / vehicle_standing events are scored); with
@@ -24,7 +21,9 @@
 #include <vector>
 
 #include "core/eval/error_growth.hpp"
+#include "core/eval/run_evaluation.hpp"
 #include "core/eval/standstill_score.hpp"
+#include "core/units.hpp"
 #include "core/units.hpp"
 #include "daemon/exit_status.hpp"
 #include "tools/cli/app.hpp"
@@ -38,13 +37,6 @@ namespace {
 
 constexpr double mti1_gyro_noise = 0.007 * deg_to_rad;       // rad/s/√Hz (paper Table 1)
 constexpr double mti1_acc_noise = 120e-6 * standard_gravity;  // m/s²/√Hz
-constexpr double alignment_s = 10.0;
-
-struct ImuRecord {
-  double t = 0, dt = 0;
-  Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dth = Eigen::Vector3d::Zero();
-  bool rm = false;
-};
 
 struct EvalOptions {
   std::string jsonl, truth, baseline, plot;
@@ -59,41 +51,22 @@ Eigen::Vector3d vec3(const nlohmann::json& j) {
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
 
-/// The axial calibration's revolution window: the `axial_calibrated` event's "window".
-struct AxialWindow {
-  double t0 = 0, t1 = 0;
-};
-
-std::optional<AxialWindow> parse_axial_window(const nlohmann::json& j) {
+std::optional<eval::AxialWindow> parse_axial_window(const nlohmann::json& j) {
   if (j.value("event", "") != "axial_calibrated") return std::nullopt;
   const auto it = j.find("window");
   if (it == j.end() || !it->is_array() || it->size() != 2 || !(*it)[0].is_number() || !(*it)[1].is_number())
     return std::nullopt;
-  AxialWindow w{(*it)[0].get<double>(), (*it)[1].get<double>()};
+  eval::AxialWindow w{(*it)[0].get<double>(), (*it)[1].get<double>()};
   if (!(w.t1 > w.t0)) return std::nullopt;
   return w;
 }
-
-/// A later standstill refresh of the axial bias (`axial_bias_updated`): measured over
-/// [t − standing_s, t].
-struct AxialRefresh {
-  double t = 0, standing_s = 0;
-};
-
-/// What a run says besides its increments.
-struct RunEvents {
-  std::optional<AxialWindow> axial;
-  std::vector<AxialRefresh> refreshes;
-  eval::MotionTimeline vehicle;  // the vehicle-dynamics detector's decisions
-  bool has_vehicle = false;
-};
 
 double number_or_nan(const nlohmann::json& j, const char* key) {
   const auto it = j.find(key);
   return it != j.end() && it->is_number() ? it->get<double>() : NAN;
 }
 
-void read_event(const nlohmann::json& j, RunEvents& ev) {
+void read_event(const nlohmann::json& j, eval::RunEvents& ev) {
   const std::string name = j.value("event", "");
   const double t = number_or_nan(j, "t");
   if (name == "axial_calibrated") {
@@ -107,12 +80,12 @@ void read_event(const nlohmann::json& j, RunEvents& ev) {
   }
 }
 
-bool load_run(const std::string& path, std::vector<ImuRecord>& out, std::string& err,
-              RunEvents* events = nullptr) {
+bool load_run(const std::string& path, std::vector<eval::RunOutput>& out, std::string& err,
+              eval::RunEvents* events = nullptr) {
   return for_each_json_line(path, [&](const nlohmann::json& j) {
     if (events && j.value("type", "") == "event") read_event(j, *events);
     if (j.value("type", "") != "imu") return;
-    ImuRecord r;
+    eval::RunOutput r;
     r.t = number_or_nan(j, "t");
     r.dt = number_or_nan(j, "dt");
     r.dv = vec3(j.value("dv", nlohmann::json()));
@@ -121,16 +94,6 @@ bool load_run(const std::string& path, std::vector<ImuRecord>& out, std::string&
     if (std::isfinite(r.t) && std::isfinite(r.dt) && r.dv.allFinite() && r.dth.allFinite()) out.push_back(r);
   }, err);
 }
-
-/// The truth a run is compared with.
-struct Truth {
-  eval::CumulativeIntegral w, f, nw, nf, nb;
-  eval::MotionTimeline vehicle;  // the truth's "standing" per sample, held until the next
-  bool has_noise = false, has_drift = false, has_standing = false;
-  std::optional<double> first_moving;  // the first sample that does not stand
-  double t_first = NAN, t_last = NAN;
-  std::optional<double> gyro_noise, acc_noise;  // from the header, when it says
-};
 
 std::optional<double> find_number(const nlohmann::json& j, std::initializer_list<const char*> path) {
   const nlohmann::json* p = &j;
@@ -142,7 +105,7 @@ std::optional<double> find_number(const nlohmann::json& j, std::initializer_list
   return p->get<double>();
 }
 
-bool load_truth(const std::string& path, Truth& truth, std::string& err) {
+bool load_truth(const std::string& path, eval::Truth& truth, std::string& err) {
   return for_each_json_line(path, [&](const nlohmann::json& j) {
     const std::string type = j.value("type", "");
     if (type == "sample") {
@@ -176,136 +139,8 @@ bool load_truth(const std::string& path, Truth& truth, std::string& err) {
   }, err);
 }
 
-/// The errors of one run over its window.
-struct RunResult {
-  double a = 0, b = 0;  // covered interval
-  std::size_t outputs = 0;
-  double covered = 0;   // Σ dt of the outputs in the window (b − a when they are contiguous)
-  Eigen::Vector3d dw = Eigen::Vector3d::Zero(), da = Eigen::Vector3d::Zero();
-  eval::ErrorGrowth at_T;
-  std::optional<eval::ErrorGrowth> noise;  // the realised white noise's share
-  std::optional<Eigen::Vector3d> drift_eps;  // the realised gyro bias instability's share of ε
-  std::vector<CurvePoint> curve;           // ε, ΔV, ΔS against time since a
-  std::optional<AxialWindow> z_ref;        // where the axial drift is measured from
-};
-
-struct TruthSource {
-  const Truth* truth = nullptr;      // nullptr: static
-  Eigen::Vector3d static_f = Eigen::Vector3d::Zero();
-  Eigen::Vector3d w(double a, double b) const {
-    return truth ? truth->w.integral(a, b) : Eigen::Vector3d::Zero();
-  }
-  Eigen::Vector3d f(double a, double b) const {
-    return truth ? truth->f.integral(a, b) : Eigen::Vector3d(static_f * (b - a));
-  }
-};
-
-Eigen::Vector3d alignment_f(const std::vector<ImuRecord>& run) {
-  Eigen::Vector3d sum_dv = Eigen::Vector3d::Zero();
-  double sum_dt = 0;
-  const double start = run.front().t - run.front().dt;
-  for (const ImuRecord& r : run) {
-    if (r.t > start + alignment_s) break;
-    sum_dv += r.dv;
-    sum_dt += r.dt;
-  }
-  return sum_dt > 0 ? Eigen::Vector3d(sum_dv / sum_dt) : Eigen::Vector3d::Zero();
-}
-
-/// The window start: --from seconds after the stream's start, or by default 20 s after
-/// the first rotation-compensated output (the stream start when the run never rotates).
-double window_start(const std::vector<ImuRecord>& run, const std::optional<double>& from) {
-  const double stream_start = run.front().t - run.front().dt;
-  if (from) return stream_start + *from;
-  for (const ImuRecord& r : run)
-    if (r.rm) return r.t - r.dt + 20.0;
-  return stream_start;
-}
-
-RunResult evaluate(const std::vector<ImuRecord>& run, const TruthSource& src, double start, double T,
-                   const Truth* noise_truth, const RunEvents* events = nullptr) {
-  RunResult res;
-  // Output minus truth, each output against the truth's integral over its own [t − dt, t].
-  Eigen::Vector3d err_th = Eigen::Vector3d::Zero(), err_v = Eigen::Vector3d::Zero();
-  Eigen::Vector3d noise_th = Eigen::Vector3d::Zero(), noise_v = Eigen::Vector3d::Zero();
-  Eigen::Vector3d drift_th = Eigen::Vector3d::Zero();
-  const bool with_noise = noise_truth && noise_truth->has_noise;
-  const bool with_drift = noise_truth && noise_truth->has_drift;
-  bool started = false;
-  for (const ImuRecord& r : run) {
-    const double r0 = r.t - r.dt;
-    if (r0 < start - 1e-9) continue;
-    if (!started) {
-      res.a = r0;
-      started = true;
-    }
-    err_th += r.dth - src.w(r0, r.t);
-    err_v += r.dv - src.f(r0, r.t);
-    if (with_noise) {
-      noise_th += noise_truth->nw.integral(r0, r.t);
-      noise_v += noise_truth->nf.integral(r0, r.t);
-    }
-    if (with_drift) drift_th += noise_truth->nb.integral(r0, r.t);
-    res.b = r.t;
-    res.covered += r.dt;
-    ++res.outputs;
-    if (res.covered > 0) {
-      const eval::ErrorGrowth g = eval::error_growth(err_th / res.covered, err_v / res.covered, res.covered);
-      res.curve.push_back({res.b - res.a, g.eps, g.dv, g.ds});
-    }
-    if (res.b - res.a >= T - 1e-9) break;
-  }
-  const double tau = res.covered;
-  if (res.outputs == 0 || tau <= 0) return res;
-  res.dw = err_th / tau;
-  res.da = err_v / tau;
-  res.at_T = eval::error_growth(res.dw, res.da, T);
-  if (with_noise) res.noise = eval::error_growth(noise_th / tau, noise_v / tau, T);
-  if (with_drift) {
-    // The drift since the start-up calibration: the window's mean bias instability minus
-    // its mean from the stream's start to the first compensated output (the locked
-    // interval and the first revolutions, where the axial calibration measures it).
-    const double s0 = run.front().t - run.front().dt;
-    double s1 = s0;
-    for (const ImuRecord& r : run)
-      if (r.rm) {
-        s1 = r.t;
-        break;
-      }
-    Eigen::Vector3d ref = Eigen::Vector3d::Zero();
-    if (s1 > s0) ref = noise_truth->nb.integral(s0, s1) / (s1 - s0);
-    // Axial: at the calibration rate the axial scale absorbs the bias drift of its
-    // revolution window (METHOD item 7, docs/method-implementation.md), so the drift the
-    // output keeps is the one since that window, when the run states it — or, when a
-    // standstill refresh of the axial bias (`axial_bias_updated`) precedes the window,
-    // the one since the last refresh's standing interval [t − standing_s, t].
-    std::optional<AxialWindow> zref;
-    if (events && events->axial && events->axial->t1 > events->axial->t0) zref = events->axial;
-    if (events)
-      for (const AxialRefresh& u : events->refreshes)
-        if (u.t <= res.a + 1e-9) zref = AxialWindow{u.t - u.standing_s, u.t};
-    if (zref) {
-      res.z_ref = zref;
-      ref.z() = noise_truth->nb.integral(zref->t0, zref->t1).z() / (zref->t1 - zref->t0);
-    }
-    res.drift_eps = Eigen::Vector3d((drift_th / tau - ref) * T);
-  }
-  return res;
-}
-
 nlohmann::json growth_json(const eval::ErrorGrowth& g, int axis) {
   return {{"eps_deg", g.eps[axis] / deg_to_rad}, {"dv_m_s", g.dv[axis]}, {"ds_km", g.ds[axis] / 1000.0}};
-}
-
-/// The in-plane accelerometer error of a run [mg]: the RMS over X and Y of the window's
-/// mean errors Δa (the "in-plane acc err" of docs/results.md, which takes the RMS of the
-/// per-axis acc_err_mg over seeds and both axes), and the larger of |Δa_x|, |Δa_y| (its
-/// "worst").
-double acc_inplane_mg(const RunResult& r) {
-  return std::sqrt(0.5 * (r.da.x() * r.da.x() + r.da.y() * r.da.y())) * m_s2_to_mg;
-}
-double acc_inplane_worst_mg(const RunResult& r) {
-  return std::max(std::abs(r.da.x()), std::abs(r.da.y())) * m_s2_to_mg;
 }
 
 nlohmann::json score_json(const eval::StandstillScore& s) {
@@ -322,8 +157,8 @@ nlohmann::json score_json(const eval::StandstillScore& s) {
 /// Loads the run, the baseline and the truth, scores them and prints the table.
 int run_eval(const EvalOptions& o) {
   std::string err;
-  std::vector<ImuRecord> run, base;
-  RunEvents events, base_events;
+  std::vector<eval::RunOutput> run, base;
+  eval::RunEvents events, base_events;
   if (!load_run(o.jsonl, run, err, &events)) {
     std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
     return EX_NOINPUT;
@@ -342,7 +177,7 @@ int run_eval(const EvalOptions& o) {
       return EXIT_FAILURE;
     }
   }
-  Truth truth;
+  eval::Truth truth;
   if (!o.truth.empty()) {
     if (!load_truth(o.truth, truth, err)) {
       std::fprintf(stderr, "rimuctl eval: %s\n", err.c_str());
@@ -357,9 +192,9 @@ int run_eval(const EvalOptions& o) {
   const double na = o.acc_noise.value_or(truth.acc_noise.value_or(mti1_acc_noise));
   const eval::NoiseFloor floor = eval::noise_floor(ng, na, o.at);
 
-  TruthSource src;
+  eval::TruthSource src;
   if (!o.is_static) src.truth = &truth;
-  src.static_f = alignment_f(run);
+  src.static_f = eval::alignment_f(run);
   std::optional<double> abs_start;  // an absolute window start (device time)
   if (o.after_motion) {
     if (!truth.has_standing) {
@@ -372,17 +207,17 @@ int run_eval(const EvalOptions& o) {
     }
     abs_start = *truth.first_moving + *o.after_motion;
   }
-  const double start = abs_start.value_or(window_start(run, o.from));
-  const RunResult res = evaluate(run, src, start, o.at, o.is_static ? nullptr : &truth, &events);
+  const double start = abs_start.value_or(eval::window_start(run, o.from));
+  const eval::RunResult res = eval::evaluate(run, src, start, o.at, o.is_static ? nullptr : &truth, &events);
   if (res.outputs == 0) {
     std::fprintf(stderr, "rimuctl eval: no output starts at or after t=%.3f\n", start);
     return EXIT_FAILURE;
   }
-  std::optional<RunResult> bres;
+  std::optional<eval::RunResult> bres;
   if (!base.empty()) {
-    TruthSource bsrc = src;
-    bsrc.static_f = alignment_f(base);
-    bres = evaluate(base, bsrc, abs_start.value_or(window_start(base, o.from)), o.at,
+    eval::TruthSource bsrc = src;
+    bsrc.static_f = eval::alignment_f(base);
+    bres = eval::evaluate(base, bsrc, abs_start.value_or(eval::window_start(base, o.from)), o.at,
                     o.is_static ? nullptr : &truth, &base_events);
   }
   const double covered = res.b - res.a;
@@ -414,8 +249,8 @@ int run_eval(const EvalOptions& o) {
     nlohmann::json j = {{"T", o.at}, {"from", res.a}, {"to", res.b}, {"outputs", res.outputs},
                         {"covered_s", res.covered},
                         {"floor", {{"eps_deg", floor.eps / deg_to_rad}, {"dv_m_s", floor.dv}, {"ds_km", floor.ds / 1000.0}}},
-                        {"acc_inplane_mg", acc_inplane_mg(res)},
-                        {"acc_inplane_worst_mg", acc_inplane_worst_mg(res)}};
+                        {"acc_inplane_mg", eval::acc_inplane_mg(res)},
+                        {"acc_inplane_worst_mg", eval::acc_inplane_worst_mg(res)}};
     if (truth.first_moving) j["vehicle_first_moving"] = *truth.first_moving;
     if (truth_moving_in_window) j["window_truth_moving_s"] = *truth_moving_in_window;
     if (res.z_ref) j["z_drift_ref"] = {res.z_ref->t0, res.z_ref->t1};
@@ -470,8 +305,8 @@ int run_eval(const EvalOptions& o) {
                     std::abs(res.at_T.dv[k]) / std::abs(bres->at_T.dv[k]));
       std::printf("\n");
     }
-    std::printf("in-plane acc error: %.4f mg (rms of X, Y), worst axis %.4f mg\n", acc_inplane_mg(res),
-                acc_inplane_worst_mg(res));
+    std::printf("in-plane acc error: %.4f mg (rms of X, Y), worst axis %.4f mg\n", eval::acc_inplane_mg(res),
+                eval::acc_inplane_worst_mg(res));
     std::printf("white-noise floor: eps %.4f deg, dV %.3f m/s, dS %.4f km\n", floor.eps / deg_to_rad,
                 floor.dv, floor.ds / 1000.0);
     if (det_run) {

@@ -56,11 +56,11 @@ fig.tight_layout()
 fig.savefig(out, dpi=110)
 )PY";
 
-bool write_curve(const std::filesystem::path& path, const std::vector<CurvePoint>& c) {
+bool write_curve(const std::filesystem::path& path, const std::vector<eval::CurvePoint>& c) {
   std::ofstream f(path);
   if (!f) return false;
   f.precision(10);
-  for (const CurvePoint& p : c) {
+  for (const eval::CurvePoint& p : c) {
     f << p.tau;
     for (const Eigen::Vector3d* v : {&p.eps, &p.dv, &p.ds})
       for (int k = 0; k < 3; ++k) f << ',' << (*v)[k] * (v == &p.eps ? rad_to_deg : 1.0);

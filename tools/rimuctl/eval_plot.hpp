@@ -1,23 +1,18 @@
 #pragma once
 // `rimuctl eval --plot`: ε, ΔV, ΔS against time for a run and its baseline, as a PNG
 // (matplotlib through Debian's /usr/bin/python3).
-#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/eval/error_growth.hpp"
+#include "core/eval/run_evaluation.hpp"
 
 namespace rimu::ctl {
 
-struct CurvePoint {
-  double tau = 0;  ///< time since the window start [s]
-  Eigen::Vector3d eps, dv, ds;
-};
-
 struct PlotSeries {
   std::string label;
-  std::vector<CurvePoint> curve;
+  std::vector<eval::CurvePoint> curve;
 };
 
 bool write_eval_plot(const std::string& png, const PlotSeries& run,
