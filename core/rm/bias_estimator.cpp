@@ -2,13 +2,10 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
-#include <numbers>
+
+#include "core/units.hpp"
 
 namespace rimu {
-
-namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-}
 
 namespace {
 // Intercept of the 3-parameter fit [1, cosθ, sinθ].
@@ -42,10 +39,7 @@ Eigen::Vector4d fit_axis(const Eigen::Matrix4d& gram, const Eigen::Vector4d& mom
 
 BiasEstimator::BiasEstimator(BiasMethod method) : method_(method) {}
 
-void BiasEstimator::reset() {
-  head_ = 0;
-  size_ = 0;
-}
+void BiasEstimator::reset() { segs_.clear(); }
 
 std::uint64_t BiasEstimator::add_segment(const HarmonicSums& sums, double known_angle,
                                          double duration, bool usable) {
@@ -54,24 +48,16 @@ std::uint64_t BiasEstimator::add_segment(const HarmonicSums& sums, double known_
     reset();
     return id;
   }
-  if (size_ > 0) {
-    const Seg& last = segs_[(head_ + size_ - 1) % kSegs];
-    if ((last.angle > 0) != (known_angle > 0)) reset();  // direction changed
-  }
-  if (size_ == kSegs) {
-    head_ = (head_ + 1) % kSegs;
-    --size_;
-  }
-  segs_[(head_ + size_) % kSegs] = Seg{sums, known_angle, duration, id};
-  ++size_;
+  if (!segs_.empty() && (segs_.back().angle > 0) != (known_angle > 0)) reset();  // direction changed
+  segs_.push_back(Seg{sums, known_angle, duration, id});  // full: the oldest goes
   return id;
 }
 
 std::size_t BiasEstimator::window_length(double* angle) const {
   double a = 0.0;
-  for (std::size_t k = 1; k <= size_; ++k) {
-    a += segs_[(head_ + size_ - k) % kSegs].angle;
-    if (std::abs(a) >= kTwoPi * (1.0 - 1e-9)) {
+  for (std::size_t k = 1; k <= segs_.size(); ++k) {
+    a += segs_[segs_.size() - k].angle;
+    if (std::abs(a) >= two_pi * (1.0 - 1e-9)) {
       if (angle) *angle = a;
       return k;
     }
@@ -86,11 +72,11 @@ std::optional<BiasSolution> BiasEstimator::solve() const {
   const std::size_t len = window_length(&angle);
   if (len == 0) return std::nullopt;
   // Eq. 12 averages over exactly one revolution.
-  if (method_ == BiasMethod::mean && std::abs(std::abs(angle) - kTwoPi) > 1e-6) return std::nullopt;
+  if (method_ == BiasMethod::mean && std::abs(std::abs(angle) - two_pi) > 1e-6) return std::nullopt;
   BiasSolution sol;
   double duration = 0.0;
   for (std::size_t k = len; k >= 1; --k) {
-    const Seg& s = segs_[(head_ + size_ - k) % kSegs];
+    const Seg& s = segs_[segs_.size() - k];
     sol.sums.merge(s.sums);
     duration += s.duration;
     if (k == len) sol.first_seg = s.id;
@@ -100,7 +86,7 @@ std::optional<BiasSolution> BiasEstimator::solve() const {
   const HarmonicSums& h = sol.sums;
   sol.ref_g = h.ref_g;
   sol.ref_a = h.ref_a;
-  sol.period = duration * kTwoPi / std::abs(angle);
+  sol.period = duration * two_pi / std::abs(angle);
   sol.angle = angle;
   if (method_ == BiasMethod::mean) {
     sol.acc_b3 = Eigen::Vector2d(h.m_ax(0), h.m_ay(0)) / h.n;  // Eq. 12

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/units.hpp"
+
 namespace rimu::ctl {
 namespace {
 
@@ -54,14 +56,14 @@ fig.tight_layout()
 fig.savefig(out, dpi=110)
 )PY";
 
-bool write_curve(const std::filesystem::path& path, const std::vector<CurvePoint>& c) {
+bool write_curve(const std::filesystem::path& path, const std::vector<eval::CurvePoint>& c) {
   std::ofstream f(path);
   if (!f) return false;
   f.precision(10);
-  for (const CurvePoint& p : c) {
+  for (const eval::CurvePoint& p : c) {
     f << p.tau;
     for (const Eigen::Vector3d* v : {&p.eps, &p.dv, &p.ds})
-      for (int k = 0; k < 3; ++k) f << ',' << (*v)[k] * (v == &p.eps ? 180.0 / M_PI : 1.0);
+      for (int k = 0; k < 3; ++k) f << ',' << (*v)[k] * (v == &p.eps ? rad_to_deg : 1.0);
     f << '\n';
   }
   return static_cast<bool>(f);
@@ -93,7 +95,7 @@ bool write_eval_plot(const std::string& png, const PlotSeries& run,
   }
   const double T = run.curve.empty() ? 300.0 : run.curve.back().tau;
   std::vector<std::string> argv_s = {"/usr/bin/python3", script.string(), png,
-                                     std::to_string(floor_at_T.eps * 180.0 / M_PI),
+                                     std::to_string(deg_from_rad(floor_at_T.eps)),
                                      std::to_string(floor_at_T.dv), std::to_string(floor_at_T.ds),
                                      std::to_string(T), "run=" + (dir / "run.csv").string()};
   if (baseline) argv_s.push_back("baseline=" + (dir / "base.csv").string());
