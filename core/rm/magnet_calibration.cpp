@@ -2,17 +2,10 @@
 
 #include <cmath>
 
+#include "core/floor_div.hpp"
 #include "core/units.hpp"
 
 namespace rimu {
-
-namespace {
-std::int64_t floor_div(std::int64_t a, std::int64_t b) {
-  std::int64_t q = a / b;
-  if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
-  return q;
-}
-}  // namespace
 
 MagnetCalibration::MagnetCalibration(int magnets, bool enabled)
     : m_(magnets < 1 ? 1 : (magnets > kMax ? kMax : magnets)), enabled_(enabled) {}

@@ -20,6 +20,7 @@
 #include "core/rm/sample_buffer.hpp"
 #include "core/rm/turn_detector.hpp"
 #include "core/rm/vehicle_dynamics.hpp"
+#include "core/floor_div.hpp"
 #include "core/units.hpp"
 
 namespace rimu {
@@ -29,11 +30,6 @@ namespace {
 double wrap_2pi(double a) {
   a = std::fmod(a, two_pi);
   return a < 0 ? a + two_pi : a;
-}
-std::int64_t floor_div(std::int64_t a, std::int64_t b) {
-  std::int64_t q = a / b;
-  if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
-  return q;
 }
 
 // `paper` is the seed's computation: Eq. 12 mean, no coupling, no axial calibration applied.

@@ -18,7 +18,7 @@ namespace rimu::test {
 namespace {
 
 /// A bound against hanging on a loaded machine with ASan builds, not an expected speed.
-constexpr auto patience = 20s;
+constexpr auto baud_patience = 20s;
 
 /// rimu-sim --pty in `dir`, stopped with SIGTERM at the end.
 struct PtyDevice {
@@ -29,7 +29,7 @@ struct PtyDevice {
     args.insert(args.end(), {"--set", "duration_s=3600", "--pty", link});
     process = std::make_unique<BackgroundProcess>(bin("rimu-sim"), args, dir.file("sim.log"));
     wait_until([&] { return process->log().find("measurement state") != std::string::npos || !process->running(); },
-               patience);
+               baud_patience);
   }
   ~PtyDevice() {
     process->signal(SIGTERM);
@@ -56,8 +56,8 @@ nlohmann::json serial_config(const std::string& path, unsigned baud, unsigned se
 
 /// Subscribes to imu and waits for the first one.
 bool imu_flows(const Daemon& d, UdpClient& sub) {
-  if (!sub.request(d.control_port(), subscribe_request({"imu"}), patience)) return false;
-  return sub.receive_type("imu", patience).has_value();
+  if (!sub.request(d.control_port(), subscribe_request({"imu"}), baud_patience)) return false;
+  return sub.receive_type("imu", baud_patience).has_value();
 }
 
 std::size_t find_after(const std::string& text, const std::string& what, std::size_t from) {
@@ -69,7 +69,7 @@ TEST(LiveBaud, SetBaudReopensTheSerialLineAtTheNewRateAndMeasures) {
   PtyDevice device(dir, {});  // the device talks at 115200
   ASSERT_TRUE(std::filesystem::exists(device.link)) << device.log();
   Daemon d(dir, serial_config(device.link, 115200, 921600, free_udp_port()));
-  ASSERT_TRUE(d.wait_ready(patience)) << d.log();
+  ASSERT_TRUE(d.wait_ready(baud_patience)) << d.log();
   UdpClient sub;
   ASSERT_TRUE(imu_flows(d, sub)) << d.log() << "\n" << device.log();
 
@@ -82,12 +82,12 @@ TEST(LiveBaud, SetBaudReopensTheSerialLineAtTheNewRateAndMeasures) {
   const std::size_t reopen = log.find("the device switched to 921600 baud (device.set_baud): reopening the line");
   ASSERT_NE(reopen, std::string::npos) << log;
   EXPECT_NE(find_after(log, "device configured: MTi-1", reopen), std::string::npos) << log;
-  const auto st = sub.request(d.control_port(), R"({"cmd":"status"})", patience);
+  const auto st = sub.request(d.control_port(), R"({"cmd":"status"})", baud_patience);
   ASSERT_TRUE(st);
   EXPECT_NE((*st)["link"]["transport"].get<std::string>().find("@921600"), std::string::npos) << st->dump();
   EXPECT_EQ((*st)["link"]["device_id"], "0E300123") << st->dump();
   d.signal(SIGTERM);
-  EXPECT_EQ(d.wait(patience), 0) << d.log();
+  EXPECT_EQ(d.wait(baud_patience), 0) << d.log();
 }
 
 TEST(LiveBaud, ADeviceLeftAtTheSetBaudRateIsFoundThere) {
@@ -98,7 +98,7 @@ TEST(LiveBaud, ADeviceLeftAtTheSetBaudRateIsFoundThere) {
   cfg["device"]["step_timeout_s"] = 0.5;
   cfg["device"]["step_retries"] = 1;
   Daemon d(dir, cfg);
-  ASSERT_TRUE(d.wait_ready(patience)) << d.log();
+  ASSERT_TRUE(d.wait_ready(baud_patience)) << d.log();
   UdpClient sub;
   ASSERT_TRUE(imu_flows(d, sub)) << d.log() << "\n" << device.log();
   // Not heard at 115200 (the device only hears a host at its rate), then found at 921600
@@ -108,7 +108,7 @@ TEST(LiveBaud, ADeviceLeftAtTheSetBaudRateIsFoundThere) {
   EXPECT_EQ(device.log().find("SetBaudrate"), std::string::npos) << device.log();
   EXPECT_NE(d.log().find("no answer at 115200 baud: trying 921600 baud"), std::string::npos) << d.log();
   d.signal(SIGTERM);
-  EXPECT_EQ(d.wait(patience), 0) << d.log();
+  EXPECT_EQ(d.wait(baud_patience), 0) << d.log();
 }
 
 TEST(LiveBaud, SetBaudOnATcpLinkIsReportedAndIgnored) {
@@ -124,20 +124,20 @@ TEST(LiveBaud, SetBaudOnATcpLinkIsReportedAndIgnored) {
         std::getline(f, port);
         return !port.empty();
       },
-      patience))
+      baud_patience))
       << sim.log();
   nlohmann::json cfg = live_config(static_cast<std::uint16_t>(std::stoi(port)), free_udp_port());
   cfg["device"]["configure"] = true;
   cfg["device"]["set_baud"] = 921600;
   Daemon d(dir, cfg);
-  ASSERT_TRUE(d.wait_ready(patience)) << d.log();
+  ASSERT_TRUE(d.wait_ready(baud_patience)) << d.log();
   UdpClient sub;
   ASSERT_TRUE(imu_flows(d, sub)) << d.log() << "\n" << sim.log();
   EXPECT_NE(d.log().find("device.set_baud 921600 ignored: a tcp link has no line rate"), std::string::npos)
       << d.log();
   EXPECT_EQ(sim.log().find("SetBaudrate"), std::string::npos) << sim.log();
   d.signal(SIGTERM);
-  EXPECT_EQ(d.wait(patience), 0) << d.log();
+  EXPECT_EQ(d.wait(baud_patience), 0) << d.log();
   sim.signal(SIGTERM);
   sim.wait(5s);
 }

@@ -23,17 +23,10 @@ namespace rimu::test {
 namespace {
 
 /// A bound against hanging on a loaded machine with ASan builds, not an expected speed.
-constexpr auto patience = 30s;
+constexpr auto subscriber_patience = 30s;
 const char* const python = "/usr/bin/python3";
 
 std::string script() { return std::string(RIMU_SOURCE_DIR) + "/examples/subscribe.py"; }
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// rimu-sim --pty playing a rotating MTi-1 (2 s locked, then turning) at 5× and the real
 /// rimud reading it over the serial transport after the config handshake.
@@ -45,7 +38,7 @@ class LiveRig {
         std::vector<std::string>{"--set", "duration_s=3600", "--set", "platform.locked_s=2", "--speed", "5",
                                  "--wake-window", "2", "--pty", link_},
         dir_.file("sim.log"));
-    wait_until([&] { return std::filesystem::exists(link_) || !sim_->running(); }, patience);
+    wait_until([&] { return std::filesystem::exists(link_) || !sim_->running(); }, subscriber_patience);
     const nlohmann::json config = {
         {"device",
          {{"transport", "serial"},
@@ -76,10 +69,10 @@ class LiveRig {
 
   /// Waits until rimud publishes imu (the handshake is done and data flows).
   bool wait_flowing() {
-    if (!daemon_->wait_ready(patience)) return false;
+    if (!daemon_->wait_ready(subscriber_patience)) return false;
     UdpClient probe;
-    if (!probe.request(daemon_->control_port(), subscribe_request({"imu"}, 60), patience)) return false;
-    const bool ok = probe.receive_type("imu", patience).has_value();
+    if (!probe.request(daemon_->control_port(), subscribe_request({"imu"}, 60), subscriber_patience)) return false;
+    const bool ok = probe.receive_type("imu", subscriber_patience).has_value();
     probe.request(daemon_->control_port(), R"({"cmd":"unsubscribe"})");
     return ok;
   }
@@ -129,7 +122,7 @@ TEST_F(LiveSubscribePy, PrintsTwentyImuAndStatusMessagesAsJsonLinesAndUnsubscrib
   LiveRig rig;
   ASSERT_TRUE(rig.wait_flowing()) << rig.logs();
   Subscriber sub(rig.dir(), "sub", {"--daemon", rig.address(), "--count", "20", "--streams", "imu,status"});
-  ASSERT_EQ(sub.wait(patience), 0) << sub.err() << "\n" << rig.logs();
+  ASSERT_EQ(sub.wait(subscriber_patience), 0) << sub.err() << "\n" << rig.logs();
   EXPECT_EQ(sub.err(), "");
 
   const std::vector<std::string> lines = nonempty_lines(sub.out());
@@ -174,10 +167,10 @@ TEST_F(LiveSubscribePy, CtrlCUnsubscribesAndExitsZero) {
   LiveRig rig;
   ASSERT_TRUE(rig.wait_flowing()) << rig.logs();
   Subscriber sub(rig.dir(), "sub", {"--daemon", rig.address(), "--streams", "event,status"});
-  ASSERT_TRUE(wait_until([&] { return rig.subscribers() == 1; }, patience)) << sub.err();
-  ASSERT_TRUE(wait_until([&] { return nonempty_lines(sub.out()).size() >= 3; }, patience)) << sub.err();
+  ASSERT_TRUE(wait_until([&] { return rig.subscribers() == 1; }, subscriber_patience)) << sub.err();
+  ASSERT_TRUE(wait_until([&] { return nonempty_lines(sub.out()).size() >= 3; }, subscriber_patience)) << sub.err();
   sub.signal(SIGINT);
-  ASSERT_EQ(sub.wait(patience), 0) << sub.err();
+  ASSERT_EQ(sub.wait(subscriber_patience), 0) << sub.err();
   EXPECT_TRUE(wait_until([&] { return rig.subscribers() == 0; }, 2s)) << "subscribers: " << rig.subscribers();
   for (const std::string& line : nonempty_lines(sub.out())) {
     const nlohmann::json j = nlohmann::json::parse(line);
@@ -192,7 +185,7 @@ TEST_F(LiveSubscribePy, RenewsItsLeaseBeforeItRunsOut) {
   // if it is renewed (without renewal the stream stops after 1 s and the script gives up).
   const auto start = Clock::now();
   Subscriber sub(rig.dir(), "sub", {"--daemon", rig.address(), "--streams", "status", "--lease", "1", "--count", "20"});
-  ASSERT_EQ(sub.wait(patience), 0) << sub.err();
+  ASSERT_EQ(sub.wait(subscriber_patience), 0) << sub.err();
   EXPECT_GE(Clock::now() - start, 3s);
   EXPECT_EQ(nonempty_lines(sub.out()).size(), 20u);
 }
@@ -202,7 +195,7 @@ TEST_F(LiveSubscribePy, FailsClearlyWhenNoDaemonAnswers) {
   const std::string address = "127.0.0.1:" + std::to_string(free_udp_port());
   const auto start = Clock::now();
   Subscriber sub(dir, "sub", {"--daemon", address, "--count", "5"});
-  const auto code = sub.wait(patience);
+  const auto code = sub.wait(subscriber_patience);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 1);
   EXPECT_LT(Clock::now() - start, 5s);
@@ -215,7 +208,7 @@ TEST_F(LiveSubscribePy, FailsWhenTheDaemonGoesAway) {
   LiveRig rig;
   ASSERT_TRUE(rig.wait_flowing()) << rig.logs();
   Subscriber sub(rig.dir(), "sub", {"--daemon", rig.address(), "--streams", "status", "--lease", "3"});
-  ASSERT_TRUE(wait_until([&] { return !nonempty_lines(sub.out()).empty(); }, patience)) << sub.err();
+  ASSERT_TRUE(wait_until([&] { return !nonempty_lines(sub.out()).empty(); }, subscriber_patience)) << sub.err();
   rig.daemon().signal(SIGTERM);
   ASSERT_EQ(rig.daemon().wait(5s), 0);
   const auto code = sub.wait(10s);

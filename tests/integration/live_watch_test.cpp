@@ -28,6 +28,7 @@
 
 #include "core/units.hpp"
 #include "tests/integration/background_process.hpp"
+#include "tests/integration/json_lines.hpp"
 #include "tests/integration/live_harness.hpp"
 
 namespace rimu::test {
@@ -36,13 +37,6 @@ namespace {
 constexpr double deg_h = rad_s_to_deg_h;
 constexpr double mg = m_s2_to_mg;
 
-
-std::string read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 std::size_t columns(const std::string& s) {
   std::size_t n = 0;
@@ -91,19 +85,6 @@ struct Rig {
     return true;
   }
 };
-
-std::vector<nlohmann::json> json_lines(const std::string& text) {
-  std::vector<nlohmann::json> v;
-  for (const std::string& l : nonempty_lines(text)) v.push_back(nlohmann::json::parse(l));
-  return v;
-}
-
-std::vector<nlohmann::json> of_type(const std::vector<nlohmann::json>& msgs, const std::string& type) {
-  std::vector<nlohmann::json> v;
-  for (const nlohmann::json& m : msgs)
-    if (m.value("type", "") == type) v.push_back(m);
-  return v;
-}
 
 /// A human status line taken apart.
 struct StatusLine {

@@ -28,7 +28,7 @@ std::string simulate(const TempDir& d, const std::string& name, const std::strin
   return stream;
 }
 
-std::vector<nlohmann::json> replay(const TempDir& d, const std::string& name, const std::string& rm_json,
+std::vector<nlohmann::json> replay_run(const TempDir& d, const std::string& name, const std::string& rm_json,
                                    const std::vector<std::string>& extra = {}) {
   const std::string cfg = d.file(name + ".rimud.json");
   std::ofstream(cfg) << rm_json;
@@ -67,7 +67,7 @@ bool has_event(const std::vector<nlohmann::json>& lines, const std::string& name
 TEST(MovingVehicle, DetectorStatusAndQuality) {
   TempDir d;
   simulate(d, "drive", "drive", "vertical", 40.0);
-  const auto lines = replay(d, "drive", "{}");
+  const auto lines = replay_run(d, "drive", "{}");
   EXPECT_TRUE(has_event(lines, "vehicle_standing"));
   EXPECT_TRUE(has_event(lines, "vehicle_moving"));
   EXPECT_TRUE(has_event(lines, "coupling_learned"));
@@ -85,7 +85,7 @@ TEST(MovingVehicle, DetectorStatusAndQuality) {
   // Rough roads: rm_quality says degraded (strong motion) while they last.
   simulate(d, "rough", "rough", "vertical", 40.0);
   bool strong = false;
-  for (const auto& j : replay(d, "rough", "{}"))
+  for (const auto& j : replay_run(d, "rough", "{}"))
     strong |= j.value("event", "") == "rm_degraded" && j.value("reason", "") == "strong_motion";
   EXPECT_TRUE(strong);
 }
@@ -95,7 +95,7 @@ TEST(MovingVehicle, StateDirectoryKeepsTheInstallation) {
   const std::filesystem::path state = d.path() / "state";
   std::filesystem::create_directory(state);
   simulate(d, "first", "drive", "lateral", 40.0, 4);
-  const auto first = replay(d, "first", "{}", {"--state", state.string()});
+  const auto first = replay_run(d, "first", "{}", {"--state", state.string()});
   ASSERT_TRUE(std::filesystem::exists(state / "calibration.json"));
   const ProcessResult show = run_process(bin("rimuctl"), {"calibration", "show", "--state", state.string()});
   EXPECT_EQ(show.exit_code, 0) << show.err;
@@ -112,16 +112,16 @@ TEST(MovingVehicle, StateDirectoryKeepsTheInstallation) {
     EXPECT_NEAR(saved["magnet_angles_deg"][k].get<double>(), truth_deg[k], 0.004) << "magnet " << k;
   // The next start (another drive of the same installation) applies it.
   simulate(d, "next", "drive", "lateral", 40.0, 5);
-  const auto next = replay(d, "next", "{}", {"--state", state.string()});
+  const auto next = replay_run(d, "next", "{}", {"--state", state.string()});
   EXPECT_TRUE(has_event(next, "calibration_loaded"));
   // A corrupt file is reported and ignored: the run goes on, and learns afresh.
   std::ofstream(state / "calibration.json") << "{\"format\":\"rimu-calibration\",\"version\":1,\"magnets\":";
-  const auto corrupt = replay(d, "next", "{}", {"--state", state.string()});
+  const auto corrupt = replay_run(d, "next", "{}", {"--state", state.string()});
   EXPECT_TRUE(has_event(corrupt, "calibration_rejected"));
   EXPECT_FALSE(has_event(corrupt, "calibration_loaded"));
   EXPECT_TRUE(has_event(corrupt, "coupling_learned"));
   // Foreign: another magnet count in the config.
-  const auto foreign = replay(d, "next", R"({"reed":{"magnets":2},"rm":{"points":2}})", {"--state", state.string()});
+  const auto foreign = replay_run(d, "next", R"({"reed":{"magnets":2},"rm":{"points":2}})", {"--state", state.string()});
   EXPECT_FALSE(has_event(foreign, "calibration_loaded"));
   const ProcessResult reset = run_process(bin("rimuctl"), {"calibration", "reset", "--state", state.string()});
   EXPECT_EQ(reset.exit_code, 0) << reset.err;
@@ -151,14 +151,14 @@ TEST_P(NoEstimateMakesTheOutputWorse, OnThisProfile) {
                  {"axial_calibration", R"({"rm":{"axial_calibration":false}})"}};
   const std::string name = std::string(r.profile) + "-" + r.mounting;
   simulate(d, name, r.profile, r.mounting, 40.0);
-  replay(d, name, "{}");
+  replay_run(d, name, "{}");
   const Score with = evaluate(d, name, name, 40.0);
   EXPECT_LT(with.xy, 3.0 * 0.121 * std::sqrt(120.0 / 300.0)) << name;  // the target, scaled to 120 s
   EXPECT_LT(with.acc, 0.2) << name;
   for (const auto& w : without) {
     const std::string run = name + "-no-" + w.name;
     std::filesystem::copy_file(d.file(name + ".bin"), d.file(run + ".bin"));
-    replay(d, run, w.config);
+    replay_run(d, run, w.config);
     const Score off = evaluate(d, run, name, 40.0);
     EXPECT_LE(with.xy, off.xy + 0.03) << name << " without " << w.name;
     EXPECT_LE(with.acc, off.acc + 0.01) << name << " without " << w.name;

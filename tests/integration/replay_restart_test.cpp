@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "tests/integration/background_process.hpp"
+#include "tests/integration/json_lines.hpp"
 #include "tests/integration/live_harness.hpp"
 #include "tests/integration/run_process.hpp"
 
@@ -24,14 +25,7 @@ namespace rimu::test {
 namespace {
 
 /// A bound against hanging on a loaded machine with ASan builds, not an expected speed.
-constexpr auto patience = 60s;
-
-std::string read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+constexpr auto replay_patience = 60s;
 
 /// The joined stream, built once: run A (device time from 5000 s, reed closures missed at
 /// 3 %, 1.5 s of bytes cut out three quarters in: a gap, the cut landing mid-frame), then
@@ -55,13 +49,6 @@ const std::string& restart_stream(const std::string& dir) {
     return a.substr(0, cut) + a.substr(cut + gap) + b;
   }();
   return bytes;
-}
-
-std::vector<nlohmann::json> of_type(const std::vector<nlohmann::json>& lines, const std::string& type) {
-  std::vector<nlohmann::json> v;
-  for (const nlohmann::json& j : lines)
-    if (j.value("type", "") == type) v.push_back(j);
-  return v;
 }
 
 /// Index of the first imu message after device time went back.
@@ -136,7 +123,7 @@ TEST(LiveReplay, TheSameBytesGiveTheSameImuMessagesLiveAndReplayed) {
   }
   const std::string link = d.file("mti");
   BackgroundProcess sim(bin("rimu-sim"), {"--pty", link, "--play", file, "--speed", "20"}, d.file("sim.log"));
-  ASSERT_TRUE(wait_until([&] { return std::filesystem::exists(link) || !sim.running(); }, patience)) << sim.log();
+  ASSERT_TRUE(wait_until([&] { return std::filesystem::exists(link) || !sim.running(); }, replay_patience)) << sim.log();
   ASSERT_TRUE(sim.running()) << sim.log();
   UdpClient dest;
   Collector c(dest);
@@ -157,7 +144,7 @@ TEST(LiveReplay, TheSameBytesGiveTheSameImuMessagesLiveAndReplayed) {
   };
   Daemon daemon(d, config);
   // The file plays once (9 s at 20×), then rimu-sim exits and the link goes down.
-  ASSERT_EQ(sim.wait(patience), 0) << sim.log();
+  ASSERT_EQ(sim.wait(replay_patience), 0) << sim.log();
   EXPECT_NE(sim.log().find("file played"), std::string::npos) << sim.log();
   ASSERT_TRUE(c.wait_event("link_down", 10s)) << daemon.log();
   daemon.signal(SIGTERM);  // the engine finishes: what it still holds is published too

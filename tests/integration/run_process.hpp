@@ -20,6 +20,9 @@ ProcessResult run_process(const std::string& program, const std::vector<std::str
 /// The non-empty lines of `text` (a program's output).
 std::vector<std::string> nonempty_lines(const std::string& text);
 
+/// The whole file as bytes; empty when it cannot be read.
+std::string read_file(const std::string& path);
+
 /// Path of a built rimu program (RIMU_BIN_DIR/name).
 std::string bin(const std::string& name);
 

@@ -49,10 +49,10 @@ struct PtySim {
 
 /// How long a session or the samples after it may take on a loaded machine with ASan
 /// builds: a bound against hanging, not an expectation of speed.
-constexpr auto patience = 20s;
+constexpr auto session_patience = 20s;
 
 /// One open of the line, one session on it, then (when it measures) the stream until
-/// `want_samples` MTData2 samples arrived (or `patience` passed).
+/// `want_samples` MTData2 samples arrived (or `session_patience` passed).
 struct SessionRun {
   std::optional<session::SessionResult> result;
   std::vector<xbus::Mtdata2Sample> samples;
@@ -100,11 +100,11 @@ SessionRun configure(const std::string& path, unsigned baud, const session::Sess
     take(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(rest.data()), rest.size()));
     read();  // the daemon's read loop starts here
   });
-  const auto deadline = std::chrono::steady_clock::now() + patience;
+  const auto deadline = std::chrono::steady_clock::now() + session_patience;
   while (!run.result && std::chrono::steady_clock::now() < deadline) io.run_for(10ms);
   if (run.result && (run.result->outcome == session::Outcome::measuring ||
                      run.result->outcome == session::Outcome::passive)) {
-    const auto end = std::chrono::steady_clock::now() + patience;
+    const auto end = std::chrono::steady_clock::now() + session_patience;
     while (run.samples.size() < want_samples && std::chrono::steady_clock::now() < end) io.run_for(10ms);
   }
   link->close();

@@ -6,26 +6,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/integration/json_lines.hpp"
 #include "tests/integration/run_process.hpp"
 
 namespace rimu::test {
 namespace {
-
-std::vector<nlohmann::json> json_lines(const std::string& text) {
-  std::vector<nlohmann::json> v;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty()) v.push_back(nlohmann::json::parse(line));
-  return v;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 TEST(SimDecode, DefaultStreamDecodesCleanly) {
   TempDir dir;

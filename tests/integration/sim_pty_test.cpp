@@ -39,7 +39,7 @@ using Frames = std::vector<ReceivedFrame>;
 
 /// How long an awaited frame or condition may take on a loaded machine running ASan
 /// builds: a bound against hanging, not an expectation of speed.
-constexpr auto patience = 20s;
+constexpr auto pty_patience = 20s;
 
 enum class Mode { pty, tcp };
 
@@ -61,10 +61,10 @@ struct LiveSim {
     if (with_truth) args.insert(args.end(), {"--truth", truth});
     process = std::make_unique<BackgroundProcess>(bin("rimu-sim"), args, dir.file("sim.log"));
     const std::string& ready = mode == Mode::pty ? link : port_file;
-    wait_until([&] { return std::filesystem::exists(ready) || !process->running(); }, patience);
+    wait_until([&] { return std::filesystem::exists(ready) || !process->running(); }, pty_patience);
     // The device boots first: WakeUp, 0.5 s without output, then measurement.
     wait_until([&] { return process->log().find("measurement state") != std::string::npos || !process->running(); },
-               patience);
+               pty_patience);
   }
   ~LiveSim() {
     process->signal(SIGTERM);
@@ -99,7 +99,7 @@ std::size_t count_mid(const Frames& frames, std::uint8_t mid) { return count_of(
 
 /// Waits until the simulator's log contains `text`.
 bool wait_for_log(BackgroundProcess& p, const std::string& text) {
-  return wait_until([&] { return p.log().find(text) != std::string::npos || !p.running(); }, patience) &&
+  return wait_until([&] { return p.log().find(text) != std::string::npos || !p.running(); }, pty_patience) &&
          p.log().find(text) != std::string::npos;
 }
 
@@ -117,7 +117,7 @@ double expect_uniform_stream(const std::vector<Decoded>& d, std::uint32_t ticks)
 
 /// Goes to config state, reading past the MTData2 frames queued ahead of the ack.
 void go_to_config(XbusPeer& peer) {
-  const auto ack = peer.request(xbus::make_go_to_config(), xbus::mid::go_to_config_ack, patience);
+  const auto ack = peer.request(xbus::make_go_to_config(), xbus::mid::go_to_config_ack, pty_patience);
   ASSERT_TRUE(ack);
   ASSERT_EQ(ack->mid, xbus::mid::go_to_config_ack);
 }
@@ -147,10 +147,10 @@ TEST(SimPty, GoToConfigIsAckedBehindQueuedMtdata2AndStopsTheStream) {
   auto peer = XbusPeer::open_pty(sim.link);
   ASSERT_TRUE(peer) << sim.process->log();
   // Not reading: frames pile up in the line (the default MTData2 frame has 54 bytes).
-  ASSERT_TRUE(wait_until([&] { return peer->pending_bytes() >= 25 * 60; }, patience)) << sim.process->log();
+  ASSERT_TRUE(wait_until([&] { return peer->pending_bytes() >= 25 * 60; }, pty_patience)) << sim.process->log();
   Frames before;
   peer->send(xbus::make_go_to_config());
-  const auto ack = peer->read_until(xbus::mid::go_to_config_ack, patience, &before);
+  const auto ack = peer->read_until(xbus::mid::go_to_config_ack, pty_patience, &before);
   ASSERT_TRUE(ack) << sim.process->log();
   EXPECT_EQ(ack->mid, xbus::mid::go_to_config_ack);
   EXPECT_GE(count_mid(before, xbus::mid::mtdata2), 20u);  // what was queued came first
@@ -178,7 +178,7 @@ TEST(SimPty, GoToConfigIsAckedBehindQueuedMtdata2AndStopsTheStream) {
   const auto meas = peer->request(xbus::make_go_to_measurement(), xbus::mid::go_to_measurement_ack);
   ASSERT_TRUE(meas);
   EXPECT_EQ(meas->mid, xbus::mid::go_to_measurement_ack);
-  EXPECT_GE(count_mid(peer->read_until_count(xbus::mid::mtdata2, 20, patience), xbus::mid::mtdata2), 20u)
+  EXPECT_GE(count_mid(peer->read_until_count(xbus::mid::mtdata2, 20, pty_patience), xbus::mid::mtdata2), 20u)
       << sim.process->log();
 }
 
@@ -199,7 +199,7 @@ TEST(SimPty, SetOutputConfigurationChangesItemsAndRate) {
   EXPECT_EQ(*xbus::decode_output_configuration(asked->payload), wanted);
 
   ASSERT_TRUE(peer->request(xbus::make_go_to_measurement(), xbus::mid::go_to_measurement_ack));
-  const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 30, patience));
+  const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 30, pty_patience));
   ASSERT_EQ(d.size(), 30u) << sim.process->log();
   expect_uniform_stream(d, 400);  // 25 Hz: every 4th simulated sample
   const std::vector<std::uint16_t> items{0x1020, 0x1060, 0x8020};
@@ -272,7 +272,7 @@ TEST(SimPty, BaudTooLowForTheOutputIsError41UntilSetBaudrate) {
   const auto meas = peer->request(xbus::make_go_to_measurement(), xbus::mid::go_to_measurement_ack);
   ASSERT_TRUE(meas);
   EXPECT_EQ(meas->mid, xbus::mid::go_to_measurement_ack);
-  const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 50, patience));
+  const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 50, pty_patience));
   ASSERT_EQ(d.size(), 50u) << sim.process->log();
   expect_uniform_stream(d, 10);
 }
@@ -287,14 +287,14 @@ TEST(SimPty, ResetRestoresTheDefaultsAfterAWakeUpAndWakeUpAckKeepsConfigState) {
   ASSERT_TRUE(peer->request(xbus::make_set_output_configuration(slow), xbus::mid::output_configuration));
   // Reset, no WakeUpAck: back to measurement with the default configuration.
   ASSERT_TRUE(peer->request(xbus::make_reset(), xbus::mid::reset_ack));
-  ASSERT_TRUE(peer->read_until(xbus::mid::wake_up, patience));
-  const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 10, patience));
+  ASSERT_TRUE(peer->read_until(xbus::mid::wake_up, pty_patience));
+  const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 10, pty_patience));
   ASSERT_EQ(d.size(), 10u) << sim.process->log();
   for (const Decoded& x : d) EXPECT_EQ(x.xdis, (std::vector<std::uint16_t>{0x1020, 0x1060, 0x4020, 0x8020, 0xE020}));
   // Reset answered with WakeUpAck: the device stays in config state.
   go_to_config(*peer);
   ASSERT_TRUE(peer->request(xbus::make_reset(), xbus::mid::reset_ack));
-  ASSERT_TRUE(peer->read_until(xbus::mid::wake_up, patience));
+  ASSERT_TRUE(peer->read_until(xbus::mid::wake_up, pty_patience));
   peer->send(xbus::make_wake_up_ack());
   ASSERT_TRUE(wait_for_log(*sim.process, "WakeUpAck: config state")) << sim.process->log();
   // Past the end of the wake window: still no output.
@@ -335,7 +335,7 @@ TEST(SimPty, ReaderThatClosesAndReopensIsServedAgainEvenAfterTiocexcl) {
     auto peer = XbusPeer::open_pty(sim.link);
     ASSERT_TRUE(peer) << sim.process->log();
     ASSERT_EQ(::ioctl(peer->fd(), TIOCEXCL), 0);  // as rimud's serial transport does
-    const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 10, patience));
+    const std::vector<Decoded> d = mtdata2_of(peer->read_until_count(xbus::mid::mtdata2, 10, pty_patience));
     ASSERT_GE(d.size(), 10u) << sim.process->log();
     last_time = *d.back().sample.sample_time_fine;
   }
@@ -346,7 +346,7 @@ TEST(SimPty, ReaderThatClosesAndReopensIsServedAgainEvenAfterTiocexcl) {
   NoSysAdmin unprivileged;
   auto again = XbusPeer::open_pty(sim.link);
   ASSERT_TRUE(again) << "reopen failed: " << std::strerror(errno);
-  const std::vector<Decoded> d = mtdata2_of(again->read_until_count(xbus::mid::mtdata2, 10, patience));
+  const std::vector<Decoded> d = mtdata2_of(again->read_until_count(xbus::mid::mtdata2, 10, pty_patience));
   ASSERT_GE(d.size(), 10u) << sim.process->log();
   EXPECT_GT(*d.front().sample.sample_time_fine, last_time + 1000 * 4 * 10 / 2);  // ≥ half the gap in ticks
   expect_uniform_stream(d, 100);
@@ -370,14 +370,14 @@ TEST(SimPty, ReaderThatDoesNotReadCostsDropsNotAStall) {
         last_counter = *s.packet_counter;
         return gaps >= 1 && count_of(so_far, xbus::mid::mtdata2) >= 100;
       },
-      patience);
+      pty_patience);
   EXPECT_GE(gaps, 1u) << sim.process->log();
   ASSERT_GE(count_mid(frames, xbus::mid::mtdata2), 100u);
   // The writer never stalled: the device still answers (behind what is still queued).
   peer->send(xbus::make_go_to_config());
-  ASSERT_TRUE(peer->read_until(xbus::mid::go_to_config_ack, patience)) << sim.process->log();
+  ASSERT_TRUE(peer->read_until(xbus::mid::go_to_config_ack, pty_patience)) << sim.process->log();
   sim.process->signal(SIGTERM);
-  ASSERT_EQ(sim.process->wait(patience), 0);
+  ASSERT_EQ(sim.process->wait(pty_patience), 0);
   const std::string log = sim.process->log();
   const std::size_t at = log.find(" sent, ");
   ASSERT_NE(at, std::string::npos) << log;
@@ -393,10 +393,10 @@ TEST(SimPty, BridgeEdgesAreTimedFromTheLastForwardedFrameWhenDecimated) {
   ASSERT_TRUE(peer->request(xbus::make_set_output_configuration(slow), xbus::mid::output_configuration));
   ASSERT_TRUE(peer->request(xbus::make_go_to_measurement(), xbus::mid::go_to_measurement_ack));
   // ~3 edges per second of stream: 30 edges is ~10 s of stream, 1 s of wall time.
-  const Frames frames = peer->read_until_count(xbus::default_bridge_mid, 30, patience);
+  const Frames frames = peer->read_until_count(xbus::default_bridge_mid, 30, pty_patience);
   ASSERT_EQ(count_mid(frames, xbus::default_bridge_mid), 30u) << sim.process->log();
   sim.process->signal(SIGTERM);
-  ASSERT_EQ(sim.process->wait(patience), 0) << sim.process->log();
+  ASSERT_EQ(sim.process->wait(pty_patience), 0) << sim.process->log();
 
   // Edge times as a reader decodes them: last MTData2 frame + elapsed_us.
   std::map<std::uint16_t, double> decoded;

@@ -13,7 +13,6 @@
 namespace rimu {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 // One revolution in `segs` segments, N samples, time-uniform with a rate ripple.
 struct Rev {
@@ -36,7 +35,7 @@ struct Rev {
   // Segments: theta from 2π·k/segs to 2π·(k+1)/segs, samples at rate hz.
   std::vector<HarmonicSums> sums(int segs, double hz, double tau0 = 0.0) const {
     std::vector<HarmonicSums> out(static_cast<std::size_t>(segs));
-    const double T = 2 * kPi / omega;
+    const double T = 2 * std::numbers::pi / omega;
     for (double tau = tau0; tau < tau0 + T; tau += 1.0 / hz) {
       double th, w;
       Eigen::Vector2d a, g;
@@ -97,7 +96,7 @@ TEST(BiasEstimator, HarmonicRemovesGravityLeakOfTheRippleMeanDoesNot) {
   r.lever.setZero();
   for (BiasMethod m : {BiasMethod::harmonic, BiasMethod::mean}) {
     BiasEstimator be(m);
-    for (const auto& s : r.sums(4, 100.0)) be.add_segment(s, kPi / 2, 0.6, true);
+    for (const auto& s : r.sums(4, 100.0)) be.add_segment(s, std::numbers::pi / 2, 0.6, true);
     const auto sol = be.solve();
     ASSERT_TRUE(sol.has_value());
     const double err = (sol->acc_b3 - r.b_acc).norm();  // no coupling: the bias is b3
@@ -109,7 +108,7 @@ TEST(BiasEstimator, HarmonicRemovesGravityLeakOfTheRippleMeanDoesNot) {
       EXPECT_GT(err, 0.25 * 0.01 * 9.81);
       EXPECT_LT(err, 2.0 * 0.01 * 9.81);
     }
-    EXPECT_NEAR(sol->period, 2 * kPi / r.omega, 0.01);
+    EXPECT_NEAR(sol->period, 2 * std::numbers::pi / r.omega, 0.01);
   }
 }
 
@@ -117,26 +116,26 @@ TEST(BiasEstimator, WindowNeedsARevolutionAndBreaks) {
   const Rev r;
   const auto s = r.sums(4, 100.0);
   BiasEstimator be(BiasMethod::harmonic);
-  for (int k = 0; k < 3; ++k) be.add_segment(s[static_cast<std::size_t>(k)], kPi / 2, 0.6, true);
+  for (int k = 0; k < 3; ++k) be.add_segment(s[static_cast<std::size_t>(k)], std::numbers::pi / 2, 0.6, true);
   EXPECT_FALSE(be.window_complete());
   EXPECT_FALSE(be.solve().has_value());
-  be.add_segment(s[3], kPi / 2, 0.6, true);
+  be.add_segment(s[3], std::numbers::pi / 2, 0.6, true);
   EXPECT_TRUE(be.window_complete());
-  be.add_segment(s[0], kPi / 2, 0.6, false);  // a gap
+  be.add_segment(s[0], std::numbers::pi / 2, 0.6, false);  // a gap
   EXPECT_FALSE(be.window_complete());
   // mean: 2π + one spacing (missed closure on the boundary) → no solution; harmonic: yes.
   BiasEstimator mean(BiasMethod::mean), harm(BiasMethod::harmonic);
   for (BiasEstimator* b : {&mean, &harm}) {
-    b->add_segment(s[0], kPi, 1.2, true);
-    b->add_segment(s[1], kPi / 2, 0.6, true);
-    b->add_segment(s[2], kPi, 1.2, true);
+    b->add_segment(s[0], std::numbers::pi, 1.2, true);
+    b->add_segment(s[1], std::numbers::pi / 2, 0.6, true);
+    b->add_segment(s[2], std::numbers::pi, 1.2, true);
   }
   EXPECT_FALSE(mean.solve().has_value());
   EXPECT_TRUE(harm.solve().has_value());
   // Direction change breaks the window.
   BiasEstimator d(BiasMethod::harmonic);
-  for (int k = 0; k < 3; ++k) d.add_segment(s[static_cast<std::size_t>(k)], kPi / 2, 0.6, true);
-  d.add_segment(s[3], -kPi / 2, 0.6, true);
+  for (int k = 0; k < 3; ++k) d.add_segment(s[static_cast<std::size_t>(k)], std::numbers::pi / 2, 0.6, true);
+  d.add_segment(s[3], -std::numbers::pi / 2, 0.6, true);
   EXPECT_FALSE(d.window_complete());
 }
 
@@ -145,7 +144,7 @@ TEST(CouplingEstimator, JointFitFindsTheTiltWherePerAxisCannot) {
   CouplingEstimator ce(8);
   for (int rev = 0; rev < 3; ++rev) {
     HarmonicSums w;
-    for (const auto& s : r.sums(4, 100.0, rev * 2 * kPi / r.omega)) w.merge(s);
+    for (const auto& s : r.sums(4, 100.0, rev * 2 * std::numbers::pi / r.omega)) w.merge(s);
     w.centre();
     Eigen::Matrix<double, 6, 1> x;
     Eigen::Matrix2d info;
@@ -184,7 +183,7 @@ TEST(CouplingLearner, AnImpossibleCouplingIsNotLearned) {
       BiasSolution sol;
       sol.valid = true;
       sol.first_seg = sol.last_seg = static_cast<std::uint64_t>(rev + 1);
-      for (const auto& seg : r.sums(4, 100.0, rev * 2 * kPi / r.omega)) sol.sums.merge(seg);
+      for (const auto& seg : r.sums(4, 100.0, rev * 2 * std::numbers::pi / r.omega)) sol.sums.merge(seg);
       sol.sums.centre();
       EXPECT_EQ(ripple.add_standing_window(sol), cx < 0.1) << cx;
     }

@@ -12,43 +12,41 @@
 namespace rimu {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = deg_to_rad;
 
 TEST(MagnetCalibration, ConvergesToScriptedOffsetsWhateverTheGyroScale) {
-  const double truth[4] = {0.0, 90.5 * kDeg, 179.6 * kDeg, 270.3 * kDeg};
+  const double truth[4] = {0.0, 90.5 * deg_to_rad, 179.6 * deg_to_rad, 270.3 * deg_to_rad};
   MagnetCalibration mag(4, true);
-  EXPECT_NEAR(mag.angle(1), kPi / 2, 1e-15);  // nominal before any revolution
+  EXPECT_NEAR(mag.angle(1), std::numbers::pi / 2, 1e-15);  // nominal before any revolution
   const double gyro_scale = 1.013, gyro_offset = 3.7;
   bool updated = false;
   for (std::int64_t p = 0; p <= 4 * 5; ++p) {
     const std::int64_t turns = p / 4;
-    const double theta = truth[p % 4] + 2 * kPi * static_cast<double>(turns);
+    const double theta = truth[p % 4] + 2 * std::numbers::pi * static_cast<double>(turns);
     if (p == 6) continue;  // a missed closure: magnet 2 absent from that revolution
     updated |= mag.on_control_point(p, gyro_offset + gyro_scale * theta, true);
   }
   EXPECT_TRUE(updated);
   EXPECT_EQ(mag.revolutions(), 5);
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(mag.angle(k), truth[k], 1e-12) << k;
-  EXPECT_NEAR(mag.position(5), truth[1] + 2 * kPi, 1e-12);
-  EXPECT_NEAR(mag.position(-1), truth[3] - 2 * kPi, 1e-12);
-  EXPECT_NEAR(mag.separation(3, 2), truth[1] + 2 * kPi - truth[3], 1e-12);
+  EXPECT_NEAR(mag.position(5), truth[1] + 2 * std::numbers::pi, 1e-12);
+  EXPECT_NEAR(mag.position(-1), truth[3] - 2 * std::numbers::pi, 1e-12);
+  EXPECT_NEAR(mag.separation(3, 2), truth[1] + 2 * std::numbers::pi - truth[3], 1e-12);
 }
 
 TEST(MagnetCalibration, BackwardsAndDisabled) {
-  const double truth[4] = {0.0, 91.0 * kDeg, 180.0 * kDeg, 269.0 * kDeg};
+  const double truth[4] = {0.0, 91.0 * deg_to_rad, 180.0 * deg_to_rad, 269.0 * deg_to_rad};
   MagnetCalibration mag(4, true);
   for (std::int64_t p = 0; p >= -8; --p) {
     const std::int64_t turns = (p - 3) / 4;  // floor for p ≤ 0
     const std::int64_t k = p - 4 * turns;
-    mag.on_control_point(p, -1.0 + 0.99 * (truth[k] + 2 * kPi * static_cast<double>(turns)), true);
+    mag.on_control_point(p, -1.0 + 0.99 * (truth[k] + 2 * std::numbers::pi * static_cast<double>(turns)), true);
   }
   EXPECT_EQ(mag.revolutions(), 2);
   EXPECT_NEAR(mag.angle(3), truth[3], 1e-12);
   EXPECT_NEAR(mag.angle(1), truth[1], 1e-12);
   MagnetCalibration off(4, false);
   EXPECT_FALSE(off.on_control_point(0, 0.0, true));
-  EXPECT_NEAR(off.angle(3), 1.5 * kPi, 1e-15);
+  EXPECT_NEAR(off.angle(3), 1.5 * std::numbers::pi, 1e-15);
 }
 
 TEST(MagnetCalibration, BrokenSegmentRestartsTheRevolution) {
@@ -79,7 +77,7 @@ TEST(AxialCalibration, RecoversBiasAndScale) {
   // Control points every 90°; cumulative angle of (ω_z − bias) = (1 + scale)·θ.
   bool found = false;
   for (std::int64_t p = 1; p <= 12 && !found; ++p) {
-    const double theta = static_cast<double>(p) * kPi / 2;
+    const double theta = static_cast<double>(p) * std::numbers::pi / 2;
     found = ax.on_control_point(p, 4, 10.0 + 0.6 * static_cast<double>(p), (1 + scale) * theta, p > 1);
   }
   EXPECT_TRUE(found);
@@ -98,14 +96,14 @@ TEST(AxialCalibration, AnImpossibleScaleStartsTheWindowAgain) {
   const std::int64_t need = static_cast<std::int64_t>(o.axial_scale_revs) * 4;
   ax.on_control_point(0, 4, 20.0, 0.0, true);
   for (std::int64_t p = 1; p <= need; ++p)
-    EXPECT_FALSE(ax.on_control_point(p, 4, 20.0 + 0.6 * p, 1.1 * p * kPi / 2, true)) << p;
+    EXPECT_FALSE(ax.on_control_point(p, 4, 20.0 + 0.6 * p, 1.1 * p * std::numbers::pi / 2, true)) << p;
   EXPECT_FALSE(ax.scale_valid());
   EXPECT_FALSE(ax.done());
   // From the last of them, whole revolutions with a 0.1 % scale error.
-  const double a0 = 1.1 * need * kPi / 2;
+  const double a0 = 1.1 * need * std::numbers::pi / 2;
   bool last = false;
   for (std::int64_t p = need + 1; p <= 2 * need; ++p)
-    last = ax.on_control_point(p, 4, 20.0 + 0.6 * p, a0 + 1.001 * (p - need) * kPi / 2, true);
+    last = ax.on_control_point(p, 4, 20.0 + 0.6 * p, a0 + 1.001 * (p - need) * std::numbers::pi / 2, true);
   EXPECT_TRUE(last);
   EXPECT_TRUE(ax.done());
   EXPECT_NEAR(ax.scale(), 0.001, 1e-12);
@@ -114,7 +112,7 @@ TEST(AxialCalibration, AnImpossibleScaleStartsTheWindowAgain) {
 TEST(AxialCalibration, KeepsTheEarthRateWithLatitudeAndVerticalAxis) {
   RmOptions o = axial_opts();
   o.latitude_deg = 50.0;
-  const double earth = earth_rate * std::sin(50.0 * kDeg);
+  const double earth = earth_rate * std::sin(50.0 * deg_to_rad);
   for (double fz : {9.81, -9.81}) {
     AxialCalibration ax(o);
     const double sgn = fz > 0 ? 1.0 : -1.0;
@@ -125,7 +123,7 @@ TEST(AxialCalibration, KeepsTheEarthRateWithLatitudeAndVerticalAxis) {
     // Scale unaffected by the Earth's rate left in the integrated rate.
     const double T = 2.4;
     ax.on_control_point(0, 4, 20.0, 0.0, true);
-    EXPECT_TRUE(ax.on_control_point(8, 4, 20.0 + 2 * T, 4 * kPi + sgn * earth * 2 * T, true));
+    EXPECT_TRUE(ax.on_control_point(8, 4, 20.0 + 2 * T, 4 * std::numbers::pi + sgn * earth * 2 * T, true));
     EXPECT_NEAR(ax.scale(), 0.0, 1e-12);
   }
   // Horizontal axis: the Earth's z component is unknown, the bias absorbs it.
@@ -144,9 +142,9 @@ TEST(AxialCalibration, KeepsTheEarthRateOfAnAxisWithKnownAzimuth) {
   RmOptions o;
   o.latitude_deg = 50.45;
   o.axis_azimuth_deg = 180.0;
-  const double lat = 50.45 * kDeg;
+  const double lat = 50.45 * deg_to_rad;
   const double e_south = -earth_rate * std::cos(lat);
-  EXPECT_NEAR(e_south / kDeg * 3600.0, -9.577, 0.001);
+  EXPECT_NEAR(e_south / deg_to_rad * 3600.0, -9.577, 0.001);
   AxialCalibration h(o);
   for (int i = 0; i < 1000; ++i) h.add_locked(i * 0.01, {0.0, 9.81, 0.0}, 0.003 + e_south);
   ASSERT_TRUE(h.freeze_bias(10.0));
@@ -154,9 +152,9 @@ TEST(AxialCalibration, KeepsTheEarthRateOfAnAxisWithKnownAzimuth) {
   EXPECT_NEAR(h.bias(), 0.003, 1e-15);
   // Elevated 30° towards north-east (azimuth 45°).
   o.axis_azimuth_deg = 45.0;
-  const double el = 30.0 * kDeg;
+  const double el = 30.0 * deg_to_rad;
   const double e = earth_rate *
-                   (std::sin(lat) * std::sin(el) + std::cos(lat) * std::cos(el) * std::cos(45.0 * kDeg));
+                   (std::sin(lat) * std::sin(el) + std::cos(lat) * std::cos(el) * std::cos(45.0 * deg_to_rad));
   AxialCalibration t(o);
   for (int i = 0; i < 1000; ++i)
     t.add_locked(i * 0.01, {9.81 * std::cos(el), 0.0, 9.81 * std::sin(el)}, 0.003 + e);
@@ -166,7 +164,7 @@ TEST(AxialCalibration, KeepsTheEarthRateOfAnAxisWithKnownAzimuth) {
   t.on_control_point(0, 4, 20.0, 0.0, true);
   for (std::int64_t p = 1; p <= 32; ++p)
     t.on_control_point(p, 4, 20.0 + 0.6 * static_cast<double>(p),
-                       static_cast<double>(p) * kPi / 2 + e * 0.6 * static_cast<double>(p), true);
+                       static_cast<double>(p) * std::numbers::pi / 2 + e * 0.6 * static_cast<double>(p), true);
   ASSERT_TRUE(t.scale_valid());
   EXPECT_NEAR(t.scale(), 0.0, 1e-12);
 }
@@ -243,16 +241,16 @@ TEST(AxialCalibration, BiasUsesTheWholeLockedInterval) {
 TEST(AxialCalibration, ScaleAbsorbsTheBiasDriftOfItsRevolutions) {
   RmOptions o;  // 8 revolutions by default
   AxialCalibration ax(o);
-  const double b = 0.002, d = 1.0e-4, s = 0.001, rate = 150.0 * kDeg;
+  const double b = 0.002, d = 1.0e-4, s = 0.001, rate = 150.0 * deg_to_rad;
   for (int i = 0; i < 3000; ++i) ax.add_locked(i * 0.01, {0, 0, 9.81}, b);
   ASSERT_TRUE(ax.freeze_bias(30.0));
-  const double step_t = (kPi / 2) / rate, t0 = 31.5;
+  const double step_t = (std::numbers::pi / 2) / rate, t0 = 31.5;
   int changes = 0;
   std::int64_t p = 1;
   for (; p <= 1 + 4 * 10 && !ax.done(); ++p) {
     const double t = t0 + static_cast<double>(p - 1) * step_t;
     // cumulative angle of (ω_z − b): (1 + s)·θ + d·t
-    const double a = (1 + s) * static_cast<double>(p) * kPi / 2 + d * t;
+    const double a = (1 + s) * static_cast<double>(p) * std::numbers::pi / 2 + d * t;
     if (ax.on_control_point(p, 4, t, a, p > 1)) ++changes;
     // A provisional scale after each whole revolution, final after eight.
     EXPECT_EQ(ax.scale_valid(), p >= 5);
@@ -276,7 +274,7 @@ TEST(AxialCalibration, ScaleAbsorbsTheBiasDriftOfItsRevolutions) {
 // ε = that × T). Sample-level Monte Carlo with a fixed seed: three revolutions leave
 // √(8/3) more than eight.
 TEST(AxialCalibration, WhiteNoiseShareFallsWithTheRevolutionWindow) {
-  const double ng = 0.007 * kDeg, hz = 100.0, rate = 150.0 * kDeg, s = 0.001;
+  const double ng = 0.007 * deg_to_rad, hz = 100.0, rate = 150.0 * deg_to_rad, s = 0.001;
   std::mt19937_64 rng(20240607);
   std::normal_distribution<double> normal(0.0, ng * std::sqrt(hz));
   auto rms_rate_error = [&](int revs) {
@@ -292,7 +290,7 @@ TEST(AxialCalibration, WhiteNoiseShareFallsWithTheRevolutionWindow) {
       // interpolated linearly to the closure time).
       double a = 0.0, w_prev = (1 + s) * rate + normal(rng), t_prev = 2.0;
       std::int64_t p = 0;
-      const double step_t = (kPi / 2) / rate;
+      const double step_t = (std::numbers::pi / 2) / rate;
       double next_cp = 2.0 + 0.5 * step_t;
       for (int i = 1; !ax.done() && i < 100000; ++i) {
         const double t = 2.0 + i / hz, w = (1 + s) * rate + normal(rng);
@@ -313,7 +311,7 @@ TEST(AxialCalibration, WhiteNoiseShareFallsWithTheRevolutionWindow) {
     return std::sqrt(sum2 / trials);
   };
   const double e3 = rms_rate_error(3), e8 = rms_rate_error(8);
-  const double want3 = ng / std::sqrt(3 * 2 * kPi / rate), want8 = ng / std::sqrt(8 * 2 * kPi / rate);
+  const double want3 = ng / std::sqrt(3 * 2 * std::numbers::pi / rate), want8 = ng / std::sqrt(8 * 2 * std::numbers::pi / rate);
   EXPECT_NEAR(e3, want3, 0.2 * want3);
   EXPECT_NEAR(e8, want8, 0.2 * want8);
   EXPECT_LT(e8, 0.8 * e3);

@@ -10,8 +10,7 @@
 namespace rimu {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kQ = kPi / 2;  // 90°
+constexpr double kQ = std::numbers::pi / 2;  // 90°
 constexpr double kW = 4.0 * deg_to_rad;  // closure width
 using Kind = TrackDecision::Kind;
 
@@ -74,7 +73,7 @@ TEST(ControlPointTracker, MissedAndSpuriousClosures) {
   EXPECT_EQ(d.kind, Kind::accepted);
   EXPECT_EQ(d.steps, 2);
   EXPECT_EQ(d.magnet, 3);
-  EXPECT_NEAR(d.known, kPi, 1e-12);
+  EXPECT_NEAR(d.known, std::numbers::pi, 1e-12);
   EXPECT_EQ(f.at(3 * kQ + 0.02).kind, Kind::spurious);       // a step near 0
   EXPECT_EQ(f.at(3 * kQ + 0.45 * kQ).kind, Kind::spurious);  // off every magnet
   EXPECT_EQ(f.at(4 * kQ, 0.2 * kW).kind, Kind::spurious);    // too narrow
@@ -131,9 +130,9 @@ TEST(ControlPointTracker, UsesCalibratedMagnetAngles) {
   const double m1 = 100.0 * deg_to_rad;
   mag.on_control_point(0, 0.0, true);
   mag.on_control_point(1, m1, true);
-  mag.on_control_point(2, kPi, true);
+  mag.on_control_point(2, std::numbers::pi, true);
   mag.on_control_point(3, 3 * kQ, true);
-  ASSERT_TRUE(mag.on_control_point(4, 2 * kPi, true));
+  ASSERT_TRUE(mag.on_control_point(4, 2 * std::numbers::pi, true));
   ControlPointTracker trk(o, mag);
   trk.start_from_rest(0.0);
   const auto d = trk.on_closure({1.0, m1, kW});
