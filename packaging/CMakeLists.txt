@@ -8,6 +8,7 @@
 #   /etc/rimu/rimud.json                                     (packaging/rimud.json, a conffile)
 #   /usr/share/man/man8/rimud.8.gz, man1/rimuctl.1.gz, man1/rimu-sim.1.gz
 #   /usr/share/doc/rimu/  README.md, docs/*, examples/, copyright, changelog.Debian.gz
+#   /usr/share/rimu/plot_eval.py                             (tools/: rimuctl eval --plot)
 # With another prefix P the units and rules go to P/lib/…, the config to P/etc/rimu, and the
 # units' ExecStart= and Documentation= are rewritten to P/bin/rimud, P/etc/rimu/… and
 # P/share/doc/rimu.

@@ -54,6 +54,14 @@ if(TARGET rimu-sim)
   add_dependencies(eval_motion_test rimu-sim)
 endif()
 
+# rimuctl eval --plot alone (part of integration_test as well).
+add_executable(eval_plot_test EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/integration/eval_plot_test.cpp
+               ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_process.cpp)
+target_link_libraries(eval_plot_test PRIVATE GTest::gtest_main rimu_warnings)
+target_include_directories(eval_plot_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(eval_plot_test PRIVATE RIMU_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(eval_plot_test rimuctl)
+
 # ThreadSanitizer subset (the `tsan` presets, RIMU_SANITIZE_THREAD; scripts/test.sh runs it
 # after the dev tests): `cmake --build --preset tsan` builds only the target tsan_subset,
 # `ctest --preset tsan` runs the tests of what was built (the other executables' *_NOT_BUILT

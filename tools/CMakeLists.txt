@@ -13,3 +13,10 @@ file(GLOB _ctl_src CONFIGURE_DEPENDS rimuctl/*.cpp)
 add_executable(rimuctl ${_ctl_src})
 target_link_libraries(rimuctl PRIVATE rimu_cli rimu_daemon rimu_eval rimu_xbus rimu_config nlohmann_json::nlohmann_json rimu_warnings)
 install(TARGETS rimuctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The plot script of `rimuctl eval --plot`: installed to share/rimu, and copied to the same
+# place relative to the build tree's bin/, so rimuctl finds it beside itself in both
+# (RIMU_PLOT_SCRIPT overrides; tools/rimuctl/eval_plot.hpp).
+file(RELATIVE_PATH _data_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/rimu)
+target_compile_definitions(rimuctl PRIVATE RIMU_DATA_FROM_BIN="${_data_from_bin}")
+configure_file(rimuctl/plot_eval.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${_data_from_bin}/plot_eval.py COPYONLY)
+install(PROGRAMS rimuctl/plot_eval.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rimu)

@@ -95,6 +95,8 @@ done
 for d in README.md hardware.md daemon.md consumers.md simulator.md examples/subscribe.py; do
   check "/usr/share/doc/rimu/$d" test -s "$doc/$d"
 done
+check "/usr/share/rimu/plot_eval.py is tools/rimuctl/plot_eval.py, executable" \
+  sh -c "cmp -s '$root/usr/share/rimu/plot_eval.py' '$src/tools/rimuctl/plot_eval.py' && test -x '$root/usr/share/rimu/plot_eval.py'"
 doc_target="$(sed -n 's|^Documentation=file:||p' "$units/rimud.service")"
 check "the unit's Documentation= ($doc_target) is in the package" test -f "$root$doc_target"
 exec_start="$(sed -n 's|^ExecStart=\([^ ]*\) .*|\1|p' "$units/rimud.service")"
