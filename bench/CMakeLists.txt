@@ -2,7 +2,7 @@
 # A bench links `<name>_LIBS` when set (so it does not depend on unrelated libraries),
 # otherwise the default set below.
 find_package(benchmark REQUIRED)
-set(xbus_bench_LIBS rimu_xbus)
+set(xbus_bench_LIBS rimu_xbus rimu_daemon)  # rimu_daemon: BM_InputStage
 set(_bench_default_libs rimu_xbus rimu_sim rimu_daemon)
 file(GLOB _bench_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(src ${_bench_src})

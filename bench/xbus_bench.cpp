@@ -1,13 +1,16 @@
 // Xbus codec throughput on a >= 10 MB MTi-1-like stream: checksum-only scan (the floor),
-// frame parser alone, and full decode to ImuSample via the stream decoder.
+// frame parser alone, full decode to ImuSample via the stream decoder, and the daemon's
+// input stage (the decoder inside pipeline::InputStage, as rimud and rimud --replay run it).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <variant>
 #include <vector>
 
 #include "core/units.hpp"
+#include "daemon/pipeline/input_stage.hpp"
 #include "drivers/xbus/bridge_edge.hpp"
 #include "drivers/xbus/frame.hpp"
 #include "drivers/xbus/frame_parser.hpp"
@@ -127,6 +130,7 @@ void BM_FrameParser(benchmark::State& state) {
 }
 BENCHMARK(BM_FrameParser)->Arg(4096)->Arg(1 << 30)->Unit(benchmark::kMillisecond);
 
+/// Counts what the decoder produces, taking batches the way the daemon's InputStage does.
 struct CountingSink final : rimu::xbus::StreamSink {
   double t_sum = 0.0;
   double acc_sum = 0.0;
@@ -164,6 +168,46 @@ void BM_StreamDecoder(benchmark::State& state) {
   report(state, s);
 }
 BENCHMARK(BM_StreamDecoder)->Arg(4096)->Arg(1 << 30)->Unit(benchmark::kMillisecond);
+
+/// Stands in for the input queue: counts the InputStage's events.
+struct CountingInput final : rimu::pipeline::InputSink {
+  double t_sum = 0.0;
+  std::size_t samples = 0;
+  std::size_t edges = 0;
+  bool push(const rimu::pipeline::InputEvent& e) override {
+    if (const auto* s = std::get_if<rimu::pipeline::SampleIn>(&e)) {
+      t_sum += s->sample.t + s->sample.acc.z();
+      ++samples;
+    } else if (std::holds_alternative<rimu::pipeline::EdgeIn>(e)) {
+      ++edges;
+    }
+    return true;
+  }
+};
+
+/// The daemon's input path: pipeline::InputStage (its decoder and its sink, SampleIn /
+/// EdgeIn events out) without the host clock, as `rimud --replay` runs it.
+void BM_InputStage(benchmark::State& state) {
+  const Stream& s = mti1_stream();
+  const auto chunk = static_cast<std::size_t>(state.range(0));
+  rimu::pipeline::InputStageOptions options;
+  options.host_clock = false;
+  for (auto _ : state) {
+    CountingInput sink;
+    rimu::pipeline::PipelineStats stats;
+    rimu::pipeline::InputStage stage(options, sink, stats, nullptr);
+    stage.link_up("bench");
+    for (std::size_t pos = 0; pos < s.bytes.size(); pos += chunk) {
+      const std::size_t n = std::min(chunk, s.bytes.size() - pos);
+      stage.feed(std::span(s.bytes.data() + pos, n), rimu::pipeline::ArrivalTime{});
+    }
+    stage.finish_input();
+    benchmark::DoNotOptimize(sink.t_sum);
+    if (sink.samples + sink.edges != s.frames) state.SkipWithError("samples lost");
+  }
+  report(state, s);
+}
+BENCHMARK(BM_InputStage)->Arg(4096)->Arg(1 << 20)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

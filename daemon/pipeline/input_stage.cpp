@@ -164,6 +164,10 @@ void InputStage::on_sample(const ImuSample& s) {
   push(in);
 }
 
+void InputStage::on_samples(std::span<const ImuSample> samples) {
+  for (const ImuSample& s : samples) on_sample(s);
+}
+
 void InputStage::on_edge(const ReedEdge& e) { push(EdgeIn{e}); }
 
 // ---- host edges ----------------------------------------------------------------------

@@ -98,8 +98,10 @@ class InputStage final : private xbus::StreamSink {
   std::uint64_t host_edges_dropped() const { return host_edges_dropped_; }
 
  private:
-  // xbus::StreamSink
+  // xbus::StreamSink. The decoder hands runs of samples to on_samples: one virtual call
+  // a batch, the samples then taken by the (final, so direct) on_sample.
   void on_sample(const ImuSample& s) override;
+  void on_samples(std::span<const ImuSample> samples) override;
   void on_edge(const ReedEdge& e) override;
 
   void push(const InputEvent& e);
