@@ -46,7 +46,9 @@ class CoreFeed final : public pipeline::InputSink {
       ++samples_;
       if (period_ > 0.0) {
         const double t = s->sample.t;
-        if (!std::isfinite(next_status_t_)) next_status_t_ = t + period_;
+        // Device time that went back before the last status (a device restart) paces afresh:
+        // else no status would come until the new run caught up with the old one's time.
+        if (!std::isfinite(next_status_t_) || t < next_status_t_ - period_) next_status_t_ = t + period_;
         if (t >= next_status_t_) {
           status();
           next_status_t_ += period_ * std::floor((t - next_status_t_) / period_ + 1.0);
