@@ -20,6 +20,7 @@ if(TARGET integration_test)
     add_dependencies(integration_test rimu-sim)
   endif()
 endif()
+add_subdirectory(golden)  # golden streams and their checked-in outputs (scripts/regress.sh)
 
 # The Debian package of this build tree: scripts/package.sh (RIMU_BUILD_DIR=here), unpacked
 # with dpkg-deb -x and checked (layout, packaged rimud, systemd-analyze verify). Exit 77 =
