@@ -9,11 +9,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tests/golden/compare/child_process.hpp"
@@ -109,7 +112,7 @@ TEST(GoldenSet, EveryOutputAndConfigBelongsToAStream) {
   const std::vector<std::string> names = stream_names();
   for (const fs::directory_entry& e : fs::directory_iterator(golden_dir())) {
     const std::string file = e.path().filename().string();
-    for (const std::string suffix : {".decode.jsonl", ".replay.jsonl", ".rimud.json"}) {
+    for (const std::string_view suffix : {".decode.jsonl", ".replay.jsonl", ".rimud.json"}) {
       if (file.size() <= suffix.size() || file.compare(file.size() - suffix.size(), suffix.size(), suffix) != 0)
         continue;
       const std::string name = file.substr(0, file.size() - suffix.size());
