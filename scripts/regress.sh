@@ -137,6 +137,10 @@ done
 
 # --- the diff to review ------------------------------------------------------------------
 cd "$here"
+if ! git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+  say "$here is not a git checkout: rebuilt, but there is no commit to diff against"
+  exit 0
+fi
 echo "==> git diff --stat -- tests/golden"
 git diff --stat -- tests/golden
 untracked="$(git ls-files --others --exclude-standard -- tests/golden)"
