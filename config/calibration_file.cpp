@@ -74,7 +74,7 @@ CalibrationLoad load_calibration(const std::string& directory, int magnets) {
     if (!text) throw ConfigError("", "cannot read");
     InstallationCalibration c = calibration_from_json(parse_json_with_comments(*text, path));
     if (auto bad = c.validate(magnets)) {
-      out.problem = path + ": " + *bad + " (ignored)";
+      out.problem = path + ": " + bad->text() + " (ignored)";
       return out;
     }
     out.calibration = c;

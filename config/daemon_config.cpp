@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <stdexcept>
 
@@ -16,19 +15,6 @@ namespace rimu::config {
 namespace {
 
 using transport::TransportKind;
-
-/// Where each RmOptions field lives in the file (RmOptions::validate names the field).
-std::string rm_field_pointer(const std::string& field) {
-  static const std::map<std::string, std::string> where = {
-      {"magnets", "/reed/magnets"},           {"index", "/reed/index"},
-      {"debounce_s", "/reed/debounce_ms"},    {"stall_factor", "/reed/stall_factor"},
-      {"index_tolerance", "/reed/index_tolerance"}, {"wide_ratio", "/reed/wide_ratio"},
-      {"latitude_deg", "/site/latitude_deg"}, {"axis_azimuth_deg", "/site/axis_azimuth_deg"},
-      {"gyro_noise_density", "/sensor/gyro/noise_density_dps_rthz"},
-      {"acc_noise_density", "/sensor/acc/noise_density_ug_rthz"}};
-  const auto it = where.find(field);
-  return it != where.end() ? it->second : "/rm/" + field;
-}
 
 // ---- the descriptions: one per section, read and written by the same lines ----------
 
@@ -199,40 +185,43 @@ void describe_config(V& v, Config& c) {  // DaemonConfig
   });
 }
 
-/// A section's validate() result ("<field>: <reason>", the field a path below the
-/// section) as the ConfigError a loader throws.
-void throw_if_bad(const std::string& section, const std::optional<std::string>& bad) {
-  if (!bad) return;
-  const std::size_t colon = bad->find(':');
-  if (colon == std::string::npos) throw ConfigError(section, *bad);
-  const std::size_t reason = bad->find_first_not_of(' ', colon + 1);
-  throw ConfigError(section + "/" + bad->substr(0, colon), reason == std::string::npos ? "" : bad->substr(reason));
-}
-
 }  // namespace
 
-std::optional<std::string> DeviceOptions::validate() const {
-  if (backoff_max_s < backoff_initial_s) return "backoff_max_s: must not be below backoff_initial_s";
-  std::string bad = transport::validate(link);  // "serial.baud: …"
-  if (!bad.empty()) {
-    const std::size_t colon = bad.find(':');
-    for (std::size_t i = 0; i < colon && i < bad.size(); ++i)
-      if (bad[i] == '.') bad[i] = '/';
+std::string config_pointer(const DaemonConfig& c, const FieldError& e, std::string_view section) {
+  schema::Locator locator(e.member);
+  if (e.member != nullptr) describe_config(locator, c);
+  if (!locator.found()) return pointer_append(section, e.path());  // no key holds it
+  return e.element ? pointer_append(*locator.found(), std::to_string(*e.element)) : *locator.found();
+}
+
+void validate_daemon_config(const DaemonConfig& c) {
+  const auto check = [&](std::string_view section, const std::optional<FieldError>& bad) {
+    if (bad) throw ConfigError(config_pointer(c, *bad, section), bad->reason);
+  };
+  check("/device", c.device.validate());
+  check("/publish", c.publish.validate());
+  check("/rm", c.rm.validate());
+}
+
+std::optional<FieldError> DeviceOptions::validate() const {
+  if (backoff_max_s < backoff_initial_s)
+    return FieldError{"backoff_max_s", "must not be below backoff_initial_s", &backoff_max_s};
+  if (auto bad = transport::validate(link)) return bad->within("link");
+  if (configure) {
+    const double& rate = high_rate ? high_rate_hz : output_rate_hz;
+    if (auto why = session::validate_rate(rate)) return FieldError{high_rate ? "high_rate_hz" : "output_rate_hz", *why, &rate};
+  }
+  if (auto bad = session::validate(session_options())) {
+    bad->member = nullptr;  // a member of the copy: named by its field
     return bad;
   }
-  if (configure) {
-    const std::string bad_rate = session::validate_rate(high_rate ? high_rate_hz : output_rate_hz);
-    if (!bad_rate.empty()) return std::string(high_rate ? "high_rate_hz: " : "output_rate_hz: ") + bad_rate;
-  }
-  bad = session::validate(session_options());
-  if (!bad.empty()) return bad;
   return std::nullopt;
 }
 
 session::SessionOptions DeviceOptions::session_options() const {
   session::SessionOptions s;
   s.configure = configure;
-  if (configure && session::validate_rate(high_rate ? high_rate_hz : output_rate_hz).empty())
+  if (configure && !session::validate_rate(high_rate ? high_rate_hz : output_rate_hz))
     s.output = session::output_settings(output_rate_hz, high_rate, high_rate_hz);
   s.line_baud = link.kind == transport::TransportKind::serial ? link.serial.baud : 0;
   s.set_baud = set_baud;
@@ -241,24 +230,24 @@ session::SessionOptions DeviceOptions::session_options() const {
   return s;
 }
 
-std::optional<std::string> PublishOptions::validate() const {
-  if (control.empty()) return "control: must be HOST:PORT";
-  if (const std::string bad = net::validate_host_port(control); !bad.empty()) return "control: " + bad;
+std::optional<FieldError> PublishOptions::validate() const {
+  if (control.empty()) return FieldError{"control", "must be HOST:PORT", &control};
+  if (const std::string bad = net::validate_host_port(control); !bad.empty()) return FieldError{"control", bad, &control};
   for (std::size_t i = 0; i < allow.size(); ++i) {
     try {
       (void)net::Cidr::parse(allow[i]);
     } catch (const std::invalid_argument& e) {
-      return "allow/" + std::to_string(i) + ": " + e.what();
+      return FieldError{"allow", e.what(), &allow, i};
     }
   }
   for (std::size_t i = 0; i < destinations.size(); ++i)
     if (const std::string bad = net::validate_host_port(destinations[i]); !bad.empty())
-      return "destinations/" + std::to_string(i) + ": " + bad;
+      return FieldError{"destinations", bad, &destinations, i};
   for (std::size_t i = 0; i < destination_streams.size(); ++i) {
     const std::string& s = destination_streams[i];
     if (s != "imu" && s != "status" && s != "event")
-      return "destination_streams/" + std::to_string(i) + ": expected one of imu, status, event, got " +
-             describe(nlohmann::json(s));
+      return FieldError{"destination_streams", "expected one of imu, status, event, got " + describe(nlohmann::json(s)),
+                        &destination_streams, i};
   }
   return std::nullopt;
 }
@@ -281,13 +270,7 @@ DaemonConfig load_daemon_config(const nlohmann::json& doc) {
   top.finish();
   // What a start checks beyond the types and ranges, but without the world: the same
   // functions the start runs (DeviceLink, PublishSettings), so --check-config says it too.
-  throw_if_bad("/device", c.device.validate());
-  throw_if_bad("/publish", c.publish.validate());
-  if (auto bad = c.rm.validate()) {
-    const std::size_t colon = bad->find(':');
-    const std::string field = bad->substr(0, colon);
-    throw ConfigError(rm_field_pointer(field), colon == std::string::npos ? *bad : bad->substr(colon + 2));
-  }
+  validate_daemon_config(c);
   return c;
 }
 

@@ -8,8 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "core/field_error.hpp"
 #include "core/rm/rm_options.hpp"
 #include "drivers/reed/gpio_line_request.hpp"
 #include "drivers/reed/modem_line.hpp"
@@ -35,9 +37,9 @@ struct DeviceOptions {
   bool usb_hotplug = true;           ///< libusb hotplug: reconnect at once on arrival
   std::string usb_id = "2639:0300";  ///< VID:PID watched (the Xsens development kit)
 
-  /// Empty when a start can use it (as far as can be told without opening the device);
-  /// otherwise "<field>: <what is wrong>", the field a path below `device` ("serial/baud").
-  std::optional<std::string> validate() const;
+  /// nullopt when a start can use it (as far as can be told without opening the device);
+  /// otherwise the member at fault ("link/serial/baud") and what is wrong.
+  std::optional<FieldError> validate() const;
   /// What the device session asks for on connect (validate() first). The line rate is
   /// the serial baud; DeviceLink corrects line_baud / set_baud for the link it has.
   session::SessionOptions session_options() const;
@@ -69,10 +71,10 @@ struct PublishOptions {
   double error_rate_per_s = 20.0;  ///< error replies per second at most (all sources)
   unsigned multicast_ttl = 1;
 
-  /// Empty when a start can use it, as far as can be told without resolving host names
-  /// or binding the port; otherwise "<field>: <what is wrong>", the field a path below
-  /// `publish` ("control", "allow/2", "destinations/0").
-  std::optional<std::string> validate() const;
+  /// nullopt when a start can use it, as far as can be told without resolving host names
+  /// or binding the port; otherwise the member at fault, its path below `publish` the
+  /// key's ("control", "allow/2", "destinations/0"), and what is wrong.
+  std::optional<FieldError> validate() const;
 };
 
 /// `record`: raw input bytes to size-rotated files.
@@ -119,6 +121,14 @@ DaemonConfig load_daemon_config(const nlohmann::json& doc);
 /// Reads and parses a file (// comments allowed); throws ConfigError. A file that cannot be
 /// read is a ConfigError with pointer "" and a message starting "cannot read".
 DaemonConfig load_daemon_config_file(const std::string& path);
+
+/// The JSON pointer of the key a section's validate() error names: the key that holds its
+/// member (found in the config's description), else `section` + "/" + its path.
+std::string config_pointer(const DaemonConfig& c, const FieldError& e, std::string_view section);
+
+/// Runs every section's validate() (what a start checks without the world); throws
+/// ConfigError naming the key to fix. load_daemon_config runs it.
+void validate_daemon_config(const DaemonConfig& c);
 
 /// The effective config, every key with its value (rimud --check-config).
 nlohmann::json daemon_config_to_json(const DaemonConfig& c);

@@ -11,9 +11,11 @@
 //
 // schema::Reader runs it over an ObjectReader (type and range errors naming the JSON
 // pointer, unknown keys reported by the ObjectReader); schema::Writer runs it to build the
-// effective config (what `rimud --check-config` prints and a reload diffs). A key is one
-// line, its name, member, range or names and unit written once. What a value means beyond
-// its type and range (cross-field rules, address syntax) is the struct's own validate().
+// effective config (what `rimud --check-config` prints and a reload diffs); schema::Locator
+// runs it to find the key of a member (by its address), which is how a validate()'s
+// FieldError names the key to fix. A key is one line, its name, member, range or names and
+// unit written once. What a value means beyond its type and range (cross-field rules,
+// address syntax) is the struct's own validate().
 #include <algorithm>
 #include <chrono>
 #include <concepts>
@@ -201,6 +203,61 @@ class Writer {
   }
 
   nlohmann::json& j_;
+};
+
+/// Finds the key of a member by its address: the description run with the struct the
+/// member lives in (const), found() is then the member's JSON pointer (nullopt: no key
+/// holds it). What turns a validate()'s FieldError into the key to fix.
+class Locator {
+ public:
+  explicit Locator(const void* member, std::string pointer = "") : member_(member), pointer_(std::move(pointer)) {}
+  const std::optional<std::string>& found() const { return found_; }
+
+  template <class T, class... Ignored>
+  void flag(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void text(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void number(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void scaled(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void millis(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void integer(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void count(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void choice(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void word(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void strings(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  void words(std::string_view key, const std::vector<std::string>& v, std::initializer_list<std::string_view>) {
+    at(key, &v);
+  }
+  template <class T, class... Ignored>
+  void integers(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void optional_number(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void optional_text(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class Fn>
+  void object(std::string_view key, Fn&& fn) {
+    if (found_) return;
+    Locator sub(member_, pointer_append(pointer_, key));
+    fn(sub);
+    found_ = sub.found_;
+  }
+
+ private:
+  void at(std::string_view key, const void* v) {
+    if (!found_ && v == member_) found_ = pointer_append(pointer_, key);
+  }
+
+  const void* member_;
+  std::string pointer_;
+  std::optional<std::string> found_;
 };
 
 }  // namespace rimu::config::schema

@@ -152,7 +152,7 @@ sim::SimOptions load_sim_options(const nlohmann::json& doc, const sim::SimOption
   top.read_object("vehicle", [&](ObjectReader& r) { read_vehicle(r, o.vehicle); });
   top.read_object("output", [&](ObjectReader& r) { read_output(r, o.output); });
   top.finish();
-  if (const auto e = sim::validate(o)) throw ConfigError(e->pointer, e->message);
+  if (const auto e = sim::validate(o)) throw ConfigError("/" + e->path(), e->reason);
   return o;
 }
 

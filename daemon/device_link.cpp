@@ -64,7 +64,8 @@ DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config,
   const config::DeviceOptions& d = config_.device;
   // The config loader ran the same check (DeviceOptions::validate): this only guards a
   // DaemonConfig built in code.
-  if (const auto bad = d.validate()) throw std::invalid_argument("/device/" + *bad);
+  if (const auto bad = d.validate())
+    throw std::invalid_argument(config::config_pointer(config_, *bad, "/device") + ": " + bad->reason);
   session_options_ = d.session_options();
   session_options_.line_baud = line_rate_.line_baud();
   session_options_.set_baud = line_rate_.set_baud();

@@ -6,18 +6,19 @@
 
 namespace rimu::clock {
 
-std::string validate(const DeviceClockOptions& o) {
-  if (!(o.bucket_s > 0.0)) return "bucket_s: must be > 0";
-  if (!(o.offset_window_s >= o.bucket_s)) return "offset_window_s: must be >= bucket_s";
-  if (!(o.drift_window_s >= o.offset_window_s)) return "drift_window_s: must be >= offset_window_s";
+std::optional<FieldError> validate(const DeviceClockOptions& o) {
+  if (!(o.bucket_s > 0.0)) return FieldError{"bucket_s", "must be > 0", &o.bucket_s};
+  if (!(o.offset_window_s >= o.bucket_s)) return FieldError{"offset_window_s", "must be >= bucket_s", &o.offset_window_s};
+  if (!(o.drift_window_s >= o.offset_window_s))
+    return FieldError{"drift_window_s", "must be >= offset_window_s", &o.drift_window_s};
   if (!(o.drift_min_span_s > 0.0) || o.drift_min_span_s > o.drift_window_s) {
-    return "drift_min_span_s: must be > 0 and <= drift_window_s";
+    return FieldError{"drift_min_span_s", "must be > 0 and <= drift_window_s", &o.drift_min_span_s};
   }
   if (!(o.fixed_latency_s >= 0.0) || !std::isfinite(o.fixed_latency_s)) {
-    return "fixed_latency_s: must be a finite value >= 0";
+    return FieldError{"fixed_latency_s", "must be a finite value >= 0", &o.fixed_latency_s};
   }
-  if (!(o.reset_threshold_s > 0.0)) return "reset_threshold_s: must be > 0";
-  return {};
+  if (!(o.reset_threshold_s > 0.0)) return FieldError{"reset_threshold_s", "must be > 0", &o.reset_threshold_s};
+  return std::nullopt;
 }
 
 DeviceClockModel::DeviceClockModel(DeviceClockOptions options) : options_(options) {

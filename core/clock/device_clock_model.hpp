@@ -2,10 +2,12 @@
 // The relation between the device's clock (SampleTimeFine) and a host clock, estimated
 // from when the device's samples arrive on the host. Used to put host-timestamped reed
 // edges (GPIO line, serial modem line) on the device's time axis.
+#include "core/field_error.hpp"
 #include "core/clock/lower_envelope.hpp"
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,9 +35,9 @@ struct DeviceClockOptions {
   double reset_threshold_s = 0.5;
 };
 
-/// Checks the options; returns an empty string when they are usable, else what is wrong
-/// (naming the field, e.g. "offset_window_s: must be >= bucket_s").
-std::string validate(const DeviceClockOptions& options);
+/// Checks the options; nullopt when they are usable, else the field and what is wrong
+/// (offset_window_s: "must be >= bucket_s").
+std::optional<FieldError> validate(const DeviceClockOptions& options);
 
 /// Estimates host_time ≈ device_time + offset + drift · (device_time − reference).
 ///

@@ -5,27 +5,32 @@
 
 namespace rimu {
 
-std::optional<std::string> InstallationCalibration::validate(int expected_magnets) const {
+std::optional<FieldError> InstallationCalibration::validate(int expected_magnets) const {
   constexpr double two_pi = 2.0 * std::numbers::pi;
   if (magnets != expected_magnets)
-    return "magnets: the file is for " + std::to_string(magnets) + " magnets, the config has " +
-           std::to_string(expected_magnets);
-  if (magnets < 2 || magnets > max_magnets) return "magnets: must be 2..16";
-  if (magnet_revs < 0 || axial_scale_revs < 0 || coupling_revs < 0) return "revolutions: must be ≥ 0";
+    return FieldError{"magnets",
+                      "the file is for " + std::to_string(magnets) + " magnets, the config has " +
+                          std::to_string(expected_magnets),
+                      &magnets};
+  if (magnets < 2 || magnets > max_magnets) return FieldError{"magnets", "must be 2..16", &magnets};
+  if (magnet_revs < 0) return FieldError{"revolutions", "must be ≥ 0", &magnet_revs};
+  if (axial_scale_revs < 0) return FieldError{"revolutions", "must be ≥ 0", &axial_scale_revs};
+  if (coupling_revs < 0) return FieldError{"revolutions", "must be ≥ 0", &coupling_revs};
   if (magnet_revs > 0) {
     // Each magnet within a quarter spacing of its nominal place, in order.
     const double spacing = two_pi / magnets;
     for (int k = 0; k < magnets; ++k) {
       const double a = magnet_angles[static_cast<std::size_t>(k)];
       if (!std::isfinite(a) || std::abs(a - k * spacing) > 0.25 * spacing)
-        return "magnet_angles/" + std::to_string(k) + ": not within a quarter spacing of " +
-               std::to_string(k * 360.0 / magnets) + "°";
+        return FieldError{"magnet_angles",
+                          "not within a quarter spacing of " + std::to_string(k * 360.0 / magnets) + "°",
+                          &magnet_angles, static_cast<std::size_t>(k)};
     }
   }
   if (axial_scale_revs > 0 && !(std::isfinite(axial_scale) && std::abs(axial_scale) < max_axial_scale))
-    return "axial_scale: must be within ±5 %";
+    return FieldError{"axial_scale", "must be within ±5 %", &axial_scale};
   if (coupling_revs > 0 && !(gyr_coupling.allFinite() && gyr_coupling.norm() < max_gyr_coupling))
-    return "gyr_coupling: must be below 0.1 (5.7°)";
+    return FieldError{"gyr_coupling", "must be below 0.1 (5.7°)", &gyr_coupling};
   return std::nullopt;
 }
 

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "core/field_error.hpp"
+
 namespace rimu {
 
 /// The constants of one installation (platform + sensor + magnets). Each has its own
@@ -29,8 +31,8 @@ struct InstallationCalibration {
   int coupling_revs = 0;
 
   bool any() const { return magnet_revs > 0 || axial_scale_revs > 0 || coupling_revs > 0; }
-  /// Empty when usable with `expected_magnets` magnets; otherwise "<field>: <what is wrong>".
-  std::optional<std::string> validate(int expected_magnets) const;
+  /// nullopt when usable with `expected_magnets` magnets; otherwise the field and what is wrong.
+  std::optional<FieldError> validate(int expected_magnets) const;
 };
 
 }  // namespace rimu

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "core/field_error.hpp"
 #include "core/output.hpp"
 
 namespace rimu {
@@ -78,9 +79,9 @@ struct RmOptions {
   /// ω_ie·(sin φ·sin el + cos φ·cos el·cos az) (el from the locked specific force).
   std::optional<double> axis_azimuth_deg;
 
-  /// Empty when valid; otherwise "<field>: <what is wrong>" for the first bad field,
-  /// the field named by its config key (e.g. "points").
-  std::optional<std::string> validate() const;
+  /// nullopt when valid; otherwise the first bad field (named by its member, e.g.
+  /// "points"; config/ finds the member's key in the file) and what is wrong.
+  std::optional<FieldError> validate() const;
 
   /// Samples the engine's ring buffer holds: one slowest revolution at the highest rate.
   std::size_t buffer_capacity() const;

@@ -3,6 +3,8 @@
 // switch, vehicle and output. Values are in the units their names say (the config file's
 // units, docs/simulator.md); the models convert to SI once when they are built.
 // config/sim_config reads and writes these from/to JSON under the same key names.
+#include "core/field_error.hpp"
+
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -174,15 +176,11 @@ struct SimOptions {
   OutputOptions output;
 };
 
-/// A problem found by validate(): the JSON pointer of the key and what is wrong.
-struct OptionError {
-  std::string pointer;  ///< e.g. "/reed/half_width_deg"
-  std::string message;
-};
-
 /// Consistency checks the models rely on (single-value ranges are checked by the config
-/// reader as well). Empty when the options are usable.
-std::optional<OptionError> validate(const SimOptions& options);
+/// reader as well). nullopt when the options are usable, else the field at fault — its path
+/// below SimOptions, which is its key's in rimu-sim's config file ("reed/half_width_deg") —
+/// and what is wrong.
+std::optional<FieldError> validate(const SimOptions& options);
 
 /// Realised magnet angles [rad]: k·2π/M + error_k.
 std::vector<double> magnet_angles_rad(const ReedOptions& reed);

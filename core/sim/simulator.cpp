@@ -18,7 +18,7 @@ constexpr std::size_t max_history = 1'000'000;
 namespace {
 
 const SimOptions& checked(const SimOptions& options) {
-  if (const auto e = validate(options)) throw std::invalid_argument(e->pointer + ": " + e->message);
+  if (const auto e = validate(options)) throw std::invalid_argument("/" + e->text());
   return options;
 }
 

@@ -10,12 +10,13 @@
 
 namespace rimu::service {
 
-std::string validate(const RealtimeOptions& o) {
-  if (o.fifo_priority < 0 || o.fifo_priority > 99) return "fifo_priority: must be 0 (off) or 1-99";
+std::optional<FieldError> validate(const RealtimeOptions& o) {
+  if (o.fifo_priority < 0 || o.fifo_priority > 99)
+    return FieldError{"fifo_priority", "must be 0 (off) or 1-99", &o.fifo_priority};
   for (int cpu : o.cpus) {
-    if (cpu < 0 || cpu >= CPU_SETSIZE) return "cpus: " + std::to_string(cpu) + " is not a CPU number";
+    if (cpu < 0 || cpu >= CPU_SETSIZE) return FieldError{"cpus", std::to_string(cpu) + " is not a CPU number", &o.cpus};
   }
-  return {};
+  return std::nullopt;
 }
 
 std::string set_fifo_priority(int priority) {

@@ -29,14 +29,14 @@ std::optional<GpioBias> parse_gpio_bias(std::string_view text) {
   return std::nullopt;
 }
 
-std::string validate(const GpioOptions& o) {
-  if (o.chip.empty()) return "chip: must not be empty";
+std::optional<FieldError> validate(const GpioOptions& o) {
+  if (o.chip.empty()) return FieldError{"chip", "must not be empty", &o.chip};
   if (o.consumer.empty() || o.consumer.size() >= GPIO_MAX_NAME_SIZE) {
-    return "consumer: must be 1-" + std::to_string(GPIO_MAX_NAME_SIZE - 1) + " characters";
+    return FieldError{"consumer", "must be 1-" + std::to_string(GPIO_MAX_NAME_SIZE - 1) + " characters", &o.consumer};
   }
-  if (o.debounce_us > 1'000'000) return "debounce_us: at most 1000000 (1 s)";
-  if (o.event_buffer_size > 1024) return "event_buffer_size: at most 1024";
-  return {};
+  if (o.debounce_us > 1'000'000) return FieldError{"debounce_us", "at most 1000000 (1 s)", &o.debounce_us};
+  if (o.event_buffer_size > 1024) return FieldError{"event_buffer_size", "at most 1024", &o.event_buffer_size};
+  return std::nullopt;
 }
 
 std::string chip_path(const GpioOptions& o) {

@@ -1,6 +1,8 @@
 #pragma once
 // The GPIO character device (uAPI v2) side of the GPIO reed source: which line to ask for
 // and how, as a pure request builder, and the thin ioctl layer that asks the kernel.
+#include "core/field_error.hpp"
+
 #include <linux/gpio.h>
 
 #include <cstdint>
@@ -39,8 +41,8 @@ struct GpioOptions {
   std::string consumer = "rimud";
 };
 
-/// Empty when usable, else what is wrong, naming the field.
-std::string validate(const GpioOptions& options);
+/// nullopt when usable, else the field at fault and what is wrong.
+std::optional<FieldError> validate(const GpioOptions& options);
 
 /// The chip path ("gpiochip0" → "/dev/gpiochip0").
 std::string chip_path(const GpioOptions& options);

@@ -36,9 +36,9 @@ int modem_line_bit(ModemLine line) {
   return 0;
 }
 
-std::string validate(const ModemOptions& o) {
-  if (o.path.empty()) return "path: must not be empty";
-  return {};
+std::optional<FieldError> validate(const ModemOptions& o) {
+  if (o.path.empty()) return FieldError{"path", "must not be empty", &o.path};
+  return std::nullopt;
 }
 
 }  // namespace rimu::reed

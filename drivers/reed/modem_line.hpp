@@ -1,5 +1,7 @@
 #pragma once
 // Which modem status line of a serial port carries the reed switch.
+#include "core/field_error.hpp"
+
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,7 +27,7 @@ struct ModemOptions {
   bool invert = false;
 };
 
-/// Empty when usable, else what is wrong, naming the field.
-std::string validate(const ModemOptions& options);
+/// nullopt when usable, else the field at fault and what is wrong.
+std::optional<FieldError> validate(const ModemOptions& options);
 
 }  // namespace rimu::reed

@@ -22,21 +22,21 @@ std::vector<xbus::OutputSetting> output_settings(double output_rate_hz, bool hig
   };
 }
 
-std::string validate_rate(double hz) {
+std::optional<std::string> validate_rate(double hz) {
   if (!std::isfinite(hz) || hz < 1.0 || hz > 65534.0) {
     return "must be between 1 and 65534 Hz";
   }
   if (std::fabs(hz - std::round(hz)) > 1e-9) return "must be a whole number of Hz";
-  return {};
+  return std::nullopt;
 }
 
-std::string validate(const SessionOptions& o) {
-  if (o.step_tries < 1) return "step_retries: must be at least 1";
-  if (o.step_timeout.count() <= 0) return "step_timeout_s: must be positive";
+std::optional<FieldError> validate(const SessionOptions& o) {
+  if (o.step_tries < 1) return FieldError{"step_tries", "must be at least 1", &o.step_tries};
+  if (o.step_timeout.count() <= 0) return FieldError{"step_timeout", "must be positive", &o.step_timeout};
   if (o.set_baud != 0 && !xbus::baud_code_of_rate(o.set_baud)) {
-    return "set_baud: " + std::to_string(o.set_baud) + " has no MTi baud code";
+    return FieldError{"set_baud", std::to_string(o.set_baud) + " has no MTi baud code", &o.set_baud};
   }
-  return {};
+  return std::nullopt;
 }
 
 std::string describe(const std::vector<xbus::OutputSetting>& settings) {

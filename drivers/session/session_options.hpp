@@ -1,8 +1,10 @@
 #pragma once
 // What the device session does on connect: the output configuration it asks for, the baud
 // rate change, and the per-step timeout and tries (from rimud's config section `device`).
+#include "core/field_error.hpp"
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,11 +52,12 @@ struct SessionOptions {
  */
 std::vector<xbus::OutputSetting> output_settings(double output_rate_hz, bool high_rate, double high_rate_hz);
 
-/// Empty when `hz` is a whole number of Hz the protocol can carry (1 … 65534), else why not.
-std::string validate_rate(double hz);
+/// nullopt when `hz` is a whole number of Hz the protocol can carry (1 … 65534), else why
+/// not (the caller names the field: the rate is a value, not a struct).
+std::optional<std::string> validate_rate(double hz);
 
-/// Empty when usable, else what is wrong ("set_baud: 12345 has no MTi baud code").
-std::string validate(const SessionOptions& options);
+/// nullopt when usable, else the field and what is wrong (set_baud: "12345 has no MTi baud code").
+std::optional<FieldError> validate(const SessionOptions& options);
 
 /// "PacketCounter@every, Acceleration@100Hz, …" (for logs and errors).
 std::string describe(const std::vector<xbus::OutputSetting>& settings);

@@ -4,11 +4,11 @@
 
 namespace rimu::transport {
 
-std::string validate(const BackoffOptions& o) {
-  if (o.initial.count() < 0) return "initial_ms: must be >= 0";
-  if (o.max < o.initial) return "max_ms: must be >= initial_ms";
-  if (!(o.factor >= 1.0) || !std::isfinite(o.factor)) return "factor: must be a finite value >= 1";
-  return {};
+std::optional<FieldError> validate(const BackoffOptions& o) {
+  if (o.initial.count() < 0) return FieldError{"initial", "must be >= 0", &o.initial};
+  if (o.max < o.initial) return FieldError{"max", "must be >= initial", &o.max};
+  if (!(o.factor >= 1.0) || !std::isfinite(o.factor)) return FieldError{"factor", "must be a finite value >= 1", &o.factor};
+  return std::nullopt;
 }
 
 std::chrono::milliseconds backoff_delay(const BackoffOptions& o, std::uint32_t attempt) {

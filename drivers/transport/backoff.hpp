@@ -1,5 +1,7 @@
 #pragma once
 // Capped exponential backoff between reconnect attempts (no jitter: one daemon per device).
+#include "core/field_error.hpp"
+
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -17,8 +19,8 @@ struct BackoffOptions {
   std::optional<std::uint32_t> max_retries;
 };
 
-/// Empty when usable, else what is wrong, naming the field.
-std::string validate(const BackoffOptions& options);
+/// nullopt when usable, else the field at fault and what is wrong.
+std::optional<FieldError> validate(const BackoffOptions& options);
 
 /// The delay before retry number `attempt` (0 = the first retry after a failure or loss):
 /// min(max, initial · factor^attempt). Pure.

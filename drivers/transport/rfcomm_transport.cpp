@@ -14,15 +14,15 @@ namespace rimu::transport {
 namespace asio = boost::asio;
 using asio::generic::stream_protocol;
 
-std::string validate(const RfcommOptions& o) {
+std::optional<FieldError> validate(const RfcommOptions& o) {
   try {
     (void)parse_bdaddr(o.address);
   } catch (const std::invalid_argument& e) {
-    return std::string("address: ") + e.what();
+    return FieldError{"address", e.what(), &o.address};
   }
-  if (o.channel < 1 || o.channel > 30) return "channel: must be 1-30";
-  if (o.connect_timeout.count() <= 0) return "connect_timeout_ms: must be > 0";
-  return {};
+  if (o.channel < 1 || o.channel > 30) return FieldError{"channel", "must be 1-30", &o.channel};
+  if (o.connect_timeout.count() <= 0) return FieldError{"connect_timeout", "must be > 0", &o.connect_timeout};
+  return std::nullopt;
 }
 
 std::string describe(const RfcommOptions& o) {

@@ -1,6 +1,7 @@
 #pragma once
 // Bluetooth SPP as an RFCOMM stream socket (AF_BLUETOOTH/BTPROTO_RFCOMM through Asio's
 // generic stream protocol). A bound /dev/rfcommN TTY works through the serial transport.
+#include "core/field_error.hpp"
 #include "drivers/transport/bluetooth_address.hpp"
 #include "drivers/transport/opener.hpp"
 #include "drivers/transport/stream_transport.hpp"
@@ -11,6 +12,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace rimu::transport {
@@ -22,8 +24,8 @@ struct RfcommOptions {
   std::chrono::milliseconds connect_timeout{10000};  ///< paging a device can take seconds
 };
 
-/// Empty when usable, else what is wrong, naming the field.
-std::string validate(const RfcommOptions& options);
+/// nullopt when usable, else the field at fault and what is wrong.
+std::optional<FieldError> validate(const RfcommOptions& options);
 
 /// "rfcomm:00:11:22:33:44:55@1".
 std::string describe(const RfcommOptions& options);

@@ -109,17 +109,17 @@ bool configure(int fd, const SerialOptions& o, OpenFailure& failure) {
 
 std::span<const unsigned> mti_baud_rates() { return kMtiBauds; }
 
-std::string validate(const SerialOptions& o) {
-  if (o.path.empty()) return "path: must not be empty";
+std::optional<FieldError> validate(const SerialOptions& o) {
+  if (o.path.empty()) return FieldError{"path", "must not be empty", &o.path};
   for (unsigned b : kMtiBauds) {
-    if (b == o.baud) return {};
+    if (b == o.baud) return std::nullopt;
   }
   std::string list;
   for (unsigned b : kMtiBauds) {
     if (!list.empty()) list += ", ";
     list += std::to_string(b);
   }
-  return "baud: " + std::to_string(o.baud) + " is not a rate the MTi-1 supports (" + list + ")";
+  return FieldError{"baud", std::to_string(o.baud) + " is not a rate the MTi-1 supports (" + list + ")", &o.baud};
 }
 
 std::string describe(const SerialOptions& o) { return "serial:" + o.path + "@" + std::to_string(o.baud); }

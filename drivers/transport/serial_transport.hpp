@@ -1,6 +1,7 @@
 #pragma once
 // A serial tty (/dev/ttyUSB*, /dev/ttyACM*, /dev/ttyS*, /dev/rfcommN, a pseudo-terminal)
 // as a Transport: raw 8N1 at any baud rate, exclusive, low latency.
+#include "core/field_error.hpp"
 #include "drivers/transport/opener.hpp"
 #include "drivers/transport/stream_transport.hpp"
 
@@ -9,6 +10,7 @@
 
 #include <memory>
 #include <span>
+#include <optional>
 #include <string>
 
 namespace rimu::transport {
@@ -32,9 +34,9 @@ struct SerialOptions {
 /// The baud rates the MTi-1 speaks (XBUS.md baud codes), ascending.
 std::span<const unsigned> mti_baud_rates();
 
-/// Empty when usable, else what is wrong, naming the field ("baud: 12345 is not a rate
+/// nullopt when usable, else the field and what is wrong (baud: "12345 is not a rate
 /// the MTi-1 supports (4800, …)").
-std::string validate(const SerialOptions& options);
+std::optional<FieldError> validate(const SerialOptions& options);
 
 /// "serial:/dev/ttyUSB0@115200".
 std::string describe(const SerialOptions& options);

@@ -14,11 +14,11 @@ namespace rimu::transport {
 namespace asio = boost::asio;
 using asio::ip::tcp;
 
-std::string validate(const TcpOptions& o) {
-  if (o.host.empty()) return "host: must not be empty";
-  if (o.port == 0) return "port: must be 1-65535";
-  if (o.connect_timeout.count() <= 0) return "connect_timeout_ms: must be > 0";
-  return {};
+std::optional<FieldError> validate(const TcpOptions& o) {
+  if (o.host.empty()) return FieldError{"host", "must not be empty", &o.host};
+  if (o.port == 0) return FieldError{"port", "must be 1-65535", &o.port};
+  if (o.connect_timeout.count() <= 0) return FieldError{"connect_timeout", "must be > 0", &o.connect_timeout};
+  return std::nullopt;
 }
 
 std::string describe(const TcpOptions& o) {

@@ -1,5 +1,6 @@
 #pragma once
 // A TCP client link: a bridge on Wi-Fi, ser2net in front of a serial port, rimu-sim --tcp.
+#include "core/field_error.hpp"
 #include "drivers/transport/opener.hpp"
 #include "drivers/transport/stream_transport.hpp"
 
@@ -9,6 +10,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace rimu::transport {
@@ -22,8 +24,8 @@ struct TcpOptions {
   bool keepalive = true;  ///< SO_KEEPALIVE, so a vanished bridge is noticed eventually
 };
 
-/// Empty when usable, else what is wrong, naming the field.
-std::string validate(const TcpOptions& options);
+/// nullopt when usable, else the field at fault and what is wrong.
+std::optional<FieldError> validate(const TcpOptions& options);
 
 /// "tcp:127.0.0.1:4001".
 std::string describe(const TcpOptions& options);

@@ -18,14 +18,15 @@ std::optional<TransportKind> parse_transport_kind(std::string_view text) {
   return std::nullopt;
 }
 
-std::string validate(const TransportOptions& o) {
-  std::string error;
+std::optional<FieldError> validate(const TransportOptions& o) {
+  std::optional<FieldError> error;
   switch (o.kind) {
     case TransportKind::serial: error = validate(o.serial); break;
     case TransportKind::rfcomm: error = validate(o.rfcomm); break;
     case TransportKind::tcp: error = validate(o.tcp); break;
   }
-  return error.empty() ? error : std::string(to_string(o.kind)) + "." + error;
+  if (error) return error->within(to_string(o.kind));
+  return std::nullopt;
 }
 
 std::unique_ptr<Opener> make_opener(boost::asio::io_context& io, const TransportOptions& o) {

@@ -288,7 +288,7 @@ Options read_options(Reader& r) {
   o.bias_revs = 2;
   o.standstill_revs = 1.0;
   if (const auto bad = o.validate()) {
-    std::fprintf(stderr, "rm_fuzz: options invalid: %s\n", bad->c_str());
+    std::fprintf(stderr, "rm_fuzz: options invalid: %s\n", bad->text().c_str());
     std::abort();
   }
   return x;
@@ -568,7 +568,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const InstallationCalibration inst = eng.installation();
   if (inst.any()) {
     if (const auto bad = inst.validate(opt.o.magnets)) {
-      std::fprintf(stderr, "rm_fuzz: installation(): %s\n", bad->c_str());
+      std::fprintf(stderr, "rm_fuzz: installation(): %s\n", bad->text().c_str());
       if (chk.plausible_input) fail("installation() does not validate");
     }
   }

@@ -149,12 +149,12 @@ TEST(DeviceClockModel, StartsOverWhenTheDeviceClockRestarts) {
 
 TEST(DeviceClockModel, ValidateNamesTheField) {
   DeviceClockOptions o;
-  EXPECT_EQ(validate(o), "");
+  EXPECT_FALSE(validate(o));
   o.offset_window_s = 0.1;
-  EXPECT_NE(validate(o).find("offset_window_s"), std::string::npos);
+  EXPECT_EQ(validate(o)->field, "offset_window_s");
   o = {};
   o.bucket_s = 0.0;
-  EXPECT_NE(validate(o).find("bucket_s"), std::string::npos);
+  EXPECT_EQ(validate(o)->field, "bucket_s");
 }
 
 }  // namespace

@@ -290,16 +290,16 @@ TEST(InstallationCalibration, ValidateNamesTheField) {
   c.coupling_revs = 10;
   c.gyr_coupling = {0.004, 0.0};
   EXPECT_FALSE(c.validate(4));
-  EXPECT_NE(c.validate(8)->find("magnets"), std::string::npos);
+  EXPECT_NE(c.validate(8)->text().find("magnets"), std::string::npos);
   c.magnet_angles[2] += 0.5;
-  EXPECT_NE(c.validate(4)->find("magnet_angles/2"), std::string::npos);
+  EXPECT_NE(c.validate(4)->text().find("magnet_angles/2"), std::string::npos);
   c.magnet_angles[2] -= 0.5;
   c.gyr_coupling = {NAN, 0.0};
-  EXPECT_NE(c.validate(4)->find("gyr_coupling"), std::string::npos);
+  EXPECT_NE(c.validate(4)->text().find("gyr_coupling"), std::string::npos);
   c.gyr_coupling = {0.0, 0.0};
   c.axial_scale_revs = 8;
   c.axial_scale = 0.2;
-  EXPECT_NE(c.validate(4)->find("axial_scale"), std::string::npos);
+  EXPECT_NE(c.validate(4)->text().find("axial_scale"), std::string::npos);
 }
 
 RmOptions increment() {

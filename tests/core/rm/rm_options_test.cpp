@@ -65,7 +65,8 @@ TEST(RmOptions, EveryBadValueIsRejectedNamingItsKey) {
     b.set(o);
     const auto err = o.validate();
     ASSERT_TRUE(err.has_value()) << b.key;
-    EXPECT_EQ(err->rfind(std::string(b.key) + ":", 0), 0u) << *err;
+    EXPECT_EQ(err->field, b.key) << err->text();
+    EXPECT_EQ(err->text().rfind(std::string(b.key) + ": ", 0), 0u) << err->text();
   }
   RmOptions six;
   six.magnets = 6;
@@ -73,7 +74,8 @@ TEST(RmOptions, EveryBadValueIsRejectedNamingItsKey) {
   EXPECT_FALSE(six.validate().has_value());
   RmOptions three;
   three.points = 3;
-  EXPECT_EQ(*three.validate(), "points: must be 1, 2 or 4");
+  EXPECT_EQ(three.validate()->text(), "points: must be 1, 2 or 4");
+  EXPECT_EQ(three.validate()->member, &three.points);
 }
 
 }  // namespace

@@ -239,7 +239,7 @@ TEST(Drive, SimulatorTruthCarriesStandingAndSpeed) {
 }
 
 TEST(Drive, ValidationNamesThePointer) {
-  auto error = [](const SimOptions& o) { return validate(o).value_or(OptionError{"", ""}).pointer; };
+  auto error = [](const SimOptions& o) { return "/" + validate(o).value_or(FieldError{}).path(); };
   SimOptions o;
   o.vehicle.standstill_s = -1.0;
   EXPECT_EQ(error(o), "/vehicle/standstill_s");

@@ -116,10 +116,10 @@ TEST(Realtime, ApplyReportsEachSettingAndValidateNamesFields) {
   EXPECT_TRUE(nothing.applied.empty());
   RealtimeOptions bad;
   bad.fifo_priority = 120;
-  EXPECT_EQ(validate(bad), "fifo_priority: must be 0 (off) or 1-99");
+  EXPECT_EQ(validate(bad)->text(), "fifo_priority: must be 0 (off) or 1-99");
   bad = {};
   bad.cpus = {-1};
-  EXPECT_EQ(validate(bad), "cpus: -1 is not a CPU number");
+  EXPECT_EQ(validate(bad)->text(), "cpus: -1 is not a CPU number");
   const std::string report = in_unprivileged_child({CAP_SYS_NICE}, RLIMIT_RTPRIO, [] {
     RealtimeOptions o;
     o.fifo_priority = 10;

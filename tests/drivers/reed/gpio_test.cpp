@@ -81,11 +81,11 @@ TEST(GpioLineRequest, ActiveLowBiasAndRealtimeClockFlags) {
 
 TEST(GpioLineRequest, ValidateAndChipPath) {
   GpioOptions o;
-  EXPECT_EQ(validate(o), "");
+  EXPECT_FALSE(validate(o));
   o.chip = "gpiochip2";
   EXPECT_EQ(chip_path(o), "/dev/gpiochip2");
   o.consumer = std::string(40, 'x');
-  EXPECT_EQ(validate(o).rfind("consumer:", 0), 0u);
+  EXPECT_EQ(validate(o)->text().rfind("consumer:", 0), 0u);
 }
 
 TEST(GpioLineRequest, MissingChipGivesAClearError) {

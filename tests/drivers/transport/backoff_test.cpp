@@ -48,12 +48,13 @@ TEST(Backoff, HugeAttemptCountsStayAtTheCap) {
 
 TEST(Backoff, ValidateNamesTheField) {
   BackoffOptions o;
-  EXPECT_EQ(validate(o), "");
+  EXPECT_FALSE(validate(o));
   o.max = milliseconds(10);
-  EXPECT_EQ(validate(o), "max_ms: must be >= initial_ms");
+  EXPECT_EQ(validate(o)->text(), "max: must be >= initial");
+  EXPECT_EQ(validate(o)->member, &o.max);
   o = {};
   o.factor = 0.5;
-  EXPECT_EQ(validate(o), "factor: must be a finite value >= 1");
+  EXPECT_EQ(validate(o)->text(), "factor: must be a finite value >= 1");
 }
 
 }  // namespace

@@ -62,13 +62,13 @@ TEST(SockaddrRc, MatchesTheKernelLayoutByteForByte) {
 
 TEST(RfcommOptions, ValidateAndDescribe) {
   RfcommOptions o;
-  EXPECT_EQ(validate(o), "");
+  EXPECT_FALSE(validate(o));
   EXPECT_EQ(describe(o), "rfcomm:00:11:22:33:44:55@1");
   o.channel = 31;
-  EXPECT_EQ(validate(o), "channel: must be 1-30");
+  EXPECT_EQ(validate(o)->text(), "channel: must be 1-30");
   o = {};
   o.address = "nonsense";
-  EXPECT_EQ(validate(o).rfind("address: bad Bluetooth address \"nonsense\"", 0), 0u) << validate(o);
+  EXPECT_EQ(validate(o)->text().rfind("address: bad Bluetooth address \"nonsense\"", 0), 0u) << validate(o)->text();
   boost::asio::io_context io;
   EXPECT_THROW(RfcommOpener(io, o), std::invalid_argument);
 }

@@ -133,16 +133,16 @@ TEST(SerialTransport, NotATtyIsRefused) {
 
 TEST(SerialOptions, ValidateKnowsTheMtiRates) {
   SerialOptions o;
-  EXPECT_EQ(validate(o), "");
+  EXPECT_FALSE(validate(o));
   for (unsigned baud : {4800u, 115200u, 921600u, 2000000u, 4000000u}) {
     o.baud = baud;
-    EXPECT_EQ(validate(o), "") << baud;
+    EXPECT_FALSE(validate(o)) << baud;
   }
   o.baud = 12345;
-  EXPECT_EQ(validate(o).rfind("baud: 12345 is not a rate the MTi-1 supports (4800, ", 0), 0u) << validate(o);
+  EXPECT_EQ(validate(o)->text().rfind("baud: 12345 is not a rate the MTi-1 supports (4800, ", 0), 0u) << validate(o)->text();
   o = {};
   o.path.clear();
-  EXPECT_EQ(validate(o), "path: must not be empty");
+  EXPECT_EQ(validate(o)->text(), "path: must not be empty");
 }
 
 }  // namespace

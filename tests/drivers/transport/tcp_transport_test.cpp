@@ -127,12 +127,12 @@ TEST(TcpTransport, WritesReachTheServer) {
 
 TEST(TcpOptions, ValidateAndDescribe) {
   TcpOptions o;
-  EXPECT_EQ(validate(o), "");
+  EXPECT_FALSE(validate(o));
   EXPECT_EQ(describe(o), "tcp:127.0.0.1:4001");
   o.host = "::1";
   EXPECT_EQ(describe(o), "tcp:[::1]:4001");
   o.port = 0;
-  EXPECT_EQ(validate(o), "port: must be 1-65535");
+  EXPECT_EQ(validate(o)->text(), "port: must be 1-65535");
 }
 
 }  // namespace
