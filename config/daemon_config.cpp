@@ -73,16 +73,16 @@ void describe_link(V& v, Link& link) {  // transport::TransportOptions, the driv
 template <class V, class Device>
 void describe_device(V& v, Device& d) {  // DeviceOptions
   describe_link(v, d.link);
-  v.flag("configure", d.configure);
+  v.flag("configure", d.session.configure);  // session::SessionOptions, the driver's struct
   v.number("output_rate_hz", d.output_rate_hz, NumberRange::closed(1, 400));
   v.flag("high_rate", d.high_rate);
   v.number("high_rate_hz", d.high_rate_hz, NumberRange::closed(1, 1000));
-  v.count("set_baud", d.set_baud, 4000000u);
-  v.number("step_timeout_s", d.step_timeout_s, NumberRange::closed(0.05, 60));
-  v.integer("step_retries", d.step_retries, 0, 100);
-  v.integer("retries", d.retries, 0, 1000000);
-  v.number("backoff_initial_s", d.backoff_initial_s, NumberRange::closed(0.01, 600));
-  v.number("backoff_max_s", d.backoff_max_s, NumberRange::closed(0.01, 3600));
+  v.count("set_baud", d.session.set_baud, 4000000u);
+  v.seconds("step_timeout_s", d.session.step_timeout, NumberRange::closed(0.05, 60));
+  v.tries("step_retries", d.session.step_tries, 100);
+  v.bound("retries", d.backoff.max_retries, 1000000u);  // transport::BackoffOptions, the driver's struct
+  v.seconds("backoff_initial_s", d.backoff.initial, NumberRange::closed(0.01, 600));
+  v.seconds("backoff_max_s", d.backoff.max, NumberRange::closed(0.01, 3600));
   v.flag("usb_hotplug", d.usb_hotplug);
   v.text("usb_id", d.usb_id);
 }
@@ -190,7 +190,7 @@ void describe_config(V& v, Config& c) {  // DaemonConfig
 std::string config_pointer(const DaemonConfig& c, const FieldError& e, std::string_view section) {
   schema::Locator locator(e.member);
   if (e.member != nullptr) describe_config(locator, c);
-  if (!locator.found()) return pointer_append(section, e.path());  // no key holds it
+  if (!locator.found()) return std::string(section) + "/" + e.path();  // no key holds it: its path
   return e.element ? pointer_append(*locator.found(), std::to_string(*e.element)) : *locator.found();
 }
 
@@ -204,30 +204,16 @@ void validate_daemon_config(const DaemonConfig& c) {
 }
 
 std::optional<FieldError> DeviceOptions::validate() const {
-  if (backoff_max_s < backoff_initial_s)
-    return FieldError{"backoff_max_s", "must not be below backoff_initial_s", &backoff_max_s};
+  // In the file's words: the driver's own check (below) names its members.
+  if (backoff.max < backoff.initial) return FieldError{"backoff/max", "must not be below backoff_initial_s", &backoff.max};
   if (auto bad = transport::validate(link)) return bad->within("link");
-  if (configure) {
+  if (session.configure) {
     const double& rate = high_rate ? high_rate_hz : output_rate_hz;
     if (auto why = session::validate_rate(rate)) return FieldError{high_rate ? "high_rate_hz" : "output_rate_hz", *why, &rate};
   }
-  if (auto bad = session::validate(session_options())) {
-    bad->member = nullptr;  // a member of the copy: named by its field
-    return bad;
-  }
+  if (auto bad = session::validate(session)) return bad->within("session");
+  if (auto bad = transport::validate(backoff)) return bad->within("backoff");
   return std::nullopt;
-}
-
-session::SessionOptions DeviceOptions::session_options() const {
-  session::SessionOptions s;
-  s.configure = configure;
-  if (configure && !session::validate_rate(high_rate ? high_rate_hz : output_rate_hz))
-    s.output = session::output_settings(output_rate_hz, high_rate, high_rate_hz);
-  s.line_baud = link.kind == transport::TransportKind::serial ? link.serial.baud : 0;
-  s.set_baud = set_baud;
-  s.step_timeout = std::chrono::milliseconds(std::llround(step_timeout_s * 1000.0));
-  s.step_tries = std::max(1, step_retries);
-  return s;
 }
 
 std::optional<FieldError> PublishOptions::validate() const {

@@ -4,6 +4,7 @@
 // (publish, record, log, realtime) are defined here. Each section has one JSON description
 // (config/daemon_config.cpp, over config/schema.hpp) that both reads and writes it; what a
 // value means beyond its type and range is the struct's own validate().
+#include <chrono>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -16,6 +17,7 @@
 #include "drivers/reed/gpio_line_request.hpp"
 #include "drivers/reed/modem_line.hpp"
 #include "drivers/session/session_options.hpp"
+#include "drivers/transport/backoff.hpp"
 #include "drivers/transport/transport_options.hpp"
 #include "drivers/xbus/stream_decoder.hpp"
 
@@ -24,25 +26,22 @@ namespace rimu::config {
 /// `device`: the link and what rimud does with the MTi-1 on connect.
 struct DeviceOptions {
   transport::TransportOptions link;  ///< transport + serial / rfcomm / tcp
-  bool configure = true;             ///< run the MTi config handshake on connect
+  /// The handshake on connect: `configure`, `set_baud` (0: keep the line rate),
+  /// `step_timeout_s`, `step_retries`. Its output and line_baud are not in the file:
+  /// DeviceLink derives them (the output from the rates below, line_baud from the link).
+  session::SessionOptions session{};
   double output_rate_hz = 100.0;     ///< MTData2 rate asked for (configure: true)
   bool high_rate = false;            ///< AccelerationHR / RateOfTurnHR instead of the 100 Hz items
   double high_rate_hz = 1000.0;      ///< HR rate (needs ≥ 921600 baud)
-  unsigned set_baud = 0;             ///< SetBaudrate after configuring (0: keep the line rate)
-  double step_timeout_s = 1.0;       ///< per handshake step
-  int step_retries = 3;
-  int retries = 0;                   ///< reconnect attempts before exit 69 (0: forever)
-  double backoff_initial_s = 0.5;
-  double backoff_max_s = 10.0;
+  /// Reconnecting: `retries` before exit 69 (0 in the file: forever), `backoff_initial_s`,
+  /// `backoff_max_s`.
+  transport::BackoffOptions backoff{.initial = std::chrono::milliseconds(500), .max = std::chrono::milliseconds(10000)};
   bool usb_hotplug = true;           ///< libusb hotplug: reconnect at once on arrival
   std::string usb_id = "2639:0300";  ///< VID:PID watched (the Xsens development kit)
 
   /// nullopt when a start can use it (as far as can be told without opening the device);
   /// otherwise the member at fault ("link/serial/baud") and what is wrong.
   std::optional<FieldError> validate() const;
-  /// What the device session asks for on connect (validate() first). The line rate is
-  /// the serial baud; DeviceLink corrects line_baud / set_baud for the link it has.
-  session::SessionOptions session_options() const;
 };
 
 enum class ReedSource { bridge, gpio, modem };

@@ -18,8 +18,10 @@
 // address syntax) is the struct's own validate().
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -70,10 +72,30 @@ class Reader {
     r_.read_number(key, t, range);
     v = std::chrono::milliseconds(static_cast<long>(t));
   }
+  /// Seconds in the file (a number), whole milliseconds in the member.
+  void seconds(std::string_view key, std::chrono::milliseconds& v, NumberRange range) {
+    if (!r_.has(key)) return;
+    double s = 0;
+    r_.read_number(key, s, range);
+    v = std::chrono::milliseconds(std::llround(s * 1000.0));
+  }
   template <std::signed_integral T>
   void integer(std::string_view key, T& v, T min, T max, Check<T> check = nullptr) {
     r_.read_integer(key, v, min, max);
     checked(key, v, check);
+  }
+  /// A number of tries, 0 … max in the file; 0 is taken as 1 (a request is sent at least once).
+  void tries(std::string_view key, int& v, int max) {
+    if (!r_.has(key)) return;
+    r_.read_integer(key, v, 0, max);
+    v = std::max(1, v);
+  }
+  /// A bound, 0 … max in the file; 0 means none (nullopt: forever).
+  void bound(std::string_view key, std::optional<std::uint32_t>& v, std::uint32_t max) {
+    if (!r_.has(key)) return;
+    std::int64_t n = 0;
+    r_.read_integer(key, n, std::int64_t{0}, static_cast<std::int64_t>(max));
+    v = n == 0 ? std::nullopt : std::optional<std::uint32_t>(static_cast<std::uint32_t>(n));
   }
   template <std::unsigned_integral T>
   void count(std::string_view key, T& v, T max, Check<T> check = nullptr) {
@@ -163,6 +185,11 @@ class Writer {
   void number(std::string_view key, const double& v, NumberRange) { put(key, v); }
   void scaled(std::string_view key, const double& v, NumberRange, Unit u) { put(key, u.to_file(v)); }
   void millis(std::string_view key, const std::chrono::milliseconds& v, NumberRange) { put(key, v.count()); }
+  void seconds(std::string_view key, const std::chrono::milliseconds& v, NumberRange) {
+    put(key, static_cast<double>(v.count()) / 1000.0);
+  }
+  void tries(std::string_view key, const int& v, int) { put(key, v); }
+  void bound(std::string_view key, const std::optional<std::uint32_t>& v, std::uint32_t) { put(key, v ? *v : 0u); }
   template <class T, class... Ignored>
   void integer(std::string_view key, const T& v, Ignored&&...) { put(key, v); }
   template <class T, class... Ignored>
@@ -223,6 +250,12 @@ class Locator {
   void scaled(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
   template <class T, class... Ignored>
   void millis(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void seconds(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void tries(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void bound(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
   template <class T, class... Ignored>
   void integer(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
   template <class T, class... Ignored>

@@ -19,9 +19,7 @@ namespace {
 
 transport::ReconnectOptions reconnect_options(const config::DeviceOptions& d) {
   transport::ReconnectOptions o;
-  o.backoff.initial = std::chrono::milliseconds(static_cast<long>(d.backoff_initial_s * 1000.0));
-  o.backoff.max = std::chrono::milliseconds(static_cast<long>(d.backoff_max_s * 1000.0));
-  if (d.retries > 0) o.backoff.max_retries = static_cast<std::uint32_t>(d.retries);
+  o.backoff = d.backoff;
   return o;
 }
 
@@ -47,7 +45,7 @@ DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config,
       config_(config),
       stage_(stage),
       on_give_up_(std::move(on_give_up)),
-      line_rate_(config.device.link.serial.baud, config.device.set_baud,
+      line_rate_(config.device.link.serial.baud, config.device.session.set_baud,
                  config.device.link.kind == transport::TransportKind::serial),
       timer_(io),
       status_period_s_(config.publish.status_period_s),
@@ -66,12 +64,15 @@ DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config,
   // DaemonConfig built in code.
   if (const auto bad = d.validate())
     throw std::invalid_argument(config::config_pointer(config_, *bad, "/device") + ": " + bad->reason);
-  session_options_ = d.session_options();
+  // What the file does not hold is derived here: the output from the rates (validated
+  // above), the line rate and the baud switch from the link (LineRate).
+  session_options_ = d.session;
+  if (d.session.configure) session_options_.output = session::output_settings(d.output_rate_hz, d.high_rate, d.high_rate_hz);
   session_options_.line_baud = line_rate_.line_baud();
   session_options_.set_baud = line_rate_.set_baud();
-  if (d.configure && d.set_baud != 0 && serial_opener_ == nullptr) {
+  if (d.session.configure && d.session.set_baud != 0 && serial_opener_ == nullptr) {
     spdlog::warn("device.set_baud {} ignored: a {} link has no line rate rimud could switch (set it on the bridge)",
-                 d.set_baud, transport::to_string(d.link.kind));
+                 d.session.set_baud, transport::to_string(d.link.kind));
   }
 }
 
@@ -106,7 +107,7 @@ void DeviceLink::set_status_period(double seconds) {
 void DeviceLink::on_up(transport::Transport& t) {
   stage_.link_up(t.description());
   session_.reset();
-  if (!config_.device.configure) return;  // passive: the device must already stream
+  if (!config_.device.session.configure) return;  // passive: the device must already stream
   configuring_ = true;
   session_options_.line_baud = line_rate_.line_baud();
   session_options_.set_baud = line_rate_.set_baud();

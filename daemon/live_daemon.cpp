@@ -182,7 +182,7 @@ int LiveDaemon::Impl::run() {
   try {
     link = std::make_unique<DeviceLink>(io, cfg, *stage, [this](const std::string& reason) {
       asio::post(main_io, [this, reason] {
-        spdlog::error("device unavailable, device.retries ({}) exhausted: {}", cfg.device.retries, reason);
+        spdlog::error("device unavailable, device.retries ({}) exhausted: {}", cfg.device.backoff.max_retries.value_or(0), reason);
         exit_code = EX_UNAVAILABLE;
         begin_stop();
       });

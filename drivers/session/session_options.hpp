@@ -15,15 +15,12 @@ namespace rimu::session {
 /**
  * @brief Options of one device session (one handshake on one open link).
  *
- * The daemon fills them from config::DeviceOptions:
+ * rimud's config holds them as they are (config::DeviceOptions::session: configure,
+ * set_baud, step_timeout_s, step_retries); the daemon fills in the rest:
  * @code
- * SessionOptions s;
- * s.configure = device.configure;
+ * SessionOptions s = device.session;
  * s.output = output_settings(device.output_rate_hz, device.high_rate, device.high_rate_hz);
  * s.line_baud = <the rate the serial line is open at>;   // 0 for tcp / rfcomm
- * s.set_baud = device.set_baud;
- * s.step_timeout = std::chrono::milliseconds(llround(device.step_timeout_s * 1000));
- * s.step_tries = device.step_retries;
  * @endcode
  */
 struct SessionOptions {

@@ -20,7 +20,7 @@ TEST(DaemonConfig, DefaultsAreTheInterfaceValues) {
   EXPECT_EQ(c.device.link.rfcomm.channel, 1);
   EXPECT_EQ(c.device.link.tcp.host, "127.0.0.1");
   EXPECT_EQ(c.device.link.tcp.port, 4001);
-  EXPECT_TRUE(c.device.configure);
+  EXPECT_TRUE(c.device.session.configure);
   EXPECT_EQ(c.publish.control, "127.0.0.1:47830");
   EXPECT_EQ(c.publish.allow, (std::vector<std::string>{"127.0.0.0/8", "::1/128"}));
   EXPECT_EQ(c.publish.max_subscribers, 32u);
@@ -52,7 +52,7 @@ TEST(DaemonConfig, ReadsTheDocumentedExample) {
   })");
   EXPECT_EQ(c.device.link.kind, transport::TransportKind::tcp);
   EXPECT_EQ(c.device.link.tcp.port, 5000);
-  EXPECT_FALSE(c.device.configure);
+  EXPECT_FALSE(c.device.session.configure);
   EXPECT_EQ(c.publish.destinations.size(), 1u);
   ASSERT_TRUE(c.rm.latitude_deg.has_value());
   EXPECT_DOUBLE_EQ(*c.rm.latitude_deg, 50.45);
