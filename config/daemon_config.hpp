@@ -35,7 +35,10 @@ struct DeviceOptions {
   double high_rate_hz = 1000.0;      ///< HR rate (needs ≥ 921600 baud)
   /// Reconnecting: `retries` before exit 69 (0 in the file: forever), `backoff_initial_s`,
   /// `backoff_max_s`.
-  transport::BackoffOptions backoff{.initial = std::chrono::milliseconds(500), .max = std::chrono::milliseconds(10000)};
+  transport::BackoffOptions backoff{.initial = std::chrono::milliseconds(500),
+                                    .max = std::chrono::milliseconds(10000),
+                                    .factor = 2.0,
+                                    .max_retries = std::nullopt};
   bool usb_hotplug = true;           ///< libusb hotplug: reconnect at once on arrival
   std::string usb_id = "2639:0300";  ///< VID:PID watched (the Xsens development kit)
 
