@@ -4,16 +4,20 @@
 // (publish, record, log, realtime) are defined here. Each section has one JSON description
 // (config/daemon_config.cpp, over config/schema.hpp) that both reads and writes it; what a
 // value means beyond its type and range is the struct's own validate().
+#include <chrono>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "core/field_error.hpp"
 #include "core/rm/rm_options.hpp"
 #include "drivers/reed/gpio_line_request.hpp"
 #include "drivers/reed/modem_line.hpp"
 #include "drivers/session/session_options.hpp"
+#include "drivers/transport/backoff.hpp"
 #include "drivers/transport/transport_options.hpp"
 #include "drivers/xbus/stream_decoder.hpp"
 
@@ -22,25 +26,25 @@ namespace rimu::config {
 /// `device`: the link and what rimud does with the MTi-1 on connect.
 struct DeviceOptions {
   transport::TransportOptions link;  ///< transport + serial / rfcomm / tcp
-  bool configure = true;             ///< run the MTi config handshake on connect
+  /// The handshake on connect: `configure`, `set_baud` (0: keep the line rate),
+  /// `step_timeout_s`, `step_retries`. Its output and line_baud are not in the file:
+  /// DeviceLink derives them (the output from the rates below, line_baud from the link).
+  session::SessionOptions session{};
   double output_rate_hz = 100.0;     ///< MTData2 rate asked for (configure: true)
   bool high_rate = false;            ///< AccelerationHR / RateOfTurnHR instead of the 100 Hz items
   double high_rate_hz = 1000.0;      ///< HR rate (needs ≥ 921600 baud)
-  unsigned set_baud = 0;             ///< SetBaudrate after configuring (0: keep the line rate)
-  double step_timeout_s = 1.0;       ///< per handshake step
-  int step_retries = 3;
-  int retries = 0;                   ///< reconnect attempts before exit 69 (0: forever)
-  double backoff_initial_s = 0.5;
-  double backoff_max_s = 10.0;
+  /// Reconnecting: `retries` before exit 69 (0 in the file: forever), `backoff_initial_s`,
+  /// `backoff_max_s`.
+  transport::BackoffOptions backoff{.initial = std::chrono::milliseconds(500),
+                                    .max = std::chrono::milliseconds(10000),
+                                    .factor = 2.0,
+                                    .max_retries = std::nullopt};
   bool usb_hotplug = true;           ///< libusb hotplug: reconnect at once on arrival
   std::string usb_id = "2639:0300";  ///< VID:PID watched (the Xsens development kit)
 
-  /// Empty when a start can use it (as far as can be told without opening the device);
-  /// otherwise "<field>: <what is wrong>", the field a path below `device` ("serial/baud").
-  std::optional<std::string> validate() const;
-  /// What the device session asks for on connect (validate() first). The line rate is
-  /// the serial baud; DeviceLink corrects line_baud / set_baud for the link it has.
-  session::SessionOptions session_options() const;
+  /// nullopt when a start can use it (as far as can be told without opening the device);
+  /// otherwise the member at fault ("link/serial/baud") and what is wrong.
+  std::optional<FieldError> validate() const;
 };
 
 enum class ReedSource { bridge, gpio, modem };
@@ -69,10 +73,10 @@ struct PublishOptions {
   double error_rate_per_s = 20.0;  ///< error replies per second at most (all sources)
   unsigned multicast_ttl = 1;
 
-  /// Empty when a start can use it, as far as can be told without resolving host names
-  /// or binding the port; otherwise "<field>: <what is wrong>", the field a path below
-  /// `publish` ("control", "allow/2", "destinations/0").
-  std::optional<std::string> validate() const;
+  /// nullopt when a start can use it, as far as can be told without resolving host names
+  /// or binding the port; otherwise the member at fault, its path below `publish` the
+  /// key's ("control", "allow/2", "destinations/0"), and what is wrong.
+  std::optional<FieldError> validate() const;
 };
 
 /// `record`: raw input bytes to size-rotated files.
@@ -119,6 +123,14 @@ DaemonConfig load_daemon_config(const nlohmann::json& doc);
 /// Reads and parses a file (// comments allowed); throws ConfigError. A file that cannot be
 /// read is a ConfigError with pointer "" and a message starting "cannot read".
 DaemonConfig load_daemon_config_file(const std::string& path);
+
+/// The JSON pointer of the key a section's validate() error names: the key that holds its
+/// member (found in the config's description), else `section` + "/" + its path.
+std::string config_pointer(const DaemonConfig& c, const FieldError& e, std::string_view section);
+
+/// Runs every section's validate() (what a start checks without the world); throws
+/// ConfigError naming the key to fix. load_daemon_config runs it.
+void validate_daemon_config(const DaemonConfig& c);
 
 /// The effective config, every key with its value (rimud --check-config).
 nlohmann::json daemon_config_to_json(const DaemonConfig& c);

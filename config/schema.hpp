@@ -11,13 +11,17 @@
 //
 // schema::Reader runs it over an ObjectReader (type and range errors naming the JSON
 // pointer, unknown keys reported by the ObjectReader); schema::Writer runs it to build the
-// effective config (what `rimud --check-config` prints and a reload diffs). A key is one
-// line, its name, member, range or names and unit written once. What a value means beyond
-// its type and range (cross-field rules, address syntax) is the struct's own validate().
+// effective config (what `rimud --check-config` prints and a reload diffs); schema::Locator
+// runs it to find the key of a member (by its address), which is how a validate()'s
+// FieldError names the key to fix. A key is one line, its name, member, range or names and
+// unit written once. What a value means beyond its type and range (cross-field rules,
+// address syntax) is the struct's own validate().
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -68,10 +72,30 @@ class Reader {
     r_.read_number(key, t, range);
     v = std::chrono::milliseconds(static_cast<long>(t));
   }
+  /// Seconds in the file (a number), whole milliseconds in the member.
+  void seconds(std::string_view key, std::chrono::milliseconds& v, NumberRange range) {
+    if (!r_.has(key)) return;
+    double s = 0;
+    r_.read_number(key, s, range);
+    v = std::chrono::milliseconds(std::llround(s * 1000.0));
+  }
   template <std::signed_integral T>
   void integer(std::string_view key, T& v, T min, T max, Check<T> check = nullptr) {
     r_.read_integer(key, v, min, max);
     checked(key, v, check);
+  }
+  /// A number of tries, 0 … max in the file; 0 is taken as 1 (a request is sent at least once).
+  void tries(std::string_view key, int& v, int max) {
+    if (!r_.has(key)) return;
+    r_.read_integer(key, v, 0, max);
+    v = std::max(1, v);
+  }
+  /// A bound, 0 … max in the file; 0 means none (nullopt: forever).
+  void bound(std::string_view key, std::optional<std::uint32_t>& v, std::uint32_t max) {
+    if (!r_.has(key)) return;
+    std::int64_t n = 0;
+    r_.read_integer(key, n, std::int64_t{0}, static_cast<std::int64_t>(max));
+    v = n == 0 ? std::nullopt : std::optional<std::uint32_t>(static_cast<std::uint32_t>(n));
   }
   template <std::unsigned_integral T>
   void count(std::string_view key, T& v, T max, Check<T> check = nullptr) {
@@ -161,6 +185,11 @@ class Writer {
   void number(std::string_view key, const double& v, NumberRange) { put(key, v); }
   void scaled(std::string_view key, const double& v, NumberRange, Unit u) { put(key, u.to_file(v)); }
   void millis(std::string_view key, const std::chrono::milliseconds& v, NumberRange) { put(key, v.count()); }
+  void seconds(std::string_view key, const std::chrono::milliseconds& v, NumberRange) {
+    put(key, static_cast<double>(v.count()) / 1000.0);
+  }
+  void tries(std::string_view key, const int& v, int) { put(key, v); }
+  void bound(std::string_view key, const std::optional<std::uint32_t>& v, std::uint32_t) { put(key, v ? *v : 0u); }
   template <class T, class... Ignored>
   void integer(std::string_view key, const T& v, Ignored&&...) { put(key, v); }
   template <class T, class... Ignored>
@@ -201,6 +230,67 @@ class Writer {
   }
 
   nlohmann::json& j_;
+};
+
+/// Finds the key of a member by its address: the description run with the struct the
+/// member lives in (const), found() is then the member's JSON pointer (nullopt: no key
+/// holds it). What turns a validate()'s FieldError into the key to fix.
+class Locator {
+ public:
+  explicit Locator(const void* member, std::string pointer = "") : member_(member), pointer_(std::move(pointer)) {}
+  const std::optional<std::string>& found() const { return found_; }
+
+  template <class T, class... Ignored>
+  void flag(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void text(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void number(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void scaled(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void millis(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void seconds(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void tries(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void bound(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void integer(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void count(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void choice(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void word(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void strings(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  void words(std::string_view key, const std::vector<std::string>& v, std::initializer_list<std::string_view>) {
+    at(key, &v);
+  }
+  template <class T, class... Ignored>
+  void integers(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void optional_number(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class T, class... Ignored>
+  void optional_text(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class Fn>
+  void object(std::string_view key, Fn&& fn) {
+    if (found_) return;
+    Locator sub(member_, pointer_append(pointer_, key));
+    fn(sub);
+    found_ = sub.found_;
+  }
+
+ private:
+  void at(std::string_view key, const void* v) {
+    if (!found_ && v == member_) found_ = pointer_append(pointer_, key);
+  }
+
+  const void* member_;
+  std::string pointer_;
+  std::optional<std::string> found_;
 };
 
 }  // namespace rimu::config::schema

@@ -1,8 +1,10 @@
 #pragma once
 // What the device session does on connect: the output configuration it asks for, the baud
 // rate change, and the per-step timeout and tries (from rimud's config section `device`).
+#include "core/field_error.hpp"
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,15 +15,12 @@ namespace rimu::session {
 /**
  * @brief Options of one device session (one handshake on one open link).
  *
- * The daemon fills them from config::DeviceOptions:
+ * rimud's config holds them as they are (config::DeviceOptions::session: configure,
+ * set_baud, step_timeout_s, step_retries); the daemon fills in the rest:
  * @code
- * SessionOptions s;
- * s.configure = device.configure;
+ * SessionOptions s = device.session;
  * s.output = output_settings(device.output_rate_hz, device.high_rate, device.high_rate_hz);
  * s.line_baud = <the rate the serial line is open at>;   // 0 for tcp / rfcomm
- * s.set_baud = device.set_baud;
- * s.step_timeout = std::chrono::milliseconds(llround(device.step_timeout_s * 1000));
- * s.step_tries = device.step_retries;
  * @endcode
  */
 struct SessionOptions {
@@ -50,11 +49,12 @@ struct SessionOptions {
  */
 std::vector<xbus::OutputSetting> output_settings(double output_rate_hz, bool high_rate, double high_rate_hz);
 
-/// Empty when `hz` is a whole number of Hz the protocol can carry (1 … 65534), else why not.
-std::string validate_rate(double hz);
+/// nullopt when `hz` is a whole number of Hz the protocol can carry (1 … 65534), else why
+/// not (the caller names the field: the rate is a value, not a struct).
+std::optional<std::string> validate_rate(double hz);
 
-/// Empty when usable, else what is wrong ("set_baud: 12345 has no MTi baud code").
-std::string validate(const SessionOptions& options);
+/// nullopt when usable, else the field and what is wrong (set_baud: "12345 has no MTi baud code").
+std::optional<FieldError> validate(const SessionOptions& options);
 
 /// "PacketCounter@every, Acceleration@100Hz, …" (for logs and errors).
 std::string describe(const std::vector<xbus::OutputSetting>& settings);
