@@ -67,7 +67,7 @@ struct TruthSource {
 /// ε, ΔV, ΔS of the window so far, at τ = `tau` seconds since its start.
 struct CurvePoint {
   double tau = 0;
-  Eigen::Vector3d eps, dv, ds;
+  Eigen::Vector3d eps = Eigen::Vector3d::Zero(), dv = Eigen::Vector3d::Zero(), ds = Eigen::Vector3d::Zero();
 };
 
 /// The errors of one run over its window.

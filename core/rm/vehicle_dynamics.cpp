@@ -35,7 +35,10 @@ SegmentMotion SegmentMotionSum::result() const {
 VehicleDynamics::VehicleDynamics(const RmOptions& o)
     : o_(o),
       segs_for_standing_(std::max(1, static_cast<int>(std::lround(o.standstill_revs * o.magnets)))),
-      segs_per_rev_(std::clamp(o.magnets, 1, kSlots)) {}
+      segs_per_rev_(std::clamp(o.magnets, 1, kSlots)) {
+  f_ref_.fill(Eigen::Vector3d::Zero());
+  w_ref_.fill(Eigen::Vector3d::Zero());
+}
 
 void VehicleDynamics::add_locked(const Eigen::Vector3d& acc, const Eigen::Vector3d& gyr) {
   if (have_prev_) {
@@ -117,13 +120,23 @@ bool VehicleDynamics::on_segment(const SegmentMotion& s) {
   if (quiet) {
     ++quiet_run_;
     if (s.has_means) {
+      // A running mean over the last 16; the first mean after a reset is taken as it is
+      // (what the slot held before is another standstill's, or was never set).
       ++f_ref_n_[k];
-      const double w = 1.0 / std::min(f_ref_n_[k], 16);
-      f_ref_[k] += w * (s.acc_mean - f_ref_[k]);
-      w_ref_[k].head<2>() += w * (s.gyr_mean.head<2>() - w_ref_[k].head<2>());
+      if (f_ref_n_[k] == 1) {
+        f_ref_[k] = s.acc_mean;
+        w_ref_[k].head<2>() = s.gyr_mean.head<2>();
+      } else {
+        const double w = 1.0 / std::min(f_ref_n_[k], 16);
+        f_ref_[k] += w * (s.acc_mean - f_ref_[k]);
+        w_ref_[k].head<2>() += w * (s.gyr_mean.head<2>() - w_ref_[k].head<2>());
+      }
       if (s.has_axial) {
         ++ref_axial_n_[k];
-        w_ref_[k].z() += (s.gyr_mean.z() - w_ref_[k].z()) / std::min(ref_axial_n_[k], 16);
+        if (ref_axial_n_[k] == 1)
+          w_ref_[k].z() = s.gyr_mean.z();
+        else
+          w_ref_[k].z() += (s.gyr_mean.z() - w_ref_[k].z()) / std::min(ref_axial_n_[k], 16);
       }
     }
   } else {

@@ -84,8 +84,9 @@ class VehicleDynamics {
   VehicleState state_ = VehicleState::unknown;
   int quiet_run_ = 0;
   static constexpr int kSlots = 16;
-  std::array<Eigen::Vector3d, kSlots> f_ref_{};
-  std::array<Eigen::Vector3d, kSlots> w_ref_{};
+  // Eigen vectors are not zeroed by {}: filled in the constructor.
+  std::array<Eigen::Vector3d, kSlots> f_ref_;
+  std::array<Eigen::Vector3d, kSlots> w_ref_;
   std::array<int, kSlots> f_ref_n_{};
   std::array<int, kSlots> ref_axial_n_{};  ///< axial means in w_ref_ (made with the axial calibration)
   bool ref_axial_ = false;
