@@ -30,7 +30,10 @@ struct SampleSequence {
   }
 
   /// Unwraps SampleTimeFine past 2^32 (a step back by more than half the range is a wrap);
-  /// returns t = unwrapped SampleTimeFine / 10 000 [s].
+  /// returns t = unwrapped SampleTimeFine / 10 000 [s]. A step back that is no wrap (the
+  /// device restarted, or a damaged frame) also drops the PacketCounter's reference: a
+  /// restarted device counts from 0 again, and that jump is no lost sample. Call it before
+  /// note_counter() for the same frame.
   double note_time(std::uint32_t stf) {
     if (have_time && stf < last_stf) {
       if (last_stf - stf > 0x80000000u) {
@@ -38,6 +41,7 @@ struct SampleSequence {
         ++time_wraps;
       } else {
         ++time_regressions;
+        have_counter = false;
       }
     }
     have_time = true;

@@ -64,8 +64,8 @@ std::size_t StreamDecoder::fast_run_blocks(const std::uint8_t* p, std::size_t n)
   while (pos + size <= n && frame_matches<Blocks>(blocks, block_count, size, p + pos)) {
     ImuSample& s = batch_[batched];
     const std::uint32_t stf = at.decode(p + pos, s);
-    if (counted) seq.note_counter(s.counter);
     s.t = seq.note_time(stf);
+    if (counted) seq.note_counter(s.counter);
     pos += size;
     if (++batched == batch_.size()) hand_over();
   }
@@ -103,8 +103,8 @@ void StreamDecoder::handle_mtdata2(const Frame& f) {
   ImuSample fast;
   std::uint32_t stf = 0;
   if (fast_.decode(f.bytes, fast, stf)) {
-    if (fast_.has_counter()) sequence_.note_counter(fast.counter);
     fast.t = sequence_.note_time(stf);
+    if (fast_.has_counter()) sequence_.note_counter(fast.counter);
     ++counters_.samples;
     sink_.on_sample(fast);
     return;
@@ -118,13 +118,13 @@ void StreamDecoder::handle_mtdata2(const Frame& f) {
   }
   fast_.learn(f, mtdata2_);
   const Mtdata2Sample& m = mtdata2_;
+  const double t = m.sample_time_fine ? sequence_.note_time(*m.sample_time_fine) : 0.0;
   if (m.packet_counter) sequence_.note_counter(*m.packet_counter);
   if (!m.sample_time_fine) {
     ++counters_.no_time;
     sink_.on_rejected(f, "MTData2 without SampleTimeFine");
     return;
   }
-  const double t = sequence_.note_time(*m.sample_time_fine);
   const std::optional<Eigen::Vector3d>& acc = m.acceleration_hr ? m.acceleration_hr : m.acceleration;
   const std::optional<Eigen::Vector3d>& gyr = m.rate_of_turn_hr ? m.rate_of_turn_hr : m.rate_of_turn;
   if (!acc || !gyr) {
@@ -153,6 +153,13 @@ void StreamDecoder::handle_bridge(const Frame& f) {
     ++counters_.bad_edges;
     sink_.on_rejected(f, "bridge edge level is neither 0 (open) nor 1 (closed)");
     return;
+  }
+  // After a device restart (time went back) the bridge's count is taken afresh as well: a
+  // bridge powered with the device counts from 0 again. (A bridge that kept counting loses
+  // at most the count of edges missed across the restart.)
+  if (edge_regressions_ != sequence_.time_regressions) {
+    edge_regressions_ = sequence_.time_regressions;
+    have_seq_ = false;
   }
   if (have_seq_ && e->seq == last_seq_) {
     ++counters_.bad_edges;

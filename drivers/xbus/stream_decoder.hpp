@@ -134,6 +134,7 @@ class StreamDecoder {
   SampleSequence sequence_;  ///< counter and time continuity (its counts feed counters())
   bool have_seq_ = false;
   std::uint16_t last_seq_ = 0;
+  std::uint64_t edge_regressions_ = 0;  ///< sequence_.time_regressions when the edge count was last taken afresh
 };
 
 }  // namespace rimu::xbus

@@ -175,6 +175,29 @@ TEST(StreamDecoder, PacketCounterGapsAcrossTheWrapAreLostSamples) {
   EXPECT_EQ(d.counters().lost_samples, 2u);
 }
 
+TEST(StreamDecoder, ADeviceRestartIsNoLossOfSamplesOrEdges) {
+  Bytes stream;
+  append_sample(stream, 40000, 900000);
+  append_bridge_edge_frame(stream, BridgeEdge{700, 1, 0});
+  append_sample(stream, 40002, 900200);  // one sample lost before the restart
+  append_bridge_edge_frame(stream, BridgeEdge{702, 0, 0});  // one edge lost
+  append_sample(stream, 0, 300);  // restarted: SampleTimeFine and PacketCounter from 0
+  append_bridge_edge_frame(stream, BridgeEdge{0, 1, 0});
+  append_sample(stream, 1, 400);
+  append_bridge_edge_frame(stream, BridgeEdge{1, 0, 0});
+  append_sample(stream, 3, 600);  // and one lost after it
+  Recorder r;
+  StreamDecoder d(r);
+  d.feed(stream);
+  ASSERT_EQ(r.samples.size(), 5u);
+  ASSERT_EQ(r.edges.size(), 4u);
+  EXPECT_EQ(d.counters().time_regressions, 1u);
+  EXPECT_EQ(d.counters().lost_samples, 2u);
+  EXPECT_EQ(d.counters().lost_edges, 1u);
+  EXPECT_EQ(r.edges[2].lost_before, 0u);
+  EXPECT_EQ(r.edges[3].lost_before, 0u);
+}
+
 TEST(StreamDecoder, HrVariantsArePreferredAndMissingDataIsSkippedWithAReason) {
   Bytes stream;
   Mtdata2Writer w;
@@ -258,9 +281,9 @@ struct Reference {
       if (f.mid == mtdata2_mid) {
         Mtdata2Sample m;
         if (!decode_mtdata2(f.payload, m)) return;
+        const double t = m.sample_time_fine ? seq.note_time(*m.sample_time_fine) : 0.0;
         if (m.packet_counter) seq.note_counter(*m.packet_counter);
         if (!m.sample_time_fine) return;
-        const double t = seq.note_time(*m.sample_time_fine);
         const auto& acc = m.acceleration_hr ? m.acceleration_hr : m.acceleration;
         const auto& gyr = m.rate_of_turn_hr ? m.rate_of_turn_hr : m.rate_of_turn;
         if (!acc || !gyr) return;
