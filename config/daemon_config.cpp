@@ -139,7 +139,7 @@ void describe_publish(V& v, Publish& p) {  // PublishOptions
   v.strings("allow", p.allow);
   v.count("max_subscribers", p.max_subscribers, 1024u);
   v.strings("destinations", p.destinations);
-  v.words("destination_streams", p.destination_streams, {"imu", "status", "event"});
+  v.words("destination_streams", p.destination_streams, {"imu", "status", "event", "imu_raw"});
   v.number("status_period_s", p.status_period_s, NumberRange::closed(0.05, 3600));
   v.number("error_rate_per_s", p.error_rate_per_s, NumberRange::closed(0, 10000));
   v.count("multicast_ttl", p.multicast_ttl, 255u);
@@ -230,8 +230,9 @@ std::optional<FieldError> PublishOptions::validate() const {
       return FieldError{"destinations", bad, &destinations, i};
   for (std::size_t i = 0; i < destination_streams.size(); ++i) {
     const std::string& s = destination_streams[i];
-    if (s != "imu" && s != "status" && s != "event")
-      return FieldError{"destination_streams", "expected one of imu, status, event, got " + describe(nlohmann::json(s)),
+    if (s != "imu" && s != "status" && s != "event" && s != "imu_raw")
+      return FieldError{"destination_streams",
+                        "expected one of imu, status, event, imu_raw, got " + describe(nlohmann::json(s)),
                         &destination_streams, i};
   }
   return std::nullopt;

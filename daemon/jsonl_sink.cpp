@@ -2,7 +2,8 @@
 
 namespace rimu {
 
-void JsonlSink::send(publish::Stream, std::string_view message) {
+void JsonlSink::send(publish::Stream stream, std::string_view message) {
+  if (!has_receivers(stream)) return;
   std::fwrite(message.data(), 1, message.size(), out_);
   std::fputc('\n', out_);
   ++lines_;

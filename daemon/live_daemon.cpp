@@ -194,6 +194,8 @@ int LiveDaemon::Impl::run() {
   }
   publisher_sink = std::make_unique<PublisherSink>(*publisher);
   pump = std::make_unique<OutputPump>(*publisher_sink, stats, summary, OutputPumpOptions{link->description()});
+  // imu_raw costs the core thread a queue slot a sample: handed on only while wanted.
+  publisher->on_wanted_changed([this](publish::StreamSet w) { core->set_raw_wanted(w.has(publish::Stream::imu_raw)); });
   publisher->on_subscribers_changed([this](std::size_t n) {
     summary.subscribers.store(n, std::memory_order_relaxed);
     spdlog::info("{} subscriber{}", n, n == 1 ? "" : "s");

@@ -37,6 +37,18 @@ std::string_view ImuFormatter::format(const Output& out, std::uint64_t seq,
   return {buf_.data(), buf_.size()};
 }
 
+std::string_view ImuRawFormatter::format(const ImuSample& sample, std::uint64_t seq,
+                                         std::optional<double> host_time) {
+  buf_.clear();
+  auto it = std::back_inserter(buf_);
+  fmt::format_to(it, FMT_COMPILE("{{\"type\":\"imu_raw\",\"v\":1,\"seq\":{},\"t\":{:.6f}"), seq, sample.t);
+  append_vec(buf_, "acc", sample.acc);
+  append_vec(buf_, "gyr", sample.gyr);
+  if (host_time) fmt::format_to(it, FMT_COMPILE(",\"host_time\":{:.6f}"), *host_time);
+  buf_.push_back('}');
+  return {buf_.data(), buf_.size()};
+}
+
 nlohmann::json status_message(const StatusFacts& f) {
   const RmStatus& st = f.rm;
   const bool no_data = !f.link_up || f.since_sample_s < 0 || f.since_sample_s > no_data_after_s;

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/imu_sample.hpp"
 #include "core/output.hpp"
 #include "core/rm/rm_status.hpp"
 #include "daemon/status_facts.hpp"
@@ -24,6 +25,18 @@ class ImuFormatter {
  public:
   /// The message for one output; valid until the next call.
   std::string_view format(const Output& out, std::uint64_t seq,
+                          std::optional<double> host_time = std::nullopt);
+
+ private:
+  fmt::memory_buffer buf_;
+};
+
+/// Formats `imu_raw` messages (one device sample as reported: sensor frame, SI units, no
+/// compensation); reuses its buffer like ImuFormatter.
+class ImuRawFormatter {
+ public:
+  /// The message for one sample; valid until the next call.
+  std::string_view format(const ImuSample& sample, std::uint64_t seq,
                           std::optional<double> host_time = std::nullopt);
 
  private:

@@ -28,6 +28,11 @@ void OutputPump::handle(const pipeline::OutputEvent& event) {
       sink_.send(publish::Stream::imu, text);
     }
     summary_.imu_messages.store(imu_count_, std::memory_order_relaxed);
+  } else if (const auto* r = std::get_if<pipeline::ImuRawOut>(&event)) {
+    if (sink_.has_receivers(publish::Stream::imu_raw)) {
+      sink_.send(publish::Stream::imu_raw,
+                 raw_.format(r->sample, r->seq, r->has_host_time ? std::optional<double>(r->host_time) : std::nullopt));
+    }
   } else if (const auto* e = std::get_if<pipeline::EventOut>(&event)) {
     if (e->has_rm) {
       sink_.send(publish::Stream::event, dump(event_message(e->rm)));

@@ -61,6 +61,7 @@ class OutputPump final : public pipeline::OutputSink {
   LiveSummary& summary_;
   OutputPumpOptions options_;
   ImuFormatter imu_;
+  ImuRawFormatter raw_;
   LinkInfo link_;
   pipeline::StatusOut last_status_;
   double last_t_ = NAN;

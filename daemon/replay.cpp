@@ -77,7 +77,7 @@ ReplayResult replay(std::FILE* in, std::FILE* out, const std::string& source_nam
   std::string report;
   const std::optional<InstallationCalibration> saved = store.load(options.rm.magnets, report);
 
-  JsonlSink jsonl(out);
+  JsonlSink jsonl(out, options.raw);
   pipeline::PipelineStats stats;
   LiveSummary summary;
   OutputPumpOptions po;
@@ -85,6 +85,7 @@ ReplayResult replay(std::FILE* in, std::FILE* out, const std::string& source_nam
   OutputPump pump(jsonl, stats, summary, po);
   StateSaver saver(store);
   pipeline::CoreStage core(options.rm, pump, stats, saved ? &*saved : nullptr, &saver);
+  core.set_raw_wanted(options.raw);
   CoreFeed feed(core, options.status_period_s);
   pipeline::InputStageOptions io;
   io.stream = options.stream;

@@ -21,6 +21,8 @@ struct ReplayOptions {
   /// `--state DIR`: read DIR/calibration.json at the start, write it when constants are
   /// learned (empty: neither).
   std::string state_dir;
+  /// `--raw`: write every device sample as an `imu_raw` line too.
+  bool raw = false;
 };
 
 struct ReplayResult {

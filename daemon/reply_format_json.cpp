@@ -15,7 +15,7 @@ std::string JsonReplyFormat::ack(const publish::Request& request, bool detail) c
   if (detail && request.cmd == publish::Command::subscribe) {
     j["lease_s"] = request.lease_s;
     nlohmann::json streams = nlohmann::json::array();
-    for (publish::Stream s : {publish::Stream::imu, publish::Stream::status, publish::Stream::event})
+    for (publish::Stream s : publish::all_streams)
       if (request.streams.has(s)) streams.push_back(publish::to_string(s));
     j["streams"] = std::move(streams);
   }

@@ -1,6 +1,7 @@
 // rimud — the rimu daemon (INTERFACES.md "rimud").
 //   rimud --config FILE                          run as a service (foreground)
-//   rimud --config FILE --replay IN [--jsonl OUT] offline replay of an Xbus byte stream
+//   rimud --config FILE --replay IN [--jsonl OUT] [--raw] offline replay of an Xbus byte stream
+//                                                (--raw: every device sample as imu_raw too)
 //   rimud --check-config FILE                    validate, print the effective config
 //   rimud --version
 #include <cerrno>
@@ -22,7 +23,7 @@ int usage(const char* why) {
   if (why) std::fprintf(stderr, "rimud: %s\n", why);
   std::fprintf(stderr,
                "usage: rimud --config FILE\n"
-               "       rimud [--config FILE] --replay IN [--jsonl OUT] [--state DIR]\n"
+               "       rimud [--config FILE] --replay IN [--jsonl OUT] [--state DIR] [--raw]\n"
                "       rimud --check-config FILE\n"
                "       rimud --version\n");
   return EX_USAGE;
@@ -48,6 +49,7 @@ std::optional<rimu::config::DaemonConfig> load(const std::string& path, int& cod
 
 int main(int argc, char** argv) {
   std::optional<std::string> config, replay_in, jsonl_out, check, state_dir;
+  bool raw = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::optional<std::string>& out) {
@@ -69,6 +71,8 @@ int main(int argc, char** argv) {
       if (!value(jsonl_out)) return usage("--jsonl needs a file or -");
     } else if (a == "--state") {
       if (!value(state_dir)) return usage("--state needs a directory");
+    } else if (a == "--raw") {
+      raw = true;
     } else if (a == "--check-config") {
       if (!value(check)) return usage("--check-config needs a file");
     } else {
@@ -76,8 +80,9 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (raw && !replay_in && !check) return usage("--raw goes with --replay (live, subscribe to the imu_raw stream)");
   if (check) {
-    if (config || replay_in || jsonl_out || state_dir) return usage("--check-config takes no other option");
+    if (config || replay_in || jsonl_out || state_dir || raw) return usage("--check-config takes no other option");
     int code = 0;
     const auto c = load(*check, code);
     if (!c) return code;
@@ -114,6 +119,7 @@ int main(int argc, char** argv) {
     o.rm = cfg.rm;
     o.stream = cfg.stream;
     o.status_period_s = cfg.publish.status_period_s;
+    o.raw = raw;
     if (state_dir) {
       struct stat sb {};
       if (::stat(state_dir->c_str(), &sb) != 0 || !S_ISDIR(sb.st_mode)) {

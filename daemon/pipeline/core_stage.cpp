@@ -58,7 +58,21 @@ void CoreStage::handle(const InputEvent& event) {
   }
 }
 
+void CoreStage::raw(const SampleIn& in) {
+  const std::uint64_t seq = raw_seq_++;
+  if (!raw_wanted_.load(std::memory_order_relaxed)) return;
+  ImuRawOut o;
+  o.sample = in.sample;
+  o.seq = seq;
+  if (in.has_time_map) {
+    o.host_time = in.sample.t + in.unix_offset;
+    o.has_host_time = true;
+  }
+  push(o);
+}
+
 void CoreStage::sample(const SampleIn& in) {
+  raw(in);  // as reported, also one the engine will drop as out of order
   if (holding_) {
     // The sample after one that went back decides: does it continue the new time line?
     resolve(in.sample.t >= held_.sample.t && in.sample.t < last_t_);

@@ -4,6 +4,8 @@
 //
 // - imu outputs get the next seq (assigned here, so a drop further on shows as a gap) and
 //   host_time = t + the UNIX−device offset of the latest sample that carried one;
+// - every sample, as it came, becomes an ImuRawOut (stream `imu_raw`, its own seq) while
+//   set_raw_wanted(true) — off, a sample costs one relaxed load and a counter;
 // - CountersIn becomes a StatusOut with the engine's status;
 // - link changes pass through in order.
 //
@@ -25,6 +27,7 @@
 // give the same messages. After a restart, the first edge's `lost_before` is cleared (the
 // fresh engine has lost nothing; a new link's fresh decoder reports none either).
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 
@@ -69,6 +72,10 @@ class CoreStage final : private RmSink {
   InstallationCalibration installation() const { return engine_->installation(); }
   std::uint64_t next_seq() const { return seq_; }
 
+  /// Whether to hand on every sample as an ImuRawOut (someone receives `imu_raw`); may be
+  /// called from any thread (the publisher's, when subscriptions change).
+  void set_raw_wanted(bool wanted) { raw_wanted_.store(wanted, std::memory_order_relaxed); }
+
  private:
   /// Edges held with a sample that went back, at most.
   static constexpr std::size_t max_held_edges = 8;
@@ -77,6 +84,7 @@ class CoreStage final : private RmSink {
   void on_event(const RmEvent& ev) override;
   void push(const OutputEvent& e);
   void sample(const SampleIn& in);
+  void raw(const SampleIn& in);
   void feed(const SampleIn& in);
   void edge(const ReedEdge& e);
   void restart(double t, const char* how);
@@ -89,6 +97,8 @@ class CoreStage final : private RmSink {
   std::unique_ptr<RmEngine> engine_;
   InstallationSink* learned_ = nullptr;
   std::uint64_t seq_ = 0;
+  std::uint64_t raw_seq_ = 0;
+  std::atomic<bool> raw_wanted_{false};
   double unix_offset_ = 0.0;
   bool has_time_map_ = false;
   double last_t_ = 0.0;

@@ -66,6 +66,15 @@ struct ImuOut {
   bool has_host_time = false;
 };
 
+/// One device sample as reported (stream `imu_raw`), handed on only while someone wants
+/// it; seq counts every sample the core stage took, so a drop shows as a gap.
+struct ImuRawOut {
+  ImuSample sample;
+  std::uint64_t seq = 0;
+  double host_time = 0.0;
+  bool has_host_time = false;
+};
+
 /// One state change of the RM core (or of the core stage itself).
 struct EventOut {
   double t = 0.0;  ///< device time (NaN: unknown)
@@ -88,6 +97,6 @@ struct LinkOut {
   double t = 0.0;  ///< device time of the last sample (NaN: none yet)
 };
 
-using OutputEvent = std::variant<ImuOut, EventOut, StatusOut, LinkOut>;
+using OutputEvent = std::variant<ImuOut, ImuRawOut, EventOut, StatusOut, LinkOut>;
 
 }  // namespace rimu::pipeline

@@ -45,6 +45,7 @@ udp::endpoint Publisher::local_endpoint() const {
 }
 
 void Publisher::start() {
+  last_wanted_.reset();  // tick() reports the streams wanted to on_wanted_changed
   receive();
   tick();
 }
@@ -66,6 +67,7 @@ void Publisher::reconfigure(const PublishSettings& s) {
   destination_streams_ = s.destination_streams;
   multicast_ttl_ = s.multicast_ttl;
   open_senders();
+  check_count();
 }
 
 void Publisher::open_senders() {
@@ -122,6 +124,11 @@ void Publisher::tick() {
 }
 
 void Publisher::check_count() {
+  const StreamSet now = wanted();
+  if (now != last_wanted_) {
+    last_wanted_ = now;
+    if (wanted_changed_) wanted_changed_(now);
+  }
   if (table_.size() == last_count_) return;
   last_count_ = table_.size();
   if (subscribers_changed_) subscribers_changed_(last_count_);
@@ -137,11 +144,10 @@ void Publisher::send_to(udp::socket& s, const udp::endpoint& to, std::string_vie
   }
 }
 
-bool Publisher::has_receivers(Stream stream) const {
-  if (destination_streams_.has(stream) && !destinations_.empty()) return true;
-  for (const Subscriber& s : table_.subscribers())
-    if (s.streams.has(stream)) return true;
-  return false;
+StreamSet Publisher::wanted() const {
+  StreamSet w = destinations_.empty() ? StreamSet() : destination_streams_;
+  for (const Subscriber& s : table_.subscribers()) w = w | s.streams;
+  return w;
 }
 
 void Publisher::send(Stream stream, std::string_view message) {

@@ -52,7 +52,13 @@ class Publisher {
   void on_subscribers_changed(std::function<void(std::size_t)> fn) { subscribers_changed_ = std::move(fn); }
 
   /// Whether a message of `stream` would go anywhere (skip formatting it otherwise).
-  bool has_receivers(Stream stream) const;
+  bool has_receivers(Stream stream) const { return wanted().has(stream); }
+  /// The streams someone receives: the subscribers' and, when there are destinations,
+  /// destination_streams.
+  StreamSet wanted() const;
+  /// Called with wanted() when it changes (a subscription, a lease running out, a reload),
+  /// and once by start(): e.g. to tell the core thread whether to hand on raw samples.
+  void on_wanted_changed(std::function<void(StreamSet)> fn) { wanted_changed_ = std::move(fn); }
 
   std::size_t subscribers() const { return table_.size(); }
   const ControlCounters& control_counters() const { return handler_.counters(); }
@@ -82,6 +88,8 @@ class Publisher {
   SendCounters counters_;
   std::size_t last_count_ = 0;
   std::function<void(std::size_t)> subscribers_changed_;
+  std::function<void(StreamSet)> wanted_changed_;
+  std::optional<StreamSet> last_wanted_;
   bool stopped_ = false;
 };
 

@@ -7,6 +7,7 @@ const char* to_string(Stream s) {
     case Stream::imu: return "imu";
     case Stream::status: return "status";
     case Stream::event: return "event";
+    case Stream::imu_raw: return "imu_raw";
   }
   return "?";
 }
@@ -15,12 +16,13 @@ std::optional<Stream> parse_stream(std::string_view name) {
   if (name == "imu") return Stream::imu;
   if (name == "status") return Stream::status;
   if (name == "event") return Stream::event;
+  if (name == "imu_raw") return Stream::imu_raw;
   return std::nullopt;
 }
 
 std::string StreamSet::to_string() const {
   std::string s;
-  for (Stream x : {Stream::imu, Stream::status, Stream::event}) {
+  for (Stream x : all_streams) {
     if (!has(x)) continue;
     if (!s.empty()) s += ',';
     s += publish::to_string(x);

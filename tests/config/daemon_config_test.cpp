@@ -71,6 +71,12 @@ TEST(DaemonConfig, ReadsTheDocumentedExample) {
   EXPECT_DOUBLE_EQ(c.stream.frame_delay_us, 120.0);
 }
 
+TEST(DaemonConfig, DestinationsMayCarryImuRaw) {
+  const DaemonConfig c = load_text(R"({"publish":{"destinations":["127.0.0.1:9"],"destination_streams":["imu_raw","event"]}})");
+  EXPECT_EQ(c.publish.destination_streams, (std::vector<std::string>{"imu_raw", "event"}));
+  EXPECT_FALSE(c.publish.validate()) << *c.publish.validate();
+}
+
 TEST(DaemonConfig, EffectiveConfigRoundTrips) {
   const DaemonConfig a = load_text(R"({"rm":{"mode":"continuous","points":1},"reed":{"magnets":6,"debounce_ms":2}})");
   const nlohmann::json j = daemon_config_to_json(a);

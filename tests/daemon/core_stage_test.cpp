@@ -41,6 +41,33 @@ TEST(CoreStage, NumbersOutputsAndStampsHostTime) {
   EXPECT_EQ(PipelineStats::get(stats.samples_in), 50u);
 }
 
+TEST(CoreStage, RawSamplesOnlyWhileWantedNumberedOverEverySample) {
+  CaptureOutput out;
+  PipelineStats stats;
+  CoreStage core(continuous(), out, stats);
+  for (int k = 0; k < 5; ++k) core.handle(sample(10.0 + 0.01 * k, 1.7e9, true));
+  EXPECT_TRUE(out.all<ImuRawOut>().empty()) << "not wanted: nothing handed on";
+  core.set_raw_wanted(true);
+  for (int k = 5; k < 10; ++k) {
+    SampleIn s = sample(10.0 + 0.01 * k, 1.7e9, k % 2 == 0);
+    s.sample.gyr = Eigen::Vector3d(0.1 * k, -0.2, 2.6);
+    core.handle(s);
+  }
+  const auto raw = out.all<ImuRawOut>();
+  ASSERT_EQ(raw.size(), 5u);
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const int k = static_cast<int>(i) + 5;
+    EXPECT_EQ(raw[i].seq, static_cast<std::uint64_t>(k)) << "seq counts every sample, wanted or not";
+    EXPECT_DOUBLE_EQ(raw[i].sample.t, 10.0 + 0.01 * k);
+    EXPECT_DOUBLE_EQ(raw[i].sample.gyr.x(), 0.1 * k) << "as reported: no compensation";
+    EXPECT_EQ(raw[i].has_host_time, k % 2 == 0);
+    if (raw[i].has_host_time) EXPECT_DOUBLE_EQ(raw[i].host_time, raw[i].sample.t + 1.7e9);
+  }
+  core.set_raw_wanted(false);
+  core.handle(sample(10.2));
+  EXPECT_EQ(out.all<ImuRawOut>().size(), 5u);
+}
+
 TEST(CoreStage, NoMappingNoHostTime) {
   CaptureOutput out;
   PipelineStats stats;

@@ -1,5 +1,5 @@
 // The hot path allocates nothing per sample: bytes → InputStage → queue → CoreStage →
-// queue → imu formatting, counted with a replaced global operator new over a steady
+// queue → imu and imu_raw formatting, counted with a replaced global operator new over a steady
 // stretch of the stream (after the first samples have sized every buffer).
 #include <gtest/gtest.h>
 
@@ -57,8 +57,10 @@ TEST(HotPath, NoAllocationPerSampleInSteadyState) {
   rm.mode = RmMode::continuous;
   InputStage input({}, in_sink, stats, &tap);
   CoreStage core(rm, out_sink, stats);
+  core.set_raw_wanted(true);  // imu_raw too: a second message a sample
   ImuFormatter imu;
-  std::size_t formatted = 0, bytes = 0;
+  ImuRawFormatter raw;
+  std::size_t formatted = 0, raw_formatted = 0, bytes = 0;
   const auto run = [&](std::size_t from, std::size_t to) {
     for (std::size_t i = from; i < to; i += 97) {
       const std::size_t n = std::min<std::size_t>(97, to - i);
@@ -68,6 +70,9 @@ TEST(HotPath, NoAllocationPerSampleInSteadyState) {
         if (const auto* o = std::get_if<ImuOut>(&e)) {
           bytes += imu.format(o->out, o->seq, o->host_time).size();
           ++formatted;
+        } else if (const auto* r = std::get_if<ImuRawOut>(&e)) {
+          bytes += raw.format(r->sample, r->seq, r->host_time).size();
+          ++raw_formatted;
         }
       });
     }
@@ -77,10 +82,11 @@ TEST(HotPath, NoAllocationPerSampleInSteadyState) {
   run(0, warm);
   const long before = g_allocations.load();
   ASSERT_GT(before, 0) << "the counting operator new is not in use";
-  const std::size_t formatted_before = formatted;
+  const std::size_t formatted_before = formatted, raw_before = raw_formatted;
   run(warm, stream.size());
   const long during = g_allocations.load() - before;
   EXPECT_GT(formatted - formatted_before, 1500u);
+  EXPECT_GT(raw_formatted - raw_before, 1500u);
   EXPECT_EQ(during, 0) << "allocations in the steady state of " << (formatted - formatted_before) << " samples";
   EXPECT_GT(bytes, 0u);
 }

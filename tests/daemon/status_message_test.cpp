@@ -2,6 +2,7 @@
 // (OutputPump with a MessageSink): what replay writes and what the live daemon adds.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -90,7 +91,10 @@ TEST(StatusMessage, NoDataAndConfiguringOverTheCoresState) {
 struct CaptureSink final : MessageSink {
   std::vector<std::pair<publish::Stream, std::string>> messages;
   bool imu = true;
-  bool has_receivers(publish::Stream s) const override { return s != publish::Stream::imu || imu; }
+  bool raw = true;
+  bool has_receivers(publish::Stream s) const override {
+    return s == publish::Stream::imu ? imu : s == publish::Stream::imu_raw ? raw : true;
+  }
   void send(publish::Stream s, std::string_view m) override { messages.emplace_back(s, std::string(m)); }
   nlohmann::json last(publish::Stream s) const {
     for (auto it = messages.rbegin(); it != messages.rend(); ++it)
@@ -150,6 +154,61 @@ TEST(OutputPump, LinkChangesAreEventsAndImuIsSkippedWithoutReceivers) {
   EXPECT_EQ(s["link"]["last_error"], "connection refused");
   EXPECT_EQ(s["state"], "no_data");
   EXPECT_EQ(pump.imu_messages(), 1u);
+}
+
+TEST(ImuRawFormatter, TheSampleAsReportedWithItsSeq) {
+  ImuRawFormatter f;
+  ImuSample s;
+  s.t = 429081.3764;
+  s.acc = Eigen::Vector3d(0.0123, -0.0045, 9.80612345678);
+  s.gyr = Eigen::Vector3d(2.618, -3.4e-05, 1.0 / 3.0);
+  const nlohmann::json j = nlohmann::json::parse(f.format(s, 42, 1.797e9 + 0.25));
+  EXPECT_EQ(j["type"], "imu_raw");
+  EXPECT_EQ(j["v"], 1);
+  EXPECT_EQ(j["seq"], 42);
+  EXPECT_DOUBLE_EQ(j["t"].get<double>(), 429081.3764);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(j["acc"][k].get<double>(), s.acc[k], 1e-8 * std::abs(s.acc[k]));
+    EXPECT_NEAR(j["gyr"][k].get<double>(), s.gyr[k], 1e-8 * std::abs(s.gyr[k]));
+  }
+  EXPECT_DOUBLE_EQ(j["host_time"].get<double>(), 1.797e9 + 0.25);
+  EXPECT_EQ(j.size(), 7u) << j.dump();
+  const nlohmann::json offline = nlohmann::json::parse(f.format(s, 43));
+  EXPECT_FALSE(offline.contains("host_time")) << "absent offline";
+  EXPECT_EQ(offline["seq"], 43);
+}
+
+TEST(OutputPump, ImuRawGoesOutOnlyWhenSomeoneReceivesIt) {
+  CaptureSink sink;
+  pipeline::PipelineStats stats;
+  LiveSummary summary;
+  OutputPump pump(sink, stats, summary, OutputPumpOptions{"x"});
+  pipeline::ImuRawOut raw;
+  raw.sample.t = 1.5;
+  raw.seq = 7;
+  pump.handle(raw);
+  ASSERT_EQ(sink.messages.size(), 1u);
+  EXPECT_EQ(sink.messages[0].first, publish::Stream::imu_raw);
+  EXPECT_EQ(nlohmann::json::parse(sink.messages[0].second)["seq"], 7);
+  sink.raw = false;
+  pump.handle(raw);
+  EXPECT_EQ(sink.messages.size(), 1u);
+  EXPECT_EQ(pump.imu_messages(), 0u) << "imu_raw is not an imu message";
+}
+
+TEST(JsonlSink, ImuRawOnlyWithRaw) {
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  JsonlSink plain(f);
+  EXPECT_FALSE(plain.has_receivers(publish::Stream::imu_raw));
+  plain.send(publish::Stream::imu_raw, R"({"type":"imu_raw"})");
+  EXPECT_EQ(plain.lines(), 0u);
+  JsonlSink raw(f, true);
+  EXPECT_TRUE(raw.has_receivers(publish::Stream::imu_raw));
+  EXPECT_TRUE(raw.has_receivers(publish::Stream::imu));
+  raw.send(publish::Stream::imu_raw, R"({"type":"imu_raw"})");
+  EXPECT_EQ(raw.lines(), 1u);
+  std::fclose(f);
 }
 
 TEST(JsonlSink, OneLineAMessageOfEveryStream) {

@@ -98,5 +98,13 @@ TEST(StreamSet, NamesAndMembership) {
   EXPECT_FALSE(parse_stream("IMU"));
 }
 
+TEST(StreamSet, ImuRawOnlyWhenNamed) {
+  EXPECT_FALSE(StreamSet::all().has(Stream::imu_raw)) << "the default set leaves imu_raw out";
+  EXPECT_EQ(parse_stream("imu_raw"), Stream::imu_raw);
+  const StreamSet s = streams({Stream::imu_raw, Stream::imu});
+  EXPECT_EQ(s.to_string(), "imu,imu_raw");
+  EXPECT_EQ((StreamSet::all() | streams({Stream::imu_raw})).to_string(), "imu,status,event,imu_raw");
+}
+
 }  // namespace
 }  // namespace rimu::publish

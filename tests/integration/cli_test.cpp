@@ -168,6 +168,7 @@ TEST(CliErrors, MissingOrConflictingOptionsExit64AndNameThem) {
       {{"rimuctl", {"decode"}}, {"IN"}},
       {{"rimuctl", {"decode", "a.xbus", "b.xbus"}}, {"b.xbus"}},
       {{"rimuctl", {"calibration"}}, {"ACTION"}},
+      {{"rimud", {"--config", "c.json", "--raw"}}, {"--raw", "--replay"}},
       {{"rimu-sim", {}}, {"--out"}},
       {{"rimu-sim", with(sim_ok, {"--speed", "2"})}, {"--speed", "--pty"}},
       {{"rimu-sim", with(sim_ok, {"--loop"})}, {"--loop"}},

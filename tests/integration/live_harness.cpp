@@ -80,7 +80,8 @@ const std::string& sim_stream(const std::vector<std::string>& sets) {
 
 const std::string& test_stream() { return sim_stream({"duration_s=40", "platform.locked_s=5"}); }
 
-std::vector<nlohmann::json> replay(const std::string& bytes, const std::string& config_json) {
+std::vector<nlohmann::json> replay(const std::string& bytes, const std::string& config_json,
+                                   const std::vector<std::string>& extra) {
   TempDir dir;
   write_all(dir.file("in.bin"), bytes);
   std::vector<std::string> args;
@@ -90,6 +91,7 @@ std::vector<nlohmann::json> replay(const std::string& bytes, const std::string& 
   }
   args.push_back("--replay");
   args.push_back(dir.file("in.bin"));
+  args.insert(args.end(), extra.begin(), extra.end());
   const ProcessResult r = run_process(bin("rimud"), args);
   if (r.exit_code != 0) throw std::runtime_error("rimud --replay failed: " + r.err);
   std::vector<nlohmann::json> out;

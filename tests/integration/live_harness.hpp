@@ -32,8 +32,10 @@ const std::string& sim_stream(const std::vector<std::string>& sets);
 /// The default test stream: 40 s, 5 s locked then turning (4000 samples, ~217 kB).
 const std::string& test_stream();
 
-/// rimud --replay of `bytes` with `config` (may be empty): every output line as JSON.
-std::vector<nlohmann::json> replay(const std::string& bytes, const std::string& config_json);
+/// rimud --replay of `bytes` with `config` (may be empty) and `extra` arguments (e.g.
+/// "--raw"): every output line as JSON.
+std::vector<nlohmann::json> replay(const std::string& bytes, const std::string& config_json,
+                                   const std::vector<std::string>& extra = {});
 
 /// A TCP server on 127.0.0.1 that plays `bytes` to each client that connects, at
 /// `bytes_per_s`, once go() was called; then closes the connection.

@@ -67,6 +67,52 @@ TEST(LivePublish, ImuFlowsToTwoSubscribersWithIncreasingSeq) {
   EXPECT_EQ(d.wait(3s), 0);
 }
 
+std::vector<nlohmann::json> of_type_in(const std::vector<nlohmann::json>& all, const std::string& type) {
+  std::vector<nlohmann::json> out;
+  for (const nlohmann::json& j : all)
+    if (j["type"] == type) out.push_back(j);
+  return out;
+}
+
+TEST(LivePublish, ImuRawGivesEverySampleAsReportedAndOnlyToWhoNamesIt) {
+  // What replay --raw writes is the reference: one imu_raw a device sample, seq from 0.
+  const std::vector<nlohmann::json> with_raw = replay(test_stream(), "", {"--raw"});
+  const std::vector<nlohmann::json> plain = replay(test_stream(), "");
+  const auto reference = of_type_in(with_raw, "imu_raw");
+  ASSERT_GT(reference.size(), 3900u);
+  EXPECT_TRUE(of_type_in(plain, "imu_raw").empty()) << "replay writes imu_raw only with --raw";
+  EXPECT_EQ(of_type_in(with_raw, "imu"), of_type_in(plain, "imu")) << "--raw changes nothing else";
+  TempDir dir;
+  StreamServer server(test_stream(), fast);
+  Daemon d(dir, live_config(server.port(), free_udp_port()));
+  ASSERT_TRUE(d.wait_ready(5s)) << d.log();
+  UdpClient raw, imu_only;
+  const auto ack = raw.request(d.control_port(), subscribe_request({"imu_raw", "event"}));
+  ASSERT_EQ(ack->value("type", ""), "ack") << ack->dump();
+  ASSERT_EQ(imu_only.request(d.control_port(), subscribe_request({"imu", "event"}))->value("type", ""), "ack");
+  Collector cr(raw), ci(imu_only);
+  server.go();
+  ASSERT_TRUE(server.wait_played(10s)) << d.log();
+  ASSERT_TRUE(cr.wait_event("link_down", 5s)) << d.log();
+  cr.wait_quiet("imu_raw", 300ms, 3s);
+  ci.wait_quiet("imu", 300ms, 3s);
+  const auto got = cr.messages("imu_raw");
+  EXPECT_EQ(cr.count("imu"), 0u) << "an imu_raw subscriber gets no imu";
+  EXPECT_EQ(ci.count("imu_raw"), 0u) << "an imu subscriber gets no imu_raw";
+  EXPECT_GT(ci.count("imu"), 3900u);
+  ASSERT_EQ(got.size(), reference.size()) << "one message a device sample";
+  expect_increasing_seq(got);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i]["seq"], i);
+    EXPECT_TRUE(got[i].contains("host_time")) << "live: host time";
+    nlohmann::json a = got[i];
+    a.erase("host_time");
+    ASSERT_EQ(a, reference[i]) << "sample " << i << ": the values as reported";
+  }
+  d.signal(SIGTERM);
+  EXPECT_EQ(d.wait(3s), 0);
+}
+
 TEST(LivePublish, UnsubscribeStopsTheFlow) {
   TempDir dir;
   StreamServer server(test_stream(), slow);
