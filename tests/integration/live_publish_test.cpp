@@ -15,6 +15,7 @@
 #include <csignal>
 #include <cstring>
 
+#include "tests/integration/json_lines.hpp"
 #include "tests/integration/live_harness.hpp"
 
 namespace rimu::test {
@@ -67,21 +68,14 @@ TEST(LivePublish, ImuFlowsToTwoSubscribersWithIncreasingSeq) {
   EXPECT_EQ(d.wait(3s), 0);
 }
 
-std::vector<nlohmann::json> of_type_in(const std::vector<nlohmann::json>& all, const std::string& type) {
-  std::vector<nlohmann::json> out;
-  for (const nlohmann::json& j : all)
-    if (j["type"] == type) out.push_back(j);
-  return out;
-}
-
 TEST(LivePublish, ImuRawGivesEverySampleAsReportedAndOnlyToWhoNamesIt) {
   // What replay --raw writes is the reference: one imu_raw a device sample, seq from 0.
   const std::vector<nlohmann::json> with_raw = replay(test_stream(), "", {"--raw"});
   const std::vector<nlohmann::json> plain = replay(test_stream(), "");
-  const auto reference = of_type_in(with_raw, "imu_raw");
+  const auto reference = of_type(with_raw, "imu_raw");
   ASSERT_GT(reference.size(), 3900u);
-  EXPECT_TRUE(of_type_in(plain, "imu_raw").empty()) << "replay writes imu_raw only with --raw";
-  EXPECT_EQ(of_type_in(with_raw, "imu"), of_type_in(plain, "imu")) << "--raw changes nothing else";
+  EXPECT_TRUE(of_type(plain, "imu_raw").empty()) << "replay writes imu_raw only with --raw";
+  EXPECT_EQ(of_type(with_raw, "imu"), of_type(plain, "imu")) << "--raw changes nothing else";
   TempDir dir;
   StreamServer server(test_stream(), fast);
   Daemon d(dir, live_config(server.port(), free_udp_port()));
