@@ -39,6 +39,9 @@ const Names<std::string> level_names = {{"trace", "trace"}, {"debug", "debug"}, 
 constexpr Unit milliseconds{[](double s) { return s * 1000.0; }, [](double ms) { return ms / 1000.0; }};
 constexpr Unit deg_per_s{[](double rad) { return deg_from_rad(rad); }, [](double deg) { return rad_from_deg(deg); }};
 constexpr Unit micro_g_unit{[](double m_s2) { return m_s2 / micro_g; }, [](double ug) { return ug * micro_g; }};
+constexpr Unit milli_g_unit{[](double m_s2) { return m_s2 / (1000.0 * micro_g); }, [](double mg) { return mg * 1000.0 * micro_g; }};
+constexpr Unit deg_per_h{[](double rad) { return deg_from_rad(rad) * 3600.0; },
+                         [](double dph) { return rad_from_deg(dph / 3600.0); }};
 
 // Checks of a present value beyond its range (kept with their messages).
 std::string not_empty(const std::string& s) { return s.empty() ? "must not be empty" : ""; }
@@ -161,9 +164,16 @@ void describe_config(V& v, Config& c) {  // DaemonConfig
   v.object("sensor", [&](auto& s) {  // the same keys as rimu-sim's sensor section (datasheet units)
     s.object("gyro", [&](auto& g) {
       g.scaled("noise_density_dps_rthz", c.rm.gyro_noise_density, NumberRange::closed(1e-6, 10), deg_per_s);
+      // The bias model of the increments' variances (docs/consumers.md "Variances").
+      g.scaled("bias_instability_dph", c.rm.gyro_bias_instability, NumberRange::closed(0, 1e5), deg_per_h);
+      g.number("bias_corr_time_s", c.rm.gyro_bias_corr_time_s, NumberRange::closed(0.001, 1e7));
+      g.scaled("turn_on_bias_spread_dps", c.rm.gyro_bias_spread, NumberRange::closed(0, 500), deg_per_s);
     });
     s.object("acc", [&](auto& a) {
       a.scaled("noise_density_ug_rthz", c.rm.acc_noise_density, NumberRange::closed(0.01, 1e6), micro_g_unit);
+      a.scaled("bias_instability_mg", c.rm.acc_bias_instability, NumberRange::closed(0, 1000), milli_g_unit);
+      a.number("bias_corr_time_s", c.rm.acc_bias_corr_time_s, NumberRange::closed(0.001, 1e7));
+      a.scaled("turn_on_bias_spread_mg", c.rm.acc_bias_spread, NumberRange::closed(0, 1e4), milli_g_unit);
     });
   });
   v.object("state", [&](auto& s) { s.optional_text("directory", c.state.directory); });

@@ -20,6 +20,11 @@ struct Output {
   bool rm = false;          ///< rotation compensation active (false: pass-through)
   std::uint64_t rev = 0;    ///< revolution count
   int cp = -1;              ///< magnet index of the closing control point; -1: none (continuous)
+  /// Variances of dth [rad²] and dv [(m/s)²] per axis (IncrementVariance); unknown when
+  /// !has_var.
+  bool has_var = false;
+  Eigen::Vector3d dth_var = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dv_var = Eigen::Vector3d::Zero();
 };
 
 const char* to_string(RmMode mode);

@@ -29,6 +29,10 @@ std::string_view ImuFormatter::format(const Output& out, std::uint64_t seq,
   append_vec(buf_, "gyr", out.gyr);
   append_vec(buf_, "dv", out.dv);
   append_vec(buf_, "dth", out.dth);
+  if (out.has_var) {
+    append_vec(buf_, "dth_var", out.dth_var);
+    append_vec(buf_, "dv_var", out.dv_var);
+  }
   fmt::format_to(it, FMT_COMPILE(",\"mode\":\"{}\",\"rm\":{},\"rev\":{}"), to_string(out.mode),
                  out.rm ? "true" : "false", out.rev);
   if (out.cp >= 0) fmt::format_to(it, FMT_COMPILE(",\"cp\":{}"), out.cp);

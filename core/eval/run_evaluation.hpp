@@ -21,6 +21,8 @@ struct RunOutput {
   double t = 0, dt = 0;
   Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dth = Eigen::Vector3d::Zero();
   bool rm = false;  ///< rotation-compensated
+  bool has_var = false;  ///< dth_var, dv_var given
+  Eigen::Vector3d dth_var = Eigen::Vector3d::Zero(), dv_var = Eigen::Vector3d::Zero();
 };
 
 /// The axial calibration's revolution window (the `axial_calibrated` event's "window").

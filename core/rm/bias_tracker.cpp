@@ -14,8 +14,13 @@ void BiasTracker::reset() {
   standing_seen_ = false;
 }
 
-void BiasTracker::add(const BiasSolution& sol, bool standing) {
-  if (!sol.valid) return;
+double BiasTracker::windows() const {
+  const int n = standing_seen_ ? n_standing_ : n_moving_;
+  return std::min(static_cast<double>(n), (2.0 - alpha_) / alpha_);
+}
+
+bool BiasTracker::add(const BiasSolution& sol, bool standing) {
+  if (!sol.valid) return false;
   const double ug = sol.ref_g + sol.gamma_g, ua = sol.ref_a + sol.gamma_a;
   double w;
   if (standing) {
@@ -24,7 +29,7 @@ void BiasTracker::add(const BiasSolution& sol, bool standing) {
     w = std::max(alpha_, 1.0 / n_standing_);
     standing_seen_ = true;
   } else {
-    if (standing_seen_) return;  // hold
+    if (standing_seen_) return false;  // hold
     ++n_moving_;
     w = 1.0 / n_moving_;
   }
@@ -33,6 +38,7 @@ void BiasTracker::add(const BiasSolution& sol, bool standing) {
   gyr_u_ += w * (ug - gyr_u_);
   acc_u_ += w * (ua - acc_u_);
   ++n_;
+  return true;
 }
 
 }  // namespace rimu

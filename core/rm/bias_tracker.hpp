@@ -21,10 +21,14 @@ namespace rimu {
 class BiasTracker {
  public:
   BiasTracker(int bias_revs, int magnets);
-  void add(const BiasSolution& sol, bool standing);
+  /// False when the window is not taken (held: a moving vehicle's after standing ones).
+  bool add(const BiasSolution& sol, bool standing);
   void reset();
   bool valid() const { return n_ > 0; }
   bool standing_seen() const { return standing_seen_; }
+  /// How many windows the estimate averages, as far as white noise goes: n for the plain
+  /// mean, (2 − α)/α for the exponential memory.
+  double windows() const;
   Eigen::Vector2d gyr_b0(const Eigen::Vector2d& c) const { return gyr_b3_ - c * gyr_u_; }
   Eigen::Vector2d acc_b0(const Eigen::Vector2d& c) const { return acc_b3_ - c * acc_u_; }
 

@@ -19,13 +19,14 @@ void OutputIntegrator::passthrough_until(const SampleBuffer& buf, const Correcti
     const double t_next = next < buf.size() ? buf[next].t : t_end;
     const double u1 = std::min(t_end, std::max(t_out_ + o_.passthrough_period_s, t_next));
     const Vector6d I = integrate(buf, t_out_, u1, f);
-    e.output(make_output(u1, u1 - t_out_, I, 0.0, o_.mode, false, rev, -1));
+    // White noise: N²·dt (trapezoid weights h over samples of noise N²/h); θ is held.
+    e.output(make_output(u1, u1 - t_out_, I, 0.0, o_.mode, false, rev, -1), IncrementExposure{u1 - t_out_, 0.0});
     t_out_ = u1;
   }
 }
 
-void OutputIntegrator::continuous(const BufferedSample& s, double dt, bool rm, const PhaseModel& phase,
-                                  const Correction& k, std::uint64_t rev, Emit& e) {
+void OutputIntegrator::continuous(const BufferedSample& s, double dt, double sample_dt, bool rm,
+                                  const PhaseModel& phase, const Correction& k, std::uint64_t rev, Emit& e) {
   const double theta = rm ? phase.extrapolate(s.angle) : theta_hold_;
   const Vector6d f = body_integrand(k, s, theta);
   // The body's axial rate: ω_z' minus the platform's rate, θ̇ (extrapolated).
@@ -36,7 +37,12 @@ void OutputIntegrator::continuous(const BufferedSample& s, double dt, bool rm, c
     out.gyr = f.tail<3>();
     out.gyr.z() -= turn_rate;
   }
-  e.output(out);
+  // One sample (noise N²/sample_dt) held over dt; axially the body rate is what the last
+  // segment's (or the calibration's) gyro angle left of the platform's turn: its noise is
+  // a mean's over that span.
+  IncrementExposure x{sample_dt > 0.0 ? dt * dt / sample_dt : dt, turn_rate * dt};
+  if (rm && phase.span_s() > 0.0) x.axial_white_s = dt * dt / phase.span_s();
+  e.output(out, x);
   t_out_ = s.t;
 }
 
@@ -54,7 +60,9 @@ void OutputIntegrator::add_segment(const SampleBuffer& buf, const Correction& k,
 
 void OutputIntegrator::emit_increment(double t1, std::uint64_t rev, Emit& e) {
   const double dt = acc_any_ ? t1 - t_out_ : 0.0;
-  if (dt > 0.0) e.output(make_output(t_out_ + dt, dt, acc_int_, acc_known_, o_.mode, true, rev, acc_cp_));
+  if (dt > 0.0)
+    e.output(make_output(t_out_ + dt, dt, acc_int_, acc_known_, o_.mode, true, rev, acc_cp_),
+             IncrementExposure{dt, acc_known_});
   t_out_ += dt;
   acc_int_.setZero();
   acc_known_ = 0.0;
@@ -62,7 +70,7 @@ void OutputIntegrator::emit_increment(double t1, std::uint64_t rev, Emit& e) {
 }
 
 void OutputIntegrator::emit_paper(const SampleBuffer& buf, const Correction& k, double t1, int magnet, int dir,
-                                  double period, std::uint64_t rev, Emit& e) {
+                                  double period, double rate_scatter, std::uint64_t rev, Emit& e) {
   // Eq. 13/14: the raw sample at the control point, minus the Eq. 12 bias, rotated with
   // the nominal C_S^B(k); axial: minus 2π/T.
   const std::size_t j = buf.upper_index(t1);
@@ -90,7 +98,14 @@ void OutputIntegrator::emit_paper(const SampleBuffer& buf, const Correction& k, 
   out.rm = true;
   out.rev = rev;
   out.cp = magnet;
-  e.output(out);
+  // The sample interpolated at t1, held over dt: its noise N²/(b.t − a.t) weighted
+  // (1 − w)² + w²; the bias error is turned by the fixed nominal angle only. Axially Eq. 14
+  // takes the sample's rate for the revolution's mean: it errs by the rate's scatter over
+  // the revolution (ripple, METHOD.md): rate_scatter, its variance beyond the noise.
+  const double h = b.t - a.t;
+  IncrementExposure x{dt * dt * ((1.0 - w) * (1.0 - w) + w * w) / h, 0.0};
+  x.axial_extra = dt * dt * rate_scatter;
+  e.output(out, x);
   t_out_ = t1;
 }
 

@@ -5,6 +5,7 @@
 
 #include "core/output.hpp"
 #include "core/rm/compensator.hpp"
+#include "core/rm/increment_variance.hpp"
 #include "core/rm/phase_model.hpp"
 #include "core/rm/rm_options.hpp"
 #include "core/rm/sample_buffer.hpp"
@@ -16,7 +17,8 @@ class OutputIntegrator {
   /// Where outputs go (set by the engine before each call that may emit).
   struct Emit {
     virtual ~Emit() = default;
-    virtual void output(const Output& out) = 0;
+    /// `x`: how the interval was formed, for its variance (IncrementVariance).
+    virtual void output(const Output& out, const IncrementExposure& x) = 0;
   };
 
   explicit OutputIntegrator(const RmOptions& o) : o_(o) {}
@@ -36,16 +38,19 @@ class OutputIntegrator {
   /// rm:false outputs over [t_out, t_end], each at most passthrough_period_s long, except
   /// that one output spans a gap in the samples (from t_out to the sample after it).
   void passthrough_until(const SampleBuffer& buf, const Correction& k, double t_end, std::uint64_t rev, Emit& e);
-  /// `continuous`: the newest sample, corrected and rotated with the extrapolated phase.
-  void continuous(const BufferedSample& s, double dt, bool rm, const PhaseModel& phase, const Correction& k,
-                  std::uint64_t rev, Emit& e);
+  /// `continuous`: the newest sample, corrected and rotated with the extrapolated phase;
+  /// `sample_dt` the nominal sample interval (the sample's noise is that of 1/sample_dt).
+  void continuous(const BufferedSample& s, double dt, double sample_dt, bool rm, const PhaseModel& phase,
+                  const Correction& k, std::uint64_t rev, Emit& e);
   /// `increment`: adds the closed segment (from t_out if it began inside) to the output.
   void add_segment(const SampleBuffer& buf, const Correction& k, const PhaseSegment& seg, int magnet);
   /// `increment`: emits what was added, ending at the last control point t1.
   void emit_increment(double t1, std::uint64_t rev, Emit& e);
-  /// `paper` (Eq. 13/14) at control point t1 of magnet `magnet`: bias = the Eq. 12 mean.
+  /// `paper` (Eq. 13/14) at control point t1 of magnet `magnet`: bias = the Eq. 12 mean;
+  /// `rate_scatter` the variance of the axial rate over the revolution beyond its noise
+  /// [rad²/s²] (what Eq. 14's constant rate leaves out).
   void emit_paper(const SampleBuffer& buf, const Correction& k, double t1, int magnet, int dir, double period,
-                  std::uint64_t rev, Emit& e);
+                  double rate_scatter, std::uint64_t rev, Emit& e);
   /// RM becomes active at t1: what was before goes out as pass-through, nothing is pending.
   void activate(const SampleBuffer& buf, const Correction& k, double t1, std::uint64_t rev, Emit& e);
 

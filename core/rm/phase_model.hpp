@@ -36,7 +36,14 @@ class PhaseModel {
     a_ = a;
     valid_ = true;
   }
-  void set_scale(double scale) { scale_ = scale; }
+  /// The scale and the span [s] of gyro data it was measured over (a segment, or the
+  /// axial calibration's revolutions): the extrapolated rate's noise is that of a mean
+  /// over the span.
+  void set_scale(double scale, double span_s) {
+    scale_ = scale;
+    span_s_ = span_s;
+  }
+  double span_s() const { return span_s_; }
   double extrapolate(double a) const { return alpha_ + scale_ * (a - a_); }
   /// Platform rate for an axial rate w (the same scale as `extrapolate`).
   double rate(double w) const { return scale_ * w; }
@@ -45,7 +52,7 @@ class PhaseModel {
   void invalidate() { valid_ = false; }
 
  private:
-  double alpha_ = 0.0, a_ = 0.0, scale_ = 1.0;
+  double alpha_ = 0.0, a_ = 0.0, scale_ = 1.0, span_s_ = 0.0;
   bool valid_ = false;
 };
 

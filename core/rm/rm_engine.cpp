@@ -10,6 +10,7 @@
 #include "core/rm/bias_tracker.hpp"
 #include "core/rm/compensator.hpp"
 #include "core/rm/control_point_tracker.hpp"
+#include "core/rm/increment_variance.hpp"
 #include "core/rm/coupling_learner.hpp"
 #include "core/rm/input_conditioner.hpp"
 #include "core/rm/magnet_calibration.hpp"
@@ -70,6 +71,10 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         vd(o),
         turn(o.motion_threshold_rad_s),
         out(o),
+        variance(TriadErrorModel{o.gyro_noise_density, o.gyro_bias_instability, o.gyro_bias_corr_time_s,
+                                 o.gyro_bias_spread},
+                 TriadErrorModel{o.acc_noise_density, o.acc_bias_instability, o.acc_bias_corr_time_s,
+                                 o.acc_bias_spread}),
         spacing(two_pi / o.magnets) {
     st.magnets = o.magnets;
     if (saved && saved->any() && !saved->validate(o.magnets)) load(*saved);
@@ -94,6 +99,10 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   RippleProfile ripple;
   PhaseModel phase;
   Correction corr;
+  IncrementVariance variance;
+  BiasReference in_plane_ref;  ///< what corr's x/y bias is the mean of (for the variances)
+  BiasReference axial_ref;     ///< … and its axial bias
+  double rate_scatter = 0.0;   ///< axial rate's variance over the last revolution beyond the noise
   LockedGyroMean locked_gyr;
   double spacing;
   RmSink* sink = nullptr;
@@ -118,6 +127,9 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (c.axial_scale_revs > 0 && o.axial_calibration && o.mode != RmMode::paper) {
       axial.load_scale(c.axial_scale, c.axial_scale_revs);
       corr.axial_scale = axial.scale();
+      // At the calibration rate the axial error is the drift since the scale's revolutions
+      // (AxialCalibration): they are the estimate's window.
+      axial_ref = BiasReference{true, axial.scale_t1() - axial.scale_t0(), axial.scale_t1(), earth_absorbed_var()};
       trk.set_axial_scale(axial.scale());
       st.axial_scale_valid = true;
       st.axial_scale = axial.scale();
@@ -199,9 +211,15 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   }
 
   // Emit (OutputIntegrator's sink)
-  void output(const Output& o_) override {
+  void output(const Output& o_, const IncrementExposure& x) override {
     ++st.counters.outputs;
-    sink->on_output(o_);
+    Output with_var = o_;
+    // A pass-through output while the platform may turn (spin-up, stalled, lost) holds the
+    // platform's turn about z and the in-plane signal turned with it: not an error a
+    // variance describes — unknown.
+    if (o_.rm || st.state == RmState::locked)
+      variance.apply(with_var, x, corr.valid ? in_plane_ref : BiasReference{}, axial_ref);
+    sink->on_output(with_var);
   }
 
   // ---------------------------------------------------------------- samples
@@ -225,7 +243,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     const double h = ic.last_interval();
     if (o.mode == RmMode::continuous) {
       const bool rm = st.state == RmState::rotating && phase.valid();
-      out.continuous(buf.back(), h > 0.0 ? h : ic.nominal_dt(), rm, phase, corr, st.rev, *this);
+      out.continuous(buf.back(), h > 0.0 ? h : ic.nominal_dt(), ic.nominal_dt(), rm, phase, corr, st.rev, *this);
     } else if (st.state != RmState::rotating && s.t - out.t_out() >= o.passthrough_period_s) {
       out.passthrough_until(buf, corr, s.t, st.rev, *this);
     }
@@ -273,6 +291,8 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       ever_moved = true;
       if (axial.freeze_bias(t)) {
         corr.axial_bias = axial.bias();
+        axial_ref = BiasReference{true, std::min(axial.locked_seconds(), o.axial_bias_window_s),
+                                  t - o.axial_bias_margin_s, earth_absorbed_var()};
         st.axial_bias_valid = true;
         st.axial_bias = axial.bias();
         st.axis_vertical = axial.vertical();
@@ -464,6 +484,9 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         zupt.reset();
       }
       corr.axial_scale = axial.scale();
+      // At the calibration rate the axial error is the drift since the scale's revolutions
+      // (AxialCalibration): they are the estimate's window.
+      axial_ref = BiasReference{true, axial.scale_t1() - axial.scale_t0(), axial.scale_t1(), earth_absorbed_var()};
       trk.set_axial_scale(axial.scale());
       st.axial_scale_valid = true;
       st.axial_scale = axial.scale();
@@ -487,7 +510,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     seg_p0 = p1;
     seg_alpha0 = mag.angle(d.magnet);
     phase.anchor(seg_alpha0, obs.angle);
-    if (!segment_ok && d.first) phase.set_scale(1.0 / (1.0 + axial.scale()));
+    if (!segment_ok && d.first) phase.set_scale(1.0 / (1.0 + axial.scale()), axial.scale_t1() - axial.scale_t0());
     st.magnet = d.magnet;
     st.last_cp_t = obs.t;
     st.direction = trk.direction();
@@ -536,6 +559,11 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
 
   /// Zero angular rate update of the axial bias from a standing segment (after the
   /// start-up axial calibration, which the standing revolutions would otherwise disturb).
+  /// The Earth's rate along the axis, taken into the axial bias unless the site tells it
+  /// (AxialCalibration): its component along an axis of unknown direction is uniform in
+  /// [−ω_ie, ω_ie], variance ω_ie²/3.
+  double earth_absorbed_var() const { return axial.earth_kept() ? 0.0 : earth_rate * earth_rate / 3.0; }
+
   void axial_standstill(const PhaseSegment& seg, double t) {
     if (!o.axial_zupt || o.mode == RmMode::paper || !axial.bias_valid()) return;
     if (!(axial.done() || axial.scale_loaded()) || vd.state() != VehicleState::standing) return;
@@ -545,6 +573,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     zupt.add(turned - seg.delta, seg.duration());
     if (const auto change = zupt.update(axial.earth_rate(), one_s)) {
       corr.axial_bias += *change;
+      axial_ref = BiasReference{true, zupt.seconds(), t, earth_absorbed_var()};
       st.axial_bias = corr.axial_bias;
       ++st.axial_bias_updates;
       if (!zupt_event_sent) {
@@ -578,10 +607,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (o.mode != RmMode::paper && o.ripple_phase && ripple.valid() && vd.state() == VehicleState::moving)
       seg.ripple = &ripple;
     const std::uint64_t seg_id = bias.add_segment(hs, seg.delta, seg.duration(), usable);
-    phase.set_scale(seg.scale());
+    phase.set_scale(seg.scale(), seg.duration());
     last_rate_est = std::abs(seg.delta) / seg.duration();
     st.rate_rad_s = seg.delta / seg.duration();
     if (const auto sol = bias.solve()) {
+      // The axial rate's variance over the revolution beyond the white noise (N²·f_s).
+      const double fs = ic.nominal_dt() > 0.0 ? 1.0 / ic.nominal_dt() : 0.0;
+      rate_scatter = std::max(0.0, sol->ref_a - sol->ref_g * sol->ref_g - o.gyro_noise_density * o.gyro_noise_density * fs);
       // The window is all standing when the quiet run covers its segments.
       const std::uint64_t len = sol->last_seg - sol->first_seg + 1;
       const bool standing = o.mode == RmMode::paper ||
@@ -616,8 +648,12 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         // The seed's Eq. 12: this revolution's mean, nothing carried over.
         corr.gyr_b0 = sol->gyr_b3;
         corr.acc_b0 = sol->acc_b3;
+        in_plane_ref = BiasReference{true, sol->period, seg.t1};
       } else {
-        tracker.add(*sol, standing);
+        // The tracker's mean of n overlapping windows, one a control point, spans one
+        // revolution plus n − 1 spacings (held while the vehicle moves: the reference ages).
+        if (tracker.add(*sol, standing))
+          in_plane_ref = BiasReference{true, sol->period * (1.0 + (tracker.windows() - 1.0) / o.magnets), seg.t1};
         corr.gyr_b0 = tracker.gyr_b0(gc);
         corr.acc_b0 = tracker.acc_b0(ac);
       }
@@ -640,7 +676,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       out.add_segment(buf, corr, seg, magnet);
       if (crosses_used(p0, p1)) out.emit_increment(seg.t1, st.rev, *this);
     } else if (rotating && o.mode == RmMode::paper && is_used(p1) && corr.valid) {
-      out.emit_paper(buf, corr, seg.t1, magnet, seg.delta > 0 ? 1 : -1, st.period_s, st.rev, *this);
+      out.emit_paper(buf, corr, seg.t1, magnet, seg.delta > 0 ? 1 : -1, st.period_s, rate_scatter, st.rev, *this);
     }
     // RM becomes active once a revolution's bias solution exists.
     if ((st.state == RmState::spinup || st.state == RmState::stalled) && corr.valid && usable &&

@@ -41,6 +41,16 @@ std::optional<FieldError> RmOptions::validate() const {
   if (bias_revs < 1 || bias_revs > 100000) return FieldError{"bias_revs", "must be 1..100000", &bias_revs};
   if (!finite_in(gyro_noise_density, 1e-9, 1.0)) return FieldError{"gyro_noise_density", "must be 1e-9..1 rad/s/√Hz", &gyro_noise_density};
   if (!finite_in(acc_noise_density, 1e-9, 10.0)) return FieldError{"acc_noise_density", "must be 1e-9..10 m/s²/√Hz", &acc_noise_density};
+  if (!finite_in(gyro_bias_instability, 0.0, 1.0))
+    return FieldError{"gyro_bias_instability", "must be 0..1 rad/s", &gyro_bias_instability};
+  if (!finite_in(gyro_bias_corr_time_s, 1e-3, 1e7))
+    return FieldError{"gyro_bias_corr_time_s", "must be 0.001..1e7 s", &gyro_bias_corr_time_s};
+  if (!finite_in(gyro_bias_spread, 0.0, 10.0)) return FieldError{"gyro_bias_spread", "must be 0..10 rad/s", &gyro_bias_spread};
+  if (!finite_in(acc_bias_instability, 0.0, 10.0))
+    return FieldError{"acc_bias_instability", "must be 0..10 m/s²", &acc_bias_instability};
+  if (!finite_in(acc_bias_corr_time_s, 1e-3, 1e7))
+    return FieldError{"acc_bias_corr_time_s", "must be 0.001..1e7 s", &acc_bias_corr_time_s};
+  if (!finite_in(acc_bias_spread, 0.0, 100.0)) return FieldError{"acc_bias_spread", "must be 0..100 m/s²", &acc_bias_spread};
   if (!finite_in(standstill_revs, 0.25, 100.0)) return FieldError{"standstill_revs", "must be 0.25..100", &standstill_revs};
   if (!finite_in(vibration_sigmas, 1.0, 1000.0)) return FieldError{"vibration_sigmas", "must be 1..1000", &vibration_sigmas};
   if (!finite_in(still_rate_rad_s, 1e-5, 1.0)) return FieldError{"still_rate_rad_s", "must be 1e-5..1 rad/s", &still_rate_rad_s};

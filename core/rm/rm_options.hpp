@@ -57,6 +57,13 @@ struct RmOptions {
   // --- vehicle dynamics (docs/method-implementation.md, "On a moving vehicle") ---
   double gyro_noise_density = 1.2217305e-4;  ///< [rad/s/√Hz] (`sensor.gyro`, MTi-1: 0.007 °/s/√Hz)
   double acc_noise_density = 1.1767980e-3;   ///< [m/s²/√Hz] (`sensor.acc`, MTi-1: 120 µg/√Hz)
+  // --- the rest of the sensor model, for the increments' variances (IncrementVariance) ---
+  double gyro_bias_instability = 4.8481368e-5;  ///< [rad/s] ADEV floor (`sensor.gyro.bias_instability_dph`, MTi-1: 10 °/h)
+  double gyro_bias_corr_time_s = 30.0;          ///< Gauss–Markov correlation time (as rimu-sim's)
+  double gyro_bias_spread = 1.7453293e-3;       ///< [rad/s] 1σ of the turn-on bias, the prior (`turn_on_bias_spread_dps`: 0.1 °/s)
+  double acc_bias_instability = 2.941995e-4;    ///< [m/s²] (`sensor.acc.bias_instability_mg`, MTi-1: 0.03 mg)
+  double acc_bias_corr_time_s = 80.0;
+  double acc_bias_spread = 1.96133e-2;          ///< [m/s²] (`turn_on_bias_spread_mg`: 2 mg)
   double standstill_revs = 2.0;      ///< quiet revolutions before the vehicle counts as standing
   double vibration_sigmas = 5.0;     ///< a segment's vibration beyond the standing noise by this many σ: moving
   double still_rate_rad_s = 0.003;   ///< standing: mean body rate of a segment below this

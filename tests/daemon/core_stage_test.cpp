@@ -61,7 +61,9 @@ TEST(CoreStage, RawSamplesOnlyWhileWantedNumberedOverEverySample) {
     EXPECT_DOUBLE_EQ(raw[i].sample.t, 10.0 + 0.01 * k);
     EXPECT_DOUBLE_EQ(raw[i].sample.gyr.x(), 0.1 * k) << "as reported: no compensation";
     EXPECT_EQ(raw[i].has_host_time, k % 2 == 0);
-    if (raw[i].has_host_time) EXPECT_DOUBLE_EQ(raw[i].host_time, raw[i].sample.t + 1.7e9);
+    if (raw[i].has_host_time) {
+      EXPECT_DOUBLE_EQ(raw[i].host_time, raw[i].sample.t + 1.7e9);
+    }
   }
   core.set_raw_wanted(false);
   core.handle(sample(10.2));

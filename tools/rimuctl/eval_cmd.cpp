@@ -23,6 +23,7 @@
 #include "core/eval/error_growth.hpp"
 #include "core/eval/run_evaluation.hpp"
 #include "core/eval/standstill_score.hpp"
+#include "core/eval/variance_check.hpp"
 #include "core/units.hpp"
 #include "core/units.hpp"
 #include "daemon/exit_status.hpp"
@@ -91,6 +92,11 @@ bool load_run(const std::string& path, std::vector<eval::RunOutput>& out, std::s
     r.dv = vec3(j.value("dv", nlohmann::json()));
     r.dth = vec3(j.value("dth", nlohmann::json()));
     r.rm = j.value("rm", false);
+    if (j.contains("dth_var") && j.contains("dv_var")) {
+      r.dth_var = vec3(j["dth_var"]);
+      r.dv_var = vec3(j["dv_var"]);
+      r.has_var = r.dth_var.allFinite() && r.dv_var.allFinite();
+    }
     if (std::isfinite(r.t) && std::isfinite(r.dt) && r.dv.allFinite() && r.dth.allFinite()) out.push_back(r);
   }, err);
 }
@@ -141,6 +147,21 @@ bool load_truth(const std::string& path, eval::Truth& truth, std::string& err) {
 
 nlohmann::json growth_json(const eval::ErrorGrowth& g, int axis) {
   return {{"eps_deg", g.eps[axis] / deg_to_rad}, {"dv_m_s", g.dv[axis]}, {"ds_km", g.ds[axis] / 1000.0}};
+}
+
+nlohmann::json vec_json3(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+/// The published variances against the squared errors (absent when no output had them).
+void add_variance_json(nlohmann::json& j, const char* key, const eval::VarianceCheck& c) {
+  if (c.outputs == 0) return;
+  const auto ratio = [](const Eigen::Vector3d& r) {
+    nlohmann::json a = nlohmann::json::array();
+    for (int k = 0; k < 3; ++k) a.push_back(std::isfinite(r[k]) ? nlohmann::json(r[k]) : nlohmann::json());
+    return a;
+  };
+  j[key] = {{"outputs", c.outputs},
+            {"dth_var", vec_json3(c.dth_var)}, {"dth_mse", vec_json3(c.dth_mse)}, {"dth_ratio", ratio(c.dth_ratio())},
+            {"dv_var", vec_json3(c.dv_var)},   {"dv_mse", vec_json3(c.dv_mse)},   {"dv_ratio", ratio(c.dv_ratio())}};
 }
 
 nlohmann::json score_json(const eval::StandstillScore& s) {
@@ -256,6 +277,11 @@ int run_eval(const EvalOptions& o) {
     if (res.z_ref) j["z_drift_ref"] = {res.z_ref->t0, res.z_ref->t1};
     if (!events.refreshes.empty()) j["axial_bias_updates"] = events.refreshes.size();
     if (det_run) j["detector"] = {{"run", score_json(*det_run)}, {"window", score_json(*det_win)}};
+    // Mean published variance vs mean squared increment error: the window's compensated
+    // outputs, and the run's pass-through (rm:false) ones.
+    add_variance_json(j, "variance", eval::check_variances(run, src, res.a, res.b, eval::VarianceSelection::compensated));
+    add_variance_json(j, "variance_passthrough",
+                      eval::check_variances(run, src, -INFINITY, INFINITY, eval::VarianceSelection::passthrough));
     for (int k = 0; k < 3; ++k) {
       nlohmann::json ax = growth_json(res.at_T, k);
       ax["eps_over_floor"] = std::abs(res.at_T.eps[k]) / floor.eps;

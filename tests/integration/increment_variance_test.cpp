@@ -1,0 +1,97 @@
+// The published increment variances (`dth_var`, `dv_var`) against what the increments
+// really erred by, through the real binaries: rimu-sim (--truth) → rimud --replay in each
+// mode → rimuctl eval --json's `variance` blocks: per axis the mean published variance over
+// the outputs over the mean squared error of their increments against the truth.
+//
+// A run is one sensor: its turn-on biases are one draw, which a spread (the prior of the
+// axial accelerometer and of pass-through outputs) cannot be checked against. So the
+// simulated sensor's turn-on biases are set to ±1σ of rimud's prior (0.1 °/s, 2 mg, the
+// defaults); rimud knows the site (latitude: the Earth's axial rate is kept, not absorbed).
+// Fixed seeds. docs/consumers.md "Variances" lists the ratios and what is not modelled.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tests/integration/run_process.hpp"
+
+namespace rimu::test {
+namespace {
+
+const std::string sim_examples = std::string(RIMU_SOURCE_DIR) + "/config/examples/";
+
+/// rimu-sim with the sensor at ±1σ of rimud's default prior, seed 1.
+void simulate_sensor(const TempDir& d, const std::string& name, const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"--seed", "1", "--set", "sensor.gyro.turn_on_bias_dps=[0.1,-0.1,0.1]",
+                                   "--set", "sensor.acc.turn_on_bias_mg=[2,-2,2]",
+                                   "--out", d.file(name + ".bin"), "--truth", d.file(name + ".truth")};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const ProcessResult sim = run_process(bin("rimu-sim"), args);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+}
+
+/// rimud --replay in `mode`, then rimuctl eval --json (with `eval_extra`).
+nlohmann::json replay_and_eval(const TempDir& d, const std::string& name, const std::string& mode,
+                               const std::vector<std::string>& eval_extra) {
+  const std::string cfg = d.file(name + "." + mode + ".json");
+  std::ofstream(cfg) << R"({"rm":{"mode":")" << mode << R"("},"site":{"latitude_deg":50.45}})";
+  const std::string out = d.file(name + "." + mode + ".jsonl");
+  const ProcessResult r = run_process(bin("rimud"), {"--config", cfg, "--replay", d.file(name + ".bin"), "--jsonl", out});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> args = {"eval", "--jsonl", out, "--truth", d.file(name + ".truth"), "--json"};
+  args.insert(args.end(), eval_extra.begin(), eval_extra.end());
+  const ProcessResult ev = run_process(bin("rimuctl"), args);
+  EXPECT_EQ(ev.exit_code, 0) << ev.err;
+  return nlohmann::json::parse(ev.out);
+}
+
+/// Both ratios of the block, per axis, within [0.8, 1.25] (where `axes` says so).
+void expect_consistent(const nlohmann::json& block, const std::string& what, const std::string& dth_axes = "xyz",
+                       const std::string& dv_axes = "xyz") {
+  ASSERT_TRUE(block.is_object()) << what << ": no variance block";
+  EXPECT_GT(block["outputs"].get<int>(), 50) << what;
+  const std::string names = "xyz";
+  for (int k = 0; k < 3; ++k) {
+    if (dth_axes.find(names[k]) != std::string::npos) {
+      const double r = block["dth_ratio"][k].get<double>();
+      EXPECT_TRUE(r >= 0.8 && r <= 1.25) << what << " dth " << names[k] << ": " << r;
+    }
+    if (dv_axes.find(names[k]) != std::string::npos) {
+      const double r = block["dv_ratio"][k].get<double>();
+      EXPECT_TRUE(r >= 0.8 && r <= 1.25) << what << " dv " << names[k] << ": " << r;
+    }
+  }
+}
+
+TEST(IncrementVariances, StandingVehicleEveryModeEveryAxis) {
+  TempDir d;
+  simulate_sensor(d, "standing", {});  // the paper's vertical case: 30 s locked, then 150 °/s
+  for (const std::string mode : {"increment", "paper", "continuous"}) {
+    const nlohmann::json j = replay_and_eval(d, "standing", mode, {});
+    expect_consistent(j["variance"], "standing " + mode);
+    // rm:false (the locked start): the uncompensated increment, its bias the prior. In
+    // continuous mode the few samples between the platform starting and the turn being
+    // detected carry its rate below the detection threshold (docs/consumers.md): not z.
+    expect_consistent(j["variance_passthrough"], "standing " + mode + " rm:false", mode == "continuous" ? "xy" : "xyz");
+  }
+}
+
+TEST(IncrementVariances, MovingVehicleIncrementMode) {
+  // A car in town (sim-drive.json: tilt, magnet errors, 0.1 % axial scale error, ripple);
+  // the window is the drive, from the vehicle's first motion. The in-plane accelerometers
+  // pick up the platform phase error times the vehicle's accelerations, which the variance
+  // leaves out (docs/consumers.md): their ratio is checked to 0.7.
+  TempDir d;
+  simulate_sensor(d, "drive", {"--config", sim_examples + "sim-drive.json"});
+  const nlohmann::json j = replay_and_eval(d, "drive", "increment", {"--after-motion", "0"});
+  expect_consistent(j["variance"], "drive increment", "xyz", "xz");
+  for (int k = 0; k < 2; ++k) {
+    const double r = j["variance"]["dv_ratio"][k].get<double>();
+    EXPECT_TRUE(r >= 0.7 && r <= 1.25) << "drive dv " << k << ": " << r;
+  }
+}
+
+}  // namespace
+}  // namespace rimu::test
