@@ -127,9 +127,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (c.axial_scale_revs > 0 && o.axial_calibration && o.mode != RmMode::paper) {
       axial.load_scale(c.axial_scale, c.axial_scale_revs);
       corr.axial_scale = axial.scale();
-      // At the calibration rate the axial error is the drift since the scale's revolutions
-      // (AxialCalibration): they are the estimate's window.
-      axial_ref = BiasReference{true, axial.scale_t1() - axial.scale_t0(), axial.scale_t1(), earth_absorbed_var()};
       trk.set_axial_scale(axial.scale());
       st.axial_scale_valid = true;
       st.axial_scale = axial.scale();
@@ -217,8 +214,10 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     // A pass-through output while the platform may turn (spin-up, stalled, lost) holds the
     // platform's turn about z and the in-plane signal turned with it: not an error a
     // variance describes — unknown.
+    // `paper` (Eq. 14) keeps the raw axial rate: its bias is the prior's.
     if (o_.rm || st.state == RmState::locked)
-      variance.apply(with_var, x, corr.valid ? in_plane_ref : BiasReference{}, axial_ref);
+      variance.apply(with_var, x, corr.valid ? in_plane_ref : BiasReference{},
+                     o.mode == RmMode::paper && o_.rm ? BiasReference{} : axial_ref);
     sink->on_output(with_var);
   }
 
@@ -557,13 +556,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     }
   }
 
-  /// Zero angular rate update of the axial bias from a standing segment (after the
-  /// start-up axial calibration, which the standing revolutions would otherwise disturb).
   /// The Earth's rate along the axis, taken into the axial bias unless the site tells it
   /// (AxialCalibration): its component along an axis of unknown direction is uniform in
   /// [−ω_ie, ω_ie], variance ω_ie²/3.
   double earth_absorbed_var() const { return axial.earth_kept() ? 0.0 : earth_rate * earth_rate / 3.0; }
 
+  /// Zero angular rate update of the axial bias from a standing segment (after the
+  /// start-up axial calibration, which the standing revolutions would otherwise disturb).
   void axial_standstill(const PhaseSegment& seg, double t) {
     if (!o.axial_zupt || o.mode == RmMode::paper || !axial.bias_valid()) return;
     if (!(axial.done() || axial.scale_loaded()) || vd.state() != VehicleState::standing) return;
