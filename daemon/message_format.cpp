@@ -29,9 +29,25 @@ std::string_view ImuFormatter::format(const Output& out, std::uint64_t seq,
   append_vec(buf_, "gyr", out.gyr);
   append_vec(buf_, "dv", out.dv);
   append_vec(buf_, "dth", out.dth);
+  if (out.has_var) {
+    append_vec(buf_, "dth_var", out.dth_var);
+    append_vec(buf_, "dv_var", out.dv_var);
+  }
   fmt::format_to(it, FMT_COMPILE(",\"mode\":\"{}\",\"rm\":{},\"rev\":{}"), to_string(out.mode),
                  out.rm ? "true" : "false", out.rev);
   if (out.cp >= 0) fmt::format_to(it, FMT_COMPILE(",\"cp\":{}"), out.cp);
+  if (host_time) fmt::format_to(it, FMT_COMPILE(",\"host_time\":{:.6f}"), *host_time);
+  buf_.push_back('}');
+  return {buf_.data(), buf_.size()};
+}
+
+std::string_view ImuRawFormatter::format(const ImuSample& sample, std::uint64_t seq,
+                                         std::optional<double> host_time) {
+  buf_.clear();
+  auto it = std::back_inserter(buf_);
+  fmt::format_to(it, FMT_COMPILE("{{\"type\":\"imu_raw\",\"v\":1,\"seq\":{},\"t\":{:.6f}"), seq, sample.t);
+  append_vec(buf_, "acc", sample.acc);
+  append_vec(buf_, "gyr", sample.gyr);
   if (host_time) fmt::format_to(it, FMT_COMPILE(",\"host_time\":{:.6f}"), *host_time);
   buf_.push_back('}');
   return {buf_.data(), buf_.size()};
