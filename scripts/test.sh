@@ -7,14 +7,15 @@
 #                (daemon_test, service_test, tsan_live_test with the real rimud and rimu-sim;
 #                tests/CMakeLists.txt) and ctest of what it built; reports of every process
 #                (the rimud the live tests start included) land in build/tsan/tsan-logs/, and
-#                any report fails the stage. Off until its time is measured on CI: RIMU_TSAN=1.
+#                any report fails the stage. On by default; RIMU_TSAN=0 leaves it out.
 #   4. fuzz      a short libFuzzer smoke of every fuzz target (scripts/fuzz.sh --list),
 #                RIMU_FUZZ_SECONDS each (default 4: the smoke shows the targets build and
-#                run their seeds; long runs are scripts/fuzz.sh SECONDS on their own).
-# Budget: the whole run under 20 minutes on 2 cores (before the tsan stage: ~19 min: dev
-# build ~10 min, ctest ~370 s, fuzz build + smoke ~3 min). Measured for the tsan stage on a
-# 2-core machine shared with two other builds (load 6-10, so an upper bound): cold build of
-# tsan_subset (177 steps) 2665 s, ctest --preset tsan 32 s (102 tests). Non-zero on any failure.
+#                run their seeds), built with the `fuzz-smoke` preset (-O0); long runs are
+#                scripts/fuzz.sh SECONDS (the optimised `fuzz` preset) on their own.
+# Budget: the whole run under 20 minutes on 2 cores. Measured on a clean clone (2 cores, no
+# other load): dev 825 s (unity build 372 s, ctest of 662 tests ~440 s), tsan ~170 s (build
+# and 118 tests); the fuzz smoke ~150-270 s (270 s measured with the machine shared). Non-zero
+# on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
