@@ -47,19 +47,19 @@ void IncrementVariance::apply(Output& out, const IncrementExposure& x, const Bia
   const double t_mid = out.t - 0.5 * out.dt;
   const double dt2 = out.dt * out.dt;
   const double g = turn_factor(x.turn);
-  const auto triad = [&](const TriadErrorModel& m, const BiasReference& z_ref, double z_white_s, double z_extra,
-                         Eigen::Vector3d& var) {
+  const auto triad = [&](const TriadErrorModel& m, const BiasReference& z_ref, double z_white_s,
+                         const Eigen::Vector3d& extra, Eigen::Vector3d& var) {
     const double n2 = m.noise_density * m.noise_density;
     const double white = n2 * x.white_s;
     // The in-plane prior is the same for x and y, so the held platform angle of a
     // pass-through output does not mix anything; an estimate's error turns with S.
     const double xy = bias_error_var(m, in_plane, t_mid) * (in_plane.valid ? g : 1.0);
-    var.x() = white + dt2 * xy;
-    var.y() = var.x();
-    var.z() = n2 * z_white_s + z_extra + dt2 * bias_error_var(m, z_ref, t_mid);
+    var.x() = white + dt2 * xy + extra.x();
+    var.y() = white + dt2 * xy + extra.y();
+    var.z() = n2 * z_white_s + extra.z() + dt2 * bias_error_var(m, z_ref, t_mid);
   };
-  triad(gyro_, axial, x.axial_white_s >= 0.0 ? x.axial_white_s : x.white_s, x.axial_extra, out.dth_var);
-  triad(acc_, BiasReference{}, x.white_s, 0.0, out.dv_var);  // the axial accelerometer: never estimated
+  triad(gyro_, axial, x.axial_white_s >= 0.0 ? x.axial_white_s : x.white_s, x.dth_extra, out.dth_var);
+  triad(acc_, BiasReference{}, x.white_s, x.dv_extra, out.dv_var);  // the axial accelerometer: never estimated
   out.has_var = true;
 }
 

@@ -21,8 +21,10 @@
 // variance of the process's window mean over σ², C its covariance with b(t) over σ².
 // The constant part is what the estimate takes out. No estimate (nothing learned yet, the
 // axial accelerometer, which rotation does not modulate): the prior, the turn-on spread
-// and the process together, spread² + σ². Pure arithmetic: the engine says what each
-// estimate is (BiasReference) and what each interval is (IncrementExposure).
+// and the process together, spread² + σ². `paper` and `continuous` add what their own
+// approximations make on a moving vehicle, measured (ModeErrorEstimate, the exposure's
+// extras). Pure arithmetic: the engine says what each estimate is (BiasReference) and
+// what each interval is (IncrementExposure).
 #include <Eigen/Core>
 
 #include "core/output.hpp"
@@ -57,9 +59,12 @@ struct IncrementExposure {
   /// takes the platform's rate from the last segment's gyro angle, so the axial output is
   /// that segment's mean body rate, dt²/T_seg.
   double axial_white_s = -1.0;
-  /// A further axial variance the output's method adds [rad²] (`paper`: the platform
-  /// rate's departure from the revolution's mean that Eq. 14 assumes away).
-  double axial_extra = 0.0;
+  /// Further variances per axis the output's method adds [(m/s)², rad²]: what `paper` and
+  /// `continuous` leave out by their approximations (ModeErrorEstimate), and `paper`'s
+  /// axial gyro: the platform rate's departure from the revolution's mean that Eq. 14
+  /// assumes away.
+  Eigen::Vector3d dv_extra = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dth_extra = Eigen::Vector3d::Zero();
 };
 
 class IncrementVariance {

@@ -1,6 +1,7 @@
 #include "core/rm/output_integrator.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/units.hpp"
 
@@ -42,8 +43,57 @@ void OutputIntegrator::continuous(const BufferedSample& s, double dt, double sam
   // a mean's over that span.
   IncrementExposure x{sample_dt > 0.0 ? dt * dt / sample_dt : dt, turn_rate * dt};
   if (rm && phase.span_s() > 0.0) x.axial_white_s = dt * dt / phase.span_s();
+  if (rm) add_mode_error(x, dt);
   e.output(out, x);
   t_out_ = s.t;
+}
+
+void OutputIntegrator::measure_continuous(const SampleBuffer& buf, const Correction& k, const PhaseSegment& seg,
+                                          const PhaseModel& phase) {
+  const std::size_t i0 = buf.upper_index(seg.t0), i1 = buf.upper_index(seg.t1);
+  if (i1 <= i0 + 1 || !(seg.duration() > 0.0) || !(phase.span_s() > 0.0)) return;
+  const SegmentPhase in_seg(seg);
+  Vector6d lag2 = Vector6d::Zero(), hold2 = Vector6d::Zero();
+  Vector6d prev = Vector6d::Zero();
+  double prev_t = 0.0, inv_h = 0.0;
+  for (std::size_t i = i0; i < i1; ++i) {
+    const BufferedSample& s = buf[i];
+    // The segment's view of the sample (θ inside the closed segment, the platform's rate
+    // by its known turn) against what the output took (θ and rate extrapolated).
+    // Rotated by δ = θ_out − θ more, an in-plane vector f moves by δ·(−f_y, f_x) (δ ≪ 1).
+    const double theta = in_seg.theta(s.angle, s.t);
+    Vector6d f = body_integrand(k, s, theta);
+    f(5) -= seg.scale() * s.rate;
+    const double d = phase.extrapolate(s.angle) - theta;
+    Vector6d lag;
+    lag << -d * f(1), d * f(0), 0.0, -d * f(4), d * f(3), (seg.scale() - phase.scale()) * s.rate;
+    lag2 += lag.cwiseAbs2();
+    // Holding the sample over (t − h, t] against the trapezoid: (f_i − f_{i−1})·h/2.
+    if (i > i0) {
+      hold2 += (0.5 * (f - prev)).cwiseAbs2();
+      inv_h += 1.0 / (s.t - prev_t);
+    }
+    prev = f;
+    prev_t = s.t;
+  }
+  const double n = static_cast<double>(i1 - i0), m = n - 1.0;
+  const double ng2 = o_.gyro_noise_density * o_.gyro_noise_density;
+  const double na2 = o_.acc_noise_density * o_.acc_noise_density;
+  // Noise in those differences: (f_i − f_{i−1})/2 holds two samples' noise, N²/(2h) a
+  // sample; the axial rates' two scales that of means over the two segments' gyro data.
+  // The noise share's spread: a mean of m squares of Gaussian noise (√2·share/√m).
+  Vector6d noise;
+  noise.head<3>().setConstant(na2 * 0.5 * inv_h / m);
+  noise.tail<3>().setConstant(ng2 * 0.5 * inv_h / m);
+  Vector6d excess = lag2 / n + hold2 / m - noise;
+  excess(5) -= ng2 * (1.0 / seg.duration() + 1.0 / phase.span_s());
+  mode_err_.add(excess, noise * std::sqrt(2.0 / m));
+}
+
+void OutputIntegrator::add_mode_error(IncrementExposure& x, double dt) const {
+  const Vector6d v = dt * dt * mode_err_.rate_var();
+  x.dv_extra += v.head<3>();
+  x.dth_extra += v.tail<3>();
 }
 
 void OutputIntegrator::add_segment(const SampleBuffer& buf, const Correction& k, const PhaseSegment& seg,
@@ -103,10 +153,29 @@ void OutputIntegrator::emit_paper(const SampleBuffer& buf, const Correction& k, 
   // takes the sample's rate for the revolution's mean: it errs by the rate's scatter over
   // the revolution (ripple, METHOD.md): rate_scatter, its variance beyond the noise.
   const double h = b.t - a.t;
-  IncrementExposure x{dt * dt * ((1.0 - w) * (1.0 - w) + w * w) / h, 0.0};
-  x.axial_extra = dt * dt * rate_scatter;
+  const double c = (1.0 - w) * (1.0 - w) + w * w;
+  IncrementExposure x{dt * dt * c / h, 0.0};
+  // How the body's motion changed over dt: the held increment against the segments'
+  // integral (add_segment) over the same interval, beyond the noise of both, N²(c/h + 1/dt).
+  // Not the axial gyro: its raw rate is Eq. 14's, its error the ripple below.
+  if (acc_any_ && dt > 0.0) {
+    Vector6d held;
+    held << out.dv, out.dth;
+    Vector6d noise;  // one square of Gaussian noise: its spread is √2 × its mean
+    noise.head<3>().setConstant(o_.acc_noise_density * o_.acc_noise_density * (c / h + 1.0 / dt));
+    noise.tail<3>().setConstant(o_.gyro_noise_density * o_.gyro_noise_density * (c / h + 1.0 / dt));
+    Vector6d excess = ((held - acc_int_) / dt).cwiseAbs2() - noise;
+    excess(5) = 0.0;
+    noise(5) = 0.0;
+    mode_err_.add(excess, std::sqrt(2.0) * noise);
+  }
+  add_mode_error(x, dt);
+  x.dth_extra.z() += dt * dt * rate_scatter;
   e.output(out, x);
   t_out_ = t1;
+  acc_int_.setZero();
+  acc_known_ = 0.0;
+  acc_any_ = false;
 }
 
 void OutputIntegrator::activate(const SampleBuffer& buf, const Correction& k, double t1, std::uint64_t rev,

@@ -6,6 +6,7 @@
 #include "core/output.hpp"
 #include "core/rm/compensator.hpp"
 #include "core/rm/increment_variance.hpp"
+#include "core/rm/mode_error.hpp"
 #include "core/rm/phase_model.hpp"
 #include "core/rm/rm_options.hpp"
 #include "core/rm/sample_buffer.hpp"
@@ -42,7 +43,14 @@ class OutputIntegrator {
   /// `sample_dt` the nominal sample interval (the sample's noise is that of 1/sample_dt).
   void continuous(const BufferedSample& s, double dt, double sample_dt, bool rm, const PhaseModel& phase,
                   const Correction& k, std::uint64_t rev, Emit& e);
-  /// `increment`: adds the closed segment (from t_out if it began inside) to the output.
+  /// `continuous`, at a control point: what the outputs of the closed segment `seg` erred
+  /// by against the segment's own phase (the extrapolated θ and platform rate `phase` gave
+  /// them), and by holding each sample over its interval; the next outputs' variances
+  /// carry it (ModeErrorEstimate).
+  void measure_continuous(const SampleBuffer& buf, const Correction& k, const PhaseSegment& seg,
+                          const PhaseModel& phase);
+  /// `increment` and `paper`: adds the closed segment (from t_out if it began inside) to
+  /// the output (in `paper` the yardstick of the held sample).
   void add_segment(const SampleBuffer& buf, const Correction& k, const PhaseSegment& seg, int magnet);
   /// `increment`: emits what was added, ending at the last control point t1.
   void emit_increment(double t1, std::uint64_t rev, Emit& e);
@@ -63,6 +71,10 @@ class OutputIntegrator {
   double acc_known_ = 0.0;
   bool acc_any_ = false;
   int acc_cp_ = -1;
+  ModeErrorEstimate mode_err_;
+
+  /// dt² × the measured mode error (ModeErrorEstimate) as the exposure's extra terms.
+  void add_mode_error(IncrementExposure& x, double dt) const;
 };
 
 }  // namespace rimu

@@ -605,6 +605,10 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     // While the vehicle moves the outputs take θ from the platform's own rate (ripple model).
     if (o.mode != RmMode::paper && o.ripple_phase && ripple.valid() && vd.state() == VehicleState::moving)
       seg.ripple = &ripple;
+    // What this segment's `continuous` outputs erred by (their variances; before the phase
+    // and the correction move on).
+    if (o.mode == RmMode::continuous && usable && st.state == RmState::rotating && phase.valid())
+      out.measure_continuous(buf, corr, seg, phase);
     const std::uint64_t seg_id = bias.add_segment(hs, seg.delta, seg.duration(), usable);
     phase.set_scale(seg.scale(), seg.duration());
     last_rate_est = std::abs(seg.delta) / seg.duration();
@@ -674,8 +678,10 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (rotating && o.mode == RmMode::increment) {
       out.add_segment(buf, corr, seg, magnet);
       if (crosses_used(p0, p1)) out.emit_increment(seg.t1, st.rev, *this);
-    } else if (rotating && o.mode == RmMode::paper && is_used(p1) && corr.valid) {
-      out.emit_paper(buf, corr, seg.t1, magnet, seg.delta > 0 ? 1 : -1, st.period_s, rate_scatter, st.rev, *this);
+    } else if (rotating && o.mode == RmMode::paper) {
+      out.add_segment(buf, corr, seg, magnet);  // the held sample's yardstick (its variance)
+      if (is_used(p1) && corr.valid)
+        out.emit_paper(buf, corr, seg.t1, magnet, seg.delta > 0 ? 1 : -1, st.period_s, rate_scatter, st.rev, *this);
     }
     // RM becomes active once a revolution's bias solution exists.
     if ((st.state == RmState::spinup || st.state == RmState::stalled) && corr.valid && usable &&

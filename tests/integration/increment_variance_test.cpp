@@ -78,18 +78,24 @@ TEST(IncrementVariances, StandingVehicleEveryModeEveryAxis) {
   }
 }
 
-TEST(IncrementVariances, MovingVehicleIncrementMode) {
-  // A car in town (sim-drive.json: tilt, magnet errors, 0.1 % axial scale error, ripple);
-  // the window is the drive, from the vehicle's first motion. The in-plane accelerometers
-  // pick up the platform phase error times the vehicle's accelerations, which the variance
-  // leaves out (docs/consumers.md): their ratio is checked to 0.7.
+TEST(IncrementVariances, MovingVehicleEveryMode) {
+  // A car in town (sim-drive.json: tilt, magnet errors, 0.1 % axial scale error, ripple,
+  // vibration); the window is the drive, from the vehicle's first motion. `paper` holds one
+  // sample over its interval and `continuous` extrapolates the phase: what the body's motion
+  // changes within the interval is their measured method term (ModeErrorEstimate), without
+  // which their ratios were 0.002–0.5. The in-plane accelerometers pick up the platform
+  // phase error times the vehicle's accelerations, which the variance leaves out
+  // (docs/consumers.md): in `increment` their ratio is checked to 0.7.
   TempDir d;
   simulate_sensor(d, "drive", {"--config", sim_examples + "sim-drive.json"});
-  const nlohmann::json j = replay_and_eval(d, "drive", "increment", {"--after-motion", "0"});
-  expect_consistent(j["variance"], "drive increment", "xyz", "xz");
-  for (int k = 0; k < 2; ++k) {
-    const double r = j["variance"]["dv_ratio"][k].get<double>();
-    EXPECT_TRUE(r >= 0.7 && r <= 1.25) << "drive dv " << k << ": " << r;
+  for (const std::string mode : {"increment", "paper", "continuous"}) {
+    const nlohmann::json j = replay_and_eval(d, "drive", mode, {"--after-motion", "0"});
+    expect_consistent(j["variance"], "drive " + mode, "xyz", mode == "increment" ? "xz" : "xyz");
+    if (mode != "increment") continue;
+    for (int k = 0; k < 2; ++k) {
+      const double r = j["variance"]["dv_ratio"][k].get<double>();
+      EXPECT_TRUE(r >= 0.7 && r <= 1.25) << "drive dv " << k << ": " << r;
+    }
   }
 }
 

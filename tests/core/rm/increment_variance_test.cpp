@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
 #include "core/rm/increment_variance.hpp"
+#include "core/rm/mode_error.hpp"
 #include "core/sim/gauss_markov.hpp"
 #include "core/sim/rng.hpp"
 
@@ -132,6 +134,55 @@ TEST(IncrementVariance, PassThroughWithoutEstimatesCarriesThePrior) {
     EXPECT_NEAR(o.dth_var[k], eg, 1e-12 * eg) << k;
     EXPECT_NEAR(o.dv_var[k], ea, 1e-12 * ea) << k;
   }
+}
+
+TEST(IncrementVariance, AMethodsExtraTermsAddPerAxis) {
+  const IncrementVariance v(white_only(N_g), white_only(N_a));
+  Output o = interval(100.0, 0.01);
+  IncrementExposure x{0.01, 0.0};
+  x.dv_extra = Eigen::Vector3d(1e-6, 2e-6, 3e-6);
+  x.dth_extra = Eigen::Vector3d(4e-9, 5e-9, 6e-9);
+  v.apply(o, x, BiasReference{true, 1e9, 100.0}, BiasReference{true, 1e9, 100.0});
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(o.dv_var[k], N_a * N_a * 0.01 + x.dv_extra[k], 1e-9 * o.dv_var[k]) << k;
+    EXPECT_NEAR(o.dth_var[k], N_g * N_g * 0.01 + x.dth_extra[k], 1e-9 * o.dth_var[k]) << k;
+  }
+  EXPECT_NE(o.dv_var.x(), o.dv_var.y()) << "a vehicle's axes may differ: x and y are not tied";
+}
+
+TEST(ModeErrorEstimate, ARunningMeanBeyondItsNoiseFlooredAtZero) {
+  ModeErrorEstimate m;
+  EXPECT_TRUE(m.rate_var().isZero());
+  const Vector6d quiet = Vector6d::Zero();
+  Vector6d a = Vector6d::Constant(4.0);
+  a(1) = -1.0;  // noise: below its share
+  m.add(a, quiet);
+  EXPECT_DOUBLE_EQ(m.rate_var()(0), 4.0) << "the first measurement is the mean";
+  EXPECT_DOUBLE_EQ(m.rate_var()(1), 0.0) << "floored: a variance is never < 0";
+  m.add(Vector6d::Zero(), quiet);
+  EXPECT_DOUBLE_EQ(m.rate_var()(0), 3.0) << "weight 1/4 on the newest";
+  for (int i = 0; i < 40; ++i) m.add(Vector6d::Zero(), quiet);
+  EXPECT_LT(m.rate_var()(0), 1e-4) << "a braking is forgotten once it ends";
+  Vector6d bad = Vector6d::Constant(1.0);
+  bad(2) = std::numeric_limits<double>::quiet_NaN();
+  const Vector6d before = m.rate_var();
+  m.add(bad, quiet);
+  EXPECT_EQ(m.rate_var(), before) << "a non-finite measurement is not taken";
+}
+
+TEST(ModeErrorEstimate, WhatNoiseAloneLeavesIsNotAVariance) {
+  // Measurements of pure noise: squares of N(0, 1) less their mean 1, spread √2.
+  ModeErrorEstimate noise_only, moving;
+  sim::Rng rng(11);
+  double sum = 0.0;
+  for (int i = 0; i < 4000; ++i) {
+    const double u = rng.normal();
+    noise_only.add(Vector6d::Constant(u * u - 1.0), Vector6d::Constant(std::sqrt(2.0)));
+    moving.add(Vector6d::Constant(u * u - 1.0 + 50.0), Vector6d::Constant(std::sqrt(2.0)));
+    sum += noise_only.rate_var()(0);
+  }
+  EXPECT_LT(sum / 4000.0, 0.1) << "a floor alone would keep ≈ 0.4 of the noise's share";
+  EXPECT_NEAR(moving.rate_var()(0), 50.0, 5.0) << "a real error far beyond the noise is kept";
 }
 
 }  // namespace
