@@ -71,17 +71,8 @@ void compare_numbers(const nlohmann::json& expected, const nlohmann::json& actua
 }  // namespace
 
 std::string pointer_token(std::string_view key) {
-  std::string s;
-  for (char c : key) {
-    if (c == '~') {
-      s += "~0";
-    } else if (c == '/') {
-      s += "~1";
-    } else {
-      s += c;
-    }
-  }
-  return s;
+  // nlohmann's own RFC 6901 escaping (~ → ~0, / → ~1), without the leading '/'
+  return (nlohmann::json::json_pointer() / std::string(key)).to_string().substr(1);
 }
 
 void compare_json(const nlohmann::json& expected, const nlohmann::json& actual, const std::string& path,
