@@ -87,18 +87,8 @@ std::optional<std::string> read_text_file(const std::string& path) {
 }
 
 std::string pointer_append(std::string_view base, std::string_view key) {
-  std::string p(base);
-  p += '/';
-  for (char c : key) {
-    if (c == '~') {
-      p += "~0";
-    } else if (c == '/') {
-      p += "~1";
-    } else {
-      p += c;
-    }
-  }
-  return p;
+  // nlohmann's RFC 6901 escaping of the reference token (~ → ~0, / → ~1)
+  return std::string(base) + (nlohmann::json::json_pointer() / std::string(key)).to_string();
 }
 
 std::string describe(const nlohmann::json& value) {
