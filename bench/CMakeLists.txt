@@ -14,3 +14,10 @@ foreach(src ${_bench_src})
     target_link_libraries(${n} PRIVATE ${_bench_default_libs} benchmark::benchmark rimu_warnings)
   endif()
 endforeach()
+
+# scripts/bench-live.sh: the live path's probe (N UDP subscribers, kernel receive times) and
+# its floor (raw bytes from a pty to N UDP subscribers). Plain programs, no Google Benchmark.
+foreach(n live_probe live_echo)
+  add_executable(${n} ${n}.cpp)
+  target_link_libraries(${n} PRIVATE CLI11::CLI11 rimu_warnings)
+endforeach()

@@ -13,6 +13,7 @@ constexpr const char* description =
     "  rimu-sim [--config FILE] [--set KEY=VALUE ...] [--seed N] --out FILE [--truth FILE]\n"
     "  rimu-sim [...] (--pty PATH | --tcp HOST:PORT) [--speed X] [--loop] [--baud N]\n"
     "           [--wake-window S] [--port-file FILE] [--truth FILE] [--play FILE]\n"
+    "           [--write-log FILE]\n"
     "  rimu-sim [--config FILE] [--set KEY=VALUE ...] --print-config\n"
     "Writes the Xbus stream (with bridge ReedEdge frames) as fast as possible. FILE '-' is\n"
     "stdout. --pty links PATH to a pseudo-terminal, --tcp listens (port 0: any free port, see\n"
@@ -80,6 +81,10 @@ void add_live_options(CLI::App& app, CommandLine& cl) {
                                            "recording) in real time instead of the simulation")
       ->excludes(app.get_option("--loop"))
       ->excludes(app.get_option("--truth"));
+  add_text(app, "--write-log", cl.write_log, "FILE", "with --pty/--tcp: per stream frame written, a line with its\n"
+                                                     "sample time, byte offset and the write's monotonic and\n"
+                                                     "real time in ns (for latency measurements)")
+      ->excludes(app.get_option("--play"));
 }
 
 /// The rules between options that CLI11's excludes/needs cannot say; throws what is wrong.
@@ -87,7 +92,7 @@ void check_combination(const CLI::App& app, const CommandLine& cl) {
   if (!cl.print_config && !cl.out && !cl.live())
     throw CLI::ValidationError("--out FILE is required (or --pty PATH, --tcp HOST:PORT)");
   if (!cl.live())
-    for (const char* flag : {"--speed", "--loop", "--baud", "--wake-window", "--play"})
+    for (const char* flag : {"--speed", "--loop", "--baud", "--wake-window", "--play", "--write-log"})
       if (app.count(flag) > 0) throw CLI::ValidationError(flag, "needs --pty or --tcp");
   if (cl.out && cl.truth && *cl.out == "-" && *cl.truth == "-")
     throw CLI::ValidationError("--out and --truth cannot both be stdout");

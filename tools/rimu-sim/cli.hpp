@@ -21,6 +21,7 @@ struct CommandLine {
   std::optional<std::string> play;    ///< --play FILE: play a recorded stream instead (--pty/--tcp)
   std::uint32_t baud = 115200;        ///< --baud N: the emulated device's line rate at start
   double wake_window_s = 0.5;         ///< --wake-window S: WakeUpAck window after power-on / Reset
+  std::optional<std::string> write_log;  ///< --write-log FILE: when each frame was written (--pty/--tcp)
   bool print_config = false;          ///< --print-config: effective config to stdout, exit
 
   /// --pty or --tcp: real-time play with the MTi config protocol.

@@ -67,7 +67,8 @@ void LiveEncoder::hold(const std::vector<SimEdge>& edges, double time_offset, st
   }
 }
 
-std::size_t LiveEncoder::take_edges(double limit, std::vector<std::vector<std::uint8_t>>& out) {
+std::size_t LiveEncoder::take_edges(double limit, std::vector<std::vector<std::uint8_t>>& out,
+                                    std::vector<TakenEdge>* taken) {
   std::size_t dropped = 0;
   while (!held_.empty() && held_.front().t < limit) {
     const HeldEdge e = held_.front();
@@ -84,6 +85,7 @@ std::size_t LiveEncoder::take_edges(double limit, std::vector<std::vector<std::u
     std::vector<std::uint8_t> frame;
     xbus::append_bridge_edge_frame(frame, b, static_cast<std::uint8_t>(options_.bridge_mid));
     out.push_back(std::move(frame));
+    if (taken != nullptr) taken->push_back({e.closed, b.elapsed_us});
   }
   return dropped;
 }

@@ -45,7 +45,13 @@ class LiveEncoder {
   /// Appends, as separate frames in `out`, the held edges earlier than `limit` (stream
   /// time of the next sample + frame delay) that have a reference frame; drops the others.
   /// Returns the number dropped for want of a reference frame.
-  std::size_t take_edges(double limit, std::vector<std::vector<std::uint8_t>>& out);
+  /// With `taken`, one entry per frame appended: the edge's level and its elapsed_us.
+  struct TakenEdge {
+    bool closed;
+    std::uint32_t elapsed_us;
+  };
+  std::size_t take_edges(double limit, std::vector<std::vector<std::uint8_t>>& out,
+                         std::vector<TakenEdge>* taken = nullptr);
 
   /// The limit take_edges() uses before the frame of a sample at stream time `t`.
   double edge_limit(double t) const { return t + delay_s_; }

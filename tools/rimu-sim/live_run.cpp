@@ -14,6 +14,7 @@
 #include "tools/rimu-sim/realtime_player.hpp"
 #include "tools/rimu-sim/tcp_endpoint.hpp"
 #include "tools/rimu-sim/truth_writer.hpp"
+#include "tools/rimu-sim/write_log.hpp"
 
 namespace rimu::sim {
 namespace {
@@ -106,6 +107,15 @@ int run_live(const CommandLine& cl, const SimOptions& options, const nlohmann::j
     truth = std::make_unique<TruthWriter>(truth_file.get(), player.simulator(), effective_config);
     player.set_truth(truth.get());
   }
+  std::unique_ptr<WriteLog> write_log;
+  if (cl.write_log) {
+    write_log = std::make_unique<WriteLog>(*cl.write_log);
+    if (!write_log->ok()) {
+      std::fprintf(stderr, "rimu-sim: cannot create %s\n", cl.write_log->c_str());
+      return EX_CANTCREAT;
+    }
+    player.set_write_log(write_log.get());
+  }
   const bool ok = player.run(stop_requested, wait_mask);
   const PlayStats& s = player.stats();
   std::fprintf(stderr,
@@ -118,7 +128,7 @@ int run_live(const CommandLine& cl, const SimOptions& options, const nlohmann::j
                static_cast<unsigned long long>(s.connections), static_cast<unsigned long long>(s.requests),
                static_cast<unsigned long long>(s.garbled));
   if (!ok) {
-    std::fprintf(stderr, "rimu-sim: truth write error\n");
+    std::fprintf(stderr, "rimu-sim: truth or write-log write error\n");
     return EX_IOERR;
   }
   return 0;

@@ -32,7 +32,7 @@ RealtimePlayer::RealtimePlayer(const SimOptions& options, Endpoint& endpoint, Pl
 bool RealtimePlayer::run(const volatile std::sig_atomic_t& stop, const sigset_t& wait_mask) {
   pacer_.start();
   const std::vector<std::uint8_t> wake = emulator_.power_on(Pacer::now());
-  if (endpoint_.connected()) tx_.push_reply(wake);
+  if (endpoint_.connected()) push_reply(wake);
   have_step_ = sim_->next(step_);
   while (stop == 0 && have_step_) {
     const double now = Pacer::now();
@@ -57,6 +57,7 @@ bool RealtimePlayer::run(const volatile std::sig_atomic_t& stop, const sigset_t&
     }
   }
   if (truth_ != nullptr) ok_ = truth_->flush() && ok_;
+  if (write_log_ != nullptr) ok_ = write_log_->flush() && ok_;
   return ok_;
 }
 
@@ -77,6 +78,7 @@ void RealtimePlayer::play(const SimStep& step) {
         ++stats_.garbled;
       } else if (tx_.push_data(frame_)) {
         ++stats_.sent;
+        if (write_log_ != nullptr) write_log_->queued_sample(frame_.size(), step.sample.sample_time_fine);
         encoder_.frame_forwarded(t);
       } else {
         ++stats_.dropped;
@@ -93,10 +95,13 @@ void RealtimePlayer::play(const SimStep& step) {
 
 void RealtimePlayer::send_edges(double limit) {
   edge_frames_.clear();
-  stats_.edges_lost += encoder_.take_edges(limit, edge_frames_);
-  for (const std::vector<std::uint8_t>& f : edge_frames_) {
+  taken_.clear();
+  stats_.edges_lost += encoder_.take_edges(limit, edge_frames_, write_log_ != nullptr ? &taken_ : nullptr);
+  for (std::size_t i = 0; i < edge_frames_.size(); ++i) {
+    const std::vector<std::uint8_t>& f = edge_frames_[i];
     if (endpoint_.connected() && line_matches() && tx_.push_data(f)) {
       ++stats_.edges_sent;
+      if (write_log_ != nullptr) write_log_->queued_edge(f.size(), taken_[i].closed, taken_[i].elapsed_us);
     } else {
       ++stats_.edges_lost;
     }
@@ -140,8 +145,13 @@ bool RealtimePlayer::line_matches() {
   return match;
 }
 
+void RealtimePlayer::push_reply(const std::vector<std::uint8_t>& reply) {
+  if (tx_.push_reply(reply) && write_log_ != nullptr) write_log_->queued_reply(reply.size());
+}
+
 void RealtimePlayer::on_link(LinkEvent event) {
   tx_.clear();
+  if (write_log_ != nullptr) write_log_->reset(event == LinkEvent::connected);
   parser_.reset();
   encoder_.forget_frames();
   dropping_ = false;
@@ -163,7 +173,7 @@ void RealtimePlayer::on_input(double now) {
     ++stats_.requests;
     const std::uint32_t baud = emulator_.baud();
     const std::vector<std::uint8_t> reply = emulator_.on_frame(f, now);
-    if (!reply.empty()) tx_.push_reply(reply);  // at the rate the request came at
+    if (!reply.empty()) push_reply(reply);  // at the rate the request came at
     if (emulator_.baud() != baud) {
       endpoint_.set_idle_baud(emulator_.baud());
       rate_mismatch_ = false;  // judged afresh (and logged) at the next frame either way
@@ -174,7 +184,12 @@ void RealtimePlayer::on_input(double now) {
 
 void RealtimePlayer::flush() {
   if (tx_.empty() || !endpoint_.connected()) return;
-  if (!tx_.drain([&](std::span<const std::uint8_t> b) { return endpoint_.write_some(b); })) {
+  if (!tx_.drain([&](std::span<const std::uint8_t> b) {
+        if (write_log_ != nullptr) write_log_->writing();
+        const std::ptrdiff_t n = endpoint_.write_some(b);
+        if (n > 0 && write_log_ != nullptr) write_log_->written(static_cast<std::size_t>(n));
+        return n;
+      })) {
     endpoint_.disconnect();
     on_link(LinkEvent::disconnected);
   }

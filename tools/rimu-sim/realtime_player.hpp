@@ -17,6 +17,7 @@
 #include "tools/rimu-sim/pacer.hpp"
 #include "tools/rimu-sim/truth_writer.hpp"
 #include "tools/rimu-sim/tx_queue.hpp"
+#include "tools/rimu-sim/write_log.hpp"
 
 namespace rimu::sim {
 
@@ -61,6 +62,8 @@ class RealtimePlayer {
 
   /// Every simulated step also goes to `truth` (not with loop: its times follow simulator()).
   void set_truth(TruthWriter* truth) { truth_ = truth; }
+  /// Every stream frame handed to the line also goes to `log` (--write-log).
+  void set_write_log(WriteLog* log) { write_log_ = log; }
 
   /// Plays until the stream ends (unless looping) or `stop` becomes non-zero. Signals are
   /// received only while waiting, with `wait_mask` as the signal mask (ppoll), so a stop
@@ -80,11 +83,14 @@ class RealtimePlayer {
   void log_notes();
   void send_edges(double limit);
   bool line_matches();
+  void push_reply(const std::vector<std::uint8_t>& reply);
 
   SimOptions options_;
   Endpoint& endpoint_;
   PlayOptions play_;
   TruthWriter* truth_ = nullptr;
+  WriteLog* write_log_ = nullptr;
+  std::vector<LiveEncoder::TakenEdge> taken_;
   std::FILE* log_;
   std::unique_ptr<Simulator> sim_;
   Pacer pacer_;
