@@ -41,7 +41,6 @@ namespace asio = boost::asio;
 namespace {
 
 constexpr std::size_t input_queue_capacity = 8192;   // ≥ 8 s at 1 kHz
-constexpr std::size_t output_queue_capacity = 4096;
 constexpr std::size_t record_queue_chunks = 256;     // 1 MiB
 
 /// A queue as the stages' sink.
@@ -66,9 +65,8 @@ struct LiveDaemon::Impl {
   // ---- threads ------------------------------------------------------------------------
   void run_io();
   void run_core();
-  void run_publisher();
-  void wait_outputs();
-  void drain_outputs();
+  void wait_inputs();
+  void drain_inputs();
   void overflow_tick();
 
   // ---- main thread --------------------------------------------------------------------
@@ -87,9 +85,7 @@ struct LiveDaemon::Impl {
   pipeline::PipelineStats stats;
   LiveSummary summary;
   pipeline::EventQueue<pipeline::InputEvent> input_q{input_queue_capacity};
-  pipeline::EventQueue<pipeline::OutputEvent> output_q{output_queue_capacity};
   std::atomic<bool> input_closed{false};
-  std::atomic<bool> output_closed{false};
 
   // main thread
   asio::io_context main_io;
@@ -113,8 +109,15 @@ struct LiveDaemon::Impl {
   std::unique_ptr<DeviceLink> link;
   std::thread io_thread;
 
-  // core thread
-  QueueSink<pipeline::OutputEvent, pipeline::OutputSink> output_sink{output_q};
+  // core thread: the core stage and the publisher (its outputs go straight to the pump)
+  struct PumpSink final : pipeline::OutputSink {
+    Impl& impl;
+    explicit PumpSink(Impl& i) : impl(i) {}
+    bool push(const pipeline::OutputEvent& e) override {
+      if (impl.pump) impl.pump->handle(e);
+      return true;
+    }
+  } output_sink{*this};
   CalibrationStore calibration{resolve_state_directory(cfg.state)};
   /// Saves learned constants (on the core thread: rare, a small file renamed into place).
   struct CalibrationSaver final : pipeline::InstallationSink {
@@ -126,17 +129,14 @@ struct LiveDaemon::Impl {
     }
   } calibration_sink{calibration};
   std::unique_ptr<pipeline::CoreStage> core;
-  std::thread core_thread;
-
-  // publisher thread
   asio::io_context pub_io;
   std::unique_ptr<JsonReplyFormat> reply_format;
   std::unique_ptr<publish::Publisher> publisher;
   std::unique_ptr<PublisherSink> publisher_sink;
   std::unique_ptr<OutputPump> pump;
-  asio::posix::stream_descriptor out_bell{pub_io};
+  asio::posix::stream_descriptor in_bell{pub_io};
   asio::steady_timer overflow_timer{pub_io};
-  std::thread pub_thread;
+  std::thread core_thread;
 };
 
 // ---- start and stop ---------------------------------------------------------------------
@@ -206,7 +206,6 @@ int LiveDaemon::Impl::run() {
                to_string(cfg.rm.mode), cfg.record.directory.empty() ? "" : ", recording to " + cfg.record.directory);
 
   core_thread = std::thread([this] { run_core(); });
-  pub_thread = std::thread([this] { run_publisher(); });
   io_thread = std::thread([this] { run_io(); });
   start_hotplug();
 
@@ -261,13 +260,10 @@ void LiveDaemon::Impl::shutdown() {
   }
   // 2. The recording is complete: flush, fsync, close.
   if (recorder) recorder->stop();
-  // 3. The core drains its queue and finishes the engine; 4. the publisher sends the rest.
+  // 3. The core drains its queue and finishes the engine, publishing what comes out.
   input_closed.store(true, std::memory_order_release);
   input_q.bell().wake();
   if (core_thread.joinable()) core_thread.join();
-  output_closed.store(true, std::memory_order_release);
-  output_q.bell().wake();
-  if (pub_thread.joinable()) pub_thread.join();
   if (signal_desc.is_open()) signal_desc.release();  // the fd is SignalFd's
 }
 
@@ -280,6 +276,9 @@ void LiveDaemon::Impl::run_io() {
 }
 
 // ---- the core thread --------------------------------------------------------------------
+// One thread runs the core stage and the publisher (control socket, leases, fan-out): an
+// output is formatted and sent where it is computed, so a sample costs this thread one
+// wake-up (the input queue's doorbell) and nothing is handed on to another thread.
 
 void LiveDaemon::Impl::run_core() {
   service::RealtimeOptions rt;
@@ -291,56 +290,38 @@ void LiveDaemon::Impl::run_core() {
     for (const std::string& a : r.applied) spdlog::info("core thread: {}", a);
     for (const std::string& e : r.errors) spdlog::warn("core thread: {}", e);
   }
-  const auto handle = [this](const pipeline::InputEvent& e) { core->handle(e); };
-  for (;;) {
-    input_q.consume_all(handle);
-    if (input_closed.load(std::memory_order_acquire)) {
-      input_q.consume_all(handle);
-      core->finish();
-      break;
-    }
-    input_q.bell().arm();
-    if (input_q.empty() && !input_closed.load(std::memory_order_acquire))
-      input_q.bell().wait(std::chrono::milliseconds(200));
-  }
-  output_closed.store(true, std::memory_order_release);
-  output_q.bell().wake();
-}
-
-// ---- the publisher thread ---------------------------------------------------------------
-
-void LiveDaemon::Impl::run_publisher() {
   publisher->start();
-  out_bell.assign(output_q.bell().fd());
-  wait_outputs();
+  in_bell.assign(input_q.bell().fd());
+  wait_inputs();
   overflow_tick();
   pub_io.run();
 }
 
-void LiveDaemon::Impl::wait_outputs() {
-  output_q.bell().arm();
-  if (!output_q.empty() || output_closed.load(std::memory_order_acquire)) {
-    asio::post(pub_io, [this] { drain_outputs(); });
+void LiveDaemon::Impl::wait_inputs() {
+  input_q.bell().arm();
+  if (!input_q.empty() || input_closed.load(std::memory_order_acquire)) {
+    asio::post(pub_io, [this] { drain_inputs(); });
     return;
   }
-  out_bell.async_wait(asio::posix::stream_descriptor::wait_read, [this](const boost::system::error_code& ec) {
-    if (!ec) drain_outputs();
+  in_bell.async_wait(asio::posix::stream_descriptor::wait_read, [this](const boost::system::error_code& ec) {
+    if (!ec) drain_inputs();
   });
 }
 
-void LiveDaemon::Impl::drain_outputs() {
-  output_q.bell().drain();
-  const auto handle = [this](const pipeline::OutputEvent& e) { pump->handle(e); };
-  output_q.consume_all(handle);
-  if (output_closed.load(std::memory_order_acquire)) {
-    output_q.consume_all(handle);
+void LiveDaemon::Impl::drain_inputs() {
+  input_q.bell().drain();
+  const auto handle = [this](const pipeline::InputEvent& e) { core->handle(e); };
+  input_q.consume_all(handle);
+  if (input_closed.load(std::memory_order_acquire)) {
+    input_q.consume_all(handle);
+    core->finish();
     overflow_timer.cancel();
     publisher->stop();
-    if (out_bell.is_open()) out_bell.release();  // the fd is the doorbell's
+    if (in_bell.is_open()) in_bell.release();  // the fd is the doorbell's
     pub_io.stop();
     return;
   }
-  wait_outputs();
+  wait_inputs();
 }
 
 void LiveDaemon::Impl::overflow_tick() {
