@@ -134,6 +134,20 @@ void Publisher::check_count() {
   if (subscribers_changed_) subscribers_changed_(last_count_);
 }
 
+void Publisher::send_batch(unsigned n) {
+  unsigned done = 0;
+  while (done < n) {
+    const int r = ::sendmmsg(control_.native_handle(), batch_.data() + done, n - done, MSG_DONTWAIT);
+    if (r <= 0) {  // the first of them failed (full buffer, unreachable): count it, go on
+      ++counters_.send_errors;
+      ++done;
+      continue;
+    }
+    counters_.sent += static_cast<unsigned>(r);
+    done += static_cast<unsigned>(r);
+  }
+}
+
 void Publisher::send_to(udp::socket& s, const udp::endpoint& to, std::string_view m) {
   boost::system::error_code ec;
   s.send_to(asio::buffer(m.data(), m.size()), to, 0, ec);
@@ -152,7 +166,21 @@ StreamSet Publisher::wanted() const {
 
 void Publisher::send(Stream stream, std::string_view message) {
   if (stopped_) return;
-  table_.for_each(stream, [&](const udp::endpoint& to) { send_to(control_, to, message); });
+  iovec iov{const_cast<char*>(message.data()), message.size()};
+  unsigned n = 0;
+  table_.for_each(stream, [&](const udp::endpoint& to) {
+    mmsghdr& m = batch_[n++];
+    m = {};
+    m.msg_hdr.msg_name = const_cast<void*>(static_cast<const void*>(to.data()));
+    m.msg_hdr.msg_namelen = static_cast<socklen_t>(to.size());
+    m.msg_hdr.msg_iov = &iov;
+    m.msg_hdr.msg_iovlen = 1;
+    if (n == batch_.size()) {
+      send_batch(n);
+      n = 0;
+    }
+  });
+  if (n > 0) send_batch(n);
   if (!destination_streams_.has(stream)) return;
   for (const udp::endpoint& d : destinations_) {
     std::optional<udp::socket>& s = d.address().is_v4() ? sender_v4_ : sender_v6_;

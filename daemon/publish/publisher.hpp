@@ -5,6 +5,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/udp.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <sys/socket.h>
 
 #include <array>
 #include <cstdint>
@@ -44,8 +45,9 @@ class Publisher {
   /// their streams, the error rate and the multicast TTL. The control address cannot.
   void reconfigure(const PublishSettings& settings);
 
-  /// Sends `message` to every subscriber of `stream` and, if the destinations carry that
-  /// stream, to each destination. Never blocks, never allocates.
+  /// Sends `message` to every subscriber of `stream` (one sendmmsg() for up to 64 of them)
+  /// and, if the destinations carry that stream, to each destination. Never blocks (a full
+  /// socket buffer is a send error), never allocates.
   void send(Stream stream, std::string_view message);
 
   /// Called when the subscriber count changes (e.g. for STATUS= and logs).
@@ -71,6 +73,7 @@ class Publisher {
   void tick();
   void open_senders();
   void send_to(boost::asio::ip::udp::socket& s, const boost::asio::ip::udp::endpoint& to, std::string_view m);
+  void send_batch(unsigned n);
   void check_count();
 
   boost::asio::io_context& io_;
@@ -86,6 +89,8 @@ class Publisher {
   std::array<char, max_request_bytes + 1> rx_{};  ///< one byte more: longer is too large
   boost::asio::ip::udp::endpoint rx_from_;
   SendCounters counters_;
+  /// One message to many subscribers: one sendmmsg() per 64 of them.
+  std::array<mmsghdr, 64> batch_{};
   std::size_t last_count_ = 0;
   std::function<void(std::size_t)> subscribers_changed_;
   std::function<void(StreamSet)> wanted_changed_;
