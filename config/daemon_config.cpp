@@ -40,6 +40,7 @@ constexpr Unit milliseconds{[](double s) { return s * 1000.0; }, [](double ms) {
 constexpr Unit deg_per_s{[](double rad) { return deg_from_rad(rad); }, [](double deg) { return rad_from_deg(deg); }};
 constexpr Unit micro_g_unit{[](double m_s2) { return m_s2 / micro_g; }, [](double ug) { return ug * micro_g; }};
 constexpr Unit milli_g_unit{[](double m_s2) { return m_s2 / (1000.0 * micro_g); }, [](double mg) { return mg * 1000.0 * micro_g; }};
+constexpr Unit millimetre{[](double m) { return m * 1000.0; }, [](double mm) { return mm / 1000.0; }};
 constexpr Unit deg_per_h{[](double rad) { return deg_from_rad(rad) * 3600.0; },
                          [](double dph) { return rad_from_deg(dph / 3600.0); }};
 
@@ -160,6 +161,11 @@ void describe_config(V& v, Config& c) {  // DaemonConfig
   v.object("site", [&](auto& s) {
     s.optional_number("latitude_deg", c.rm.latitude_deg, NumberRange::closed(-90, 90));
     s.optional_number("axis_azimuth_deg", c.rm.axis_azimuth_deg, NumberRange::closed(-360, 360));
+    // The accelerometers' offset from the axis in the sensor frame (RmOptions::lever_arm_m).
+    s.object("lever_arm_mm", [&](auto& l) {
+      l.scaled("x", c.rm.lever_arm_m.x(), NumberRange::closed(-1000, 1000), millimetre);
+      l.scaled("y", c.rm.lever_arm_m.y(), NumberRange::closed(-1000, 1000), millimetre);
+    });
   });
   v.object("sensor", [&](auto& s) {  // the same keys as rimu-sim's sensor section (datasheet units)
     s.object("gyro", [&](auto& g) {

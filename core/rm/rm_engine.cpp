@@ -623,6 +623,8 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
                             (static_cast<std::uint64_t>(vd.quiet_run()) >= len && sol->last_seg == seg_id);
       Eigen::Vector2d gc = Eigen::Vector2d::Zero(), ac = Eigen::Vector2d::Zero();
       if (o.mode != RmMode::paper) {
+        // A known lever arm r: the centripetal −ω_z²·r removed per sample (acc_c·w², c = −r).
+        ac = -o.lever_arm_m;
         switch (o.coupling) {
           case CouplingMethod::joint:
             if (standing && coupling.add_standing_window(*sol)) {

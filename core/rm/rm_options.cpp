@@ -82,6 +82,8 @@ std::optional<FieldError> RmOptions::validate() const {
     return FieldError{"latitude_deg", "must be -90..90", &latitude_deg};
   if (axis_azimuth_deg && !finite_in(*axis_azimuth_deg, -360.0, 360.0))
     return FieldError{"axis_azimuth_deg", "must be -360..360", &axis_azimuth_deg};
+  if (!finite_in(lever_arm_m.x(), -1.0, 1.0)) return FieldError{"lever_arm_m/x", "must be -1..1 m", &lever_arm_m.x()};
+  if (!finite_in(lever_arm_m.y(), -1.0, 1.0)) return FieldError{"lever_arm_m/y", "must be -1..1 m", &lever_arm_m.y()};
   return std::nullopt;
 }
 

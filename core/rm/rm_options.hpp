@@ -85,6 +85,12 @@ struct RmOptions {
   /// vertical: with the latitude, the axial calibration keeps the Earth's axial rate
   /// ω_ie·(sin φ·sin el + cos φ·cos el·cos az) (el from the locked specific force).
   std::optional<double> axis_azimuth_deg;
+  /// The accelerometers' offset from the platform axis in S (x, y) [m], measured on the
+  /// installation (0: not known). Turning at ω_z they read the centripetal −ω_z²·r on top
+  /// of the specific force; at a constant rate that is a constant in S (the bias fit takes
+  /// it), but the vehicle's yaw changes ω_z: 2·Ω·ψ̇·r, 0.5 mg for 4 mm at 150 °/s in a
+  /// 15 °/s turn. Known, it is removed per sample (Correction::acc_c = −r).
+  Eigen::Vector2d lever_arm_m = Eigen::Vector2d::Zero();
 
   /// nullopt when valid; otherwise the first bad field (named by its member, e.g.
   /// "points"; config/ finds the member's key in the file) and what is wrong.

@@ -89,6 +89,8 @@ TEST(ConfigPointer, EveryRmOptionsFailureNamesTheFilesKey) {
        }},
       {"/site/latitude_deg", [](DaemonConfig& c) { c.rm.latitude_deg = 91.0; }},
       {"/site/axis_azimuth_deg", [=](DaemonConfig& c) { c.rm.axis_azimuth_deg = nan; }},
+      {"/site/lever_arm_mm/x", [=](DaemonConfig& c) { c.rm.lever_arm_m.x() = nan; }},
+      {"/site/lever_arm_mm/y", [=](DaemonConfig& c) { c.rm.lever_arm_m.y() = 2.0; }},
   });
 }
 

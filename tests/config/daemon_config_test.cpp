@@ -44,7 +44,8 @@ TEST(DaemonConfig, ReadsTheDocumentedExample) {
   const DaemonConfig c = load_text(R"({
     "device":  { "transport": "tcp", "tcp": { "host": "10.0.0.2", "port": 5000 }, "configure": false },
     "publish": { "destinations": ["239.1.2.3:47831"], "status_period_s": 0.5 },
-    "site":    { "latitude_deg": 50.45, "axis_azimuth_deg": 180 },   // Kyiv; axis to the south
+    "site":    { "latitude_deg": 50.45, "axis_azimuth_deg": 180,    // Kyiv; axis to the south
+                 "lever_arm_mm": { "x": 4, "y": -1.5 } },
     "reed": { "source": "gpio", "magnets": 8, "index": "wide", "bridge_mid": 242, "gpio": {"line": 17} },
     "rm":   { "mode": "paper", "points": 2, "bias": "mean", "axial_calibration": false,
               "magnet_calibration": false },
@@ -58,6 +59,8 @@ TEST(DaemonConfig, ReadsTheDocumentedExample) {
   EXPECT_DOUBLE_EQ(*c.rm.latitude_deg, 50.45);
   ASSERT_TRUE(c.rm.axis_azimuth_deg.has_value());
   EXPECT_DOUBLE_EQ(*c.rm.axis_azimuth_deg, 180.0);
+  EXPECT_DOUBLE_EQ(c.rm.lever_arm_m.x(), 0.004) << "millimetres in the file, metres in RmOptions";
+  EXPECT_DOUBLE_EQ(c.rm.lever_arm_m.y(), -0.0015);
   EXPECT_EQ(c.reed.source, ReedSource::gpio);
   EXPECT_EQ(c.reed.gpio.line, 17u);
   EXPECT_EQ(c.rm.magnets, 8);
@@ -130,6 +133,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"site":{"latitude_deg":91}})", "/site/latitude_deg"},
         BadCase{R"({"site":{"latitude_deg":"north"}})", "/site/latitude_deg"},
         BadCase{R"({"site":{"axis_azimuth_deg":400}})", "/site/axis_azimuth_deg"},
+        BadCase{R"({"site":{"lever_arm_mm":{"y":2000}}})", "/site/lever_arm_mm/y"},
+        BadCase{R"({"site":{"lever_arm_mm":{"z":4}}})", "/site/lever_arm_mm/z"},
         BadCase{R"({"site":{"longitude_deg":30}})", "/site/longitude_deg"},
         BadCase{R"({"bridge":{"frame_delay_us":"0"}})", "/bridge/frame_delay_us"},
         BadCase{R"({"device":{"transport":"usb"}})", "/device/transport"},

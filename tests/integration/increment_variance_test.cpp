@@ -33,11 +33,13 @@ void simulate_sensor(const TempDir& d, const std::string& name, const std::vecto
 }
 
 /// rimud --replay in `mode`, then rimuctl eval --json (with `eval_extra`).
+/// `site_extra`: further `site` members, e.g. R"(,"lever_arm_mm":{"x":4})".
 nlohmann::json replay_and_eval(const TempDir& d, const std::string& name, const std::string& mode,
-                               const std::vector<std::string>& eval_extra) {
-  const std::string cfg = d.file(name + "." + mode + ".json");
-  std::ofstream(cfg) << R"({"rm":{"mode":")" << mode << R"("},"site":{"latitude_deg":50.45}})";
-  const std::string out = d.file(name + "." + mode + ".jsonl");
+                               const std::vector<std::string>& eval_extra, const std::string& site_extra = "") {
+  const std::string tag = name + "." + mode + (site_extra.empty() ? "" : ".site");
+  const std::string cfg = d.file(tag + ".json");
+  std::ofstream(cfg) << R"({"rm":{"mode":")" << mode << R"("},"site":{"latitude_deg":50.45)" << site_extra << "}}";
+  const std::string out = d.file(tag + ".jsonl");
   const ProcessResult r = run_process(bin("rimud"), {"--config", cfg, "--replay", d.file(name + ".bin"), "--jsonl", out});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   std::vector<std::string> args = {"eval", "--jsonl", out, "--truth", d.file(name + ".truth"), "--json"};
@@ -80,23 +82,30 @@ TEST(IncrementVariances, StandingVehicleEveryModeEveryAxis) {
 
 TEST(IncrementVariances, MovingVehicleEveryMode) {
   // A car in town (sim-drive.json: tilt, magnet errors, 0.1 % axial scale error, ripple,
-  // vibration); the window is the drive, from the vehicle's first motion. `paper` holds one
-  // sample over its interval and `continuous` extrapolates the phase: what the body's motion
-  // changes within the interval is their measured method term (ModeErrorEstimate), without
-  // which their ratios were 0.002–0.5. The in-plane accelerometers pick up the platform
-  // phase error times the vehicle's accelerations, which the variance leaves out
-  // (docs/consumers.md): in `increment` their ratio is checked to 0.7.
+  // vibration, the accelerometers 4 mm off the axis); the window is the drive, from the
+  // vehicle's first motion. `paper` holds one sample over its interval and `continuous`
+  // extrapolates the phase: what the body's motion changes within the interval is their
+  // measured method term (ModeErrorEstimate), without which their ratios were 0.002–0.5.
   TempDir d;
   simulate_sensor(d, "drive", {"--config", sim_examples + "sim-drive.json"});
-  for (const std::string mode : {"increment", "paper", "continuous"}) {
+  for (const std::string mode : {"paper", "continuous"}) {
     const nlohmann::json j = replay_and_eval(d, "drive", mode, {"--after-motion", "0"});
-    expect_consistent(j["variance"], "drive " + mode, "xyz", mode == "increment" ? "xz" : "xyz");
-    if (mode != "increment") continue;
-    for (int k = 0; k < 2; ++k) {
-      const double r = j["variance"]["dv_ratio"][k].get<double>();
-      EXPECT_TRUE(r >= 0.7 && r <= 1.25) << "drive dv " << k << ": " << r;
-    }
+    expect_consistent(j["variance"], "drive " + mode);
   }
+  // `increment` with the lever arm known (site.lever_arm_mm): every axis. Unknown, the
+  // turns' centripetal 2·Ω·ψ̇·r stays in the in-plane accelerometers, which the variance
+  // does not hold (docs/consumers.md): their ratio is checked to 0.6 only, and the known
+  // lever arm must make the in-plane acceleration error smaller (seed 1: 0.025 → 0.016 mg).
+  const std::string lever = R"(,"lever_arm_mm":{"x":4})";
+  const nlohmann::json known = replay_and_eval(d, "drive", "increment", {"--after-motion", "0"}, lever);
+  expect_consistent(known["variance"], "drive increment, lever arm known");
+  const nlohmann::json unknown = replay_and_eval(d, "drive", "increment", {"--after-motion", "0"});
+  expect_consistent(unknown["variance"], "drive increment", "xyz", "z");
+  for (int k = 0; k < 2; ++k) {
+    const double r = unknown["variance"]["dv_ratio"][k].get<double>();
+    EXPECT_TRUE(r >= 0.6 && r <= 1.25) << "drive dv " << k << ": " << r;
+  }
+  EXPECT_LT(known["acc_inplane_mg"].get<double>(), 0.8 * unknown["acc_inplane_mg"].get<double>());
 }
 
 }  // namespace
