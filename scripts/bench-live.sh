@@ -8,10 +8,13 @@
 #                 from /proc/PID/stat, 10 ms ticks)
 #   rss_mb, hwm_mb  VmRSS at the end of the window, VmHWM
 #   p50/p99/max_us  added latency: kernel receive time of the datagram (SO_TIMESTAMPNS)
-#                 minus the time rimu-sim's write() of the frame that completed it returned
-#                 (rimu-sim --write-log): in continuous mode the message's own sample, in
-#                 increment mode (rm true) the first frame after the closure's opening edge,
-#                 for the echo the frame ending the datagram
+#                 minus CLOCK_REALTIME just before rimu-sim's write() of the frame that
+#                 completed it (rimu-sim --write-log; after the write the reader may already
+#                 have answered): in continuous mode the message's own sample, in increment
+#                 mode (rm true) the first frame at least rm.debounce_s after the closure's
+#                 opening edge (when the debouncer makes the closure final; the frame right
+#                 after the edge would add the debounce to every figure), for the echo the
+#                 frame ending the datagram
 #   messages, gaps  imu messages received over the window (all subscribers) and seq gaps
 # Prints one JSON object. CPU% is robust on a loaded machine; latency much less so.
 #
@@ -30,7 +33,7 @@ while [ $# -gt 0 ]; do
     --subscribers) subs=$2; shift 2 ;;
     --no-build) build=0; shift ;;
     --keep) keep=$2; shift 2 ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) echo "bench-live.sh: unknown option $1 (see --help)" >&2; exit 64 ;;
   esac
 done
