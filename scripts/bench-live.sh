@@ -33,7 +33,7 @@ while [ $# -gt 0 ]; do
     --subscribers) subs=$2; shift 2 ;;
     --no-build) build=0; shift ;;
     --keep) keep=$2; shift 2 ;;
-    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     *) echo "bench-live.sh: unknown option $1 (see --help)" >&2; exit 64 ;;
   esac
 done
