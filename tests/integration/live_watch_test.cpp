@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -489,6 +490,131 @@ TEST(LiveWatch, LinesOptionKeepsPlainLinesOnATerminal) {
     if (const auto s = parse_status(l)) statuses.push_back(*s);
   }
   expect_locked_then_rotating(state_sequence(statuses));
+}
+
+/// An imu_raw summary line taken apart: "HH:MM:SS imu_raw seq S  t T s  acc X Y Z m/s²  gyr
+/// X Y Z °/s  sensor frame[  (N raw[, R/s], M missing)]".
+struct RawLine {
+  std::uint64_t seq = 0;
+  std::array<double, 3> acc{}, gyr{};
+  std::optional<std::size_t> count;
+  std::optional<std::uint64_t> missing;
+};
+
+std::optional<RawLine> parse_raw(const std::string& line) {
+  const std::optional<std::string> rest = after_time(line);
+  if (!rest || rest->rfind("imu_raw seq ", 0) != 0) return std::nullopt;
+  const std::vector<std::string> w = words(*rest);
+  if (w.size() < 17) return std::nullopt;
+  const std::vector<std::pair<std::size_t, const char*>> fixed = {
+      {0, "imu_raw"}, {1, "seq"}, {3, "t"}, {5, "s"}, {6, "acc"}, {10, "m/s²"}, {11, "gyr"}, {15, "°/s"},
+      {16, "sensor"}, {17, "frame"}};
+  for (const auto& [at, text] : fixed)
+    if (at >= w.size() || w[at] != text) return std::nullopt;
+  if (!is_count(w[2])) return std::nullopt;
+  RawLine r;
+  r.seq = std::stoull(w[2]);
+  for (std::size_t k = 0; k < 3; ++k) {
+    r.acc[k] = std::stod(w[7 + k]);
+    r.gyr[k] = std::stod(w[12 + k]);
+  }
+  if (w.size() == 18) return r;
+  // "(N raw, R/s, M missing)" or "(N raw, M missing)"
+  if (w.size() != 22 && w.size() != 23) return std::nullopt;
+  if (w[18].front() != '(' || !is_count(w[18].substr(1)) || w[19].rfind("raw", 0) != 0 || w.back() != "missing)") {
+    return std::nullopt;
+  }
+  r.count = std::stoull(w[18].substr(1));
+  const std::string& m = w[w.size() - 2];
+  if (!is_count(m)) return std::nullopt;
+  r.missing = std::stoull(m);
+  return r;
+}
+
+TEST(LiveWatch, ImuRawIsSummarisedWithItsSeqAndValuesAsReported) {
+  Rig rig;
+  ASSERT_TRUE(rig.daemon->wait_ready(5s)) << rig.daemon->log();
+  BackgroundProcess json(bin("rimuctl"), {"watch", "--daemon", rig.address(), "--json", "--streams", "imu_raw"},
+                         rig.dir.file("json.out"));
+  BackgroundProcess human(bin("rimuctl"), {"watch", "--daemon", rig.address(), "--streams", "imu_raw,event"},
+                          rig.dir.file("human.out"));
+  ASSERT_TRUE(rig.wait_subscribers(2)) << rig.daemon->log();
+  ASSERT_TRUE(rig.play()) << rig.daemon->log();
+  human.signal(SIGTERM);
+  json.signal(SIGTERM);
+  ASSERT_EQ(human.wait(3s), 0);
+  ASSERT_EQ(json.wait(3s), 0);
+  const std::vector<nlohmann::json> msgs = json_lines(read_file(rig.dir.file("json.out")));
+  const std::vector<nlohmann::json> raw = of_type(msgs, "imu_raw");
+  ASSERT_GT(raw.size(), 1000u) << "one imu_raw a device sample";
+  EXPECT_TRUE(of_type(msgs, "imu").empty()) << "imu not subscribed";
+  std::map<std::uint64_t, const nlohmann::json*> by_seq;
+  for (const nlohmann::json& m : raw) by_seq[m["seq"].get<std::uint64_t>()] = &m;
+
+  std::vector<RawLine> lines;
+  std::size_t events = 0;
+  for (const std::string& l : nonempty_lines(read_file(rig.dir.file("human.out")))) {
+    EXPECT_EQ(l.find_first_of("\r\033{"), std::string::npos) << "not a plain line: " << l;
+    const auto rest = after_time(l);
+    ASSERT_TRUE(rest) << "no time prefix: " << l;
+    if (rest->rfind("imu_raw ", 0) == 0) {
+      const auto r = parse_raw(l);
+      ASSERT_TRUE(r) << "imu_raw line not in the view's layout: " << l;
+      lines.push_back(*r);
+    } else if (parse_event(l)) {
+      ++events;
+    } else {
+      ADD_FAILURE() << "unexpected line (only imu_raw and event subscribed): " << l;
+    }
+  }
+  EXPECT_GE(events, 2u);
+  ASSERT_GE(lines.size(), 1u) << "no imu_raw line";
+  EXPECT_LT(lines.size(), raw.size() / 100) << "imu_raw is not summarised";
+  EXPECT_FALSE(lines.front().count) << "the first line shows one sample";
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const RawLine& l = lines[i];
+    const auto it = by_seq.find(l.seq);
+    if (it == by_seq.end()) continue;  // after the --json watcher stopped
+    const nlohmann::json& m = *it->second;
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_NEAR(l.acc[k], m["acc"][k].get<double>(), 0.000501) << "seq " << l.seq;
+      EXPECT_NEAR(l.gyr[k], m["gyr"][k].get<double>() * rad_to_deg, 0.0000501) << "seq " << l.seq;
+    }
+    if (i == 0) continue;
+    // The count since the line before is the samples between the two (none missing on loopback).
+    ASSERT_TRUE(l.count && l.missing) << "seq " << l.seq;
+    EXPECT_EQ(*l.missing, 0u);
+    EXPECT_EQ(*l.count, l.seq - lines[i - 1].seq) << "seq " << l.seq;
+  }
+}
+
+TEST(LiveWatch, OnATerminalTheLiveLineShowsTheImuRawRate) {
+  Rig rig;
+  ASSERT_TRUE(rig.daemon->wait_ready(5s)) << rig.daemon->log();
+  PtyProcess tty({"watch", "--daemon", rig.address(), "--streams", "imu,imu_raw,status"}, 120);
+  ASSERT_TRUE(rig.wait_subscribers(1)) << rig.daemon->log();
+  ASSERT_TRUE(rig.play()) << rig.daemon->log();
+  tty.signal(SIGTERM);
+  ASSERT_EQ(tty.wait(3s), 0);
+  const Screen screen = parse_screen(tty.output());
+  ASSERT_FALSE(screen.live.empty());
+  bool rate = false;
+  for (const std::string& l : screen.live) {
+    const auto rest = after_time(l);
+    ASSERT_TRUE(rest) << l;
+    EXPECT_EQ(rest->rfind("live    imu ", 0), 0u) << l;
+    const std::size_t at = l.find("  raw ");
+    ASSERT_NE(at, std::string::npos) << "no imu_raw rate on the live line: " << l;
+    const std::vector<std::string> w = words(l.substr(at));
+    ASSERT_GE(w.size(), 2u) << l;
+    EXPECT_EQ(w[1].substr(w[1].size() - 2), "/s") << l;
+    EXPECT_EQ(l.find("missing"), std::string::npos) << l;
+    rate = rate || is_count(w[1].substr(0, w[1].size() - 2));
+  }
+  EXPECT_TRUE(rate) << "the imu_raw rate was never shown";
+  for (const std::string& l : screen.lines) {
+    EXPECT_EQ(l.find("imu_raw"), std::string::npos) << "imu_raw lines on a terminal: " << l;
+  }
 }
 
 TEST(LiveWatch, LinesIsAnOptionOfWatchOnly) {

@@ -1,4 +1,4 @@
-// rimuctl watch [--daemon HOST:PORT] [--streams imu,status,event] [--json] [--count N] [--lines]:
+// rimuctl watch [--daemon HOST:PORT] [--streams imu,status,event,imu_raw] [--json] [--count N] [--lines]:
 // subscribe and print live — a compact human view by default (watch_view.hpp: a live line
 // refreshed in place on a terminal, plain lines otherwise or with --lines), the raw JSON
 // lines with --json. The lease is renewed before it runs out; SIGINT/SIGTERM (or N
@@ -6,6 +6,7 @@
 #include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -41,7 +42,7 @@ std::optional<std::vector<std::string>> parse_streams(const std::string& text) {
   std::stringstream ss(text);
   std::string s;
   while (std::getline(ss, s, ',')) {
-    if (s != "imu" && s != "status" && s != "event") return std::nullopt;
+    if (s != "imu" && s != "status" && s != "event" && s != "imu_raw") return std::nullopt;
     out.push_back(s);
   }
   if (out.empty()) return std::nullopt;
@@ -79,7 +80,8 @@ int run_watch(const WatchOptions& o) {
       winsize ws{};
       if (::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0) width = ws.ws_col;
     }
-    WatchView view(stdout, tty, width);
+    const bool raw = std::find(o.streams.begin(), o.streams.end(), "imu_raw") != o.streams.end();
+    WatchView view(stdout, tty, width, raw);
     unsigned long seen = 0;
     auto last_renewal = Clock::now();
     while (!interrupted && (!o.count || seen < *o.count)) {
@@ -114,11 +116,11 @@ int run_watch(const WatchOptions& o) {
   }
 }
 
-/// --streams: a comma list of imu, status, event.
+/// --streams: a comma list of imu, status, event, imu_raw.
 CLI::Validator stream_list() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        return parse_streams(text) ? "" : "takes a comma list of imu, status, event, got \"" + text + "\"";
+        return parse_streams(text) ? "" : "takes a comma list of imu, status, event, imu_raw, got \"" + text + "\"";
       },
       "");
 }
@@ -131,14 +133,16 @@ Command add_watch(CLI::App& app) {
               "in place (state, device time, revolution, period, bias estimates, imu rate) under\n"
               "permanent lines for events, state changes and a status every 10 s of device time.\n"
               "Otherwise, or with --lines: one line per status and per event, imu summarised to one\n"
-              "line per 5 s. Ctrl-C unsubscribes and exits.");
+              "line per 5 s. imu_raw (every device sample, sensor frame; only when named in --streams)\n"
+              "is summarised like imu, with its rate and the samples missing by seq; on a terminal\n"
+              "its rate is on the live line. Ctrl-C unsubscribes and exits.");
   auto o = std::make_shared<WatchOptions>();
   sub->add_option("--daemon", o->daemon, std::string("rimud's control address (default ") + default_daemon + ")")
       ->type_name("HOST:PORT");
   sub->add_option_function<std::string>(
          "--streams", [o](const std::string& text) { o->streams = *parse_streams(text); },
-         "the streams to subscribe to (default imu,status,event)")
-      ->type_name("imu,status,event")
+         "the streams to subscribe to: imu, status, event, imu_raw (default imu,status,event)")
+      ->type_name("imu,status,event,imu_raw")
       ->check(stream_list());
   sub->add_flag("--json", o->json, "print every message as it came, one JSON object a line");
   cli::add_integer<unsigned long>(*sub, "--count", o->count, 1, std::numeric_limits<unsigned long>::max(),

@@ -13,7 +13,8 @@ namespace {
 using namespace std::chrono_literals;
 
 
-constexpr auto imu_line_every = 5s;       ///< lines: one imu summary line per 5 s at most
+constexpr auto imu_line_every = 5s;       ///< lines: one imu (and one imu_raw) summary line per 5 s at most
+constexpr auto raw_rate_every = 1s;       ///< tty: the imu_raw rate over windows of 1 s
 constexpr auto live_redraw_every = 100ms;  ///< tty: the live line at most 10 times a second
 constexpr double history_every_s = 10.0;   ///< tty: a permanent status line per 10 s of device time
 constexpr int default_width = 100;
@@ -83,8 +84,8 @@ std::size_t columns(const std::string& s) {
 
 }  // namespace
 
-WatchView::WatchView(std::FILE* out, bool tty, int width)
-    : out_(out), tty_(tty), width_(width > 0 ? width : default_width) {}
+WatchView::WatchView(std::FILE* out, bool tty, int width, bool raw)
+    : out_(out), tty_(tty), width_(width > 0 ? width : default_width), live_raw_(raw ? "raw     -/s" : "") {}
 
 std::string WatchView::status_text(const nlohmann::json& s) {
   const nlohmann::json bias = s.value("bias", nlohmann::json::object());
@@ -123,6 +124,19 @@ std::string WatchView::imu_text(const nlohmann::json& m, std::size_t count, std:
   return text;
 }
 
+std::string WatchView::raw_text(const nlohmann::json& m, std::size_t count, std::optional<double> per_s,
+                                std::uint64_t missing) {
+  std::string text = fmt::format("seq {:>8}  t {} s  acc {} m/s²  gyr {} °/s  sensor frame", integer(m, "seq"),
+                                 num(m, "t", "{:.3f}", 9), vec(m, "acc", "{:+.3f}", 7, 3),
+                                 vec(m, "gyr", "{:+.4f}", 9, 3, rad_to_deg));
+  if (count > 1 || missing > 0) {
+    text += fmt::format("  ({} raw", count);
+    if (per_s) text += fmt::format(", {:.1f}/s", *per_s);
+    text += fmt::format(", {} missing)", missing);
+  }
+  return text;
+}
+
 void WatchView::show(const nlohmann::json& m, Clock::time_point now) {
   const std::string type = text_of(m, "type", "");
   if (type == "status") {
@@ -131,6 +145,8 @@ void WatchView::show(const nlohmann::json& m, Clock::time_point now) {
     on_event(m);
   } else if (type == "imu") {
     on_imu(m, now);
+  } else if (type == "imu_raw") {
+    on_raw(m, now);
   }
   std::fflush(out_);
 }
@@ -189,6 +205,37 @@ void WatchView::on_imu(const nlohmann::json& m, Clock::time_point now) {
   redraw_live();
 }
 
+void WatchView::on_raw(const nlohmann::json& m, Clock::time_point now) {
+  ++raw_since_;
+  const auto seq = m.find("seq");
+  if (seq != m.end() && seq->is_number_unsigned()) {
+    const std::uint64_t s = seq->get<std::uint64_t>();
+    if (raw_seq_ && s > *raw_seq_ + 1) raw_missing_ += s - *raw_seq_ - 1;
+    raw_seq_ = s;
+  }
+  if (!tty_) {
+    if (raw_shown_ && now - last_raw_line_ < imu_line_every) return;
+    std::optional<double> per_s;
+    if (raw_shown_) per_s = static_cast<double>(raw_since_) / std::chrono::duration<double>(now - last_raw_line_).count();
+    line("imu_raw", raw_text(m, raw_since_, per_s, raw_missing_));
+    raw_since_ = 0;
+    raw_shown_ = true;
+    last_raw_line_ = now;
+    return;
+  }
+  if (raw_window_start_ == Clock::time_point{}) raw_window_start_ = now;
+  if (now - raw_window_start_ >= raw_rate_every) {
+    raw_rate_ = static_cast<double>(raw_since_) / std::chrono::duration<double>(now - raw_window_start_).count();
+    raw_since_ = 0;
+    raw_window_start_ = now;
+  }
+  live_raw_ = fmt::format("raw {:>5}/s", raw_rate_ ? fmt::format("{:.0f}", *raw_rate_) : "-");
+  if (raw_missing_ > 0) live_raw_ += fmt::format(" ({} missing)", raw_missing_);
+  if (live_shown_ && now - last_live_ < live_redraw_every) return;
+  last_live_ = now;
+  redraw_live();
+}
+
 void WatchView::line(const std::string& kind, const std::string& text) {
   if (tty_ && live_shown_) std::fputs("\r\033[K", out_);
   std::fprintf(out_, "%s %-7s %s\n", now_hms().c_str(), kind.c_str(), text.c_str());
@@ -197,8 +244,10 @@ void WatchView::line(const std::string& kind, const std::string& text) {
 }
 
 void WatchView::redraw_live() {
-  if (!tty_ || (live_status_.empty() && live_imu_.empty())) return;
-  std::string text = now_hms() + " live    " + (live_imu_.empty() ? "imu    -/s" : live_imu_) + "  " + live_status_;
+  if (!tty_ || (live_status_.empty() && live_imu_.empty() && live_raw_.empty())) return;
+  std::string text = now_hms() + " live    " + (live_imu_.empty() ? "imu    -/s" : live_imu_);
+  if (!live_raw_.empty()) text += "  " + live_raw_;
+  text += "  " + live_status_;
   std::fputs("\r\033[K", out_);
   std::fputs(fit(text).c_str(), out_);
   live_shown_ = true;
