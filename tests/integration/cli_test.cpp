@@ -58,7 +58,7 @@ struct HelpCase {
 
 const std::vector<HelpCase> help_cases = {
     {{"rimuctl", {}}, {"--help", "--version", "watch", "status", "decode", "eval", "calibration"}},
-    {{"rimuctl", {"watch"}}, {"--help", "--daemon", "--streams", "--json", "--count", "--lines"}},
+    {{"rimuctl", {"watch"}}, {"--help", "--daemon", "--streams", "imu_raw", "--json", "--count", "--lines"}},
     {{"rimuctl", {"status"}}, {"--help", "--daemon"}},
     {{"rimuctl", {"decode"}}, {"--help", "IN"}},
     {{"rimuctl", {"eval"}},
@@ -140,6 +140,7 @@ TEST(CliErrors, BadValueExits64AndNamesTheFlag) {
       {{"rimuctl", {"watch", "--count", "0"}}, {"--count"}},
       {{"rimuctl", {"watch", "--count", "0x10"}}, {"--count"}},
       {{"rimuctl", {"watch", "--streams", "imu,gps"}}, {"--streams"}},
+      {{"rimuctl", {"watch", "--streams", "raw"}}, {"--streams", "imu_raw"}},
       {{"rimuctl", {"watch", "--daemon"}}, {"--daemon"}},
       {{"rimuctl", {"status", "--daemon", "nonsense"}}, {"--daemon"}},
       {{"rimuctl", {"calibration", "show", "--magnets", "17"}}, {"--magnets"}},
