@@ -217,7 +217,7 @@ class Soak:
         self.sim_summaries = []
         self.rimud = None
         self.t0 = None
-        self.rss = []          # (t, kB)
+        self.rss = []          # (t, VmRSS kB, RssAnon kB, RssFile kB)
         self.statuses = []     # (t, counters, state, connected)
         self.events = []       # (t, event, detail)
         self.faults = []
@@ -315,14 +315,20 @@ class Soak:
         return None
 
     def rss_kb(self):
+        """(VmRSS, RssAnon, RssFile) in kB: the heap and stacks apart from the code and
+        libraries paged in (a code path run for the first time grows RssFile, not a leak)."""
+        got = {}
         try:
             with open(f"/proc/{self.rimud.pid}/status") as f:
                 for line in f:
-                    if line.startswith("VmRSS:"):
-                        return int(line.split()[1])
+                    key = line.split(":", 1)[0]
+                    if key in ("VmRSS", "RssAnon", "RssFile"):
+                        got[key] = int(line.split()[1])
         except OSError:
             pass
-        return None
+        if "VmRSS" not in got:
+            return None
+        return got["VmRSS"], got.get("RssAnon", 0), got.get("RssFile", 0)
 
     # --- the plan ------------------------------------------------------------------------
 
@@ -426,7 +432,7 @@ class Soak:
             if t >= next_rss:
                 kb = self.rss_kb()
                 if kb is not None:
-                    self.rss.append((rel, kb))
+                    self.rss.append((rel,) + kb)
                 next_rss += RSS_EVERY_S
             if t >= next_status:
                 try:
@@ -552,25 +558,28 @@ class Soak:
                                            "mtdata2_errors", "published", "imu_messages", "requests",
                                            "request_errors", "subscribers"]}
         # RSS
-        kb = [v for _, v in self.rss]
-        after = [v for r, v in self.rss if r >= self.warmup]
-        rss = {"samples": len(kb), "warmup_s": round(self.warmup, 1)}
+        rss = {"samples": len(self.rss), "warmup_s": round(self.warmup, 1)}
         rss_ok = False
-        if kb and len(after) >= 2:
+        for col, name in ((1, ""), (2, "anon_"), (3, "file_")):
+            kb = [x[col] for x in self.rss]
+            pts = [(x[0], x[col]) for x in self.rss if x[0] >= self.warmup]
+            after = [v for _, v in pts]
+            if not kb or len(after) < 2:
+                continue
             base = sum(after[:5]) / len(after[:5])
             end = sum(after[-5:]) / len(after[-5:])
-            growth = 100.0 * (end - base) / base
-            pts = [(r, v) for r, v in self.rss if r >= self.warmup]
+            growth = 100.0 * (end - base) / base if base else 0.0
             slope = 0.0
             if len(pts) >= 3:
                 mr = sum(r for r, _ in pts) / len(pts)
                 mv = sum(v for _, v in pts) / len(pts)
                 den = sum((r - mr) ** 2 for r, _ in pts)
                 slope = sum((r - mr) * (v - mv) for r, v in pts) / den * 60.0 if den else 0.0
-            rss.update({"start_kb": kb[0], "after_warmup_kb": round(base), "end_kb": round(end),
-                        "max_kb": max(kb), "max_after_warmup_kb": max(after),
-                        "growth_pct": round(growth, 2), "slope_kb_per_min": round(slope, 2)})
-            rss_ok = growth <= RSS_LIMIT_PCT
+            rss.update({f"{name}start_kb": kb[0], f"{name}after_warmup_kb": round(base),
+                        f"{name}end_kb": round(end), f"{name}max_kb": max(kb),
+                        f"{name}growth_pct": round(growth, 2), f"{name}slope_kb_per_min": round(slope, 2)})
+            if col == 1:
+                rss_ok = growth <= RSS_LIMIT_PCT
         sim = {k: sum(x.get(k, 0) for x in self.sim_summaries)
                for k in ("samples", "packets", "sent", "dropped", "unsent", "garbled")}
         sim["runs"] = self.sim_runs
@@ -655,6 +664,10 @@ def main(argv):
     try:
         soak.run()
         soak.stop_all()
+        with open(os.path.join(a.out, "rss.tsv"), "w") as f:
+            f.write("t_s\tvmrss_kb\trss_anon_kb\trss_file_kb\n")
+            for row in soak.rss:
+                f.write("\t".join(f"{x:.1f}" if i == 0 else str(x) for i, x in enumerate(row)) + "\n")
         result = soak.summary()
         result["out"] = a.out if keep else None
         text = json.dumps(result, indent=2)
