@@ -37,6 +37,9 @@ struct RmCounters {
   std::uint64_t buffer_overflows = 0; ///< a segment longer than the sample buffer
 };
 
+/// Adds every counter of `b` to `a` (the counters of engines that came one after another).
+RmCounters& operator+=(RmCounters& a, const RmCounters& b);
+
 struct RmStatus {
   RmState state = RmState::locked;
   std::uint64_t rev = 0;

@@ -45,7 +45,7 @@ void CoreStage::handle(const InputEvent& event) {
   } else if (const auto* c = std::get_if<CountersIn>(&event)) {
     StatusOut st;
     st.t = have_t_ ? last_t_ : 0.0;
-    st.rm = engine_->status();
+    st.rm = status();
     st.input = *c;
     push(st);
   } else if (const auto* l = std::get_if<LinkIn>(&event)) {
@@ -111,6 +111,11 @@ void CoreStage::restart(double t, const char* how) {
                           last_t_, t, how);
   push(ev);
   const InstallationCalibration known = engine_->installation();  // what the installation taught so far
+  carried_ += engine_->status().counters;
+  // The old engine goes before the new one is made: its sample buffer (780 kB at 1 kHz)
+  // would otherwise sit beside the new one's, and glibc kept the room of both (the soak's
+  // one step of +784 kB RSS at a restart, scripts/soak.sh).
+  engine_.reset();
   engine_ = std::make_unique<RmEngine>(options_, &known);
   fresh_engine_ = true;
 }

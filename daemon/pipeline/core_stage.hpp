@@ -67,7 +67,13 @@ class CoreStage final : private RmSink {
   /// End of input (stop): emits what the engine still holds.
   void finish();
 
-  const RmStatus& status() const { return engine_->status(); }
+  /// The engine's status, its counters summed over the engines a device restart replaced
+  /// (like the link counters, summed over links).
+  RmStatus status() const {
+    RmStatus s = engine_->status();
+    s.counters += carried_;
+    return s;
+  }
   /// What the installation has taught so far (for the state directory).
   InstallationCalibration installation() const { return engine_->installation(); }
   std::uint64_t next_seq() const { return seq_; }
@@ -95,6 +101,7 @@ class CoreStage final : private RmSink {
   OutputSink& sink_;
   PipelineStats& stats_;
   std::unique_ptr<RmEngine> engine_;
+  RmCounters carried_;  ///< the counters of the engines restarts replaced
   InstallationSink* learned_ = nullptr;
   std::uint64_t seq_ = 0;
   std::uint64_t raw_seq_ = 0;

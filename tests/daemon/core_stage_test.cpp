@@ -126,7 +126,8 @@ TEST(CoreStage, ADeviceRestartOnANewLinkStartsTheEngineAfresh) {
   up.change = LinkChange::up;
   core.handle(up);
   core.handle(sample(0.5));
-  EXPECT_EQ(core.status().counters.samples, 1u);
+  EXPECT_EQ(core.status().counters.samples, 103u) << "the counters go on over the restart";
+  EXPECT_EQ(core.status().counters.samples_out_of_order, 1u) << "the old engine's count is kept";
   EXPECT_TRUE(restarted(out));
   // seq continues across the restart.
   const auto imu = out.all<ImuOut>();
@@ -134,7 +135,7 @@ TEST(CoreStage, ADeviceRestartOnANewLinkStartsTheEngineAfresh) {
   // A new link whose device time continues: same engine.
   core.handle(up);
   core.handle(sample(0.51));
-  EXPECT_EQ(core.status().counters.samples, 2u);
+  EXPECT_EQ(core.status().counters.samples, 104u);
 }
 
 TEST(CoreStage, DeviceTimeGoingBackAndOnWithinALinkRestartsTheEngine) {
@@ -151,7 +152,7 @@ TEST(CoreStage, DeviceTimeGoingBackAndOnWithinALinkRestartsTheEngine) {
   EXPECT_FALSE(restarted(out));
   core.handle(sample(0.01));  // goes on from the sample that went back: a restart
   EXPECT_TRUE(restarted(out));
-  EXPECT_EQ(core.status().counters.samples, 2u);
+  EXPECT_EQ(core.status().counters.samples, 102u) << "summed over the engines, like the link counters";
   EXPECT_EQ(core.status().counters.samples_out_of_order, 0u);
   EXPECT_EQ(core.status().counters.edges, 1u);
   EXPECT_EQ(core.status().counters.edges_lost, 0u) << "the fresh engine lost nothing";
