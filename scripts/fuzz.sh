@@ -12,7 +12,9 @@
 #   rm       operations (samples, reed edges, gaps, time jumps) into the RM engine;
 #            seeds: tests/fuzz/seeds/rm/ (spin-ups in each mode, a broken stream)
 # Seeds, corpus and crash artifacts live under build/<preset>/, never in the repository.
-# Environment: RIMU_FUZZ_ARGS adds libFuzzer flags (e.g. "-runs=10000000" to stop at a count);
+# Environment: RIMU_FUZZ_ARGS adds libFuzzer flags (e.g. "-runs=10000000" to stop at a count;
+#   add "-timeout=60" for long runs at low priority on a busy machine: a starved process hit
+#   the 10 s default once, on an input that runs in 3 ms);
 #   RIMU_FUZZ_PRESET picks the CMake preset: fuzz (default: optimised, for long runs) or
 #   fuzz-smoke (-O0, quicker to build: CI's smoke), each in its own build/<preset>/.
 # Exits non-zero when a fuzzer finds a crash or an invariant violation (all named targets
