@@ -85,6 +85,16 @@ struct Rig {
     std::this_thread::sleep_for(500ms);  // rimud's last messages
     return true;
   }
+  /// Waits until every watcher has subscribed, plays the stream, then stops them (SIGTERM):
+  /// each must exit 0. Call inside ASSERT_NO_FATAL_FAILURE.
+  template <class... Watcher>
+  void play_to(Watcher&... watchers) {
+    ASSERT_TRUE(wait_subscribers(static_cast<int>(sizeof...(Watcher)))) << daemon->log();
+    ASSERT_TRUE(play()) << daemon->log();
+    (watchers.signal(SIGTERM), ...);
+    const auto exits_0 = [](auto& w) { ASSERT_EQ(w.wait(3s), 0); };
+    (exits_0(watchers), ...);
+  }
 };
 
 /// A human status line taken apart.
@@ -377,12 +387,7 @@ TEST(LiveWatch, PlainLinesOutsideATerminalSayWhatRimudPublished) {
   ASSERT_TRUE(rig.daemon->wait_ready(5s)) << rig.daemon->log();
   BackgroundProcess json(bin("rimuctl"), {"watch", "--daemon", rig.address(), "--json"}, rig.dir.file("json.out"));
   BackgroundProcess human(bin("rimuctl"), {"watch", "--daemon", rig.address()}, rig.dir.file("human.out"));
-  ASSERT_TRUE(rig.wait_subscribers(2)) << rig.daemon->log();
-  ASSERT_TRUE(rig.play()) << rig.daemon->log();
-  human.signal(SIGTERM);
-  json.signal(SIGTERM);
-  ASSERT_EQ(human.wait(3s), 0);
-  ASSERT_EQ(json.wait(3s), 0);
+  ASSERT_NO_FATAL_FAILURE(rig.play_to(human, json));
   const std::string out = read_file(rig.dir.file("human.out"));
   const std::vector<nlohmann::json> msgs = json_lines(read_file(rig.dir.file("json.out")));
 
@@ -423,12 +428,7 @@ TEST(LiveWatch, OnATerminalOneLiveLineUnderPermanentLines) {
   constexpr unsigned short cols = 80;
   BackgroundProcess json(bin("rimuctl"), {"watch", "--daemon", rig.address(), "--json"}, rig.dir.file("json.out"));
   PtyProcess tty({"watch", "--daemon", rig.address()}, cols);
-  ASSERT_TRUE(rig.wait_subscribers(2)) << rig.daemon->log();
-  ASSERT_TRUE(rig.play()) << rig.daemon->log();
-  tty.signal(SIGTERM);
-  json.signal(SIGTERM);
-  ASSERT_EQ(tty.wait(3s), 0);
-  ASSERT_EQ(json.wait(3s), 0);
+  ASSERT_NO_FATAL_FAILURE(rig.play_to(tty, json));
   const std::string out = tty.output();
   const std::vector<nlohmann::json> msgs = json_lines(read_file(rig.dir.file("json.out")));
   ASSERT_FALSE(out.empty());
@@ -478,10 +478,7 @@ TEST(LiveWatch, LinesOptionKeepsPlainLinesOnATerminal) {
   Rig rig;
   ASSERT_TRUE(rig.daemon->wait_ready(5s)) << rig.daemon->log();
   PtyProcess tty({"watch", "--daemon", rig.address(), "--lines", "--streams", "status,event"}, 80);
-  ASSERT_TRUE(rig.wait_subscribers(1)) << rig.daemon->log();
-  ASSERT_TRUE(rig.play()) << rig.daemon->log();
-  tty.signal(SIGTERM);
-  ASSERT_EQ(tty.wait(3s), 0);
+  ASSERT_NO_FATAL_FAILURE(rig.play_to(tty));
   const std::string out = tty.output();
   EXPECT_EQ(out.find_first_of("\r\033"), std::string::npos) << "control characters with --lines";
   std::vector<StatusLine> statuses;
@@ -538,12 +535,7 @@ TEST(LiveWatch, ImuRawIsSummarisedWithItsSeqAndValuesAsReported) {
                          rig.dir.file("json.out"));
   BackgroundProcess human(bin("rimuctl"), {"watch", "--daemon", rig.address(), "--streams", "imu_raw,event"},
                           rig.dir.file("human.out"));
-  ASSERT_TRUE(rig.wait_subscribers(2)) << rig.daemon->log();
-  ASSERT_TRUE(rig.play()) << rig.daemon->log();
-  human.signal(SIGTERM);
-  json.signal(SIGTERM);
-  ASSERT_EQ(human.wait(3s), 0);
-  ASSERT_EQ(json.wait(3s), 0);
+  ASSERT_NO_FATAL_FAILURE(rig.play_to(human, json));
   const std::vector<nlohmann::json> msgs = json_lines(read_file(rig.dir.file("json.out")));
   const std::vector<nlohmann::json> raw = of_type(msgs, "imu_raw");
   ASSERT_GT(raw.size(), 1000u) << "one imu_raw a device sample";
@@ -592,10 +584,7 @@ TEST(LiveWatch, OnATerminalTheLiveLineShowsTheImuRawRate) {
   Rig rig;
   ASSERT_TRUE(rig.daemon->wait_ready(5s)) << rig.daemon->log();
   PtyProcess tty({"watch", "--daemon", rig.address(), "--streams", "imu,imu_raw,status"}, 120);
-  ASSERT_TRUE(rig.wait_subscribers(1)) << rig.daemon->log();
-  ASSERT_TRUE(rig.play()) << rig.daemon->log();
-  tty.signal(SIGTERM);
-  ASSERT_EQ(tty.wait(3s), 0);
+  ASSERT_NO_FATAL_FAILURE(rig.play_to(tty));
   const Screen screen = parse_screen(tty.output());
   ASSERT_FALSE(screen.live.empty());
   bool rate = false;
