@@ -89,6 +89,15 @@ def udp_drops():
     return out
 
 
+def terminate(proc, grace_s=5):
+    """SIGTERM, then SIGKILL after grace_s; always reaped."""
+    proc.send_signal(signal.SIGTERM)
+    try:
+        proc.wait(grace_s)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
 class Subscriber:
     def __init__(self, sid, streams, permanent, daemon, schedule=()):
         self.sid = sid
@@ -260,12 +269,7 @@ class Soak:
     def stop_sim(self):
         if self.sim is None:
             return
-        self.sim.send_signal(signal.SIGTERM)
-        try:
-            self.sim.wait(5)
-        except subprocess.TimeoutExpired:
-            self.sim.kill()
-            self.sim.wait()
+        terminate(self.sim)
         self.sim_log.close()
         with open(os.path.join(self.out, f"rimu-sim.{self.sim_runs}.log")) as f:
             for line in f:
@@ -286,12 +290,7 @@ class Soak:
             if s.active:
                 s.leave(now(), True, {})
         if self.rimud is not None and self.rimud.poll() is None:
-            self.rimud.send_signal(signal.SIGTERM)
-            try:
-                self.rimud.wait(5)
-            except subprocess.TimeoutExpired:
-                self.rimud.kill()
-                self.rimud.wait()
+            terminate(self.rimud)
         self.stop_sim()
 
     def status(self, timeout=1.0):
