@@ -90,6 +90,12 @@ void OutputIntegrator::measure_continuous(const SampleBuffer& buf, const Correct
   mode_err_.add(excess, noise * std::sqrt(2.0 / m));
 }
 
+void OutputIntegrator::clear_pending() {
+  acc_int_.setZero();
+  acc_known_ = 0.0;
+  acc_any_ = false;
+}
+
 void OutputIntegrator::add_mode_error(IncrementExposure& x, double dt) const {
   const Vector6d v = dt * dt * mode_err_.rate_var();
   x.dv_extra += v.head<3>();
@@ -114,9 +120,7 @@ void OutputIntegrator::emit_increment(double t1, std::uint64_t rev, Emit& e) {
     e.output(make_output(t_out_ + dt, dt, acc_int_, acc_known_, o_.mode, true, rev, acc_cp_),
              IncrementExposure{dt, acc_known_});
   t_out_ += dt;
-  acc_int_.setZero();
-  acc_known_ = 0.0;
-  acc_any_ = false;
+  clear_pending();
 }
 
 void OutputIntegrator::emit_paper(const SampleBuffer& buf, const Correction& k, double t1, int magnet, int dir,
@@ -173,18 +177,14 @@ void OutputIntegrator::emit_paper(const SampleBuffer& buf, const Correction& k, 
   x.dth_extra.z() += dt * dt * rate_scatter;
   e.output(out, x);
   t_out_ = t1;
-  acc_int_.setZero();
-  acc_known_ = 0.0;
-  acc_any_ = false;
+  clear_pending();
 }
 
 void OutputIntegrator::activate(const SampleBuffer& buf, const Correction& k, double t1, std::uint64_t rev,
                                 Emit& e) {
   if (o_.mode != RmMode::continuous) passthrough_until(buf, k, t1, rev, e);
   t_out_ = std::max(t_out_, t1);
-  acc_int_.setZero();
-  acc_known_ = 0.0;
-  acc_any_ = false;
+  clear_pending();
 }
 
 }  // namespace rimu

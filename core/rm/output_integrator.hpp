@@ -73,6 +73,8 @@ class OutputIntegrator {
   int acc_cp_ = -1;
   ModeErrorEstimate mode_err_;
 
+  /// Nothing added since the last output (acc_int_, acc_known_, acc_any_).
+  void clear_pending();
   /// dt² × the measured mode error (ModeErrorEstimate) as the exposure's extra terms.
   void add_mode_error(IncrementExposure& x, double dt) const;
 };
