@@ -10,7 +10,8 @@
 #   request  datagrams into the control socket's request handler; seeds: the protocol's
 #            requests in shared/spec/INTERFACES.md and tests/fuzz/seeds/request/
 #   rm       operations (samples, reed edges, gaps, time jumps) into the RM engine;
-#            seeds: tests/fuzz/seeds/rm/ (spin-ups in each mode, a broken stream)
+#            seeds: tests/fuzz/seeds/rm/ (spin-ups in each mode at 2.6 rad/s and, *_fast,
+#            at 10 rad/s; a broken stream)
 # Seeds, corpus and crash artifacts live under build/<preset>/, never in the repository.
 # Environment: RIMU_FUZZ_ARGS adds libFuzzer flags (e.g. "-runs=10000000" to stop at a count;
 #   add "-timeout=60" for long runs at low priority on a busy machine: a starved process hit

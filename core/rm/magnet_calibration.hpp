@@ -12,7 +12,9 @@ namespace rimu {
 /// (±M magnet steps) later; each control point in between gives its magnet the fraction of
 /// the revolution's gyro angle travelled so far. Only fractions enter, so the axial gyro's
 /// bias and scale drop out, and the rate profile does not matter. Missed closures simply
-/// leave their magnet out of that revolution; a broken segment restarts the revolution.
+/// leave their magnet out of that revolution; a broken segment restarts the revolution, and
+/// a revolution that puts a magnet more than a quarter spacing from its nominal place (an
+/// extra or a lost closure the indexing did not see) is left out whole.
 class MagnetCalibration {
  public:
   static constexpr int kMax = 16;

@@ -33,7 +33,10 @@ rimu_add_fuzzer(request SOURCES
   LIBS rimu_core rimu_rm Boost::boost fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
 
 # rm: a byte-driven sequence of samples, reed edges, gaps and time jumps into RmEngine
-# (core/rm/*.cpp instrumented).
+# (core/rm/*.cpp instrumented). No comparison tracing: the engine's integer compares are
+# ring indices and counters that no input byte is compared with, and tracing them cost a
+# sixth of the target's time.
 file(GLOB _rm_src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/core/rm/*.cpp)
 rimu_add_fuzzer(rm SOURCES ${_rm_src} LIBS rimu_core Eigen3::Eigen)
-target_compile_options(rm_fuzz PRIVATE -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignore.txt)
+target_compile_options(rm_fuzz PRIVATE -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignore.txt
+  -fno-sanitize-coverage=trace-cmp)

@@ -59,6 +59,21 @@ TEST(MagnetCalibration, BrokenSegmentRestartsTheRevolution) {
   EXPECT_EQ(mag.revolutions(), 0);
 }
 
+TEST(MagnetCalibration, ARevolutionWithAMagnetBeyondAQuarterSpacingIsLeftOut) {
+  // Magnet 2 seen at 110° (nominal 180°, a quarter spacing 22.5°): closures counted wrongly.
+  MagnetCalibration mag(4, true);
+  const double bad[5] = {0.0, 90.0, 110.0, 270.0, 360.0};
+  for (std::int64_t p = 0; p <= 4; ++p) EXPECT_FALSE(mag.on_control_point(p, bad[p] * deg_to_rad, true));
+  EXPECT_EQ(mag.revolutions(), 0);
+  EXPECT_NEAR(mag.angle(1), std::numbers::pi / 2, 1e-15);  // magnet 1's fine angle is not kept either
+  // The next revolution (opened by the rejected one's end) counts.
+  const double good[3] = {91.0, 181.0, 271.0};
+  for (std::int64_t p = 5; p <= 7; ++p) EXPECT_FALSE(mag.on_control_point(p, good[p - 5] * deg_to_rad + two_pi, true));
+  EXPECT_TRUE(mag.on_control_point(8, 2.0 * two_pi, true));
+  EXPECT_EQ(mag.revolutions(), 1);
+  EXPECT_NEAR(mag.angle(2), 181.0 * deg_to_rad, 1e-12);
+}
+
 RmOptions axial_opts() {
   RmOptions o;
   o.axial_scale_revs = 2;
