@@ -1,6 +1,7 @@
 // MagnetCalibration and AxialCalibration against scripted cases.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -72,6 +73,24 @@ TEST(MagnetCalibration, ARevolutionWithAMagnetBeyondAQuarterSpacingIsLeftOut) {
   EXPECT_TRUE(mag.on_control_point(8, 2.0 * two_pi, true));
   EXPECT_EQ(mag.revolutions(), 1);
   EXPECT_NEAR(mag.angle(2), 181.0 * deg_to_rad, 1e-12);
+}
+
+TEST(MagnetCalibration, SavedAnglesAtTheQuarterSpacingBoundStayWithinIt) {
+  // validate() accepts |a − k·spacing| ≤ a quarter spacing; sum/count of a loaded angle must
+  // not round past that (12 magnets, 11 revolutions, magnet 6 did: the daemon would have saved
+  // a file that it then refuses to load).
+  for (int m = 2; m <= MagnetCalibration::kMax; ++m)
+    for (int revs : {1, 3, 7, 11, 16}) {
+      const double spacing = two_pi / m;
+      for (double side : {-0.25, 0.25}) {
+        std::array<double, MagnetCalibration::kMax> angles{};
+        for (int k = 1; k < m; ++k) angles[static_cast<std::size_t>(k)] = k * spacing + side * spacing;
+        MagnetCalibration mag(m, true);
+        mag.load(angles.data(), revs);
+        for (int k = 1; k < m; ++k)
+          EXPECT_LE(std::abs(mag.angle(k) - k * spacing), 0.25 * spacing) << m << " magnets, " << revs << " revs, k " << k;
+      }
+    }
 }
 
 RmOptions axial_opts() {
