@@ -92,7 +92,7 @@ struct LogOptions {
   bool journald = false;       ///< prefix lines with sd-daemon priorities (<6>…) for journald
 };
 
-/// `realtime`: optional scheduling of the core thread.
+/// `realtime`: optional scheduling of the I/O thread (link → RM core → publisher).
 struct RealtimeOptions {
   int priority = 0;           ///< SCHED_FIFO priority 1–99 (0: normal scheduling)
   std::vector<int> cpus;      ///< CPU affinity (empty: any)

@@ -21,7 +21,6 @@
 #include "daemon/log_setup.hpp"
 #include "daemon/output_pump.hpp"
 #include "daemon/pipeline/core_stage.hpp"
-#include "daemon/pipeline/event_queue.hpp"
 #include "daemon/pipeline/input_stage.hpp"
 #include "daemon/publish/host_port.hpp"
 #include "daemon/publish/publisher.hpp"
@@ -40,19 +39,7 @@ namespace asio = boost::asio;
 
 namespace {
 
-constexpr std::size_t input_queue_capacity = 8192;   // ≥ 8 s at 1 kHz
-constexpr std::size_t record_queue_chunks = 256;     // 1 MiB
-
-/// A queue as the stages' sink.
-template <class Event, class Sink>
-class QueueSink final : public Sink {
- public:
-  explicit QueueSink(pipeline::EventQueue<Event>& q) : q_(q) {}
-  bool push(const Event& e) override { return q_.push(e); }
-
- private:
-  pipeline::EventQueue<Event>& q_;
-};
+constexpr std::size_t record_queue_chunks = 256;  // 1 MiB
 
 }  // namespace
 
@@ -62,11 +49,9 @@ struct LiveDaemon::Impl {
 
   int run();
 
-  // ---- threads ------------------------------------------------------------------------
+  // ---- the I/O thread -----------------------------------------------------------------
   void run_io();
-  void run_core();
-  void wait_inputs();
-  void drain_inputs();
+  void stop_io();
   void overflow_tick();
 
   // ---- main thread --------------------------------------------------------------------
@@ -84,8 +69,6 @@ struct LiveDaemon::Impl {
 
   pipeline::PipelineStats stats;
   LiveSummary summary;
-  pipeline::EventQueue<pipeline::InputEvent> input_q{input_queue_capacity};
-  std::atomic<bool> input_closed{false};
 
   // main thread
   asio::io_context main_io;
@@ -102,14 +85,19 @@ struct LiveDaemon::Impl {
 
   std::unique_ptr<record::Recorder> recorder;
 
-  // I/O thread
+  // The I/O thread: link → InputStage → CoreStage → OutputPump → Publisher, each stage's
+  // events handed straight to the next one.
   asio::io_context io;
-  QueueSink<pipeline::InputEvent, pipeline::InputSink> input_sink{input_q};
+  struct CoreSink final : pipeline::InputSink {
+    Impl& impl;
+    explicit CoreSink(Impl& i) : impl(i) {}
+    bool push(const pipeline::InputEvent& e) override {
+      impl.core->handle(e);
+      return true;
+    }
+  } input_sink{*this};
   std::unique_ptr<pipeline::InputStage> stage;
   std::unique_ptr<DeviceLink> link;
-  std::thread io_thread;
-
-  // core thread: the core stage and the publisher (its outputs go straight to the pump)
   struct PumpSink final : pipeline::OutputSink {
     Impl& impl;
     explicit PumpSink(Impl& i) : impl(i) {}
@@ -119,7 +107,8 @@ struct LiveDaemon::Impl {
     }
   } output_sink{*this};
   CalibrationStore calibration{resolve_state_directory(cfg.state)};
-  /// Saves learned constants (on the core thread: rare, a small file renamed into place).
+  /// Saves learned constants (on the I/O thread: a few times a run, a small file renamed
+  /// into place).
   struct CalibrationSaver final : pipeline::InstallationSink {
     const CalibrationStore& store;
     explicit CalibrationSaver(const CalibrationStore& s) : store(s) {}
@@ -129,14 +118,12 @@ struct LiveDaemon::Impl {
     }
   } calibration_sink{calibration};
   std::unique_ptr<pipeline::CoreStage> core;
-  asio::io_context pub_io;
   std::unique_ptr<JsonReplyFormat> reply_format;
   std::unique_ptr<publish::Publisher> publisher;
   std::unique_ptr<PublisherSink> publisher_sink;
   std::unique_ptr<OutputPump> pump;
-  asio::posix::stream_descriptor in_bell{pub_io};
-  asio::steady_timer overflow_timer{pub_io};
-  std::thread core_thread;
+  asio::steady_timer overflow_timer{io};
+  std::thread io_thread;
 };
 
 // ---- start and stop ---------------------------------------------------------------------
@@ -151,7 +138,7 @@ int LiveDaemon::Impl::run() {
   }
   reply_format = std::make_unique<JsonReplyFormat>([this] { return pump ? pump->status_text() : std::string(); });
   try {
-    publisher = std::make_unique<publish::Publisher>(pub_io, settings, *reply_format);
+    publisher = std::make_unique<publish::Publisher>(io, settings, *reply_format);
   } catch (const std::system_error& e) {
     spdlog::error("{} — is another rimud running? check publish.control", e.what());
     return EX_OSERR;
@@ -194,7 +181,7 @@ int LiveDaemon::Impl::run() {
   }
   publisher_sink = std::make_unique<PublisherSink>(*publisher);
   pump = std::make_unique<OutputPump>(*publisher_sink, stats, summary, OutputPumpOptions{link->description()});
-  // imu_raw costs the core thread a queue slot a sample: handed on only while wanted.
+  // imu_raw costs a formatted message a sample: handed on only while wanted.
   publisher->on_wanted_changed([this](publish::StreamSet w) { core->set_raw_wanted(w.has(publish::Stream::imu_raw)); });
   publisher->on_subscribers_changed([this](std::size_t n) {
     summary.subscribers.store(n, std::memory_order_relaxed);
@@ -205,7 +192,6 @@ int LiveDaemon::Impl::run() {
                publish::to_string(publisher->local_endpoint()), config::to_string(cfg.reed.source),
                to_string(cfg.rm.mode), cfg.record.directory.empty() ? "" : ", recording to " + cfg.record.directory);
 
-  core_thread = std::thread([this] { run_core(); });
   io_thread = std::thread([this] { run_io(); });
   start_hotplug();
 
@@ -250,78 +236,46 @@ void LiveDaemon::Impl::begin_stop() {
 
 void LiveDaemon::Impl::shutdown() {
   if (hotplug) hotplug->stop();
-  // 1. No more input: close the link (the I/O thread ends).
+  // 1. No more input: close the link; the engine finishes, its last outputs are published.
   if (io_thread.joinable()) {
-    asio::post(io, [this] {
-      link->stop();
-      io.stop();
-    });
+    asio::post(io, [this] { stop_io(); });
     io_thread.join();
   }
   // 2. The recording is complete: flush, fsync, close.
   if (recorder) recorder->stop();
-  // 3. The core drains its queue and finishes the engine, publishing what comes out.
-  input_closed.store(true, std::memory_order_release);
-  input_q.bell().wake();
-  if (core_thread.joinable()) core_thread.join();
   if (signal_desc.is_open()) signal_desc.release();  // the fd is SignalFd's
 }
 
 // ---- the I/O thread ---------------------------------------------------------------------
+// One thread runs the whole way of a sample: the link's read handler → InputStage →
+// CoreStage → OutputPump → Publisher, plus the control socket, the leases and the overflow
+// check. A frame costs it one wake-up and no hand-over (docs/live-path.md has what the
+// earlier I/O, core and publisher threads cost). Nothing on it blocks: UDP sends do not
+// wait, the recorder has its own thread, the learned constants are a small file.
 
 void LiveDaemon::Impl::run_io() {
-  auto guard = asio::make_work_guard(io);
-  asio::post(io, [this] { link->start(); });
-  io.run();
-}
-
-// ---- the core thread --------------------------------------------------------------------
-// One thread runs the core stage and the publisher (control socket, leases, fan-out): an
-// output is formatted and sent where it is computed, so a sample costs this thread one
-// wake-up (the input queue's doorbell) and nothing is handed on to another thread.
-
-void LiveDaemon::Impl::run_core() {
   service::RealtimeOptions rt;
   rt.fifo_priority = cfg.realtime.priority;
   rt.cpus = cfg.realtime.cpus;
   rt.lock_memory = cfg.realtime.mlockall;
   if (rt.fifo_priority > 0 || !rt.cpus.empty() || rt.lock_memory) {
     const service::RealtimeReport r = service::apply_realtime(rt);
-    for (const std::string& a : r.applied) spdlog::info("core thread: {}", a);
-    for (const std::string& e : r.errors) spdlog::warn("core thread: {}", e);
+    for (const std::string& a : r.applied) spdlog::info("I/O thread: {}", a);
+    for (const std::string& e : r.errors) spdlog::warn("I/O thread: {}", e);
   }
+  auto guard = asio::make_work_guard(io);
   publisher->start();
-  in_bell.assign(input_q.bell().fd());
-  wait_inputs();
   overflow_tick();
-  pub_io.run();
+  link->start();
+  io.run();
 }
 
-void LiveDaemon::Impl::wait_inputs() {
-  input_q.bell().arm();
-  if (!input_q.empty() || input_closed.load(std::memory_order_acquire)) {
-    asio::post(pub_io, [this] { drain_inputs(); });
-    return;
-  }
-  in_bell.async_wait(asio::posix::stream_descriptor::wait_read, [this](const boost::system::error_code& ec) {
-    if (!ec) drain_inputs();
-  });
-}
-
-void LiveDaemon::Impl::drain_inputs() {
-  input_q.bell().drain();
-  const auto handle = [this](const pipeline::InputEvent& e) { core->handle(e); };
-  input_q.consume_all(handle);
-  if (input_closed.load(std::memory_order_acquire)) {
-    input_q.consume_all(handle);
-    core->finish();
-    overflow_timer.cancel();
-    publisher->stop();
-    if (in_bell.is_open()) in_bell.release();  // the fd is the doorbell's
-    pub_io.stop();
-    return;
-  }
-  wait_inputs();
+void LiveDaemon::Impl::stop_io() {
+  link->stop();
+  core->finish();
+  overflow_timer.cancel();
+  publisher->stop();
+  io.stop();
 }
 
 void LiveDaemon::Impl::overflow_tick() {
@@ -360,19 +314,19 @@ void LiveDaemon::Impl::reload() {
   } catch (const std::exception& e) {
     const std::string why = e.what();
     spdlog::error("reload failed, keeping the running config: {}", why);
-    asio::post(pub_io, [this, why] { pump->daemon_event("reload_failed", why); });
+    asio::post(io, [this, why] { pump->daemon_event("reload_failed", why); });
     notifier.ready(summary.describe());
     return;
   }
   // Everything is validated: apply the live settings on their threads.
   const std::string applied = join_pointers(plan.applied);
   const std::string restart = plan.restart_needed.empty() ? std::string() : join_pointers(plan.restart_needed);
-  asio::post(pub_io, [this, settings = plan.publish, applied, restart] {
+  asio::post(io, [this, settings = plan.publish, applied, restart] {
     publisher->reconfigure(settings);
     pump->daemon_event("config_reloaded", "applied: " + applied);
     if (!restart.empty()) pump->daemon_event("reload_needs_restart", restart + ": restart rimud to apply");
+    link->set_status_period(settings.status_period_s);
   });
-  asio::post(io, [this, period = plan.publish.status_period_s] { link->set_status_period(period); });
   if (plan.log_level_changed) set_log_level(plan.next_running.log.level);
   cfg = plan.next_running;
   spdlog::info("reloaded: applied {}", applied);

@@ -1,11 +1,10 @@
 #pragma once
-// rimud as a service: the threads and queues around the pipeline's stages.
+// rimud as a service: the threads around the pipeline's stages.
 //
 //   I/O thread        io_context: Reconnector reads → InputStage (StreamDecoder, clock model,
-//                     host-edge splicing) → input queue; reed source edges; counters timer
-//   core thread       input queue → CoreStage (RmEngine) → output queue   [realtime options]
-//   publisher thread  io_context: output queue → OutputPump (ImuFormatter) → Publisher
-//                     (control socket, leases, fan-out to subscribers and destinations)
+//                     host-edge splicing) → CoreStage (RmEngine) → OutputPump (ImuFormatter)
+//                     → Publisher (control socket, leases, fan-out to subscribers and
+//                     destinations); reed source edges; counters timer   [realtime options]
 //   recorder thread   its own queue of 4 KiB chunks → RotatingFile
 //   main thread       io_context: signals (signalfd), sd_notify (READY, STATUS, WATCHDOG,
 //                     RELOADING, STOPPING), reload, stop; libusb hotplug has its own thread

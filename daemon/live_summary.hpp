@@ -1,5 +1,5 @@
 #pragma once
-// A few facts the publisher thread keeps current for the main thread (systemd STATUS=
+// A few facts the I/O thread keeps current for the main thread (systemd STATUS=
 // lines): relaxed atomics, no locks.
 #include <atomic>
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 // The live daemon's MessageSink: the Publisher's fan-out, and for `status` its subscriber
-// and control-socket counters and the host time (publisher thread only).
+// and control-socket counters and the host time (I/O thread only).
 #include "daemon/message_sink.hpp"
 #include "daemon/publish/publisher.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
-// The core thread's stage: InputEvents → RmEngine → OutputEvents. Plain object (the
-// thread around it is only wiring; `rimud --replay` calls it directly).
+// The core stage: InputEvents → RmEngine → OutputEvents. Plain object (the daemon's I/O
+// thread and `rimud --replay` call it directly).
 //
 // - imu outputs get the next seq (assigned here, so a drop further on shows as a gap) and
 //   host_time = t + the UNIX−device offset of the latest sample that carried one;
@@ -37,16 +37,16 @@
 
 namespace rimu::pipeline {
 
-/// Receives the stage's events (the output queue, or a test's vector).
+/// Receives the stage's events (the output pump, or a test's vector).
 class OutputSink {
  public:
   virtual ~OutputSink() = default;
-  /// False when the event had to be dropped (queue full).
+  /// False when the event had to be dropped (a full queue).
   virtual bool push(const OutputEvent& event) = 0;
 };
 
 /// Where learned installation constants go (the daemon's CalibrationStore), called on
-/// the core thread after an event that teaches them.
+/// the core stage's thread after an event that teaches them.
 class InstallationSink {
  public:
   virtual ~InstallationSink() = default;

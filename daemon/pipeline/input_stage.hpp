@@ -1,6 +1,6 @@
 #pragma once
-// The I/O thread's stage: link bytes → xbus::StreamDecoder → SampleIn / EdgeIn on the
-// input queue, the raw bytes to the recorder, and the host-clock mapping of the device
+// The input stage: link bytes → xbus::StreamDecoder → SampleIn / EdgeIn to its sink (the
+// core stage), the raw bytes to the recorder, and the host-clock mapping of the device
 // time (DeviceClockModel, fed with each sample's arrival).
 //
 // Host-timed reed edges (gpio / modem sources) are mapped to device time and *spliced
@@ -24,11 +24,11 @@
 
 namespace rimu::pipeline {
 
-/// Receives the stage's events (the input queue, or a test's vector).
+/// Receives the stage's events (the core stage, a queue, or a test's vector).
 class InputSink {
  public:
   virtual ~InputSink() = default;
-  /// False when the event had to be dropped (queue full).
+  /// False when the event had to be dropped (a full queue).
   virtual bool push(const InputEvent& event) = 0;
 };
 

@@ -1,7 +1,8 @@
 #pragma once
-// What travels through the pipeline's queues (ARCHITECTURE.md "The way of one sample"):
-// InputEvent from the I/O thread to the core thread, OutputEvent from the core thread to
-// the publisher thread. Fixed-size values: copying one allocates nothing.
+// What travels between the pipeline's stages (ARCHITECTURE.md "The way of one sample"):
+// InputEvent from the input stage to the core stage, OutputEvent from the core stage to the
+// output pump. Fixed-size values: copying one allocates nothing, so a queue can carry them
+// (live, the stages call each other on one thread; tests/daemon/hot_path_alloc_test.cpp).
 #include <cstdint>
 #include <variant>
 
@@ -17,7 +18,7 @@ namespace rimu::pipeline {
 
 using ReasonText = FixedText<200>;
 
-// ---- I/O thread → core thread --------------------------------------------------------
+// ---- input stage → core stage --------------------------------------------------------
 
 /// One decoded sample, with the host-clock mapping at its arrival.
 struct SampleIn {
@@ -56,7 +57,7 @@ struct CountersIn {
 
 using InputEvent = std::variant<SampleIn, EdgeIn, LinkIn, CountersIn>;
 
-// ---- core thread → publisher thread --------------------------------------------------
+// ---- core stage → output pump --------------------------------------------------------
 
 /// One compensated output; seq is assigned by the core, so queue drops show as gaps.
 struct ImuOut {

@@ -1,5 +1,5 @@
 #pragma once
-// The publishing endpoint on the publisher thread's io_context: the UDP control socket
+// The publishing endpoint on the I/O thread's io_context: the UDP control socket
 // (requests → RequestHandler → replies), the lease timer, and the fan-out of each
 // message to the subscribers of its stream and to the static destinations.
 #include <boost/asio/io_context.hpp>
@@ -59,7 +59,7 @@ class Publisher {
   /// destination_streams.
   StreamSet wanted() const;
   /// Called with wanted() when it changes (a subscription, a lease running out, a reload),
-  /// and once by start(): e.g. to tell the core thread whether to hand on raw samples.
+  /// and once by start(): e.g. to tell the core stage whether to hand on raw samples.
   void on_wanted_changed(std::function<void(StreamSet)> fn) { wanted_changed_ = std::move(fn); }
 
   std::size_t subscribers() const { return table_.size(); }

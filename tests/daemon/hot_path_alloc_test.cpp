@@ -1,6 +1,7 @@
-// The hot path allocates nothing per sample: bytes → InputStage → queue → CoreStage →
-// queue → imu and imu_raw formatting, counted with a replaced global operator new over a steady
-// stretch of the stream (after the first samples have sized every buffer).
+// The hot path allocates nothing per sample: bytes → InputStage → CoreStage → imu and
+// imu_raw formatting, each stage calling the next as on rimud's I/O thread, counted with a
+// replaced global operator new over a steady stretch of the stream (after the first samples
+// have sized every buffer).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,7 +10,6 @@
 
 #include "daemon/message_format.hpp"
 #include "daemon/pipeline/core_stage.hpp"
-#include "daemon/pipeline/event_queue.hpp"
 #include "daemon/pipeline/input_stage.hpp"
 #include "tests/daemon/pipeline_test_support.hpp"
 
@@ -33,11 +33,30 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace rimu::pipeline {
 namespace {
 
-template <class Event, class Sink>
-struct QueueSink final : Sink {
-  explicit QueueSink(EventQueue<Event>& queue) : q(queue) {}
-  bool push(const Event& e) override { return q.push(e); }
-  EventQueue<Event>& q;
+/// The core stage as the input stage's sink (LiveDaemon's CoreSink).
+struct CoreSink final : InputSink {
+  CoreStage* core = nullptr;
+  bool push(const InputEvent& e) override {
+    core->handle(e);
+    return true;
+  }
+};
+
+/// imu and imu_raw formatted as the output pump does.
+struct FormatSink final : OutputSink {
+  ImuFormatter imu;
+  ImuRawFormatter raw;
+  std::size_t formatted = 0, raw_formatted = 0, bytes = 0;
+  bool push(const OutputEvent& e) override {
+    if (const auto* o = std::get_if<ImuOut>(&e)) {
+      bytes += imu.format(o->out, o->seq, o->host_time).size();
+      ++formatted;
+    } else if (const auto* r = std::get_if<ImuRawOut>(&e)) {
+      bytes += raw.format(r->sample, r->seq, r->host_time).size();
+      ++raw_formatted;
+    }
+    return true;
+  }
 };
 
 struct NullTap final : ByteSink {
@@ -47,34 +66,20 @@ struct NullTap final : ByteSink {
 
 TEST(HotPath, NoAllocationPerSampleInSteadyState) {
   const std::vector<std::uint8_t> stream = test::synthetic_stream(3000, 100.0, 0, true);
-  EventQueue<InputEvent> in_q(8192);
-  EventQueue<OutputEvent> out_q(8192);
-  QueueSink<InputEvent, InputSink> in_sink(in_q);
-  QueueSink<OutputEvent, OutputSink> out_sink(out_q);
+  CoreSink in_sink;
+  FormatSink out;
   PipelineStats stats;
   NullTap tap;
   RmOptions rm;
   rm.mode = RmMode::continuous;
   InputStage input({}, in_sink, stats, &tap);
-  CoreStage core(rm, out_sink, stats);
+  CoreStage core(rm, out, stats);
+  in_sink.core = &core;
   core.set_raw_wanted(true);  // imu_raw too: a second message a sample
-  ImuFormatter imu;
-  ImuRawFormatter raw;
-  std::size_t formatted = 0, raw_formatted = 0, bytes = 0;
   const auto run = [&](std::size_t from, std::size_t to) {
     for (std::size_t i = from; i < to; i += 97) {
       const std::size_t n = std::min<std::size_t>(97, to - i);
       input.feed(std::span<const std::uint8_t>(stream.data() + i, n), ArrivalTime::now());
-      in_q.consume_all([&](const InputEvent& e) { core.handle(e); });
-      out_q.consume_all([&](const OutputEvent& e) {
-        if (const auto* o = std::get_if<ImuOut>(&e)) {
-          bytes += imu.format(o->out, o->seq, o->host_time).size();
-          ++formatted;
-        } else if (const auto* r = std::get_if<ImuRawOut>(&e)) {
-          bytes += raw.format(r->sample, r->seq, r->host_time).size();
-          ++raw_formatted;
-        }
-      });
     }
   };
   input.link_up("test");
@@ -82,13 +87,13 @@ TEST(HotPath, NoAllocationPerSampleInSteadyState) {
   run(0, warm);
   const long before = g_allocations.load();
   ASSERT_GT(before, 0) << "the counting operator new is not in use";
-  const std::size_t formatted_before = formatted, raw_before = raw_formatted;
+  const std::size_t formatted_before = out.formatted, raw_before = out.raw_formatted;
   run(warm, stream.size());
   const long during = g_allocations.load() - before;
-  EXPECT_GT(formatted - formatted_before, 1500u);
-  EXPECT_GT(raw_formatted - raw_before, 1500u);
-  EXPECT_EQ(during, 0) << "allocations in the steady state of " << (formatted - formatted_before) << " samples";
-  EXPECT_GT(bytes, 0u);
+  EXPECT_GT(out.formatted - formatted_before, 1500u);
+  EXPECT_GT(out.raw_formatted - raw_before, 1500u);
+  EXPECT_EQ(during, 0) << "allocations in the steady state of " << (out.formatted - formatted_before) << " samples";
+  EXPECT_GT(out.bytes, 0u);
 }
 
 }  // namespace

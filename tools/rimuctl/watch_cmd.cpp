@@ -14,7 +14,6 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -38,15 +37,16 @@ volatile std::sig_atomic_t interrupted = 0;
 extern "C" void on_signal(int) { interrupted = 1; }
 
 std::optional<std::vector<std::string>> parse_streams(const std::string& text) {
+  // Every item between commas must be a stream: "imu," and ",imu" are refused.
   std::vector<std::string> out;
-  std::stringstream ss(text);
-  std::string s;
-  while (std::getline(ss, s, ',')) {
+  for (std::size_t from = 0;;) {
+    const std::size_t comma = text.find(',', from);
+    const std::string s = text.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
     if (s != "imu" && s != "status" && s != "event" && s != "imu_raw") return std::nullopt;
     out.push_back(s);
+    if (comma == std::string::npos) return out;
+    from = comma + 1;
   }
-  if (out.empty()) return std::nullopt;
-  return out;
 }
 
 struct WatchOptions {
