@@ -318,7 +318,7 @@ void LiveDaemon::Impl::reload() {
     notifier.ready(summary.describe());
     return;
   }
-  // Everything is validated: apply the live settings on their threads.
+  // Everything is validated: apply the live settings on the I/O thread.
   const std::string applied = join_pointers(plan.applied);
   const std::string restart = plan.restart_needed.empty() ? std::string() : join_pointers(plan.restart_needed);
   asio::post(io, [this, settings = plan.publish, applied, restart] {
