@@ -442,7 +442,9 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (seg_open && !d.first && d.steps != 0) {
       PhaseSegment seg{seg_t0, obs.t, seg_a0, obs.angle, seg_alpha0, d.known};
       const int dir = d.known > 0 ? 1 : -1;
-      bool usable = !seg_broken && (obs.angle - seg_a0) * d.known > 0.0 && buf.front().t <= seg_t0;
+      // Two control points at one time (device times rounded that coarse) make no segment:
+      // its rate would be infinite.
+      bool usable = !seg_broken && (obs.angle - seg_a0) * d.known > 0.0 && buf.front().t <= seg_t0 && obs.t > seg_t0;
       if (last_dir != 0 && dir != last_dir) {
         usable = false;
         restart_windows();
@@ -610,9 +612,11 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (o.mode == RmMode::continuous && usable && st.state == RmState::rotating && phase.valid())
       out.measure_continuous(buf, corr, seg, phase);
     const std::uint64_t seg_id = bias.add_segment(hs, seg.delta, seg.duration(), usable);
-    phase.set_scale(seg.scale(), seg.duration());
-    last_rate_est = std::abs(seg.delta) / seg.duration();
-    st.rate_rad_s = seg.delta / seg.duration();
+    if (seg.duration() > 0.0) {
+      phase.set_scale(seg.scale(), seg.duration());
+      last_rate_est = std::abs(seg.delta) / seg.duration();
+      st.rate_rad_s = seg.delta / seg.duration();
+    }
     if (const auto sol = bias.solve()) {
       // The axial rate's variance over the revolution beyond the white noise (N²·f_s).
       const double fs = ic.nominal_dt() > 0.0 ? 1.0 / ic.nominal_dt() : 0.0;
