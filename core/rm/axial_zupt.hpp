@@ -15,8 +15,8 @@ namespace rimu {
 /// What is left over is modelled as the sensor's: an offset x₀ (the start-up calibration's
 /// own error, let wander slowly for a warm-up transient) plus a Gauss–Markov bias x₁ (σ from `gyro_bias_instability`, the
 /// ADEV floor, τ = `gyro_bias_corr_time_s`), estimated by a two-state Kalman filter in real
-/// time. A standing segment of duration d measures x₀ + x₁ with the white-noise variance
-/// N²/d. Between segments, standing or moving, x₁ decays toward 0 by e^(−Δt/τ): after a stop
+/// time. A standing revolution of duration d (AxialStillness) measures x₀ + x₁ with the
+/// white-noise variance N²/d. Between segments, standing or moving, x₁ decays toward 0 by e^(−Δt/τ): after a stop
 /// the best guess of a Gauss–Markov bias falls back to its mean while the vehicle drives,
 /// and a stop's reading weighs less the older it is. (Held instead, as the mean of the newest
 /// 60 s of standing, the last stop's bias wandered off: heading after 120 s of driving 4.25×
@@ -26,7 +26,7 @@ class AxialZupt {
   explicit AxialZupt(const RmOptions& o);
   /// Time passes to t [s]: the Gauss–Markov part decays, its variance grows.
   void predict(double t);
-  /// A standing segment: the mean axial rate left over beyond the start-up bias and the
+  /// A standing revolution: the mean axial rate left over beyond the start-up bias and the
   /// Earth's kept part [rad/s, as the raw gyro], over `duration` [s]. False (and counted)
   /// when it is farther from the estimate than `axial_zupt_max_rad_s` + 3σ: motion the
   /// detector missed.

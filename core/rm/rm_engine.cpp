@@ -5,7 +5,9 @@
 #include <limits>
 
 #include "core/rm/axial_calibration.hpp"
+#include "core/rm/axial_stillness.hpp"
 #include "core/rm/axial_zupt.hpp"
+#include "core/rm/axis_azimuth.hpp"
 #include "core/rm/bias_estimator.hpp"
 #include "core/rm/bias_tracker.hpp"
 #include "core/rm/compensator.hpp"
@@ -69,6 +71,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         tracker(o.bias_revs, o.magnets),
         coupling(o),
         zupt(o),
+        stillness(o.gyro_noise_density, o.magnets),
         axial_acc(o),
         vd(o),
         turn(o.motion_threshold_rad_s),
@@ -97,6 +100,10 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   BiasTracker tracker;
   CouplingLearner coupling;
   AxialZupt zupt;
+  AxialStillness stillness;  ///< whole standing revolutions that agree, for `zupt`
+  /// Where a non-vertical axis points after the vehicle's turns (the Earth's part of a
+  /// standstill's axial rate); with `site.latitude_deg` and `site.axis_azimuth_deg` only.
+  std::optional<AxisAzimuth> azimuth;
   AxialAccelerometer axial_acc;
   VehicleDynamics vd;
   TurnDetector turn;
@@ -260,6 +267,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   // Emit (OutputIntegrator's sink)
   void output(const Output& o_, const IncrementExposure& x) override {
     ++st.counters.outputs;
+    if (azimuth) azimuth->add(o_.dth, o_.dt, o_.rm, vd.state() == VehicleState::moving);
     Output with_var = o_;
     // A pass-through output while the platform may turn (spin-up, stalled, lost) holds the
     // platform's turn about z and the in-plane signal turned with it: not an error a
@@ -362,6 +370,8 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         st.axial_bias = axial.bias();
         st.axis_vertical = axial.vertical();
         st.earth_rate_kept = axial.earth_kept();
+        if (axial.earth_kept() && o.latitude_deg && o.axis_azimuth_deg)
+          azimuth.emplace(rad_from_deg(*o.latitude_deg), rad_from_deg(*o.axis_azimuth_deg));
         RmEvent ev = make_event(t, RmEventKind::axial_bias_estimated);
         ev.value = axial.bias();
         ev.seconds = axial.locked_seconds();
@@ -553,6 +563,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         corr.axial_bias = axial.bias();
         st.axial_bias = axial.bias();
         zupt.reset();
+        stillness.interrupt();
       }
       corr.axial_scale = axial.scale();
       // At the calibration rate the axial error is the drift since the scale's revolutions
@@ -685,15 +696,20 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (!o.axial_zupt || o.mode == RmMode::paper || !axial.bias_valid()) return;
     if (!(axial.done() || axial.scale_loaded())) return;
     zupt.predict(t);
-    if (vd.state() == VehicleState::standing) {
+    if (vd.state() != VehicleState::standing) {
+      stillness.interrupt();
+    } else {
       const double one_s = 1.0 + corr.axial_scale;
       // The buffer integrates ω_z − (start-up bias): beyond the platform's known angle and
       // the Earth's kept rate, the mean is bias left over (as the raw gyro: ω' = (ω − b)/(1 + s)).
-      const double rate = ((seg.a1 - seg.a0) - seg.delta * one_s) / seg.duration() - axial.earth_rate() * one_s;
-      if (zupt.update(rate, seg.duration())) {
-        zupt_standing_s += seg.duration();
-        ++st.axial_bias_updates;
-        axial_ref = BiasReference{true, zupt.equivalent_window_s(), t, earth_absorbed_var(), zupt.variance()};
+      if (const auto rev = stillness.add((seg.a1 - seg.a0) - seg.delta * one_s, seg.t0, seg.t1)) {
+        // The Earth's part where the axis points now (AxisAzimuth), else the start's.
+        const double earth = azimuth && azimuth->valid() ? azimuth->earth_rate() : axial.earth_rate();
+        if (zupt.update(rev->rate - earth * one_s, rev->duration)) {
+          zupt_standing_s += rev->duration;
+          ++st.axial_bias_updates;
+          axial_ref = BiasReference{true, zupt.equivalent_window_s(), t, earth_absorbed_var(), zupt.variance()};
+        }
       }
     }
     corr.axial_bias = axial.bias() + zupt.correction();
@@ -747,6 +763,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         if (vd.on_segment(m)) on_vehicle(seg.t1);
         st.motion_ratio = vd.last_ratio();
         if (vd.last_quiet() && vd.state() == VehicleState::standing) {
+          if (azimuth && m.has_means) azimuth->set_vertical(m.acc_mean);
           axial_acc_standstill(m, seg.duration(), seg.t1);
           const int before = ripple.revolutions();
           ripple.commit_segment(o.magnets);
