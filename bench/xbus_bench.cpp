@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstring>
 #include <random>
-#include <variant>
 #include <vector>
 
 #include "core/units.hpp"
@@ -169,34 +168,36 @@ void BM_StreamDecoder(benchmark::State& state) {
 }
 BENCHMARK(BM_StreamDecoder)->Arg(4096)->Arg(1 << 30)->Unit(benchmark::kMillisecond);
 
-/// Stands in for the input queue: counts the InputStage's events.
-struct CountingInput final : rimu::pipeline::InputSink {
+/// Stands in for the core stage: takes the decoder's samples and edges as it does (stamped
+/// by the host clock, off as in replay).
+struct CountingCore final : rimu::xbus::StreamSink {
+  explicit CountingCore(rimu::pipeline::HostClock& c) : clock(c) {}
+  rimu::pipeline::HostClock& clock;
   double t_sum = 0.0;
   std::size_t samples = 0;
   std::size_t edges = 0;
-  bool push(const rimu::pipeline::InputEvent& e) override {
-    if (const auto* s = std::get_if<rimu::pipeline::SampleIn>(&e)) {
-      t_sum += s->sample.t + s->sample.acc.z();
-      ++samples;
-    } else if (std::holds_alternative<rimu::pipeline::EdgeIn>(e)) {
-      ++edges;
-    }
-    return true;
+  void on_sample(const rimu::ImuSample& s) override {
+    benchmark::DoNotOptimize(clock.stamp(s.t));
+    t_sum += s.t + s.acc.z();
+    ++samples;
   }
+  void on_samples(std::span<const rimu::ImuSample> run) override {
+    for (const rimu::ImuSample& s : run) on_sample(s);
+  }
+  void on_edge(const rimu::ReedEdge&) override { ++edges; }
 };
 
-/// The daemon's input path: pipeline::InputStage (its decoder and its sink, SampleIn /
-/// EdgeIn events out) without the host clock, as `rimud --replay` runs it.
+/// The daemon's input path: pipeline::InputStage (its decoder handing samples and edges to
+/// the core stage's place) without the host clock, as `rimud --replay` runs it.
 void BM_InputStage(benchmark::State& state) {
   const Stream& s = mti1_stream();
   const auto chunk = static_cast<std::size_t>(state.range(0));
   rimu::pipeline::InputStageOptions options;
-  options.host_clock = false;
   for (auto _ : state) {
-    CountingInput sink;
-    rimu::pipeline::PipelineStats stats;
-    rimu::pipeline::InputStage stage(options, sink, stats, nullptr);
-    stage.link_up("bench");
+    rimu::pipeline::HostClock clock(false);
+    CountingCore sink(clock);
+    rimu::pipeline::InputStage stage(options, clock, nullptr);
+    stage.link_up(sink);
     for (std::size_t pos = 0; pos < s.bytes.size(); pos += chunk) {
       const std::size_t n = std::min(chunk, s.bytes.size() - pos);
       stage.feed(std::span(s.bytes.data() + pos, n), rimu::pipeline::ArrivalTime{});

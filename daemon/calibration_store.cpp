@@ -36,4 +36,11 @@ std::string CalibrationStore::save(const InstallationCalibration& c) const {
   return config::save_calibration(dir_, c);
 }
 
+void CalibrationSaver::on_installation(const InstallationCalibration& c) {
+  std::string err = store_.save(c);
+  if (err.empty() || err == last_error_) return;
+  if (report_) report_(err);
+  last_error_ = std::move(err);
+}
+
 }  // namespace rimu

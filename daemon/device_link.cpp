@@ -39,17 +39,16 @@ std::unique_ptr<transport::Opener> make_link_opener(asio::io_context& io, const 
 
 // ---- DeviceLink ----------------------------------------------------------------------
 
-DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config, pipeline::InputStage& stage,
+DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config, pipeline::Pipeline& pipeline,
                        std::function<void(const std::string&)> on_give_up)
     : io_(io),
       config_(config),
-      stage_(stage),
+      pipeline_(pipeline),
       on_give_up_(std::move(on_give_up)),
       line_rate_(config.device.link.serial.baud, config.device.session.set_baud,
                  config.device.link.kind == transport::TransportKind::serial),
       timer_(io),
-      status_period_s_(config.publish.status_period_s),
-      edge_bell_(io) {
+      status_period_s_(config.publish.status_period_s) {
   transport::LinkCallbacks cb;
   cb.on_up = [this](transport::Transport& t) { on_up(t); };
   cb.on_down = [this](const std::string& reason) { on_down(reason); };
@@ -94,7 +93,6 @@ void DeviceLink::stop() {
   if (session_) session_->cancel();
   reconnector_->stop();
   timer_.cancel();
-  if (edge_bell_.is_open()) edge_bell_.release();  // the fd belongs to the queue's doorbell
 }
 
 void DeviceLink::reconnect_now() { reconnector_->reconnect_now(); }
@@ -105,14 +103,13 @@ void DeviceLink::set_status_period(double seconds) {
 }
 
 void DeviceLink::on_up(transport::Transport& t) {
-  stage_.link_up(t.description());
+  pipeline_.link_up(t.description());
   session_.reset();
   if (!config_.device.session.configure) return;  // passive: the device must already stream
   configuring_ = true;
   session_options_.line_baud = line_rate_.line_baud();
   session_options_.set_baud = line_rate_.set_baud();
-  stage_.link_note(pipeline::LinkChange::configuring,
-                   "MTi config handshake: " + session::describe(session_options_.output));
+  pipeline_.link_note(pipeline::LinkChange::configuring, "MTi config handshake: " + session::describe(session_options_.output));
   session_ = std::make_unique<session::DeviceSession>(io_, t, session_options_);
   session_->start([this](const session::SessionResult& r, std::span<const std::byte> rest) { session_done(r, rest); },
                   session::DeviceSession::Reads::fed);
@@ -123,7 +120,7 @@ void DeviceLink::session_done(const session::SessionResult& r, std::span<const s
   switch (r.outcome) {
     case session::Outcome::measuring:
     case session::Outcome::passive: {
-      pipeline::LinkIn note;
+      pipeline::LinkNote note;
       note.change = pipeline::LinkChange::configured;
       note.text = r.device.summary();
       note.device_id = r.device.device_id_hex();
@@ -131,7 +128,7 @@ void DeviceLink::session_done(const session::SessionResult& r, std::span<const s
       note.firmware = r.device.firmware_text();
       spdlog::info("device configured: {}", r.device.summary());
       line_rate_.measuring();
-      stage_.link_note(note);
+      pipeline_.link_note(note);
       on_data(rest);  // the bytes after the last reply belong to the stream
       break;
     }
@@ -139,7 +136,7 @@ void DeviceLink::session_done(const session::SessionResult& r, std::span<const s
       std::string why;
       if (!line_rate_.switched(r.reopen_baud, why) || serial_opener_ == nullptr) {
         spdlog::error("{}", why);
-        stage_.link_note(pipeline::LinkChange::configure_failed, why);
+        pipeline_.link_note(pipeline::LinkChange::configure_failed, why);
         reconnector_->link_failed(why);
         break;
       }
@@ -147,14 +144,14 @@ void DeviceLink::session_done(const session::SessionResult& r, std::span<const s
       why = "the device switched to " + std::to_string(r.reopen_baud) +
             " baud (device.set_baud): reopening the line at that rate";
       spdlog::info("{}", why);
-      stage_.link_note(pipeline::LinkChange::configuring, why);
+      pipeline_.link_note(pipeline::LinkChange::configuring, why);
       reconnector_->link_failed(why);  // down, then up at the new rate after backoff_initial_s
       break;
     }
     case session::Outcome::failed:
     case session::Outcome::running: {
       const std::string why = r.error ? r.error->message : std::string("config handshake failed");
-      stage_.link_note(pipeline::LinkChange::configure_failed, why);
+      pipeline_.link_note(pipeline::LinkChange::configure_failed, why);
       if (r.error) {
         const std::string change = line_rate_.failed(*r.error);
         if (!change.empty()) spdlog::warn("{}", change);
@@ -172,20 +169,25 @@ void DeviceLink::on_data(std::span<const std::byte> data) {
     return;
   }
   const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(data.data()), data.size());
-  stage_.feed(bytes, pipeline::ArrivalTime::now());
+  pipeline_.input().feed(bytes, pipeline::ArrivalTime::now());
 }
 
 void DeviceLink::on_down(const std::string& reason) {
   if (session_) session_->cancel();
   configuring_ = false;
-  stage_.link_down(reason);
+  pipeline_.link_down(reason);
 }
 
 void DeviceLink::start_reed_source() {
   const config::ReedSourceOptions& r = config_.reed;
   if (r.source == config::ReedSource::bridge) return;
   reed::ReedCallbacks cb;
-  cb.on_edge = [this](const reed::HostEdge& e) { edges_.push(e); };  // the source's thread
+  // On the source's thread: the edge goes to the I/O thread through its io_context.
+  cb.on_edge = [this](const reed::HostEdge& e) {
+    asio::post(io_, [this, e] {
+      if (!stopped_) pipeline_.host_edge(e);
+    });
+  };
   cb.on_error = [](const std::string& reason) { spdlog::error("reed source stopped: {}", reason); };
   try {
     if (r.source == config::ReedSource::gpio) {
@@ -198,32 +200,11 @@ void DeviceLink::start_reed_source() {
                   config::to_string(r.source), e.what());
     return;
   }
-  edge_bell_.assign(edges_.bell().fd());
-  wait_edges();
-}
-
-void DeviceLink::wait_edges() {
-  if (stopped_) return;
-  edges_.bell().arm();
-  if (!edges_.empty()) {
-    asio::post(io_, [this] {
-      edges_.bell().drain();
-      edges_.consume_all([this](const reed::HostEdge& e) { stage_.host_edge(e); });
-      wait_edges();
-    });
-    return;
-  }
-  edge_bell_.async_wait(asio::posix::stream_descriptor::wait_read, [this](const boost::system::error_code& ec) {
-    if (ec || stopped_) return;
-    edges_.bell().drain();
-    edges_.consume_all([this](const reed::HostEdge& e) { stage_.host_edge(e); });
-    wait_edges();
-  });
 }
 
 void DeviceLink::tick() {
   if (stopped_) return;
-  stage_.publish_counters(mono_s(), configuring_);
+  pipeline_.status(mono_s(), configuring_);
   timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(status_period_s_)));
   timer_.async_wait([this](const boost::system::error_code& ec) {

@@ -1,11 +1,11 @@
 #pragma once
-// The I/O thread's side of the device: the Reconnector keeping the link up (capped
+// The live daemon's transport, on the I/O thread: the Reconnector keeping the link up (capped
 // backoff, reconnect_now on USB arrival, give-up after bounded retries), the MTi config
 // handshake (drivers/session DeviceSession, device.configure) on each new link, the
-// host-timed reed source, and the timer that pushes the counters (pacing `status`).
-// Everything runs on the I/O io_context.
+// host-timed reed source (its thread's edges posted to the I/O io_context), and the timer
+// that asks the pipeline for `status` every publish.status_period_s. Its read handler
+// hands the bytes to the pipeline's input stage.
 #include <boost/asio/io_context.hpp>
-#include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/steady_timer.hpp>
 
 #include <cstdint>
@@ -14,9 +14,8 @@
 #include <string>
 
 #include "config/daemon_config.hpp"
-#include "daemon/pipeline/event_queue.hpp"
 #include "daemon/line_rate.hpp"
-#include "daemon/pipeline/input_stage.hpp"
+#include "daemon/pipeline/pipeline.hpp"
 #include "drivers/reed/gpio_reed_source.hpp"
 #include "drivers/reed/modem_reed_source.hpp"
 #include "drivers/session/device_session.hpp"
@@ -29,7 +28,7 @@ class DeviceLink {
  public:
   /// `on_give_up(reason)` runs on the I/O thread when bounded retries are exhausted.
   /// Throws std::invalid_argument ("/device/…: …") for unusable device options.
-  DeviceLink(boost::asio::io_context& io, const config::DaemonConfig& config, pipeline::InputStage& stage,
+  DeviceLink(boost::asio::io_context& io, const config::DaemonConfig& config, pipeline::Pipeline& pipeline,
              std::function<void(const std::string&)> on_give_up);
   ~DeviceLink();
   DeviceLink(const DeviceLink&) = delete;
@@ -53,12 +52,11 @@ class DeviceLink {
   void on_down(const std::string& reason);
   void session_done(const session::SessionResult& r, std::span<const std::byte> rest);
   void start_reed_source();
-  void wait_edges();
   void tick();
 
   boost::asio::io_context& io_;
   config::DaemonConfig config_;
-  pipeline::InputStage& stage_;
+  pipeline::Pipeline& pipeline_;
   std::function<void(const std::string&)> on_give_up_;
   std::unique_ptr<transport::Reconnector> reconnector_;
   transport::SerialOpener* serial_opener_ = nullptr;  ///< owned by reconnector_ (serial links)
@@ -68,9 +66,6 @@ class DeviceLink {
   bool configuring_ = false;
   boost::asio::steady_timer timer_;
   double status_period_s_;
-  // Host-timed reed edges: the source's thread → queue → this thread.
-  pipeline::EventQueue<reed::HostEdge> edges_{256};
-  boost::asio::posix::stream_descriptor edge_bell_;
   std::unique_ptr<reed::GpioReedSource> gpio_;
   std::unique_ptr<reed::ModemReedSource> modem_;
   bool stopped_ = false;

@@ -20,12 +20,9 @@
 #include "daemon/live_summary.hpp"
 #include "daemon/log_setup.hpp"
 #include "daemon/metrics/metrics_server.hpp"
-#include "daemon/output_pump.hpp"
-#include "daemon/pipeline/core_stage.hpp"
-#include "daemon/pipeline/input_stage.hpp"
+#include "daemon/pipeline/pipeline.hpp"
 #include "daemon/publish/host_port.hpp"
 #include "daemon/publish/publisher.hpp"
-#include "daemon/publisher_sink.hpp"
 #include "daemon/record/recorder.hpp"
 #include "daemon/reload_plan.hpp"
 #include "daemon/reply_format_json.hpp"
@@ -87,43 +84,17 @@ struct LiveDaemon::Impl {
 
   std::unique_ptr<record::Recorder> recorder;
 
-  // The I/O thread: link → InputStage → CoreStage → OutputPump → Publisher, each stage's
-  // events handed straight to the next one.
+  // The I/O thread: DeviceLink (the transport) → Pipeline (input, core, output stages) →
+  // Publisher (the MessageSink), each stage calling the next.
   asio::io_context io;
-  struct CoreSink final : pipeline::InputSink {
-    Impl& impl;
-    explicit CoreSink(Impl& i) : impl(i) {}
-    bool push(const pipeline::InputEvent& e) override {
-      impl.core->handle(e);
-      return true;
-    }
-  } input_sink{*this};
-  std::unique_ptr<pipeline::InputStage> stage;
-  std::unique_ptr<DeviceLink> link;
-  struct PumpSink final : pipeline::OutputSink {
-    Impl& impl;
-    explicit PumpSink(Impl& i) : impl(i) {}
-    bool push(const pipeline::OutputEvent& e) override {
-      if (impl.pump) impl.pump->handle(e);
-      return true;
-    }
-  } output_sink{*this};
   CalibrationStore calibration{resolve_state_directory(cfg.state)};
-  /// Saves learned constants (on the I/O thread: a few times a run, a small file renamed
-  /// into place).
-  struct CalibrationSaver final : pipeline::InstallationSink {
-    const CalibrationStore& store;
-    explicit CalibrationSaver(const CalibrationStore& s) : store(s) {}
-    void on_installation(const InstallationCalibration& c) override {
-      const std::string err = store.save(c);
-      if (!err.empty()) spdlog::warn("state: {} (learned constants not saved)", err);
-    }
-  } calibration_sink{calibration};
-  std::unique_ptr<pipeline::CoreStage> core;
+  CalibrationSaver calibration_saver{calibration, [](const std::string& err) {
+                                       spdlog::warn("state: {} (learned constants not saved)", err);
+                                     }};
   std::unique_ptr<JsonReplyFormat> reply_format;
   std::unique_ptr<publish::Publisher> publisher;
-  std::unique_ptr<PublisherSink> publisher_sink;
-  std::unique_ptr<OutputPump> pump;
+  std::unique_ptr<pipeline::Pipeline> pipeline;
+  std::unique_ptr<DeviceLink> link;
   /// publish.metrics, on the main thread: a `status` snapshot from the I/O thread a scrape.
   std::unique_ptr<metrics::MetricsServer> metrics;
   asio::steady_timer overflow_timer{io};
@@ -140,7 +111,7 @@ int LiveDaemon::Impl::run() {
     spdlog::error("{}: {}", path, e.what());
     return EX_CONFIG;
   }
-  reply_format = std::make_unique<JsonReplyFormat>([this] { return pump ? pump->status_text() : std::string(); });
+  reply_format = std::make_unique<JsonReplyFormat>([this] { return pipeline ? pipeline->status_text() : std::string(); });
   try {
     publisher = std::make_unique<publish::Publisher>(io, settings, *reply_format);
   } catch (const std::system_error& e) {
@@ -157,10 +128,6 @@ int LiveDaemon::Impl::run() {
     recorder = std::make_unique<record::Recorder>(std::move(f), record_queue_chunks, stats);
   }
 
-  pipeline::InputStageOptions in;
-  in.stream = cfg.stream;
-  in.host_edges = cfg.reed.source != config::ReedSource::bridge;
-  stage = std::make_unique<pipeline::InputStage>(in, input_sink, stats, recorder.get());
   // Learned installation constants (state directory): reported once, used from the start.
   std::string report;
   const std::optional<InstallationCalibration> saved = calibration.load(cfg.rm.magnets, report);
@@ -170,9 +137,14 @@ int LiveDaemon::Impl::run() {
   } else if (calibration.enabled()) {
     spdlog::info("state {}: no saved installation constants yet", calibration.directory());
   }
-  core = std::make_unique<pipeline::CoreStage>(cfg.rm, output_sink, stats, saved ? &*saved : nullptr, &calibration_sink);
+  pipeline::PipelineOptions po;
+  po.input.stream = cfg.stream;
+  po.input.host_edges = cfg.reed.source != config::ReedSource::bridge;
+  po.rm = cfg.rm;
+  pipeline = std::make_unique<pipeline::Pipeline>(po, *publisher, stats, summary, recorder.get(), saved ? &*saved : nullptr,
+                                                  &calibration_saver);
   try {
-    link = std::make_unique<DeviceLink>(io, cfg, *stage, [this](const std::string& reason) {
+    link = std::make_unique<DeviceLink>(io, cfg, *pipeline, [this](const std::string& reason) {
       asio::post(main_io, [this, reason] {
         spdlog::error("device unavailable, device.retries ({}) exhausted: {}", cfg.device.backoff.max_retries.value_or(0), reason);
         exit_code = EX_UNAVAILABLE;
@@ -184,10 +156,9 @@ int LiveDaemon::Impl::run() {
     spdlog::error("{}: {}{}", path, what.rfind("/device", 0) == 0 ? "" : "/device: ", what);
     return EX_CONFIG;
   }
-  publisher_sink = std::make_unique<PublisherSink>(*publisher);
-  pump = std::make_unique<OutputPump>(*publisher_sink, stats, summary, OutputPumpOptions{link->description()});
+  pipeline->describe_link(link->description());
   // imu_raw costs a formatted message a sample: handed on only while wanted.
-  publisher->on_wanted_changed([this](publish::StreamSet w) { core->set_raw_wanted(w.has(publish::Stream::imu_raw)); });
+  publisher->on_wanted_changed([this](publish::StreamSet w) { pipeline->set_raw_wanted(w.has(publish::Stream::imu_raw)); });
   publisher->on_subscribers_changed([this](std::size_t n) {
     summary.subscribers.store(n, std::memory_order_relaxed);
     spdlog::info("{} subscriber{}", n, n == 1 ? "" : "s");
@@ -223,7 +194,7 @@ int LiveDaemon::Impl::start_metrics(const publish::PublishSettings& settings) {
     // The status text is made on the I/O thread (as for a `status` request), the page here.
     metrics = std::make_unique<metrics::MetricsServer>(main_io, std::move(o), [this](auto done) {
       asio::post(io, [this, done = std::move(done)]() mutable {
-        std::string status = pump ? pump->status_text() : std::string();
+        std::string status = pipeline ? pipeline->status_text() : std::string();
         asio::post(main_io, [done = std::move(done), status = std::move(status)]() mutable { done(std::move(status)); });
       });
     });
@@ -277,9 +248,9 @@ void LiveDaemon::Impl::shutdown() {
 }
 
 // ---- the I/O thread ---------------------------------------------------------------------
-// One thread runs the whole way of a sample: the link's read handler → InputStage →
-// CoreStage → OutputPump → Publisher, plus the control socket, the leases and the overflow
-// check. A frame costs it one wake-up and no hand-over (docs/live-path.md has what the
+// One thread runs the whole way of a sample: the link's read handler → the Pipeline's
+// InputStage → CoreStage → OutputStage → Publisher, plus the control socket, the leases and
+// the overflow check. A frame costs it one wake-up and no hand-over (docs/live-path.md has what the
 // earlier I/O, core and publisher threads cost). Nothing on it blocks: UDP sends do not
 // wait, the recorder has its own thread, the learned constants are a small file.
 
@@ -302,14 +273,14 @@ void LiveDaemon::Impl::run_io() {
 
 void LiveDaemon::Impl::stop_io() {
   link->stop();
-  core->finish();
+  pipeline->finish();
   overflow_timer.cancel();
   publisher->stop();
   io.stop();
 }
 
 void LiveDaemon::Impl::overflow_tick() {
-  pump->check_overflow();
+  pipeline->check_overflow();
   overflow_timer.expires_after(std::chrono::seconds(1));
   overflow_timer.async_wait([this](const boost::system::error_code& ec) {
     if (!ec) overflow_tick();
@@ -344,7 +315,7 @@ void LiveDaemon::Impl::reload() {
   } catch (const std::exception& e) {
     const std::string why = e.what();
     spdlog::error("reload failed, keeping the running config: {}", why);
-    asio::post(io, [this, why] { pump->daemon_event("reload_failed", why); });
+    asio::post(io, [this, why] { pipeline->daemon_event("reload_failed", why); });
     notifier.ready(summary.describe());
     return;
   }
@@ -353,8 +324,8 @@ void LiveDaemon::Impl::reload() {
   const std::string restart = plan.restart_needed.empty() ? std::string() : join_pointers(plan.restart_needed);
   asio::post(io, [this, settings = plan.publish, applied, restart] {
     publisher->reconfigure(settings);
-    pump->daemon_event("config_reloaded", "applied: " + applied);
-    if (!restart.empty()) pump->daemon_event("reload_needs_restart", restart + ": restart rimud to apply");
+    pipeline->daemon_event("config_reloaded", "applied: " + applied);
+    if (!restart.empty()) pipeline->daemon_event("reload_needs_restart", restart + ": restart rimud to apply");
     link->set_status_period(settings.status_period_s);
   });
   if (metrics) metrics->set_allow(plan.publish.allow);

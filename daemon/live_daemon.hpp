@@ -1,10 +1,11 @@
 #pragma once
-// rimud as a service: the threads around the pipeline's stages.
+// rimud as a service: the threads around the pipeline.
 //
-//   I/O thread        io_context: Reconnector reads → InputStage (StreamDecoder, clock model,
-//                     host-edge splicing) → CoreStage (RmEngine) → OutputPump (ImuFormatter)
-//                     → Publisher (control socket, leases, fan-out to subscribers and
-//                     destinations); reed source edges; counters timer   [realtime options]
+//   I/O thread        io_context: DeviceLink (Reconnector reads, the config handshake, reed
+//                     source edges posted to it, the status timer) → Pipeline (InputStage
+//                     → CoreStage → OutputStage) → Publisher (control socket, leases,
+//                     fan-out to subscribers and destinations; the MessageSink); overflow
+//                     check                                              [realtime options]
 //   recorder thread   its own queue of 4 KiB chunks → RotatingFile
 //   main thread       io_context: signals (signalfd), sd_notify (READY, STATUS, WATCHDOG,
 //                     RELOADING, STOPPING), reload, stop, the metrics listener

@@ -118,7 +118,6 @@ nlohmann::json status_message(const StatusFacts& f) {
                       {"mtdata2_skipped", f.stream.no_time + f.stream.no_motion},
                       {"bridge_edges_lost", f.stream.lost_edges},
                       {"bridge_bad", f.stream.bad_edges},
-                      {"queue_drops", pc.input_drops + pc.output_drops},
                       {"record_drops", pc.record_drops},
                       {"subscribers", pc.subscribers},
                       {"published", pc.published},
@@ -130,8 +129,6 @@ nlohmann::json status_message(const StatusFacts& f) {
   if (f.service) {
     const ServiceFacts& s = *f.service;
     j["host_time"] = s.host_time;
-    c["input_drops"] = pc.input_drops;
-    c["output_drops"] = pc.output_drops;
     c["record_errors"] = s.record_errors;
     c["requests"] = s.requests;
     c["request_errors"] = s.request_errors;

@@ -1,7 +1,8 @@
 #pragma once
 // Where the output stage's messages go: the live daemon's Publisher (UDP fan-out to
-// subscribers and destinations, daemon/publisher_sink.hpp) or `rimud --replay`'s JSON-lines
-// file (daemon/jsonl_sink.hpp). OutputPump formats each message once and hands it here.
+// subscribers and destinations, daemon/publish/publisher.hpp) or `rimud --replay`'s
+// JSON-lines file (daemon/jsonl_sink.hpp). The output stage (daemon/pipeline/output_stage.hpp)
+// formats each message once and hands it here.
 #include <string_view>
 
 #include "daemon/publish/stream_set.hpp"

@@ -1,11 +1,10 @@
 #pragma once
-// `rimud --replay`: an Xbus byte stream through the live daemon's stages — InputStage
-// (StreamDecoder) → CoreStage (RmEngine, device-restart rule) → OutputPump (messages,
-// `status`) — plugged into each other directly, on one thread, as fast as it goes, with a
-// JsonlSink where the Publisher would be: every published message is written as one JSON
-// line. The file is one link (no link events); there is no host clock (no host_time, no
-// host-timed edges: a recording already holds them spliced in as bridge frames). `status`
-// comes every status_period_s of device time and once at the end.
+// `rimud --replay`: an Xbus byte stream through the live daemon's Pipeline (InputStage →
+// CoreStage → OutputStage), on one thread, as fast as it goes, with a JsonlSink where the
+// Publisher would be: every published message is written as one JSON line. The file is one
+// link (no link events); there is no host clock (no host_time, no host-timed edges: a
+// recording already holds them spliced in as bridge frames). `status` comes every
+// status_period_s of device time and once at the end.
 #include <cstdio>
 #include <string>
 

@@ -3,7 +3,7 @@
 // RM core's state and estimates, the codec's counters, the pipeline's, the link, the
 // receiving end (subscribers; live: control socket, host time). The one builder is
 // status_message() (daemon/message_format.hpp); live and replay both go through it
-// (OutputPump gathers the facts).
+// (the output stage gathers the facts).
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -25,8 +25,6 @@ struct LinkInfo {
 };
 
 struct PipelineCounters {
-  std::uint64_t input_drops = 0;   ///< I/O → core queue full
-  std::uint64_t output_drops = 0;  ///< core → publisher queue full
   std::uint64_t record_drops = 0;  ///< recorder queue full
   std::uint64_t subscribers = 0;
   std::uint64_t published = 0;     ///< messages sent

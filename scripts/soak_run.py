@@ -23,8 +23,7 @@ criterion passed, 1 when one failed, 2 when the set-up failed.
 Criteria:
 * rss_flat: VmRSS at the end (mean of the last 5 samples) at most 5 % above VmRSS after
   warm-up (mean of the 5 samples from the end of the warm-up on);
-* no_drops: rimud's drop counters 0 over the run: queue_drops (input_drops + output_drops),
-  record_drops, send_errors, and samples_lost (PacketCounter gaps within a link: the
+* no_drops: rimud's drop counters 0 over the run: record_drops, send_errors, and samples_lost (PacketCounter gaps within a link: the
   device's frames lost on the way, which includes rimu-sim dropping frames rimud did not
   read in time; a device restart is not counted there); and no seq gap at any subscriber
   outside the fault windows. imu and imu_raw seq are counted by rimud's core over the
@@ -574,8 +573,7 @@ class Soak:
             })
         # rimud's counters: the last status (the counters are totals over the run)
         last = self.statuses[-1][1] if self.statuses else {}
-        drop_keys = ["queue_drops", "input_drops", "output_drops", "record_drops", "send_errors",
-                     "samples_lost"]
+        drop_keys = ["record_drops", "send_errors", "samples_lost"]
         rimud_drops = {k: last.get(k) for k in drop_keys}
         first_seen = {}
         for rel, c, _, _ in self.statuses:

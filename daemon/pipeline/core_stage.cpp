@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "daemon/pipeline/output_stage.hpp"
+
 namespace rimu::pipeline {
 
 const char* to_string(LinkChange c) {
@@ -17,58 +19,56 @@ const char* to_string(LinkChange c) {
   return "?";
 }
 
-CoreStage::CoreStage(const RmOptions& options, OutputSink& sink, PipelineStats& stats,
-                     const InstallationCalibration* saved, InstallationSink* learned)
-    : options_(options), sink_(sink), stats_(stats), engine_(std::make_unique<RmEngine>(options, saved)),
-      learned_(learned) {}
+CoreStage::CoreStage(const RmOptions& options, HostClock& clock, OutputStage& output, PipelineStats& stats,
+                     const InstallationCalibration* saved, double status_period_s)
+    : options_(options),
+      clock_(clock),
+      output_(output),
+      stats_(stats),
+      engine_(std::make_unique<RmEngine>(options, saved)),
+      pacer_(status_period_s) {}
 
 CoreStage::~CoreStage() = default;
 
-void CoreStage::push(const OutputEvent& e) {
-  if (!sink_.push(e)) PipelineStats::add(stats_.output_drops);
+void CoreStage::on_samples(std::span<const ImuSample> samples) {
+  for (const ImuSample& s : samples) on_sample(s);
 }
 
-void CoreStage::handle(const InputEvent& event) {
-  if (const auto* s = std::get_if<SampleIn>(&event)) {
-    sample(*s);
-  } else if (const auto* e = std::get_if<EdgeIn>(&event)) {
-    if (!holding_) {
-      edge(e->edge);
-    } else {
-      if (held_edge_count_ == max_held_edges) resolve(false);  // no sample to decide: a damaged frame's
-      if (holding_) {
-        held_edges_[held_edge_count_++] = e->edge;
-      } else {
-        edge(e->edge);
-      }
-    }
-  } else if (const auto* c = std::get_if<CountersIn>(&event)) {
-    StatusOut st;
-    st.t = have_t_ ? last_t_ : 0.0;
-    st.rm = status();
-    st.input = *c;
-    push(st);
-  } else if (const auto* l = std::get_if<LinkIn>(&event)) {
-    if (holding_) resolve(false);  // the link ends before anything confirmed it
-    if (l->change == LinkChange::up) after_link_up_ = true;
-    LinkOut out;
-    out.link = *l;
-    out.t = have_t_ ? last_t_ : NAN;
-    push(out);
+void CoreStage::on_sample(const ImuSample& s) {
+  SampleIn in;
+  in.sample = s;
+  if (const std::optional<double> offset = clock_.stamp(s.t)) {
+    in.unix_offset = *offset;
+    in.has_time_map = true;
   }
+  sample(in);
+  // After the sample's outputs (replay: device time paces `status`).
+  if (pacer_.due(s.t)) output_.send_status(0.0, false);
+}
+
+void CoreStage::on_edge(const ReedEdge& e) {
+  if (!holding_) {
+    edge(e);
+    return;
+  }
+  if (held_edge_count_ == max_held_edges) resolve(false);  // no sample to decide: a damaged frame's
+  if (holding_) {
+    held_edges_[held_edge_count_++] = e;
+  } else {
+    edge(e);
+  }
+}
+
+void CoreStage::link(const LinkNote& note) {
+  if (holding_) resolve(false);  // the link ends before anything confirmed it
+  if (note.change == LinkChange::up) after_link_up_ = true;
+  output_.link(note, have_t_ ? last_t_ : NAN);
 }
 
 void CoreStage::raw(const SampleIn& in) {
   const std::uint64_t seq = raw_seq_++;
-  if (!raw_wanted_.load(std::memory_order_relaxed)) return;
-  ImuRawOut o;
-  o.sample = in.sample;
-  o.seq = seq;
-  if (in.has_time_map) {
-    o.host_time = in.sample.t + in.unix_offset;
-    o.has_host_time = true;
-  }
-  push(o);
+  if (!raw_wanted_) return;
+  output_.raw(in.sample, seq, in.has_time_map ? std::optional<double>(in.sample.t + in.unix_offset) : std::nullopt);
 }
 
 void CoreStage::sample(const SampleIn& in) {
@@ -95,7 +95,7 @@ void CoreStage::resolve(bool restarted) {
     restart(held_.sample.t, "and went on from there");
     feed(held_);
   } else {
-    engine_->push_sample(held_.sample, *this);  // out of order: the engine drops and counts it
+    engine_->push_sample(held_.sample, output_);  // out of order: the engine drops and counts it
     PipelineStats::bump(stats_.samples_in);
   }
   for (std::size_t i = 0; i < held_edge_count_; ++i) edge(held_edges_[i]);
@@ -103,13 +103,10 @@ void CoreStage::resolve(bool restarted) {
 }
 
 void CoreStage::restart(double t, const char* how) {
-  engine_->finish(*this);
-  EventOut ev;
-  ev.t = t;
-  ev.event = "stream_restarted";
-  ev.detail = fmt::format("device time went back from {:.4f} s to {:.4f} s {}: the device restarted, RM starts afresh",
-                          last_t_, t, how);
-  push(ev);
+  engine_->finish(output_);
+  output_.event(t, "stream_restarted",
+                fmt::format("device time went back from {:.4f} s to {:.4f} s {}: the device restarted, RM starts afresh",
+                            last_t_, t, how));
   const InstallationCalibration known = engine_->installation();  // what the installation taught so far
   carried_ += engine_->status().counters;
   // The old engine goes before the new one is made: its sample buffer (780 kB at 1 kHz)
@@ -127,7 +124,7 @@ void CoreStage::feed(const SampleIn& in) {
   }
   last_t_ = in.sample.t;
   have_t_ = true;
-  engine_->push_sample(in.sample, *this);
+  engine_->push_sample(in.sample, output_);
   PipelineStats::bump(stats_.samples_in);
 }
 
@@ -136,35 +133,15 @@ void CoreStage::edge(const ReedEdge& e) {
     fresh_engine_ = false;
     ReedEdge first = e;
     first.lost_before = 0;
-    engine_->push_edge(first, *this);
+    engine_->push_edge(first, output_);
     return;
   }
-  engine_->push_edge(e, *this);
+  engine_->push_edge(e, output_);
 }
 
 void CoreStage::finish() {
   if (holding_) resolve(false);
-  engine_->finish(*this);
-}
-
-void CoreStage::on_output(const Output& out) {
-  ImuOut o;
-  o.out = out;
-  o.seq = seq_++;
-  if (has_time_map_) {
-    o.host_time = out.t + unix_offset_;
-    o.has_host_time = true;
-  }
-  push(o);
-}
-
-void CoreStage::on_event(const RmEvent& ev) {
-  EventOut e;
-  e.t = ev.t;
-  e.has_rm = true;
-  e.rm = ev;
-  push(e);
-  if (learned_ && teaches_installation(ev.kind)) learned_->on_installation(engine_->installation());
+  engine_->finish(output_);
 }
 
 }  // namespace rimu::pipeline

@@ -1,12 +1,13 @@
 #pragma once
-// The core stage: InputEvents → RmEngine → OutputEvents. Plain object (the daemon's I/O
-// thread and `rimud --replay` call it directly).
+// The core stage: the decoder's samples and edges (it is the decoder's StreamSink) →
+// RmEngine, whose outputs and events go straight to the output stage (the engine's RmSink).
 //
-// - imu outputs get the next seq (assigned here, so a drop further on shows as a gap) and
-//   host_time = t + the UNIX−device offset of the latest sample that carried one;
-// - every sample, as it came, becomes an ImuRawOut (stream `imu_raw`, its own seq) while
-//   set_raw_wanted(true) — off, a sample costs one relaxed load and a counter;
-// - CountersIn becomes a StatusOut with the engine's status;
+// - each sample is stamped by the host clock; the UNIX−device offset of the latest sample
+//   fed that carried one gives the imu messages their host_time (unix_offset());
+// - every sample, as it came, goes to the output stage as `imu_raw` (its own seq) while
+//   set_raw_wanted(true) — off, a sample costs one branch and a counter;
+// - with a status period (`rimud --replay`), a `status` after each sample past the next
+//   status time of device time (StatusPacer);
 // - link changes pass through in order.
 //
 // Device restarts. The device's clock starting over shows as device time going back. The
@@ -27,43 +28,41 @@
 // give the same messages. After a restart, the first edge's `lost_before` is cleared (the
 // fresh engine has lost nothing; a new link's fresh decoder reports none either).
 #include <array>
-#include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <span>
 
 #include "core/rm/rm_engine.hpp"
+#include "daemon/pipeline/host_clock.hpp"
 #include "daemon/pipeline/pipeline_events.hpp"
 #include "daemon/pipeline/pipeline_stats.hpp"
+#include "daemon/pipeline/status_pacer.hpp"
+#include "drivers/xbus/stream_decoder.hpp"
 
 namespace rimu::pipeline {
 
-/// Receives the stage's events (the output pump, or a test's vector).
-class OutputSink {
- public:
-  virtual ~OutputSink() = default;
-  /// False when the event had to be dropped (a full queue).
-  virtual bool push(const OutputEvent& event) = 0;
-};
+class OutputStage;
 
-/// Where learned installation constants go (the daemon's CalibrationStore), called on
-/// the core stage's thread after an event that teaches them.
-class InstallationSink {
- public:
-  virtual ~InstallationSink() = default;
-  virtual void on_installation(const InstallationCalibration& c) = 0;
-};
-
-class CoreStage final : private RmSink {
+class CoreStage final : public xbus::StreamSink {
  public:
   /// `saved`: constants an earlier run learned (already validated), applied from the start
-  /// and carried over when the engine restarts; `learned` receives new ones (may be null).
-  CoreStage(const RmOptions& options, OutputSink& sink, PipelineStats& stats,
-            const InstallationCalibration* saved = nullptr, InstallationSink* learned = nullptr);
+  /// and carried over when the engine restarts. `status_period_s` > 0: a `status` every
+  /// that many seconds of device time (replay; live, the I/O thread's timer asks).
+  CoreStage(const RmOptions& options, HostClock& clock, OutputStage& output, PipelineStats& stats,
+            const InstallationCalibration* saved = nullptr, double status_period_s = 0.0);
   ~CoreStage() override;
   CoreStage(const CoreStage&) = delete;
   CoreStage& operator=(const CoreStage&) = delete;
 
-  void handle(const InputEvent& event);
+  // xbus::StreamSink: the decoder hands runs of samples to on_samples (one virtual call a
+  // batch), each then taken by the (final, so direct) on_sample.
+  void on_sample(const ImuSample& s) override;
+  void on_samples(std::span<const ImuSample> samples) override;
+  void on_edge(const ReedEdge& e) override;
+
+  /// A link change, in order with the data.
+  void link(const LinkNote& note);
   /// End of input (stop): emits what the engine still holds.
   void finish();
 
@@ -76,19 +75,20 @@ class CoreStage final : private RmSink {
   }
   /// What the installation has taught so far (for the state directory).
   InstallationCalibration installation() const { return engine_->installation(); }
-  std::uint64_t next_seq() const { return seq_; }
+  /// Device time of the last sample fed (nullopt: none yet).
+  std::optional<double> last_t() const { return have_t_ ? std::optional<double>(last_t_) : std::nullopt; }
+  /// UNIX − device time of the latest sample fed that carried a host-clock mapping.
+  std::optional<double> unix_offset() const {
+    return has_time_map_ ? std::optional<double>(unix_offset_) : std::nullopt;
+  }
 
-  /// Whether to hand on every sample as an ImuRawOut (someone receives `imu_raw`); may be
-  /// called from any thread (the publisher's, when subscriptions change).
-  void set_raw_wanted(bool wanted) { raw_wanted_.store(wanted, std::memory_order_relaxed); }
+  /// Whether to hand on every sample as `imu_raw` (someone receives it).
+  void set_raw_wanted(bool wanted) { raw_wanted_ = wanted; }
 
  private:
   /// Edges held with a sample that went back, at most.
   static constexpr std::size_t max_held_edges = 8;
 
-  void on_output(const Output& out) override;
-  void on_event(const RmEvent& ev) override;
-  void push(const OutputEvent& e);
   void sample(const SampleIn& in);
   void raw(const SampleIn& in);
   void feed(const SampleIn& in);
@@ -98,14 +98,14 @@ class CoreStage final : private RmSink {
   void resolve(bool restart);
 
   RmOptions options_;
-  OutputSink& sink_;
+  HostClock& clock_;
+  OutputStage& output_;
   PipelineStats& stats_;
   std::unique_ptr<RmEngine> engine_;
   RmCounters carried_;  ///< the counters of the engines restarts replaced
-  InstallationSink* learned_ = nullptr;
-  std::uint64_t seq_ = 0;
+  StatusPacer pacer_;
   std::uint64_t raw_seq_ = 0;
-  std::atomic<bool> raw_wanted_{false};
+  bool raw_wanted_ = false;
   double unix_offset_ = 0.0;
   bool has_time_map_ = false;
   double last_t_ = 0.0;

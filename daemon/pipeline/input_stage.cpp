@@ -1,7 +1,5 @@
 #include "daemon/pipeline/input_stage.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -13,24 +11,10 @@
 
 namespace rimu::pipeline {
 
-namespace {
-
-double clock_s(clockid_t id) {
-  timespec ts{};
-  ::clock_gettime(id, &ts);
-  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
-
-}  // namespace
-
-ArrivalTime ArrivalTime::now() { return {clock_s(CLOCK_MONOTONIC), clock_s(CLOCK_REALTIME)}; }
-
-InputStage::InputStage(const InputStageOptions& options, InputSink& sink, PipelineStats& stats, ByteSink* tap)
+InputStage::InputStage(const InputStageOptions& options, HostClock& clock, ByteSink* tap)
     : options_(options),
-      sink_(sink),
-      stats_(stats),
+      clock_(clock),
       tap_(tap),
-      clock_(options.clock),
       outer_(xbus::FrameParserOptions{options.stream.max_payload}),
       pending_(options.host_edges ? std::max<std::size_t>(1, options.max_pending_edges) : 1) {
   if (options_.host_edges) {
@@ -41,42 +25,16 @@ InputStage::InputStage(const InputStageOptions& options, InputSink& sink, Pipeli
 
 InputStage::~InputStage() = default;
 
-void InputStage::push(const InputEvent& e) {
-  // Link changes queued behind a full queue go first, so that nothing overtakes them.
-  if (!flush_links() || !sink_.push(e)) PipelineStats::add(stats_.input_drops);
-}
-
-bool InputStage::flush_links() {
-  while (!links_.empty()) {
-    if (!sink_.push(links_.front())) return false;
-    links_.pop_front();
-  }
-  return true;
-}
-
-void InputStage::push_link(const LinkIn& l) {
-  // A link change is state, not data: when the queue is full (the core behind, a stream
-  // faster than it computes) it waits here instead of being dropped, and goes out before
-  // the next event. Only a backlog beyond its capacity loses the oldest (counted).
-  if (flush_links() && sink_.push(l)) return;
-  if (!links_.push_back(l)) PipelineStats::add(stats_.input_drops);  // full: the oldest went
-}
-
-void InputStage::link_up(std::string_view description) {
-  decoder_ = std::make_unique<xbus::StreamDecoder>(static_cast<xbus::StreamSink&>(*this), options_.stream);
+void InputStage::link_up(xbus::StreamSink& sink) {
+  decoder_ = std::make_unique<xbus::StreamDecoder>(sink, options_.stream);
   clock_.reset();
-  have_sample_ = false;
   outer_.reset();
   carry_.clear();
   carry_offset_ = chunk_offset_ = emitted_ = 0;
   pending_.clear();
-  LinkIn l;
-  l.change = LinkChange::up;
-  l.text = description;
-  push_link(l);
 }
 
-void InputStage::link_down(std::string_view reason) {
+void InputStage::link_down() {
   if (decoder_) {
     frames_done_ = frames_done_ + decoder_->frame_counters();
     stream_done_ = stream_done_ + decoder_->counters();
@@ -89,19 +47,6 @@ void InputStage::link_down(std::string_view reason) {
   carry_.clear();
   host_edges_dropped_ += pending_.size();
   pending_.clear();
-  LinkIn l;
-  l.change = LinkChange::down;
-  l.text = reason;
-  push_link(l);
-}
-
-void InputStage::link_note(const LinkIn& note) { push_link(note); }
-
-void InputStage::link_note(LinkChange change, std::string_view text) {
-  LinkIn l;
-  l.change = change;
-  l.text = text;
-  push_link(l);
 }
 
 xbus::FrameParserCounters InputStage::frame_counters() const {
@@ -112,21 +57,19 @@ xbus::StreamCounters InputStage::stream_counters() const {
   return decoder_ ? stream_done_ + decoder_->counters() : stream_done_;
 }
 
-void InputStage::publish_counters(double now_mono_s, bool configuring) {
+CountersIn InputStage::counters() const {
   CountersIn c;
   c.frames = frame_counters();
   c.stream = stream_counters();
   c.link_up = link_is_up();
-  c.configuring = configuring;
-  c.since_sample_s = last_sample_mono_s_ < 0 ? -1.0 : std::max(0.0, now_mono_s - last_sample_mono_s_);
   c.host_edges = host_edges_;
   c.host_edges_dropped = host_edges_dropped_;
-  push(c);
+  return c;
 }
 
 void InputStage::feed(std::span<const std::uint8_t> bytes, ArrivalTime at) {
   if (!decoder_ || bytes.empty()) return;
-  arrival_ = at;
+  clock_.arrived(at);
   if (options_.host_edges) {
     feed_spliced(bytes);
   } else {
@@ -135,8 +78,6 @@ void InputStage::feed(std::span<const std::uint8_t> bytes, ArrivalTime at) {
   }
   if (tap_) tap_->flush();
 }
-
-// ---- the decoder's output ------------------------------------------------------------
 
 void InputStage::finish_input() {
   if (!decoder_) return;
@@ -150,32 +91,12 @@ void InputStage::finish_input() {
   decoder_->finish();
 }
 
-void InputStage::on_sample(const ImuSample& s) {
-  SampleIn in;
-  in.sample = s;
-  if (options_.host_clock) clock_.observe(s.t, arrival_.mono_s);
-  if (options_.host_clock && clock_.ready()) {
-    in.unix_offset = clock_.offset_at(s.t) + (arrival_.unix_s - arrival_.mono_s);
-    in.has_time_map = true;
-  }
-  last_t_ = s.t;
-  have_sample_ = true;
-  last_sample_mono_s_ = arrival_.mono_s;
-  push(in);
-}
-
-void InputStage::on_samples(std::span<const ImuSample> samples) {
-  for (const ImuSample& s : samples) on_sample(s);
-}
-
-void InputStage::on_edge(const ReedEdge& e) { push(EdgeIn{e}); }
-
 // ---- host edges ----------------------------------------------------------------------
 
 void InputStage::host_edge(const reed::HostEdge& edge) {
   ++host_edges_;
-  const std::optional<ReedEdge> mapped = options_.host_edges && decoder_ ? reed::to_reed_edge(edge, clock_) : std::nullopt;
-  if (!mapped || !std::isfinite(mapped->t)) {
+  const std::optional<ReedEdge> mapped = options_.host_edges && decoder_ ? clock_.to_device(edge) : std::nullopt;
+  if (!mapped) {
     ++host_edges_dropped_;
     return;
   }
@@ -206,11 +127,11 @@ void InputStage::on_outer_frame(const xbus::Frame& f) {
   if (!stf) return;
   emit_upto(f.offset);  // the decoder now knows every frame before this one
   double t = static_cast<double>(*stf) / 10000.0;
-  if (have_sample_) {
+  if (const std::optional<double> last_t = clock_.last_sample_t()) {
     const std::optional<std::uint32_t> last = decoder_->last_sample_time_fine();
     if (last) {
       const std::uint32_t forward = *stf - *last;  // mod 2^32, like the decoder's unwrap
-      t = forward < 0x80000000u ? last_t_ + forward / 10000.0 : last_t_ - (*last - *stf) / 10000.0;
+      t = forward < 0x80000000u ? *last_t + forward / 10000.0 : *last_t - (*last - *stf) / 10000.0;
     }
   }
   while (!pending_.empty() && pending_.front().t <= t) {
@@ -240,11 +161,12 @@ void InputStage::emit_upto(std::uint64_t offset) {
 }
 
 void InputStage::splice(const ReedEdge& edge) {
-  if (!have_sample_) {
+  const std::optional<double> last_t = clock_.last_sample_t();
+  if (!last_t) {
     ++host_edges_dropped_;  // no MTData2 to time it from
     return;
   }
-  const double us = (edge.t - last_t_) * 1e6 - options_.stream.frame_delay_us;
+  const double us = (edge.t - *last_t) * 1e6 - options_.stream.frame_delay_us;
   const double clamped = std::clamp(std::round(us), 0.0, static_cast<double>(std::numeric_limits<std::uint32_t>::max()));
   host_seq_ = static_cast<std::uint16_t>(host_seq_ + 1 + edge.lost_before);
   xbus::BridgeEdge b;

@@ -9,8 +9,6 @@
 namespace rimu::pipeline {
 
 struct PipelineStats {
-  std::atomic<std::uint64_t> input_drops{0};   ///< I/O → core queue full
-  std::atomic<std::uint64_t> output_drops{0};  ///< core → publisher queue full
   std::atomic<std::uint64_t> record_drops{0};  ///< recorder queue full (chunks)
   std::atomic<std::uint64_t> record_errors{0}; ///< recorder write/open failures
   std::atomic<std::uint64_t> samples_in{0};    ///< samples the core has processed (written by the core only)
@@ -22,8 +20,12 @@ struct PipelineStats {
   static void bump(std::atomic<std::uint64_t>& c) {
     c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   }
-  /// The drop counters for `status` (subscribers etc. are filled by the MessageSink).
-  PipelineCounters snapshot() const;
+  /// The recorder's drops for `status` (subscribers etc. are filled by the MessageSink).
+  PipelineCounters snapshot() const {
+    PipelineCounters c;
+    c.record_drops = get(record_drops);
+    return c;
+  }
 };
 
 }  // namespace rimu::pipeline

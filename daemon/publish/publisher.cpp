@@ -10,6 +10,8 @@
 #include <cstring>
 #include <system_error>
 
+#include <time.h>
+
 #include "daemon/publish/host_port.hpp"
 
 namespace rimu::publish {
@@ -229,6 +231,37 @@ void Publisher::send(Stream stream, std::string_view message) {
     std::optional<udp::socket>& s = d.address().is_v4() ? sender_v4_ : sender_v6_;
     if (s) send_to(*s, d, message);
   }
+}
+
+namespace {
+
+double unix_now_s() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+}  // namespace
+
+void Publisher::add_status_facts(StatusFacts& f) const {
+  f.pipeline.subscribers = subscribers();
+  f.pipeline.published = counters_.sent;
+  f.pipeline.send_errors = counters_.send_errors;
+  ServiceFacts& s = f.service.emplace();
+  s.host_time = unix_now_s();
+  const ControlCounters& cc = control_counters();
+  s.requests = cc.requests;
+  s.request_errors = cc.errors;
+  s.errors_suppressed = cc.errors_suppressed;
+  s.refused_sources = cc.refused_sources;
+  s.refused_rate = cc.refused_rate;
+  s.refused_cookie = cc.refused_cookie;
+  s.refused_proto = cc.refused_proto;
+  s.refused_full = cc.full;
+  s.refused_host_full = cc.host_full;
+  s.challenges = cc.challenges;
+  s.challenges_suppressed = cc.challenges_suppressed;
+  s.control_yields = counters_.control_yields;
 }
 
 }  // namespace rimu::publish

@@ -1,7 +1,8 @@
 #pragma once
 // The publishing endpoint on the I/O thread's io_context: the UDP control socket
 // (requests → RequestHandler → replies), the lease timer, and the fan-out of each
-// message to the subscribers of its stream and to the static destinations.
+// message to the subscribers of its stream and to the static destinations. It is the live
+// daemon's MessageSink: the pipeline's output stage sends through it directly.
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/udp.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -16,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "daemon/message_sink.hpp"
 #include "daemon/publish/publish_settings.hpp"
 #include "daemon/publish/reply_format.hpp"
 #include "daemon/publish/request_handler.hpp"
@@ -45,12 +47,12 @@ struct SendCounters {
   std::uint64_t control_yields = 0;   ///< reads that found control_batch waiting and yielded
 };
 
-class Publisher {
+class Publisher final : public MessageSink {
  public:
   /// Binds the control socket (throws std::system_error saying which address failed).
   /// Call everything from the io_context's thread.
   Publisher(boost::asio::io_context& io, const PublishSettings& settings, const ReplyFormat& format);
-  ~Publisher();
+  ~Publisher() override;
   Publisher(const Publisher&) = delete;
   Publisher& operator=(const Publisher&) = delete;
 
@@ -67,13 +69,16 @@ class Publisher {
   /// Sends `message` to every subscriber of `stream` (one sendmmsg() for up to 64 of them)
   /// and, if the destinations carry that stream, to each destination. Never blocks (a full
   /// socket buffer is a send error), never allocates.
-  void send(Stream stream, std::string_view message);
+  void send(Stream stream, std::string_view message) override;
 
   /// Called when the subscriber count changes (e.g. for STATUS= and logs).
   void on_subscribers_changed(std::function<void(std::size_t)> fn) { subscribers_changed_ = std::move(fn); }
 
   /// Whether a message of `stream` would go anywhere (skip formatting it otherwise).
-  bool has_receivers(Stream stream) const { return wanted().has(stream); }
+  bool has_receivers(Stream stream) const override { return wanted().has(stream); }
+  /// `status`'s part of the receiving end: subscribers, sends, the control socket's
+  /// counters and the host time.
+  void add_status_facts(StatusFacts& facts) const override;
   /// The streams someone receives: the subscribers' and, when there are destinations,
   /// destination_streams.
   StreamSet wanted() const;

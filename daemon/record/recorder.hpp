@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <thread>
 
-#include "daemon/pipeline/event_queue.hpp"
-#include "daemon/pipeline/input_stage.hpp"
+#include "daemon/record/event_queue.hpp"
+#include "daemon/pipeline/byte_sink.hpp"
 #include "daemon/pipeline/pipeline_stats.hpp"
 #include "daemon/record/rotating_file.hpp"
 
@@ -47,7 +47,7 @@ class Recorder final : public pipeline::ByteSink {
   void hand_over();
 
   RotatingFile file_;  ///< touched by the thread only (and by stop() after the join)
-  pipeline::EventQueue<RecordChunk> queue_;
+  EventQueue<RecordChunk> queue_;
   pipeline::PipelineStats& stats_;
   RecordChunk staging_;  ///< the producer's chunk being filled
   std::atomic<bool> stopping_{false};

@@ -1,16 +1,14 @@
-// The hot path allocates nothing per sample: bytes → InputStage → CoreStage → imu and
-// imu_raw formatting, each stage calling the next as on rimud's I/O thread, counted with a
-// replaced global operator new over a steady stretch of the stream (after the first samples
-// have sized every buffer).
+// The hot path allocates nothing per sample: bytes → the Pipeline (InputStage → CoreStage →
+// OutputStage, imu and imu_raw formatted) → a MessageSink, as on rimud's I/O thread,
+// counted with a replaced global operator new over a steady stretch of the stream (after
+// the first samples have sized every buffer).
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
-#include "daemon/message_format.hpp"
-#include "daemon/pipeline/core_stage.hpp"
-#include "daemon/pipeline/input_stage.hpp"
+#include "daemon/pipeline/pipeline.hpp"
 #include "tests/daemon/pipeline_test_support.hpp"
 
 namespace {
@@ -33,29 +31,16 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace rimu::pipeline {
 namespace {
 
-/// The core stage as the input stage's sink (LiveDaemon's CoreSink).
-struct CoreSink final : InputSink {
-  CoreStage* core = nullptr;
-  bool push(const InputEvent& e) override {
-    core->handle(e);
-    return true;
-  }
-};
-
-/// imu and imu_raw formatted as the output pump does.
-struct FormatSink final : OutputSink {
-  ImuFormatter imu;
-  ImuRawFormatter raw;
+/// Counts what the output stage formats (the Publisher's place), keeping nothing.
+struct CountingSink final : MessageSink {
   std::size_t formatted = 0, raw_formatted = 0, bytes = 0;
-  bool push(const OutputEvent& e) override {
-    if (const auto* o = std::get_if<ImuOut>(&e)) {
-      bytes += imu.format(o->out, o->seq, o->host_time).size();
-      ++formatted;
-    } else if (const auto* r = std::get_if<ImuRawOut>(&e)) {
-      bytes += raw.format(r->sample, r->seq, r->host_time).size();
-      ++raw_formatted;
-    }
-    return true;
+  bool has_receivers(publish::Stream s) const override {
+    return s == publish::Stream::imu || s == publish::Stream::imu_raw;
+  }
+  void send(publish::Stream s, std::string_view m) override {
+    bytes += m.size();
+    if (s == publish::Stream::imu) ++formatted;
+    if (s == publish::Stream::imu_raw) ++raw_formatted;
   }
 };
 
@@ -66,23 +51,21 @@ struct NullTap final : ByteSink {
 
 TEST(HotPath, NoAllocationPerSampleInSteadyState) {
   const std::vector<std::uint8_t> stream = test::synthetic_stream(3000, 100.0, 0, true);
-  CoreSink in_sink;
-  FormatSink out;
+  CountingSink out;
   PipelineStats stats;
+  LiveSummary summary;
   NullTap tap;
-  RmOptions rm;
-  rm.mode = RmMode::continuous;
-  InputStage input({}, in_sink, stats, &tap);
-  CoreStage core(rm, out, stats);
-  in_sink.core = &core;
-  core.set_raw_wanted(true);  // imu_raw too: a second message a sample
+  PipelineOptions o;
+  o.rm.mode = RmMode::continuous;
+  Pipeline pipeline(o, out, stats, summary, &tap);
+  pipeline.set_raw_wanted(true);  // imu_raw too: a second message a sample
   const auto run = [&](std::size_t from, std::size_t to) {
     for (std::size_t i = from; i < to; i += 97) {
       const std::size_t n = std::min<std::size_t>(97, to - i);
-      input.feed(std::span<const std::uint8_t>(stream.data() + i, n), ArrivalTime::now());
+      pipeline.input().feed(std::span<const std::uint8_t>(stream.data() + i, n), ArrivalTime::now());
     }
   };
-  input.link_up("test");
+  pipeline.link_up("test");
   const std::size_t warm = stream.size() / 3;
   run(0, warm);
   const long before = g_allocations.load();

@@ -1,6 +1,7 @@
 // InputStage: chunking never changes what comes out; the recorder tap gets the input
-// bytes; host-timed edges are spliced into the stream in time order and the tapped
-// stream decodes to exactly what the stage emitted (so a recording replays the same).
+// bytes; the host clock maps each read's arrival; host-timed edges are spliced into the
+// stream in time order and the tapped stream decodes to exactly what the stage handed on
+// (so a recording replays the same).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -17,8 +18,8 @@ namespace rimu::pipeline {
 namespace {
 
 using test::CaptureBytes;
-using test::CaptureInput;
 using test::DecodedStream;
+using test::StampingCapture;
 
 /// Device seconds of stream position `pos` (`samples` at 100 Hz spread over `size` bytes).
 double time_at(std::size_t pos, std::size_t size, int samples) {
@@ -41,17 +42,17 @@ void feed_random(InputStage& stage, const std::vector<std::uint8_t>& bytes, int 
 
 TEST(InputStage, ChunkingDoesNotChangeTheOutputAndTheTapGetsEveryByte) {
   const std::vector<std::uint8_t> stream = test::synthetic_stream(500);
-  PipelineStats stats;
   const auto reference = DecodedStream::of(stream);
   ASSERT_EQ(reference.size(), 500u);
   for (std::size_t max : {1u, 7u, 64u, 4096u}) {
-    CaptureInput sink;
+    HostClock clock;
+    StampingCapture sink(clock);
     CaptureBytes tap;
-    InputStage stage({}, sink, stats, &tap);
-    stage.link_up("test");
+    InputStage stage({}, clock, &tap);
+    stage.link_up(sink);
     std::mt19937 rng(static_cast<unsigned>(max));
     feed_random(stage, stream, 500, rng, max);
-    EXPECT_EQ(test::items_of(sink.events), reference) << "pieces up to " << max;
+    EXPECT_EQ(sink.items, reference) << "pieces up to " << max;
     EXPECT_EQ(tap.bytes, stream);
     EXPECT_GT(tap.flushes, 0);
   }
@@ -59,22 +60,18 @@ TEST(InputStage, ChunkingDoesNotChangeTheOutputAndTheTapGetsEveryByte) {
 
 TEST(InputStage, SamplesCarryTheHostTimeMapping) {
   const std::vector<std::uint8_t> stream = test::synthetic_stream(200, 100.0, 5000000, false);
-  CaptureInput sink;
-  PipelineStats stats;
-  InputStage stage({}, sink, stats, nullptr);
-  stage.link_up("test");
+  HostClock clock;
+  StampingCapture sink(clock);
+  InputStage stage({}, clock, nullptr);
+  stage.link_up(sink);
   std::mt19937 rng(1);
   feed_random(stage, stream, 200, rng, 54);
-  std::size_t n = 0;
-  for (const InputEvent& e : sink.events) {
-    if (const auto* s = std::get_if<SampleIn>(&e)) {
-      ASSERT_TRUE(s->has_time_map);
-      // UNIX − device: the feed's UNIX clock is 1.7e9 + stream time + delay, device time 500 s + stream time.
-      EXPECT_NEAR(s->unix_offset, 1.7e9 - 500.0 + 0.05, 0.02);
-      ++n;
-    }
+  ASSERT_EQ(sink.offsets.size(), 200u);
+  for (const std::optional<double>& offset : sink.offsets) {
+    ASSERT_TRUE(offset);
+    // UNIX − device: the feed's UNIX clock is 1.7e9 + stream time + delay, device time 500 s + stream time.
+    EXPECT_NEAR(*offset, 1.7e9 - 500.0 + 0.05, 0.02);
   }
-  EXPECT_EQ(n, 200u);
 }
 
 /// Feeds a garbage-free synthetic stream frame by frame, each frame in 1–3 pieces, with
@@ -110,11 +107,11 @@ TEST(InputStage, HostEdgesAreSplicedInTimeOrderAndTheTapDecodesTheSame) {
   ASSERT_EQ(stream.size() % n, 0u);
   InputStageOptions o;
   o.host_edges = true;
-  CaptureInput sink;
+  HostClock clock;
+  StampingCapture sink(clock);
   CaptureBytes tap;
-  PipelineStats stats;
-  InputStage stage(o, sink, stats, &tap);
-  stage.link_up("test");
+  InputStage stage(o, clock, &tap);
+  stage.link_up(sink);
   std::mt19937 rng(3);
   // An edge every 0.3 s, between two samples, delivered before the later sample arrives.
   std::vector<double> planned;
@@ -126,7 +123,7 @@ TEST(InputStage, HostEdgesAreSplicedInTimeOrderAndTheTapDecodesTheSame) {
       ++next;
     }
   });
-  const auto live = test::items_of(sink.events);
+  const auto live = sink.items;
   std::vector<double> edge_t;
   double last_sample_t = -1;
   for (std::size_t k = 0; k < live.size(); ++k) {
@@ -152,16 +149,16 @@ TEST(InputStage, ALateHostEdgeFollowsTheLastSampleInsteadOfGoingBackInTime) {
   const std::vector<std::uint8_t> stream = test::synthetic_stream(n, 100.0, 0, false);
   InputStageOptions o;
   o.host_edges = true;
-  CaptureInput sink;
+  HostClock clock;
+  StampingCapture sink(clock);
   CaptureBytes tap;
-  PipelineStats stats;
-  InputStage stage(o, sink, stats, &tap);
-  stage.link_up("test");
+  InputStage stage(o, clock, &tap);
+  stage.link_up(sink);
   std::mt19937 rng(5);
   feed_frames(stage, stream, n, rng, [&](int k) {
     if (k == 200) stage.host_edge(edge_at(1.505, true));  // 45 ms late: samples to 1.99 s are through
   });
-  const auto live = test::items_of(sink.events);
+  const auto live = sink.items;
   double last_sample_t = -1;
   int edges = 0;
   for (const auto& item : live) {
@@ -179,40 +176,35 @@ TEST(InputStage, ALateHostEdgeFollowsTheLastSampleInsteadOfGoingBackInTime) {
 TEST(InputStage, HostEdgesAreDroppedWithoutALinkOrAClock) {
   InputStageOptions o;
   o.host_edges = true;
-  CaptureInput sink;
-  PipelineStats stats;
-  InputStage stage(o, sink, stats, nullptr);
+  HostClock clock;
+  StampingCapture sink(clock);
+  InputStage stage(o, clock, nullptr);
   stage.host_edge({1'000'000'000, true, 0});  // link down
-  stage.link_up("test");
+  stage.link_up(sink);
   stage.host_edge({1'000'000'000, true, 0});  // no sample yet: no clock mapping
   EXPECT_EQ(stage.host_edges_dropped(), 2u);
 }
 
-TEST(InputStage, CountersSumOverLinksAndLinkChangesArePushed) {
+TEST(InputStage, CountersSumOverLinks) {
   const std::vector<std::uint8_t> stream = test::synthetic_stream(100, 100.0, 0, false);
-  CaptureInput sink;
-  PipelineStats stats;
-  InputStage stage({}, sink, stats, nullptr);
-  stage.link_up("tcp:x");
+  HostClock clock;
+  StampingCapture sink(clock);
+  InputStage stage({}, clock, nullptr);
+  stage.link_up(sink);
   stage.feed(stream, ArrivalTime::now());
-  stage.link_down("gone");
+  stage.link_down();
+  EXPECT_FALSE(stage.link_is_up());
   stage.feed(stream, ArrivalTime::now());  // while down: ignored
-  stage.link_up("tcp:x");
+  stage.link_up(sink);
   stage.feed(stream, ArrivalTime::now());
-  stage.publish_counters(ArrivalTime::now().mono_s, false);
   EXPECT_EQ(stage.stream_counters().samples, 200u);
   EXPECT_EQ(stage.frame_counters().frames, 200u);
-  std::vector<LinkChange> changes;
-  const CountersIn* counters = nullptr;
-  for (const InputEvent& e : sink.events) {
-    if (const auto* l = std::get_if<LinkIn>(&e)) changes.push_back(l->change);
-    if (const auto* c = std::get_if<CountersIn>(&e)) counters = c;
-  }
-  EXPECT_EQ(changes, (std::vector<LinkChange>{LinkChange::up, LinkChange::down, LinkChange::up}));
-  ASSERT_NE(counters, nullptr);
-  EXPECT_EQ(counters->stream.samples, 200u);
-  EXPECT_TRUE(counters->link_up);
-  EXPECT_GE(counters->since_sample_s, 0.0);
+  EXPECT_EQ(sink.samples.size(), 200u);
+  const CountersIn c = stage.counters();
+  EXPECT_EQ(c.stream.samples, 200u);
+  EXPECT_EQ(c.frames.frames, 200u);
+  EXPECT_TRUE(c.link_up);
+  EXPECT_GE(clock.since_sample_s(ArrivalTime::now().mono_s), 0.0);
 }
 
 TEST(InputStage, IncrementsBecomeIntervalMeanSamplesAndBadOnesAreCounted) {
@@ -221,7 +213,6 @@ TEST(InputStage, IncrementsBecomeIntervalMeanSamplesAndBadOnesAreCounted) {
       config::parse_json_with_comments(R"({"device":{"inertial":"increments","output_rate_hz":50}})", "t.json"));
   InputStageOptions o;
   o.stream = cfg.stream;
-  o.host_clock = false;
   const Eigen::Vector3d rate(0.01, -0.02, 2.617993877991494);  // 150 °/s about the axis
   const Eigen::Vector3d force(0.1, 0.0, 9.80665);
   const double dt = 0.02;
@@ -240,14 +231,12 @@ TEST(InputStage, IncrementsBecomeIntervalMeanSamplesAndBadOnesAreCounted) {
         .add_u32(xbus::xdi::status_word, 0);
     w.append_frame_to(stream);
   }
-  CaptureInput sink;
-  PipelineStats stats;
-  InputStage stage(o, sink, stats, nullptr);
-  stage.link_up("test");
+  HostClock clock(false);
+  StampingCapture sink(clock);
+  InputStage stage(o, clock, nullptr);
+  stage.link_up(sink);
   stage.feed(stream, ArrivalTime{100.0, 1.7e9});
-  std::vector<ImuSample> samples;
-  for (const InputEvent& e : sink.events)
-    if (const auto* s = std::get_if<SampleIn>(&e)) samples.push_back(s->sample);
+  const std::vector<ImuSample>& samples = sink.samples;
   ASSERT_EQ(samples.size(), 19u);
   // DeltaV in the interval's end frame (sensor.deltav_frame's default): turned back half of
   // DeltaQ's rotation into the mid frame.
@@ -259,47 +248,6 @@ TEST(InputStage, IncrementsBecomeIntervalMeanSamplesAndBadOnesAreCounted) {
   }
   EXPECT_EQ(stage.stream_counters().mtdata2_errors, 1u);
   EXPECT_EQ(stage.stream_counters().samples, 19u);
-}
-
-TEST(InputStage, AFullQueueCountsDrops) {
-  CaptureInput sink;
-  sink.accept = false;
-  PipelineStats stats;
-  InputStage stage({}, sink, stats, nullptr);
-  stage.link_up("x");
-  stage.feed(test::synthetic_stream(10, 100.0, 0, false), ArrivalTime::now());
-  EXPECT_EQ(PipelineStats::get(stats.input_drops), 10u);  // the samples; link_up waits
-}
-
-TEST(InputStage, LinkChangesWaitForRoomAndKeepTheirOrder) {
-  // Under overload (the core behind) samples may be dropped, link changes not: they wait
-  // and go out before anything newer, so the daemon never misses a link_down.
-  CaptureInput sink;
-  PipelineStats stats;
-  InputStage stage({}, sink, stats, nullptr);
-  stage.link_up("tcp:x");
-  sink.accept = false;
-  stage.feed(test::synthetic_stream(10, 100.0, 0, false), ArrivalTime::now());
-  stage.link_down("gone");
-  stage.link_up("tcp:x");
-  EXPECT_EQ(PipelineStats::get(stats.input_drops), 10u);
-  sink.accept = true;
-  stage.feed(test::synthetic_stream(3, 100.0, 0, false), ArrivalTime::now());
-  std::vector<int> kinds;  // 0 sample, 1 up, 2 down
-  for (const InputEvent& e : sink.events) {
-    if (const auto* l = std::get_if<LinkIn>(&e)) kinds.push_back(l->change == LinkChange::up ? 1 : 2);
-    else if (std::holds_alternative<SampleIn>(e)) kinds.push_back(0);
-  }
-  EXPECT_EQ(kinds, (std::vector<int>{1, 2, 1, 0, 0, 0}));
-  // A backlog beyond its capacity (8) loses the oldest, counted.
-  sink.accept = false;
-  for (int i = 0; i < 12; ++i) stage.link_note(LinkChange::configuring, "again");
-  EXPECT_EQ(PipelineStats::get(stats.input_drops), 14u);
-  sink.accept = true;
-  sink.events.clear();
-  stage.publish_counters(ArrivalTime::now().mono_s, false);
-  ASSERT_EQ(sink.events.size(), 9u);  // 8 waiting, then the counters
-  EXPECT_TRUE(std::holds_alternative<CountersIn>(sink.events.back()));
 }
 
 TEST(PeekSampleTimeFine, FindsTheItem) {

@@ -1,11 +1,19 @@
 #pragma once
-// Synthetic Xbus streams and capturing sinks for the pipeline stage tests.
+// Synthetic Xbus streams, capturing sinks and the stages wired as the Pipeline wires them,
+// for the pipeline stage tests.
 #include <cstdint>
+#include <optional>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "daemon/live_summary.hpp"
+#include "daemon/message_sink.hpp"
 #include "daemon/pipeline/core_stage.hpp"
+#include "daemon/pipeline/host_clock.hpp"
 #include "daemon/pipeline/input_stage.hpp"
+#include "daemon/pipeline/output_stage.hpp"
 #include "drivers/xbus/mtdata2_writer.hpp"
 #include "tests/support/mtdata2_frames.hpp"
 
@@ -27,29 +35,32 @@ inline std::vector<std::uint8_t> synthetic_stream(int n, double rate_hz = 100.0,
   return out;
 }
 
-/// Keeps every event.
-struct CaptureInput final : InputSink {
-  std::vector<InputEvent> events;
-  bool accept = true;
-  bool push(const InputEvent& e) override {
-    if (!accept) return false;
-    events.push_back(e);
-    return true;
+/// Keeps every message (the MessageSink of the stage tests).
+struct CaptureSink final : MessageSink {
+  std::vector<std::pair<publish::Stream, std::string>> messages;
+  bool imu = true;
+  bool raw = true;
+  bool has_receivers(publish::Stream s) const override {
+    return s == publish::Stream::imu ? imu : s == publish::Stream::imu_raw ? raw : true;
   }
-};
-
-struct CaptureOutput final : OutputSink {
-  std::vector<OutputEvent> events;
-  bool push(const OutputEvent& e) override {
-    events.push_back(e);
-    return true;
-  }
-  template <class T>
-  std::vector<T> all() const {
-    std::vector<T> v;
-    for (const OutputEvent& e : events)
-      if (const T* x = std::get_if<T>(&e)) v.push_back(*x);
+  void send(publish::Stream s, std::string_view m) override { messages.emplace_back(s, std::string(m)); }
+  std::vector<nlohmann::json> all(publish::Stream s) const {
+    std::vector<nlohmann::json> v;
+    for (const auto& [stream, text] : messages)
+      if (stream == s) v.push_back(nlohmann::json::parse(text));
     return v;
+  }
+  nlohmann::json last(publish::Stream s) const {
+    for (auto it = messages.rbegin(); it != messages.rend(); ++it)
+      if (it->first == s) return nlohmann::json::parse(it->second);
+    return nullptr;
+  }
+  /// Index in `messages` of the first event named `name` (messages.size(): none).
+  std::size_t event_at(const std::string& name) const {
+    for (std::size_t i = 0; i < messages.size(); ++i)
+      if (messages[i].first == publish::Stream::event && nlohmann::json::parse(messages[i].second).value("event", "") == name)
+        return i;
+    return messages.size();
   }
 };
 
@@ -80,14 +91,37 @@ struct DecodedStream final : xbus::StreamSink {
   }
 };
 
-/// The same items from InputStage events.
-inline std::vector<DecodedStream::Item> items_of(const std::vector<InputEvent>& events) {
-  std::vector<DecodedStream::Item> v;
-  for (const InputEvent& e : events) {
-    if (const auto* s = std::get_if<SampleIn>(&e)) v.push_back({false, s->sample.t, false});
-    if (const auto* r = std::get_if<EdgeIn>(&e)) v.push_back({true, r->edge.t, r->edge.closed});
+/// What the input stage's decoder hands on, each sample stamped by the host clock as the
+/// core stage stamps it.
+struct StampingCapture final : xbus::StreamSink {
+  explicit StampingCapture(HostClock& c) : clock(c) {}
+  HostClock& clock;
+  std::vector<DecodedStream::Item> items;
+  std::vector<ImuSample> samples;
+  std::vector<std::optional<double>> offsets;  ///< UNIX − device of each sample
+  void on_sample(const ImuSample& s) override {
+    offsets.push_back(clock.stamp(s.t));
+    samples.push_back(s);
+    items.push_back({false, s.t, false});
   }
-  return v;
-}
+  void on_edge(const ReedEdge& e) override { items.push_back({true, e.t, e.closed}); }
+};
+
+/// The stages wired as the Pipeline wires them, each open to the test.
+struct Stages {
+  explicit Stages(const RmOptions& rm, bool host_clock = true, OutputStageOptions o = {"test", true},
+                  double status_period_s = 0.0)
+      : clock(host_clock),
+        input({}, clock, nullptr),
+        core(rm, clock, output, stats, nullptr, status_period_s),
+        output(sink, Upstream{input, clock, core}, stats, summary, std::move(o)) {}
+  CaptureSink sink;
+  PipelineStats stats;
+  LiveSummary summary;
+  HostClock clock;
+  InputStage input;
+  CoreStage core;
+  OutputStage output;
+};
 
 }  // namespace rimu::pipeline::test

@@ -1,5 +1,5 @@
 // The one `status` builder (status_message) and the output stage that gathers its facts
-// (OutputPump with a MessageSink): what replay writes and what the live daemon adds.
+// (OutputStage with a MessageSink): what replay writes and what the live daemon adds.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +9,8 @@
 
 #include "daemon/jsonl_sink.hpp"
 #include "daemon/message_format.hpp"
-#include "daemon/output_pump.hpp"
+#include "daemon/pipeline/output_stage.hpp"
+#include "tests/daemon/pipeline_test_support.hpp"
 
 namespace rimu {
 namespace {
@@ -23,8 +24,7 @@ StatusFacts rotating() {
   f.since_sample_s = 0.0;
   f.frames.frames = 1300;
   f.stream.lost_samples = 3;
-  f.pipeline.input_drops = 1;
-  f.pipeline.output_drops = 2;
+  f.pipeline.record_drops = 3;
   f.link.transport = "file:x.bin";
   f.link.connected = true;
   return f;
@@ -41,10 +41,11 @@ TEST(StatusMessage, OfflineFactsGiveReplaysFields) {
   EXPECT_EQ(c["samples"], 1250);
   EXPECT_EQ(c["frames"], 1300);
   EXPECT_EQ(c["samples_lost"], 3);
-  EXPECT_EQ(c["queue_drops"], 3);
+  EXPECT_EQ(c["record_drops"], 3);
+  for (const char* removed : {"queue_drops", "input_drops", "output_drops"}) EXPECT_FALSE(c.contains(removed)) << removed;
   EXPECT_EQ(c["subscribers"], 0);
   EXPECT_EQ(c["published"], 0);
-  for (const char* live_only : {"requests", "input_drops", "imu_messages", "record_errors", "host_edges"})
+  for (const char* live_only : {"requests", "imu_messages", "record_errors", "host_edges"})
     EXPECT_FALSE(c.contains(live_only)) << live_only;
   EXPECT_EQ(j["link"]["transport"], "file:x.bin");
   EXPECT_EQ(j["link"]["connected"], true);
@@ -63,8 +64,7 @@ TEST(StatusMessage, ServiceFactsAddHostTimeAndControlCounters) {
   const nlohmann::json& c = j["counters"];
   EXPECT_EQ(c["requests"], 4);
   EXPECT_EQ(c["imu_messages"], 99);
-  EXPECT_EQ(c["input_drops"], 1);
-  EXPECT_EQ(c["output_drops"], 2);
+  for (const char* removed : {"queue_drops", "input_drops", "output_drops"}) EXPECT_FALSE(c.contains(removed)) << removed;
   EXPECT_EQ(c["host_edges"], 5);
   EXPECT_EQ(c["host_edges_dropped"], 0);
 }
@@ -87,73 +87,53 @@ TEST(StatusMessage, NoDataAndConfiguringOverTheCoresState) {
   EXPECT_EQ(status_message(cfg)["state"], "configuring");
 }
 
-/// Keeps every message.
-struct CaptureSink final : MessageSink {
-  std::vector<std::pair<publish::Stream, std::string>> messages;
-  bool imu = true;
-  bool raw = true;
-  bool has_receivers(publish::Stream s) const override {
-    return s == publish::Stream::imu ? imu : s == publish::Stream::imu_raw ? raw : true;
-  }
-  void send(publish::Stream s, std::string_view m) override { messages.emplace_back(s, std::string(m)); }
-  nlohmann::json last(publish::Stream s) const {
-    for (auto it = messages.rbegin(); it != messages.rend(); ++it)
-      if (it->first == s) return nlohmann::json::parse(it->second);
-    return nullptr;
-  }
-};
+using pipeline::test::Stages;
 
-TEST(OutputPump, WithoutLinkEventsTheLinkStillShowsInStatus) {
-  CaptureSink sink;
-  pipeline::PipelineStats stats;
-  LiveSummary summary;
-  OutputPumpOptions o;
-  o.transport = "configured";
-  o.link_events = false;
-  OutputPump pump(sink, stats, summary, o);
-  pipeline::LinkOut up;
-  up.link.change = pipeline::LinkChange::up;
-  up.link.text = "file:a.bin";
-  pump.handle(up);
-  pipeline::ImuOut imu;
-  imu.out.t = 3.0;
-  imu.out.dt = 0.01;
-  pump.handle(imu);
-  pipeline::StatusOut st;
-  st.t = 3.0;
-  st.input.link_up = true;
-  st.input.since_sample_s = 0.0;
-  pump.handle(st);
-  ASSERT_EQ(sink.messages.size(), 2u) << "imu and status, no link_up event";
-  EXPECT_EQ(sink.messages[0].first, publish::Stream::imu);
-  const nlohmann::json s = sink.last(publish::Stream::status);
+RmOptions continuous() {
+  RmOptions o;
+  o.mode = RmMode::continuous;
+  return o;
+}
+
+pipeline::LinkNote link_note(pipeline::LinkChange c, std::string text) {
+  pipeline::LinkNote n;
+  n.change = c;
+  n.text = std::move(text);
+  return n;
+}
+
+TEST(OutputStage, WithoutLinkEventsTheLinkStillShowsInStatus) {
+  Stages st(continuous(), false, {"configured", false});
+  st.output.link(link_note(pipeline::LinkChange::up, "file:a.bin"), NAN);
+  Output imu;
+  imu.t = 3.0;
+  imu.dt = 0.01;
+  st.output.on_output(imu);
+  st.output.send_status(0.0, false);
+  ASSERT_EQ(st.sink.messages.size(), 2u) << "imu and status, no link_up event";
+  EXPECT_EQ(st.sink.messages[0].first, publish::Stream::imu);
+  const nlohmann::json s = st.sink.last(publish::Stream::status);
   EXPECT_EQ(s["link"]["transport"], "file:a.bin");
   EXPECT_EQ(s["link"]["connected"], true);
   EXPECT_FALSE(s.contains("host_time"));
-  EXPECT_EQ(pump.imu_messages(), 1u);
+  EXPECT_EQ(st.output.imu_messages(), 1u);
 }
 
-TEST(OutputPump, LinkChangesAreEventsAndImuIsSkippedWithoutReceivers) {
-  CaptureSink sink;
-  sink.imu = false;
-  pipeline::PipelineStats stats;
-  LiveSummary summary;
-  OutputPump pump(sink, stats, summary, OutputPumpOptions{"tcp:127.0.0.1:1"});
-  pipeline::LinkOut down;
-  down.link.change = pipeline::LinkChange::down;
-  down.link.text = "connection refused";
-  down.t = NAN;
-  pump.handle(down);
-  pump.handle(pipeline::ImuOut{});
-  ASSERT_EQ(sink.messages.size(), 1u);
-  const nlohmann::json e = nlohmann::json::parse(sink.messages[0].second);
+TEST(OutputStage, LinkChangesAreEventsAndImuIsSkippedWithoutReceivers) {
+  Stages st(continuous(), true, {"tcp:127.0.0.1:1", true});
+  st.sink.imu = false;
+  st.output.link(link_note(pipeline::LinkChange::down, "connection refused"), NAN);
+  st.output.on_output(Output{});
+  ASSERT_EQ(st.sink.messages.size(), 1u);
+  const nlohmann::json e = nlohmann::json::parse(st.sink.messages[0].second);
   EXPECT_EQ(e["event"], "link_down");
   EXPECT_EQ(e["detail"], "connection refused");
   EXPECT_FALSE(e.contains("t"));
-  const nlohmann::json s = nlohmann::json::parse(pump.status_text());
+  const nlohmann::json s = nlohmann::json::parse(st.output.status_text());
+  EXPECT_EQ(s["link"]["transport"], "tcp:127.0.0.1:1");
   EXPECT_EQ(s["link"]["last_error"], "connection refused");
   EXPECT_EQ(s["state"], "no_data");
-  EXPECT_EQ(pump.imu_messages(), 1u);
+  EXPECT_EQ(st.output.imu_messages(), 1u);
 }
 
 TEST(ImuRawFormatter, TheSampleAsReportedWithItsSeq) {
@@ -178,22 +158,18 @@ TEST(ImuRawFormatter, TheSampleAsReportedWithItsSeq) {
   EXPECT_EQ(offline["seq"], 43);
 }
 
-TEST(OutputPump, ImuRawGoesOutOnlyWhenSomeoneReceivesIt) {
-  CaptureSink sink;
-  pipeline::PipelineStats stats;
-  LiveSummary summary;
-  OutputPump pump(sink, stats, summary, OutputPumpOptions{"x"});
-  pipeline::ImuRawOut raw;
-  raw.sample.t = 1.5;
-  raw.seq = 7;
-  pump.handle(raw);
-  ASSERT_EQ(sink.messages.size(), 1u);
-  EXPECT_EQ(sink.messages[0].first, publish::Stream::imu_raw);
-  EXPECT_EQ(nlohmann::json::parse(sink.messages[0].second)["seq"], 7);
-  sink.raw = false;
-  pump.handle(raw);
-  EXPECT_EQ(sink.messages.size(), 1u);
-  EXPECT_EQ(pump.imu_messages(), 0u) << "imu_raw is not an imu message";
+TEST(OutputStage, ImuRawGoesOutOnlyWhenSomeoneReceivesIt) {
+  Stages st(continuous());
+  ImuSample raw;
+  raw.t = 1.5;
+  st.output.raw(raw, 7, std::nullopt);
+  ASSERT_EQ(st.sink.messages.size(), 1u);
+  EXPECT_EQ(st.sink.messages[0].first, publish::Stream::imu_raw);
+  EXPECT_EQ(nlohmann::json::parse(st.sink.messages[0].second)["seq"], 7);
+  st.sink.raw = false;
+  st.output.raw(raw, 8, std::nullopt);
+  EXPECT_EQ(st.sink.messages.size(), 1u);
+  EXPECT_EQ(st.output.imu_messages(), 0u) << "imu_raw is not an imu message";
 }
 
 TEST(JsonlSink, ImuRawOnlyWithRaw) {

@@ -231,7 +231,7 @@ TEST(LiveControl, AFloodOfBadRequestsDoesNotSlowPublication) {
   // rimud saw the flood: handled or refused by the per-host request rate.
   EXPECT_GE(run.counters["requests"].get<std::uint64_t>() + run.counters["refused_rate"].get<std::uint64_t>(), 1000u)
       << run.counters.dump();
-  EXPECT_EQ(run.counters["queue_drops"], 0) << run.counters.dump();
+  EXPECT_FALSE(run.counters.contains("queue_drops")) << "removed: no stage queues";
   EXPECT_EQ(run.counters["send_errors"], 0) << run.counters.dump();
   // Every imu message arrived, in order, as the replay has it.
   const auto live = without_host_time(run.imu);

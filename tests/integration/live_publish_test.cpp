@@ -63,7 +63,8 @@ TEST(LivePublish, ImuFlowsToTwoSubscribersWithIncreasingSeq) {
   const nlohmann::json st = ca.messages("status").back();
   EXPECT_EQ(st["link"]["transport"], "tcp:127.0.0.1:" + std::to_string(server.port()));
   EXPECT_EQ(st["counters"]["bad_checksum"], 0);
-  EXPECT_EQ(st["counters"]["queue_drops"], 0);
+  EXPECT_EQ(st["counters"]["record_drops"], 0);
+  EXPECT_FALSE(st["counters"].contains("queue_drops")) << "removed: no stage queues";
   d.signal(SIGTERM);
   EXPECT_EQ(d.wait(3s), 0);
 }

@@ -139,20 +139,20 @@ bool is_count(const std::string& s) {
 }
 
 /// A status line: "HH:MM:SS status  t T s  STATE rev R  period P s  gyr bias X Y °/h  acc
-/// bias X Y mg  axial A °/h  frames N bad N drops N[  link down]".
+/// bias X Y mg  axial A °/h  frames N bad N[  link down]" (no `drops` since queue_drops left status).
 std::optional<StatusLine> parse_status(const std::string& line) {
   const std::optional<std::string> rest = after_time(line);
   if (!rest || rest->rfind("status  t ", 0) != 0) return std::nullopt;
   const std::vector<std::string> w = words(*rest);
-  if (w.size() != 29 && w.size() != 31) return std::nullopt;
+  if (w.size() != 27 && w.size() != 29) return std::nullopt;
   const std::vector<std::pair<std::size_t, const char*>> fixed = {
       {0, "status"}, {1, "t"},     {3, "s"},     {5, "rev"},    {7, "period"}, {9, "s"},
       {10, "gyr"},   {11, "bias"}, {14, "°/h"},  {15, "acc"},   {16, "bias"},  {19, "mg"},
-      {20, "axial"}, {22, "°/h"},  {23, "frames"}, {25, "bad"}, {27, "drops"}};
+      {20, "axial"}, {22, "°/h"},  {23, "frames"}, {25, "bad"}};
   for (const auto& [at, text] : fixed)
     if (w[at] != text) return std::nullopt;
-  if (!is_count(w[24]) || !is_count(w[26]) || !is_count(w[28])) return std::nullopt;
-  if (w.size() == 31 && (w[29] != "link" || w[30] != "down")) return std::nullopt;
+  if (!is_count(w[24]) || !is_count(w[26])) return std::nullopt;
+  if (w.size() == 29 && (w[27] != "link" || w[28] != "down")) return std::nullopt;
   StatusLine s;
   s.t = w[2];
   s.state = w[4];

@@ -92,12 +92,10 @@ std::string WatchView::status_text(const nlohmann::json& s) {
   const nlohmann::json c = s.value("counters", nlohmann::json::object());
   const nlohmann::json link = s.value("link", nlohmann::json::object());
   std::string text = fmt::format(
-      "t {} s  {:<10} rev {:>4}  period {} s  gyr bias {} °/h  acc bias {} mg  axial {} °/h  frames {} bad {} "
-      "drops {}",
+      "t {} s  {:<10} rev {:>4}  period {} s  gyr bias {} °/h  acc bias {} mg  axial {} °/h  frames {} bad {}",
       num(s, "t", "{:.1f}", 7), text_of(s, "state", "?"), integer(s, "rev"), num(s, "period_s", "{:.3f}", 5),
       vec(bias, "gyr", "{:+.1f}", 7, 2, rad_s_to_deg_h), vec(bias, "acc", "{:+.2f}", 6, 2, m_s2_to_mg),
-      num(bias, "axial_bias", "{:+.1f}", 7, rad_s_to_deg_h), integer(c, "frames"), integer(c, "bad_checksum"),
-      integer(c, "queue_drops"));
+      num(bias, "axial_bias", "{:+.1f}", 7, rad_s_to_deg_h), integer(c, "frames"), integer(c, "bad_checksum"));
   if (link.is_object() && !flag(link, "connected", true)) text += "  link down";
   return text;
 }

@@ -1,4 +1,4 @@
-#include "daemon/pipeline/doorbell.hpp"
+#include "daemon/record/doorbell.hpp"
 
 #include <poll.h>
 #include <sys/eventfd.h>
@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <system_error>
 
-namespace rimu::pipeline {
+namespace rimu::record {
 
 Doorbell::Doorbell() : fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
   if (fd_ < 0) throw std::system_error(errno, std::generic_category(), "eventfd");
@@ -54,4 +54,4 @@ bool Doorbell::wait(std::chrono::milliseconds timeout) {
   return false;
 }
 
-}  // namespace rimu::pipeline
+}  // namespace rimu::record

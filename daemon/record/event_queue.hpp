@@ -6,9 +6,9 @@
 
 #include <cstddef>
 
-#include "daemon/pipeline/doorbell.hpp"
+#include "daemon/record/doorbell.hpp"
 
-namespace rimu::pipeline {
+namespace rimu::record {
 
 template <class T>
 class EventQueue {
@@ -38,4 +38,4 @@ class EventQueue {
   Doorbell bell_;
 };
 
-}  // namespace rimu::pipeline
+}  // namespace rimu::record

@@ -9,7 +9,7 @@
 #include <atomic>
 #include <chrono>
 
-namespace rimu::pipeline {
+namespace rimu::record {
 
 class Doorbell {
  public:
@@ -37,4 +37,4 @@ class Doorbell {
   std::atomic<bool> armed_{false};
 };
 
-}  // namespace rimu::pipeline
+}  // namespace rimu::record
