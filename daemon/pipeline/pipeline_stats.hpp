@@ -1,6 +1,7 @@
 #pragma once
-// The pipeline's own counters, written by whichever thread sees the event and read by
-// the publisher for `status` and `overflow` events: relaxed atomics, no locks.
+// The daemon's own counters, written by whichever thread sees the event (the recorder's
+// thread, the I/O thread's core stage) and read on the I/O thread for `status` and
+// `overflow` events and on the main thread by the watchdog: relaxed atomics, no locks.
 #include <atomic>
 #include <cstdint>
 
