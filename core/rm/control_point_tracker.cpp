@@ -49,49 +49,20 @@ bool ControlPointTracker::is_wide(double w) const {
 void ControlPointTracker::add_width(double w) { widths_.push_back(w); }
 
 TrackDecision ControlPointTracker::on_closure(const ClosureObservation& c) {
-  TrackDecision d;
   const bool wide = o_.index == IndexAcquisition::wide && is_wide(c.width);
-  d.wide = wide;
   const bool narrow = widths_.size() >= 3 && c.width < o_.min_width_ratio * median_width();
   if (!wide && !narrow) add_width(c.width);
-
-  if (!acquired_) {
-    if (wide) {  // `wide`: this is magnet 0
-      acquired_ = true;
-      has_cp_ = true;
-      pos_ = 0;
-      last_a_ = c.angle;
-      last_t_ = c.t;
-      dir_ = 0;
-      rejects_ = 0;
-      d.kind = TrackDecision::Kind::acquired;
-      d.magnet = 0;
-      d.first = true;
-    }
-    return d;  // waiting
-  }
+  if (!acquired_) return acquire(c, wide);
+  TrackDecision d;
+  d.wide = wide;
   if (narrow) {
     d.kind = TrackDecision::Kind::spurious;
     return d;
   }
-
   // Step since the previous control point (or since rest), in true platform angle.
   const double step = (c.angle - last_a_) / scale_;
-  // A step beyond any count of magnets (an absurd rate or time jump: 10²⁰ rad, ∞, NaN) fits
-  // none; llround would overflow (found by tests/fuzz/rm_fuzz.cpp: LLONG_MIN − 1 below).
-  const double steps = step / spacing_;
-  const auto n0 = std::abs(steps) < 1e15 ? static_cast<std::int64_t>(std::llround(steps)) : 0;
-  std::int64_t best_n = n0;
-  double best_res = step - mag_.separation(pos_, n0);
-  for (std::int64_t n = n0 - 1; n <= n0 + 1; n += 2) {
-    const double res = step - mag_.separation(pos_, n);
-    if (std::abs(res) < std::abs(best_res)) {
-      best_res = res;
-      best_n = n;
-    }
-  }
-  d.residual = best_res;
-  const bool fits = std::abs(best_res) <= o_.index_tolerance * spacing_;
+  const std::int64_t best_n = nearest_step(step, d.residual);
+  const bool fits = std::abs(d.residual) <= o_.index_tolerance * spacing_;
   if (fits && best_n == 0 && !from_rest_) {
     // A step near 0: a spurious closure right after a control point. (From rest n = 0 is
     // magnet 0 itself: the platform rested just before it.)
@@ -109,18 +80,56 @@ TrackDecision ControlPointTracker::on_closure(const ClosureObservation& c) {
     d.kind = TrackDecision::Kind::spurious;
     return d;
   }
+  return accept(c, best_n, wide, d);
+}
+
+TrackDecision ControlPointTracker::acquire(const ClosureObservation& c, bool wide) {
+  TrackDecision d;
+  d.wide = wide;
+  if (!wide) return d;  // waiting; `wide`: this is magnet 0
+  acquired_ = true;
+  has_cp_ = true;
+  pos_ = 0;
+  last_a_ = c.angle;
+  last_t_ = c.t;
+  dir_ = 0;
+  rejects_ = 0;
+  d.kind = TrackDecision::Kind::acquired;
+  d.magnet = 0;
+  d.first = true;
+  return d;
+}
+
+std::int64_t ControlPointTracker::nearest_step(double step, double& residual) const {
+  // A step beyond any count of magnets (an absurd rate or time jump: 10²⁰ rad, ∞, NaN) fits
+  // none; llround would overflow (found by tests/fuzz/rm_fuzz.cpp: LLONG_MIN − 1 below).
+  const double steps = step / spacing_;
+  const auto n0 = std::abs(steps) < 1e15 ? static_cast<std::int64_t>(std::llround(steps)) : 0;
+  std::int64_t best_n = n0;
+  residual = step - mag_.separation(pos_, n0);
+  for (std::int64_t n = n0 - 1; n <= n0 + 1; n += 2) {
+    const double res = step - mag_.separation(pos_, n);
+    if (std::abs(res) < std::abs(residual)) {
+      residual = res;
+      best_n = n;
+    }
+  }
+  return best_n;
+}
+
+TrackDecision ControlPointTracker::accept(const ClosureObservation& c, std::int64_t n, bool wide, TrackDecision d) {
   rejects_ = 0;
   const bool was_first = !has_cp_;
-  const std::int64_t new_pos = pos_ + best_n;
-  d.steps = best_n;
-  d.known = mag_.separation(pos_, best_n);
+  const std::int64_t new_pos = pos_ + n;
+  d.steps = n;
+  d.known = mag_.separation(pos_, n);
   d.first = was_first;
   pos_ = new_pos;
   last_a_ = c.angle;
   last_t_ = c.t;
   has_cp_ = true;
   from_rest_ = false;
-  if (best_n != 0) dir_ = best_n > 0 ? 1 : -1;
+  if (n != 0) dir_ = n > 0 ? 1 : -1;
   d.magnet = magnet();
   d.kind = was_first ? TrackDecision::Kind::acquired : TrackDecision::Kind::accepted;
   if (wide && d.magnet != 0) {

@@ -74,6 +74,13 @@ class ControlPointTracker {
  private:
   bool is_wide(double w) const;
   void add_width(double w);
+  /// Not yet acquired: a wide closure is magnet 0.
+  TrackDecision acquire(const ClosureObservation& c, bool wide);
+  /// The count of magnets n whose separation from the last control point is nearest to
+  /// `step` [rad], and its residual.
+  std::int64_t nearest_step(double step, double& residual) const;
+  /// A closure that fits n magnets on: the new control point.
+  TrackDecision accept(const ClosureObservation& c, std::int64_t n, bool wide, TrackDecision d);
 
   const RmOptions& o_;
   const MagnetCalibration& mag_;

@@ -517,27 +517,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     const std::int64_t p1 = trk.position();
     const std::int64_t p0 = seg_open ? seg_p0 : p1 - d.steps;
     st.rev += static_cast<std::uint64_t>(std::abs(floor_div(p1, o.magnets) - floor_div(p0, o.magnets)));
-
-    bool segment_ok = false;
-    if (seg_open && !d.first && d.steps != 0) {
-      PhaseSegment seg{seg_t0, obs.t, seg_a0, obs.angle, seg_alpha0, d.known};
-      const int dir = d.known > 0 ? 1 : -1;
-      // Two control points at one time (device times rounded that coarse) make no segment:
-      // its rate would be infinite.
-      bool usable = !seg_broken && (obs.angle - seg_a0) * d.known > 0.0 && buf.front().t <= seg_t0 && obs.t > seg_t0;
-      if (last_dir != 0 && dir != last_dir) {
-        usable = false;
-        restart_windows();
-        RmEvent ev = make_event(obs.t, RmEventKind::direction_changed);
-        ev.direction = dir;
-        event(ev);
-        if (st.state == RmState::rotating)
-          set_state(RmState::spinup, obs.t, RmEventKind::rm_inactive, RmCause::direction_changed);
-      }
-      last_dir = dir;
-      segment_ok = usable;
-      process_segment(seg, usable, p0, p1, d.magnet);
-    }
+    const bool segment_ok = seg_open && !d.first && d.steps != 0 && close_segment(d, obs, p0, p1);
     // Calibrations that work on whole revolutions: only from revolutions of a standing
     // vehicle (the body's turns would enter the gyro angles). After motion, not merely a
     // quiet segment but the standstill confirmed: the last seconds of a braking can look
@@ -547,6 +527,46 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     // (state unknown) quiet segments count, so the spin-up's revolutions are used.
     const bool still_ok = segment_ok && (o.mode == RmMode::paper ||
                                          (vd.last_quiet() && vd.state() != VehicleState::moving));
+    revolution_calibrations(p1, obs, still_ok);
+    // The new anchor.
+    seg_open = true;
+    seg_broken = false;
+    seg_t0 = obs.t;
+    seg_a0 = obs.angle;
+    seg_p0 = p1;
+    seg_alpha0 = mag.angle(d.magnet);
+    phase.anchor(seg_alpha0, obs.angle);
+    if (!segment_ok && d.first) phase.set_scale(1.0 / (1.0 + axial.scale()), axial.scale_t1() - axial.scale_t0());
+    platform.on_control_point(obs.t, seg_alpha0, d.first ? 0.0 : d.known, segment_ok, theta_before, ripple);
+    check_platform_model(obs.t);
+    st.magnet = d.magnet;
+    st.last_cp_t = obs.t;
+    st.direction = trk.direction();
+  }
+
+  /// The segment from the last control point to this one: processed; true when usable.
+  bool close_segment(const TrackDecision& d, const ClosureObservation& obs, std::int64_t p0, std::int64_t p1) {
+    PhaseSegment seg{seg_t0, obs.t, seg_a0, obs.angle, seg_alpha0, d.known};
+    const int dir = d.known > 0 ? 1 : -1;
+    // Two control points at one time (device times rounded that coarse) make no segment:
+    // its rate would be infinite.
+    bool usable = !seg_broken && (obs.angle - seg_a0) * d.known > 0.0 && buf.front().t <= seg_t0 && obs.t > seg_t0;
+    if (last_dir != 0 && dir != last_dir) {
+      usable = false;
+      restart_windows();
+      RmEvent ev = make_event(obs.t, RmEventKind::direction_changed);
+      ev.direction = dir;
+      event(ev);
+      if (st.state == RmState::rotating)
+        set_state(RmState::spinup, obs.t, RmEventKind::rm_inactive, RmCause::direction_changed);
+    }
+    last_dir = dir;
+    process_segment(seg, usable, p0, p1, d.magnet);
+    return usable;
+  }
+
+  /// The magnet angles and the axial scale, from whole revolutions of a standing vehicle.
+  void revolution_calibrations(std::int64_t p1, const ClosureObservation& obs, bool still_ok) {
     if (mag.on_control_point(p1, obs.angle, still_ok)) {
       refresh_magnets();
       if (!magnets_event_sent) {
@@ -584,20 +604,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       event(ev);
       update_quality(obs.t);
     }
-    // The new anchor.
-    seg_open = true;
-    seg_broken = false;
-    seg_t0 = obs.t;
-    seg_a0 = obs.angle;
-    seg_p0 = p1;
-    seg_alpha0 = mag.angle(d.magnet);
-    phase.anchor(seg_alpha0, obs.angle);
-    if (!segment_ok && d.first) phase.set_scale(1.0 / (1.0 + axial.scale()), axial.scale_t1() - axial.scale_t0());
-    platform.on_control_point(obs.t, seg_alpha0, d.first ? 0.0 : d.known, segment_ok, theta_before, ripple);
-    check_platform_model(obs.t);
-    st.magnet = d.magnet;
-    st.last_cp_t = obs.t;
-    st.direction = trk.direction();
   }
 
   /// A new rate profile: saved with the installation; the first one is an event.
@@ -753,26 +759,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   void process_segment(const PhaseSegment& seg_gyro, bool usable, std::int64_t p0, std::int64_t p1, int magnet) {
     PhaseSegment seg = seg_gyro;
     HarmonicSums hs;
-    const std::size_t i0 = buf.upper_index(seg.t0), i1 = buf.upper_index(seg.t1);
-    if (usable) {
-      // What the vehicle does (judged with the correction from before this segment).
-      const bool motion = o.mode != RmMode::paper;
-      SegmentMotion m = segment_pass(seg, i0, i1, motion, hs);
-      if (motion) {
-        m.slot = magnet;
-        if (vd.on_segment(m)) on_vehicle(seg.t1);
-        st.motion_ratio = vd.last_ratio();
-        if (vd.last_quiet() && vd.state() == VehicleState::standing) {
-          if (azimuth && m.has_means) azimuth->set_vertical(m.acc_mean);
-          axial_acc_standstill(m, seg.duration(), seg.t1);
-          const int before = ripple.revolutions();
-          ripple.commit_segment(o.magnets);
-          if (ripple.revolutions() != before) on_profile(seg.t1, before == 0);
-        } else {
-          ripple.drop_segment();
-        }
-      }
-    }
+    if (usable) segment_vehicle(seg, magnet, hs);
     // While the vehicle moves the outputs take θ from the platform's own rate (ripple model).
     if (o.mode != RmMode::paper && o.ripple_phase && ripple.valid() && vd.state() == VehicleState::moving)
       seg.ripple = &ripple;
@@ -791,69 +778,101 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       last_rate_est = std::abs(seg.delta) / seg.duration();
       st.rate_rad_s = seg.delta / seg.duration();
     }
-    if (const auto sol = bias.solve()) {
-      // The axial rate's variance over the revolution beyond the white noise (N²·f_s).
-      const double fs = ic.nominal_dt() > 0.0 ? 1.0 / ic.nominal_dt() : 0.0;
-      rate_scatter = std::max(0.0, sol->ref_a - sol->ref_g * sol->ref_g - o.gyro_noise_density * o.gyro_noise_density * fs);
-      // The window is all standing when the quiet run covers its segments.
-      const std::uint64_t len = sol->last_seg - sol->first_seg + 1;
-      const bool standing = o.mode == RmMode::paper ||
-                            (static_cast<std::uint64_t>(vd.quiet_run()) >= len && sol->last_seg == seg_id);
-      Eigen::Vector2d gc = Eigen::Vector2d::Zero(), ac = Eigen::Vector2d::Zero();
-      if (o.mode != RmMode::paper) {
-        // A known lever arm r: the centripetal −ω_z²·r removed per sample (acc_c·w², c = −r).
-        ac = -o.lever_arm_m;
-        switch (o.coupling) {
-          case CouplingMethod::joint:
-            if (standing && coupling.add_standing_window(*sol, seg.t1)) {
-              st.coupling_valid = true;
-              st.coupling_revs = coupling.revs();
-              st.coupling_source = coupling.source();
-              if (!coupling_event_sent && coupling.confident()) {
-                coupling_event_sent = true;
-                RmEvent ev = make_event(seg.t1, RmEventKind::coupling_learned, coupling.source());
-                ev.value = coupling.c().x();
-                ev.value2 = coupling.c().y();
-                ev.revs = coupling.revs();
-                event(ev);
-              }
-            }
-            if (coupling.valid()) gc = coupling.c();
-            break;
-          case CouplingMethod::axis:
-            gc = sol->gyr_c_axis;
-            ac = sol->acc_c_axis;
-            break;
-          case CouplingMethod::none: break;
-        }
-      }
-      if (o.mode == RmMode::paper) {
-        // The seed's Eq. 12: this revolution's mean, nothing carried over.
-        corr.gyr_b0 = sol->gyr_b3;
-        corr.acc_b0 = sol->acc_b3;
-        in_plane_ref = BiasReference{true, sol->period, seg.t1};
-      } else {
-        // The tracker's mean of n overlapping windows, one a control point, spans one
-        // revolution plus n − 1 spacings (held while the vehicle moves: the reference ages).
-        if (tracker.add(*sol, standing))
-          in_plane_ref = BiasReference{true, sol->period * (1.0 + (tracker.windows() - 1.0) / o.magnets), seg.t1};
-        corr.gyr_b0 = tracker.gyr_b0(gc);
-        corr.acc_b0 = tracker.acc_b0(ac);
-      }
-      corr.gyr_c = gc;
-      corr.acc_c = ac;
-      corr.valid = true;
-      st.bias_valid = true;
-      // Reported as the bias at the window's mean rate (what the sensor shows while turning).
-      st.gyr_bias = corr.gyr_correction(sol->ref_g);
-      st.acc_bias = corr.acc_correction(std::sqrt(std::max(0.0, sol->ref_a)));
-      st.gyr_coupling = gc;
-      st.acc_coupling = ac;
-      st.period_s = sol->period;
-    }
+    if (const auto sol = bias.solve()) on_bias_solution(*sol, seg_id, seg.t1);
     if (usable) axial_standstill(seg, seg.t1);
+    segment_outputs(seg, usable, p0, p1, magnet);
+    update_quality(seg.t1);
+  }
 
-    // Outputs for this segment.
+  /// What the vehicle does over a usable segment (judged with the correction from before
+  /// it), and what its standstills teach; the segment's harmonic sums on the way.
+  void segment_vehicle(const PhaseSegment& seg, int magnet, HarmonicSums& hs) {
+    const std::size_t i0 = buf.upper_index(seg.t0), i1 = buf.upper_index(seg.t1);
+    const bool motion = o.mode != RmMode::paper;
+    SegmentMotion m = segment_pass(seg, i0, i1, motion, hs);
+    if (!motion) return;
+    m.slot = magnet;
+    if (vd.on_segment(m)) on_vehicle(seg.t1);
+    st.motion_ratio = vd.last_ratio();
+    if (vd.last_quiet() && vd.state() == VehicleState::standing) {
+      if (azimuth && m.has_means) azimuth->set_vertical(m.acc_mean);
+      axial_acc_standstill(m, seg.duration(), seg.t1);
+      const int before = ripple.revolutions();
+      ripple.commit_segment(o.magnets);
+      if (ripple.revolutions() != before) on_profile(seg.t1, before == 0);
+    } else {
+      ripple.drop_segment();
+    }
+  }
+
+  /// A revolution's bias solution: the in-plane correction it gives.
+  void on_bias_solution(const BiasSolution& sol, std::uint64_t seg_id, double t) {
+    // The axial rate's variance over the revolution beyond the white noise (N²·f_s).
+    const double fs = ic.nominal_dt() > 0.0 ? 1.0 / ic.nominal_dt() : 0.0;
+    rate_scatter = std::max(0.0, sol.ref_a - sol.ref_g * sol.ref_g - o.gyro_noise_density * o.gyro_noise_density * fs);
+    // The window is all standing when the quiet run covers its segments.
+    const std::uint64_t len = sol.last_seg - sol.first_seg + 1;
+    const bool standing = o.mode == RmMode::paper ||
+                          (static_cast<std::uint64_t>(vd.quiet_run()) >= len && sol.last_seg == seg_id);
+    Eigen::Vector2d gc = Eigen::Vector2d::Zero(), ac = Eigen::Vector2d::Zero();
+    if (o.mode != RmMode::paper) couplings(sol, standing, t, gc, ac);
+    if (o.mode == RmMode::paper) {
+      // The seed's Eq. 12: this revolution's mean, nothing carried over.
+      corr.gyr_b0 = sol.gyr_b3;
+      corr.acc_b0 = sol.acc_b3;
+      in_plane_ref = BiasReference{true, sol.period, t};
+    } else {
+      // The tracker's mean of n overlapping windows, one a control point, spans one
+      // revolution plus n − 1 spacings (held while the vehicle moves: the reference ages).
+      if (tracker.add(sol, standing))
+        in_plane_ref = BiasReference{true, sol.period * (1.0 + (tracker.windows() - 1.0) / o.magnets), t};
+      corr.gyr_b0 = tracker.gyr_b0(gc);
+      corr.acc_b0 = tracker.acc_b0(ac);
+    }
+    corr.gyr_c = gc;
+    corr.acc_c = ac;
+    corr.valid = true;
+    st.bias_valid = true;
+    // Reported as the bias at the window's mean rate (what the sensor shows while turning).
+    st.gyr_bias = corr.gyr_correction(sol.ref_g);
+    st.acc_bias = corr.acc_correction(std::sqrt(std::max(0.0, sol.ref_a)));
+    st.gyr_coupling = gc;
+    st.acc_coupling = ac;
+    st.period_s = sol.period;
+  }
+
+  /// The rate couplings (gyro gc, accelerometer ac) the configured method gives now.
+  void couplings(const BiasSolution& sol, bool standing, double t, Eigen::Vector2d& gc, Eigen::Vector2d& ac) {
+    // A known lever arm r: the centripetal −ω_z²·r removed per sample (acc_c·w², c = −r).
+    ac = -o.lever_arm_m;
+    switch (o.coupling) {
+      case CouplingMethod::joint:
+        if (standing && coupling.add_standing_window(sol, t)) {
+          st.coupling_valid = true;
+          st.coupling_revs = coupling.revs();
+          st.coupling_source = coupling.source();
+          if (!coupling_event_sent && coupling.confident()) {
+            coupling_event_sent = true;
+            RmEvent ev = make_event(t, RmEventKind::coupling_learned, coupling.source());
+            ev.value = coupling.c().x();
+            ev.value2 = coupling.c().y();
+            ev.revs = coupling.revs();
+            event(ev);
+          }
+        }
+        if (coupling.valid()) gc = coupling.c();
+        break;
+      case CouplingMethod::axis:
+        gc = sol.gyr_c_axis;
+        ac = sol.acc_c_axis;
+        break;
+      case CouplingMethod::none: break;
+    }
+  }
+
+  /// The segment's outputs (`increment`, `paper`), and RM's activation once a revolution's
+  /// bias solution exists.
+  void segment_outputs(const PhaseSegment& seg, bool usable, std::int64_t p0, std::int64_t p1, int magnet) {
     const bool rotating = st.state == RmState::rotating;
     if (rotating && o.mode == RmMode::increment) {
       out.add_segment(buf, corr, seg, magnet);
@@ -863,7 +882,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       if (is_used(p1) && corr.valid)
         out.emit_paper(buf, corr, seg.t1, magnet, seg.delta > 0 ? 1 : -1, st.period_s, rate_scatter, st.rev, *this);
     }
-    // RM becomes active once a revolution's bias solution exists.
     if ((st.state == RmState::spinup || st.state == RmState::stalled) && corr.valid && usable &&
         bias.window_complete()) {
       out.activate(buf, corr, seg.t1, st.rev, *this);
@@ -871,7 +889,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     } else if (st.state == RmState::stalled) {
       set_state(RmState::spinup, seg.t1, RmEventKind::rotation_resumed);
     }
-    update_quality(seg.t1);
   }
 
   void finish() {

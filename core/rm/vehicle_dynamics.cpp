@@ -86,72 +86,12 @@ bool VehicleDynamics::on_segment(const SegmentMotion& s) {
   const double lim_a = 1.3 + o_.vibration_sigmas * std::sqrt(3.0 / (3.0 * n));
   bool quiet = rg <= lim_g && ra <= lim_a;
   const std::size_t k = static_cast<std::size_t>(std::clamp(s.slot, 0, kSlots - 1));
-  if (s.has_means) {
-    // Absolute: the in-plane body rate of the segment; the axial one over about a
-    // revolution (a segment's axial mean carries its magnet's angle error until the
-    // magnets are calibrated, a revolution's does not).
-    if (s.gyr_mean.head<2>().norm() > o_.still_rate_rad_s) quiet = false;
-    // With the magnet angles known a segment's own axial mean is the body's turn about the
-    // axis (with the axis along the vehicle's lateral axis: the suspension's pitch), held
-    // to the in-plane rates' limit.
-    if (s.has_axial && s.magnets_known && std::abs(s.gyr_mean.z()) > o_.still_rate_rad_s) quiet = false;
-    if (s.has_axial) {
-      // A boxcar over the newest revolution's segments, restarted after motion: a running
-      // average would carry a braking's pitch (a turn about a horizontal axis along the
-      // vehicle's lateral axis) into the standstill for another revolution or two.
-      const std::size_t j = static_cast<std::size_t>(axial_n_ % segs_per_rev_);
-      axial_sum_ += s.gyr_mean.z() * s.n - axial_ring_[j].first;
-      axial_cnt_ += s.n - axial_ring_[j].second;
-      axial_ring_[j] = {s.gyr_mean.z() * s.n, s.n};
-      ++axial_n_;
-      if (axial_n_ >= segs_per_rev_ && std::abs(axial_sum_ / axial_cnt_) > 3.0 * o_.still_rate_rad_s) quiet = false;
-    }
-    // Relative: against the standstill at the same place in the revolution (what repeats
-    // with θ — magnet errors, the tilt swinging gravity through z — is in both).
-    // The axial reference holds only means made with the axial calibration: the scale
-    // error it removes (0.1 % of 150 °/s = 0.15 °/s) would otherwise read as a turn.
-    if (s.has_axial != ref_axial_) {
-      for (Eigen::Vector3d& w : w_ref_) w.z() = 0.0;
-      ref_axial_ = s.has_axial;
-      ref_axial_n_.fill(0);
-    }
-    if (f_ref_n_[k] > 0) {
-      if ((s.acc_mean - f_ref_[k]).norm() > o_.still_force_m_s2) quiet = false;
-      Eigen::Vector3d dw = s.gyr_mean - w_ref_[k];
-      if (!s.has_axial || ref_axial_n_[k] == 0) dw.z() = 0.0;
-      if (dw.norm() > o_.still_rate_rad_s) quiet = false;
-    }
-  }
+  if (s.has_means && !means_quiet(s, k)) quiet = false;
   if (quiet) {
     ++quiet_run_;
-    if (s.has_means) {
-      // A running mean over the last 16; the first mean after a reset is taken as it is
-      // (what the slot held before is another standstill's, or was never set).
-      ++f_ref_n_[k];
-      if (f_ref_n_[k] == 1) {
-        f_ref_[k] = s.acc_mean;
-        w_ref_[k].head<2>() = s.gyr_mean.head<2>();
-      } else {
-        const double w = 1.0 / std::min(f_ref_n_[k], 16);
-        f_ref_[k] += w * (s.acc_mean - f_ref_[k]);
-        w_ref_[k].head<2>() += w * (s.gyr_mean.head<2>() - w_ref_[k].head<2>());
-      }
-      if (s.has_axial) {
-        ++ref_axial_n_[k];
-        if (ref_axial_n_[k] == 1)
-          w_ref_[k].z() = s.gyr_mean.z();
-        else
-          w_ref_[k].z() += (s.gyr_mean.z() - w_ref_[k].z()) / std::min(ref_axial_n_[k], 16);
-      }
-    }
+    if (s.has_means) learn_reference(s, k);
   } else {
-    quiet_run_ = 0;
-    f_ref_n_.fill(0);
-    ref_axial_n_.fill(0);
-    axial_n_ = 0;
-    axial_sum_ = 0.0;
-    axial_cnt_ = 0;
-    axial_ring_.fill({0.0, 0});
+    restart();
   }
   const bool strong = last_ratio_ > o_.rough_ratio;
   strong_avg_ += 0.1 * ((strong ? 1.0 : 0.0) - strong_avg_);
@@ -162,6 +102,76 @@ bool VehicleDynamics::on_segment(const SegmentMotion& s) {
   if (!quiet) state_ = VehicleState::moving;
   else if (quiet_run_ >= segs_for_standing_) state_ = VehicleState::standing;
   return state_ != before;
+}
+
+bool VehicleDynamics::means_quiet(const SegmentMotion& s, std::size_t k) {
+  bool quiet = true;
+  // Absolute: the in-plane body rate of the segment; the axial one over about a
+  // revolution (a segment's axial mean carries its magnet's angle error until the
+  // magnets are calibrated, a revolution's does not).
+  if (s.gyr_mean.head<2>().norm() > o_.still_rate_rad_s) quiet = false;
+  // With the magnet angles known a segment's own axial mean is the body's turn about the
+  // axis (with the axis along the vehicle's lateral axis: the suspension's pitch), held
+  // to the in-plane rates' limit.
+  if (s.has_axial && s.magnets_known && std::abs(s.gyr_mean.z()) > o_.still_rate_rad_s) quiet = false;
+  if (s.has_axial) {
+    // A boxcar over the newest revolution's segments, restarted after motion: a running
+    // average would carry a braking's pitch (a turn about a horizontal axis along the
+    // vehicle's lateral axis) into the standstill for another revolution or two.
+    const std::size_t j = static_cast<std::size_t>(axial_n_ % segs_per_rev_);
+    axial_sum_ += s.gyr_mean.z() * s.n - axial_ring_[j].first;
+    axial_cnt_ += s.n - axial_ring_[j].second;
+    axial_ring_[j] = {s.gyr_mean.z() * s.n, s.n};
+    ++axial_n_;
+    if (axial_n_ >= segs_per_rev_ && std::abs(axial_sum_ / axial_cnt_) > 3.0 * o_.still_rate_rad_s) quiet = false;
+  }
+  // Relative: against the standstill at the same place in the revolution (what repeats
+  // with θ — magnet errors, the tilt swinging gravity through z — is in both).
+  // The axial reference holds only means made with the axial calibration: the scale
+  // error it removes (0.1 % of 150 °/s = 0.15 °/s) would otherwise read as a turn.
+  if (s.has_axial != ref_axial_) {
+    for (Eigen::Vector3d& w : w_ref_) w.z() = 0.0;
+    ref_axial_ = s.has_axial;
+    ref_axial_n_.fill(0);
+  }
+  if (f_ref_n_[k] > 0) {
+    if ((s.acc_mean - f_ref_[k]).norm() > o_.still_force_m_s2) quiet = false;
+    Eigen::Vector3d dw = s.gyr_mean - w_ref_[k];
+    if (!s.has_axial || ref_axial_n_[k] == 0) dw.z() = 0.0;
+    if (dw.norm() > o_.still_rate_rad_s) quiet = false;
+  }
+  return quiet;
+}
+
+void VehicleDynamics::learn_reference(const SegmentMotion& s, std::size_t k) {
+  // A running mean over the last 16; the first mean after a reset is taken as it is
+  // (what the slot held before is another standstill's, or was never set).
+  ++f_ref_n_[k];
+  if (f_ref_n_[k] == 1) {
+    f_ref_[k] = s.acc_mean;
+    w_ref_[k].head<2>() = s.gyr_mean.head<2>();
+  } else {
+    const double w = 1.0 / std::min(f_ref_n_[k], 16);
+    f_ref_[k] += w * (s.acc_mean - f_ref_[k]);
+    w_ref_[k].head<2>() += w * (s.gyr_mean.head<2>() - w_ref_[k].head<2>());
+  }
+  if (s.has_axial) {
+    ++ref_axial_n_[k];
+    if (ref_axial_n_[k] == 1)
+      w_ref_[k].z() = s.gyr_mean.z();
+    else
+      w_ref_[k].z() += (s.gyr_mean.z() - w_ref_[k].z()) / std::min(ref_axial_n_[k], 16);
+  }
+}
+
+void VehicleDynamics::restart() {
+  quiet_run_ = 0;
+  f_ref_n_.fill(0);
+  ref_axial_n_.fill(0);
+  axial_n_ = 0;
+  axial_sum_ = 0.0;
+  axial_cnt_ = 0;
+  axial_ring_.fill({0.0, 0});
 }
 
 }  // namespace rimu

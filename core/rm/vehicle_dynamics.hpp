@@ -75,6 +75,13 @@ class VehicleDynamics {
  private:
   double gyr_noise_var() const;
   double acc_noise_var() const;
+  /// The segment's means within the standstill's limits (absolute, and against the same
+  /// place in the revolution); advances the axial boxcar.
+  bool means_quiet(const SegmentMotion& s, std::size_t slot);
+  /// A quiet segment's means into the standstill's reference at its place.
+  void learn_reference(const SegmentMotion& s, std::size_t slot);
+  /// Motion: the run and every reference start over.
+  void restart();
 
   const RmOptions& o_;
   int segs_for_standing_;
