@@ -36,10 +36,20 @@ double wrap_2pi(double a) {
   return a < 0 ? a + two_pi : a;
 }
 
-// `paper` is the seed's computation: Eq. 12 mean, no coupling, no axial calibration applied.
+// The mode's policy, chosen once: `paper` is the seed's computation — Eq. 12 mean, no
+// coupling and no lever arm, no rate profile, no standstill refreshes of the axial bias or
+// accelerometer, no saved constants, no vehicle dynamics; the extended modes use them all
+// (as configured). What remains of `paper` below is `RmOptions::mode` where it selects
+// an output form, and `aware` (the vehicle's state matters).
 RmOptions effective(const RmOptions& o) {
   RmOptions e = o;
-  if (e.mode == RmMode::paper) e.bias = BiasMethod::mean;
+  if (e.mode == RmMode::paper) {
+    e.bias = BiasMethod::mean;
+    e.coupling = CouplingMethod::none;
+    e.lever_arm_m.setZero();
+    e.ripple_phase = false;
+    e.axial_zupt = false;
+  }
   return e;
 }
 
@@ -61,6 +71,7 @@ struct LockedGyroMean {
 struct RmEngine::Impl : OutputIntegrator::Emit {
   Impl(const RmOptions& options, const InstallationCalibration* saved)
       : o(effective(options)),
+        aware(o.mode != RmMode::paper),
         ic(o),
         buf(o.buffer_capacity()),
         deb(o.debounce_s),
@@ -89,6 +100,9 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   }
 
   RmOptions o;
+  /// Not `paper`: the vehicle's state matters (vehicle dynamics, standstill-only learning,
+  /// saved constants, the quality's checks) and the in-plane bias is tracked, not Eq. 12's.
+  const bool aware;
   RmStatus st;
   InputConditioner ic;
   SampleBuffer buf;
@@ -142,19 +156,19 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   // ---------------------------------------------------------------- load / save
   void load(const InstallationCalibration& c) {
     if (c.magnet_revs > 0 && o.magnet_calibration) mag.load(c.magnet_angles.data(), c.magnet_revs);
-    if (c.axial_scale_revs > 0 && o.axial_calibration && o.mode != RmMode::paper) {
+    if (c.axial_scale_revs > 0 && o.axial_calibration && aware) {
       axial.load_scale(c.axial_scale, c.axial_scale_revs);
       corr.axial_scale = axial.scale();
       trk.set_axial_scale(axial.scale());
       st.axial_scale_valid = true;
       st.axial_scale = axial.scale();
     }
-    if (c.coupling_revs > 0 && o.coupling == CouplingMethod::joint && o.mode != RmMode::paper) {
+    if (c.coupling_revs > 0 && o.coupling == CouplingMethod::joint) {
       coupling.load(c.gyr_coupling, c.coupling_revs);
       st.coupling_valid = true;
       st.coupling_revs = c.coupling_revs;
     }
-    if (c.profile_revs > 0 && o.ripple_phase && o.mode != RmMode::paper) {
+    if (c.profile_revs > 0 && o.ripple_phase) {
       RippleProfile::Coefficients k;
       k(0) = 1.0;
       for (std::size_t i = 0; i < InstallationCalibration::profile_terms; ++i)
@@ -164,7 +178,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         st.profile_revs = ripple.revolutions();
       }
     }
-    if (c.axial_acc_s > 0.0 && o.axial_acc && axial_acc.site_known() && o.mode != RmMode::paper) {
+    if (c.axial_acc_s > 0.0 && o.axial_acc && axial_acc.site_known() && aware) {
       corr.axial_acc = c.axial_acc;
       st.axial_acc = c.axial_acc;
       st.axial_acc_s = c.axial_acc_s;
@@ -242,11 +256,11 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   /// bias from a standing vehicle.
   void update_quality(double t) {
     RmCause why = RmCause::none;
-    const bool needs_coupling = o.mode != RmMode::paper && o.coupling == CouplingMethod::joint;
+    const bool needs_coupling = o.coupling == CouplingMethod::joint;
     const bool coupling_ok = !needs_coupling || coupling.confident();
-    const bool axial_ok = !o.axial_calibration || o.mode == RmMode::paper || axial.done() || axial.scale_loaded() ||
+    const bool axial_ok = !o.axial_calibration || !aware || axial.done() || axial.scale_loaded() ||
                           !axial.bias_valid();
-    const bool profile_ok = o.mode == RmMode::paper || !o.ripple_phase || ripple.valid();
+    const bool profile_ok = !o.ripple_phase || ripple.valid();
     // What the learning still waits for (status installation.waiting_for).
     st.waiting_for = !coupling_ok  ? coupling.waiting_for()
                      : !axial_ok   ? "quiet standing revolutions for the axial scale"
@@ -254,9 +268,9 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
                                    : "";
     if (st.state != RmState::rotating) why = RmCause::not_rotating;
     else if (!coupling_ok || !axial_ok || !profile_ok) why = RmCause::constants_unlearned;
-    else if (platform_misfit && o.mode != RmMode::paper) why = RmCause::platform_misfit;
+    else if (platform_misfit && aware) why = RmCause::platform_misfit;
     else if (vd.rough()) why = RmCause::strong_motion;
-    else if (!tracker.standing_seen() && o.mode != RmMode::paper) why = RmCause::no_standstill;
+    else if (!tracker.standing_seen() && aware) why = RmCause::no_standstill;
     const bool good = why == RmCause::none;
     if (good == st.rm_good && (good || why == st.rm_quality_reason)) return;
     st.rm_good = good;
@@ -275,7 +289,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     // `paper` (Eq. 14) keeps the raw axial rate: its bias is the prior's.
     if (o_.rm || st.state == RmState::locked)
       variance.apply(with_var, x, corr.valid ? in_plane_ref : BiasReference{},
-                     o.mode == RmMode::paper && o_.rm ? BiasReference{} : axial_ref, axial_acc_ref);
+                     !aware && o_.rm ? BiasReference{} : axial_ref, axial_acc_ref);
     sink->on_output(with_var);
   }
 
@@ -312,7 +326,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   /// the profile is learned or the vehicle moves (then the gyro holds its turns too); from
   /// the axial gyro only while standing without a profile.
   bool use_platform_model() const {
-    return o.ripple_phase && o.mode != RmMode::paper && (ripple.valid() || vd.state() == VehicleState::moving);
+    return o.ripple_phase && (ripple.valid() || vd.state() == VehicleState::moving);
   }
   PlatformTurn output_turn(const BufferedSample& s) const {
     if (use_platform_model()) {
@@ -356,7 +370,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   void on_motion_start(double t) {
     // The lock just ended: its in-plane gyro mean is the coupling's reference, unless the
     // vehicle was last seen moving (the mean would hold its turns).
-    if (o.mode != RmMode::paper && locked_gyr.n > 0.0 && vd.state() != VehicleState::moving)
+    if (aware && locked_gyr.n > 0.0 && vd.state() != VehicleState::moving)
       coupling.set_lock(locked_gyr.sum / locked_gyr.n, locked_gyr.seconds(), t);
     locked_gyr.clear();
     if (st.state != RmState::locked) return;
@@ -525,7 +539,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     // pitch is a turn about the axis — it moved the magnet angles by 0.01–0.02° (in-plane acc
     // error g·0.01° = 0.17 mg) before the confirmation was required here. At the start
     // (state unknown) quiet segments count, so the spin-up's revolutions are used.
-    const bool still_ok = segment_ok && (o.mode == RmMode::paper ||
+    const bool still_ok = segment_ok && (!aware ||
                                          (vd.last_quiet() && vd.state() != VehicleState::moving));
     revolution_calibrations(p1, obs, still_ok);
     // The new anchor.
@@ -699,7 +713,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   /// start-up axial calibration (which the standing revolutions would otherwise disturb):
   /// time passes on every segment, a standing one also measures.
   void axial_standstill(const PhaseSegment& seg, double t) {
-    if (!o.axial_zupt || o.mode == RmMode::paper || !axial.bias_valid()) return;
+    if (!o.axial_zupt || !axial.bias_valid()) return;
     if (!(axial.done() || axial.scale_loaded())) return;
     zupt.predict(t);
     if (vd.state() != VehicleState::standing) {
@@ -733,7 +747,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   /// The axial accelerometer against normal gravity from a quiet standing segment
   /// (AxialAccelerometer; its body-frame mean is already corrected by the estimate).
   void axial_acc_standstill(const SegmentMotion& m, double duration, double t) {
-    if (!o.axial_acc || o.mode == RmMode::paper || !axial_acc.site_known() || !m.has_means) return;
+    if (!o.axial_acc || !aware || !axial_acc.site_known() || !m.has_means) return;
     axial_acc.add(m.acc_mean, duration);
     if (!axial_acc.observable()) {
       if (st.axial_acc_state != AxialAccState::estimated) st.axial_acc_state = AxialAccState::unobservable;
@@ -761,7 +775,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     HarmonicSums hs;
     if (usable) segment_vehicle(seg, magnet, hs);
     // While the vehicle moves the outputs take θ from the platform's own rate (ripple model).
-    if (o.mode != RmMode::paper && o.ripple_phase && ripple.valid() && vd.state() == VehicleState::moving)
+    if (o.ripple_phase && ripple.valid() && vd.state() == VehicleState::moving)
       seg.ripple = &ripple;
     // What this segment's `continuous` outputs erred by (their variances; before the phase
     // and the correction move on).
@@ -788,7 +802,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   /// it), and what its standstills teach; the segment's harmonic sums on the way.
   void segment_vehicle(const PhaseSegment& seg, int magnet, HarmonicSums& hs) {
     const std::size_t i0 = buf.upper_index(seg.t0), i1 = buf.upper_index(seg.t1);
-    const bool motion = o.mode != RmMode::paper;
+    const bool motion = aware;
     SegmentMotion m = segment_pass(seg, i0, i1, motion, hs);
     if (!motion) return;
     m.slot = magnet;
@@ -812,11 +826,11 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     rate_scatter = std::max(0.0, sol.ref_a - sol.ref_g * sol.ref_g - o.gyro_noise_density * o.gyro_noise_density * fs);
     // The window is all standing when the quiet run covers its segments.
     const std::uint64_t len = sol.last_seg - sol.first_seg + 1;
-    const bool standing = o.mode == RmMode::paper ||
+    const bool standing = !aware ||
                           (static_cast<std::uint64_t>(vd.quiet_run()) >= len && sol.last_seg == seg_id);
     Eigen::Vector2d gc = Eigen::Vector2d::Zero(), ac = Eigen::Vector2d::Zero();
-    if (o.mode != RmMode::paper) couplings(sol, standing, t, gc, ac);
-    if (o.mode == RmMode::paper) {
+    couplings(sol, standing, t, gc, ac);  // `paper`: none, no lever arm (effective())
+    if (!aware) {
       // The seed's Eq. 12: this revolution's mean, nothing carried over.
       corr.gyr_b0 = sol.gyr_b3;
       corr.acc_b0 = sol.acc_b3;
