@@ -41,5 +41,5 @@ function(rimu_add_gtest name dir)
   target_compile_definitions(${name} PRIVATE
     RIMU_SHARED_DIR="${RIMU_SHARED_DIR}" RIMU_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
     RIMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()

@@ -1,8 +1,8 @@
 #pragma once
 // Standing segments gathered into whole revolutions for the axial-bias filter, each handed on
 // only when it agrees with the one before it.
+#include <array>
 #include <optional>
-#include <vector>
 
 namespace rimu {
 
@@ -39,8 +39,12 @@ class AxialStillness {
  private:
   double noise_density_;
   int magnets_;
+  /// At most this many segments a revolution (RmOptions: 2..16 magnets). Fixed storage:
+  /// the engine's sample path does not allocate.
+  static constexpr int max_segments = 16;
   struct Revolution {
-    std::vector<double> integral, duration;  ///< per segment, in the order of the revolution
+    std::array<double, max_segments> integral{}, duration{};  ///< per place in the revolution
+    int n = 0;                                                 ///< places filled
     double rate() const;
     double seconds() const;
   };

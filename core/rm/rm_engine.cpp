@@ -69,7 +69,7 @@ struct LockedGyroMean {
 }  // namespace
 
 struct RmEngine::Impl : OutputIntegrator::Emit {
-  Impl(const RmOptions& options, const InstallationCalibration* saved)
+  Impl(const RmOptions& options, RmSink& sink_, const InstallationCalibration* saved)
       : o(effective(options)),
         aware(o.mode != RmMode::paper),
         ic(o),
@@ -92,7 +92,8 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
                                  o.gyro_bias_spread},
                  TriadErrorModel{o.acc_noise_density, o.acc_bias_instability, o.acc_bias_corr_time_s,
                                  o.acc_bias_spread}),
-        spacing(two_pi / o.magnets) {
+        spacing(two_pi / o.magnets),
+        sink(&sink_) {
     st.magnets = o.magnets;
     st.axial_acc_state = o.axial_acc && axial_acc.site_known() ? AxialAccState::learning : AxialAccState::no_site;
     if (saved && saved->any() && !saved->validate(o.magnets)) load(*saved);
@@ -133,7 +134,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   double rate_scatter = 0.0;   ///< axial rate's variance over the last revolution beyond the noise
   LockedGyroMean locked_gyr;
   double spacing;
-  RmSink* sink = nullptr;
+  RmSink* sink;  ///< given at construction
   InstallationCalibration saved_;  // what was loaded (kept for installation())
   bool loaded = false;
 
@@ -918,22 +919,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   }
 };
 
-RmEngine::RmEngine(const RmOptions& options, const InstallationCalibration* saved)
-    : impl_(std::make_unique<Impl>(options, saved)) {}
+RmEngine::RmEngine(const RmOptions& options, RmSink& sink, const InstallationCalibration* saved)
+    : impl_(std::make_unique<Impl>(options, sink, saved)) {}
 RmEngine::~RmEngine() = default;
 
-void RmEngine::push_sample(const ImuSample& s, RmSink& sink) {
-  impl_->sink = &sink;
-  impl_->push_sample(s);
-}
-void RmEngine::push_edge(const ReedEdge& e, RmSink& sink) {
-  impl_->sink = &sink;
-  impl_->push_edge(e);
-}
-void RmEngine::finish(RmSink& sink) {
-  impl_->sink = &sink;
-  impl_->finish();
-}
+void RmEngine::push_sample(const ImuSample& s) { impl_->push_sample(s); }
+void RmEngine::push_edge(const ReedEdge& e) { impl_->push_edge(e); }
+void RmEngine::finish() { impl_->finish(); }
 const RmStatus& RmEngine::status() const { return impl_->st; }
 const RmOptions& RmEngine::options() const { return impl_->o; }
 InstallationCalibration RmEngine::installation() const { return impl_->installation(); }

@@ -24,19 +24,20 @@ class RmSink {
 
 class RmEngine {
  public:
-  /// `saved`: installation constants an earlier run learned (validated by the caller with
+  /// `sink` receives every output and event (it outlives the engine); `saved`: installation
+  /// constants an earlier run learned (validated by the caller with
   /// InstallationCalibration::validate); applied from the start.
-  explicit RmEngine(const RmOptions& options, const InstallationCalibration* saved = nullptr);
+  RmEngine(const RmOptions& options, RmSink& sink, const InstallationCalibration* saved = nullptr);
   ~RmEngine();
   RmEngine(const RmEngine&) = delete;
   RmEngine& operator=(const RmEngine&) = delete;
 
   /// Samples and edges must arrive in device-time order (an edge after the sample that
   /// precedes it). Out-of-order input is counted and dropped, never a crash.
-  void push_sample(const ImuSample& s, RmSink& sink);
-  void push_edge(const ReedEdge& e, RmSink& sink);
+  void push_sample(const ImuSample& s);
+  void push_edge(const ReedEdge& e);
   /// End of input: emit what can still be emitted.
-  void finish(RmSink& sink);
+  void finish();
 
   const RmStatus& status() const;
   const RmOptions& options() const;

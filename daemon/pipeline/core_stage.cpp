@@ -25,7 +25,7 @@ CoreStage::CoreStage(const RmOptions& options, HostClock& clock, OutputStage& ou
       clock_(clock),
       output_(output),
       stats_(stats),
-      engine_(std::make_unique<RmEngine>(options, saved)),
+      engine_(std::make_unique<RmEngine>(options, output_, saved)),
       pacer_(status_period_s) {}
 
 CoreStage::~CoreStage() = default;
@@ -95,7 +95,7 @@ void CoreStage::resolve(bool restarted) {
     restart(held_.sample.t, "and went on from there");
     feed(held_);
   } else {
-    engine_->push_sample(held_.sample, output_);  // out of order: the engine drops and counts it
+    engine_->push_sample(held_.sample);  // out of order: the engine drops and counts it
     PipelineStats::bump(stats_.samples_in);
   }
   for (std::size_t i = 0; i < held_edge_count_; ++i) edge(held_edges_[i]);
@@ -103,7 +103,7 @@ void CoreStage::resolve(bool restarted) {
 }
 
 void CoreStage::restart(double t, const char* how) {
-  engine_->finish(output_);
+  engine_->finish();
   output_.event(t, "stream_restarted",
                 fmt::format("device time went back from {:.4f} s to {:.4f} s {}: the device restarted, RM starts afresh",
                             last_t_, t, how));
@@ -113,7 +113,7 @@ void CoreStage::restart(double t, const char* how) {
   // would otherwise sit beside the new one's, and glibc kept the room of both (the soak's
   // one step of +784 kB RSS at a restart, scripts/soak.sh).
   engine_.reset();
-  engine_ = std::make_unique<RmEngine>(options_, &known);
+  engine_ = std::make_unique<RmEngine>(options_, output_, &known);
   fresh_engine_ = true;
 }
 
@@ -124,7 +124,7 @@ void CoreStage::feed(const SampleIn& in) {
   }
   last_t_ = in.sample.t;
   have_t_ = true;
-  engine_->push_sample(in.sample, output_);
+  engine_->push_sample(in.sample);
   PipelineStats::bump(stats_.samples_in);
 }
 
@@ -133,15 +133,15 @@ void CoreStage::edge(const ReedEdge& e) {
     fresh_engine_ = false;
     ReedEdge first = e;
     first.lost_before = 0;
-    engine_->push_edge(first, output_);
+    engine_->push_edge(first);
     return;
   }
-  engine_->push_edge(e, output_);
+  engine_->push_edge(e);
 }
 
 void CoreStage::finish() {
   if (holding_) resolve(false);
-  engine_->finish(output_);
+  engine_->finish();
 }
 
 }  // namespace rimu::pipeline

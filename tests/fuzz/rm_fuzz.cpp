@@ -385,7 +385,7 @@ struct Run {
       last_sample_t = chk.last_t = s.t;
     }
     counting = true;
-    eng.push_sample(s, chk);
+    eng.push_sample(s);
     counting = false;
     after_push();
   }
@@ -398,7 +398,7 @@ struct Run {
       if (!plausible(e.t, plausible_time)) chk.plausible_input = false;
     }
     counting = true;
-    eng.push_edge(e, chk);
+    eng.push_edge(e);
     counting = false;
     after_push();
   }
@@ -545,8 +545,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     saved = read_saved(r, opt.o.magnets);
     use_saved = saved.any() && !saved.validate(opt.o.magnets);
   }
-  RmEngine eng(opt.o, use_saved ? &saved : nullptr);
   Checker chk;
+  RmEngine eng(opt.o, chk, use_saved ? &saved : nullptr);
   chk.mode = opt.o.mode;
   chk.magnets = opt.o.magnets;
   const char* verbose = std::getenv("RM_FUZZ_VERBOSE");
@@ -554,7 +554,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Run run(eng, chk, eng.options(), opt.rate_hz, opt.t0);
   for (std::size_t n = 0; n < max_ops && r.more() && run.samples < max_samples; ++n) run.op(r.byte(), r);
 
-  eng.finish(chk);
+  eng.finish();
   check_status(eng.status(), chk);
   if (chk.plausible_input && run.have)
     check(close(chk.end, chk.last_t, 1e-9), "after finish() the outputs do not end at the last sample", chk.end,

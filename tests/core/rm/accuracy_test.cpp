@@ -18,9 +18,9 @@ struct Eps {
 // Mean output error over the T seconds after RM became active, × T (ε = Δω·T).
 Eps run_eps(Synth s, RmOptions o, double T) {
   o.sampling = s.mean_samples ? Sampling::mean : Sampling::point;  // what the generator's samples are
-  RmEngine eng(o);
   Collect c;
-  s.run(eng, c, s.t_lock + 10.0 + T + 3.0);
+  RmEngine eng(o, c);
+  s.run(eng, s.t_lock + 10.0 + T + 3.0);
   double t0 = -1;
   Eigen::Vector3d dth = Eigen::Vector3d::Zero(), dv = Eigen::Vector3d::Zero();
   double span = 0.0;

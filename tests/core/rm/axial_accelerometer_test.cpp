@@ -92,9 +92,9 @@ TEST(AxialAccelerometer, TheEngineCorrectsTheAxialOutputAtAStandstillAndHoldsIt)
   o.sampling = Sampling::point;  // Synth's samples are values at their time
   o.mode = RmMode::increment;
   o.latitude_deg = 50.45;
-  RmEngine eng(o);
   Collect c;
-  s.run(eng, c, 80.0);
+  RmEngine eng(o, c);
+  s.run(eng, 80.0);
   EXPECT_EQ(eng.status().axial_acc_state, AxialAccState::estimated);
   EXPECT_NEAR(eng.status().axial_acc, 0.024, 1e-6);
   EXPECT_TRUE(c.has_event("axial_acc_estimated"));
@@ -109,7 +109,8 @@ TEST(AxialAccelerometer, TheEngineCorrectsTheAxialOutputAtAStandstillAndHoldsIt)
   const InstallationCalibration saved = eng.installation();
   EXPECT_NEAR(saved.axial_acc, 0.024, 1e-6);
   EXPECT_GT(saved.axial_acc_s, 5.0);
-  RmEngine next(o, &saved);
+  Collect none;
+  RmEngine next(o, none, &saved);
   EXPECT_EQ(next.status().axial_acc_state, AxialAccState::estimated);
   EXPECT_NEAR(next.status().axial_acc, 0.024, 1e-6);
 }

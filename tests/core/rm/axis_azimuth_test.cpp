@@ -86,8 +86,8 @@ TEST(AxisAzimuth, AStopAfterAUTurnLeavesTheAxialBiasWhereItWas) {
   o.latitude_deg = 50.45;
   o.axis_azimuth_deg = 0.0;
   o.gyro_noise_density = 0.002 * deg_to_rad;
-  RmEngine eng(o);
   test::Collect sink;
+  RmEngine eng(o, sink);
   sim::Simulator sim(so);
   sim::SimStep step;
   const double drive_t = so.platform.locked_s + so.platform.ramp_s + so.vehicle.standstill_s;
@@ -96,15 +96,15 @@ TEST(AxisAzimuth, AStopAfterAUTurnLeavesTheAxialBiasWhereItWas) {
   while (sim.next(step)) {
     const sim::SimSample& s = step.sample;
     const double t0 = s.t - s.t_sim;  // device time of simulation time 0
-    for (const sim::SimEdge& e : step.edges) eng.push_edge(ReedEdge{t0 + e.t_sim, e.closed, 0}, sink);
-    eng.push_sample(ImuSample{s.t, s.acc, s.gyr, s.status, s.packet_counter, SampleKind::rates}, sink);
+    for (const sim::SimEdge& e : step.edges) eng.push_edge(ReedEdge{t0 + e.t_sim, e.closed, 0});
+    eng.push_sample(ImuSample{s.t, s.acc, s.gyr, s.status, s.packet_counter, SampleKind::rates});
     if (!have_before && s.t_sim >= drive_t) {
       ASSERT_TRUE(eng.status().axial_bias_valid);
       bias_before = eng.status().axial_bias;
       have_before = true;
     }
   }
-  eng.finish(sink);
+  eng.finish();
   ASSERT_TRUE(have_before);
   const RmStatus& st = eng.status();
   ASSERT_GE(st.axial_bias_updates, 2u) << "standstills before and after the drive";

@@ -362,9 +362,9 @@ TEST(RmEngine, SavedConstantsApplyFromTheStart) {
   s.gyr_z_scale = 0.001;
   InstallationCalibration saved;
   {
-    RmEngine first(increment());
     Collect c;
-    s.run(first, c, 90.0);
+    RmEngine first(increment(), c);
+    s.run(first, 90.0);
     saved = first.installation();
   }
   EXPECT_GT(saved.magnet_revs, 10);
@@ -373,7 +373,8 @@ TEST(RmEngine, SavedConstantsApplyFromTheStart) {
   EXPECT_NEAR(saved.axial_scale, 0.001, 1e-7);
   ASSERT_FALSE(saved.validate(4));
   // The next start: the constants hold before any revolution is complete.
-  RmEngine next(increment(), &saved);
+  Collect none;
+  RmEngine next(increment(), none, &saved);
   EXPECT_TRUE(next.status().calibration_loaded);
   EXPECT_TRUE(next.status().coupling_valid);
   EXPECT_NEAR(next.status().axial_scale, 0.001, 1e-7);
@@ -381,16 +382,16 @@ TEST(RmEngine, SavedConstantsApplyFromTheStart) {
   // A foreign file (other magnet count) is not applied.
   InstallationCalibration foreign = saved;
   foreign.magnets = 8;
-  RmEngine other(increment(), &foreign);
+  RmEngine other(increment(), none, &foreign);
   EXPECT_FALSE(other.status().calibration_loaded);
 }
 
 TEST(RmEngine, StructuredEventsCarryTheirFields) {
   Synth s;
   s.gyr_z_scale = 0.001;
-  RmEngine eng(increment());
   Collect c;
-  s.run(eng, c, 90.0);
+  RmEngine eng(increment(), c);
+  s.run(eng, 90.0);
   bool bias = false, cal = false, coupling = false;
   for (const RmEvent& e : c.ev) {
     if (e.kind == RmEventKind::axial_bias_estimated) {

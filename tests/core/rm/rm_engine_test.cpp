@@ -53,9 +53,9 @@ void expect_tiling(const std::vector<Output>& out, double t_first, double t_last
 TEST(RmEngine, IncrementHorizontalAxisIsExact) {
   Synth s;
   s.f_body = {9.81, 0.0, 0.0};  // horizontal rotation axis: gravity turns through x/y
-  RmEngine eng(opts(RmMode::increment));
   Collect c;
-  s.run(eng, c, 60.0);
+  RmEngine eng(opts(RmMode::increment), c);
+  s.run(eng, 60.0);
   int rm = 0;
   for (const Output& o : c.out) {
     if (!o.rm) continue;
@@ -81,9 +81,9 @@ TEST(RmEngine, IncrementHorizontalAxisIsExact) {
 TEST(RmEngine, PassThroughWhileLocked) {
   Synth s;
   s.t_lock = 3.0;
-  RmEngine eng(opts(RmMode::increment));
   Collect c;
-  s.run(eng, c, 2.9);  // never turns
+  RmEngine eng(opts(RmMode::increment), c);
+  s.run(eng, 2.9);  // never turns
   ASSERT_GE(c.out.size(), 5u);
   for (const Output& o : c.out) {
     EXPECT_FALSE(o.rm);
@@ -104,20 +104,20 @@ TEST(RmEngine, PassThroughWhileLocked) {
 TEST(RmEngine, TimeJumpWhileLockedIsOneOutput) {
   for (const double jump : {1.0e6, 1.0e17}) {
     Synth s;
-    RmEngine eng(opts(RmMode::increment));
     Collect c;
-    for (int i = 0; i < 100; ++i) eng.push_sample(s.sample(s.t_start + 0.01 * i), c);
+    RmEngine eng(opts(RmMode::increment), c);
+    for (int i = 0; i < 100; ++i) eng.push_sample(s.sample(s.t_start + 0.01 * i));
     const std::size_t before = c.out.size();
     const double t_last = s.t_start + 0.99;
     const double t_jump = t_last + jump;
-    eng.push_sample(s.sample(t_jump), c);
+    eng.push_sample(s.sample(t_jump));
     ASSERT_LE(c.out.size(), before + 2) << "jump " << jump;
     ASSERT_GT(c.out.size(), before) << "jump " << jump;
     EXPECT_EQ(c.out.back().t, t_jump);
     EXPECT_TRUE(c.out.back().acc.allFinite());
     const double h = jump < 1e10 ? 0.01 : 16.0;  // 16 s: one ulp at 10¹⁷ s
-    for (int i = 1; i < 100; ++i) eng.push_sample(s.sample(t_jump + h * i), c);
-    eng.finish(c);
+    for (int i = 1; i < 100; ++i) eng.push_sample(s.sample(t_jump + h * i));
+    eng.finish();
     EXPECT_EQ(eng.status().counters.gaps, jump < 1e10 ? 1u : 100u);
     if (jump < 1e10) expect_tiling(c.out, s.t_start, t_jump + h * 99, RmMode::increment);
   }
@@ -131,9 +131,9 @@ TEST(RmEngine, RippleTiltLeverMagnetOffsetsAxialErrors) {
   s.lever = {0.004, 0.0};     // not removed (coupling none for accelerometers): bounded below
   s.magnet_offset = {0, 0.5 * kDeg, -0.4 * kDeg, 0.3 * kDeg};
   s.gyr_z_scale = 0.001;
-  RmEngine eng(opts(RmMode::increment));
   Collect c;
-  s.run(eng, c, 120.0);
+  RmEngine eng(opts(RmMode::increment), c);
+  s.run(eng, 120.0);
   const RmStatus& st = eng.status();
   EXPECT_NEAR(st.axial_scale, 0.001, 1e-7);
   EXPECT_NEAR(st.magnet_angles[1], 90.5 * kDeg, 1e-6);
@@ -173,9 +173,9 @@ TEST(RmEngine, ClosuresDuringTheSpinUpRampStillMarkTheirMagnets) {
   s.ripple = 0.02;
   s.ripple_phase = kPi / 2.0;  // no rate step where the ramp ends
   s.gyr_z_scale = 0.001;
-  RmEngine eng(opts(RmMode::increment));
   Collect c;
-  s.run(eng, c, 60.0);
+  RmEngine eng(opts(RmMode::increment), c);
+  s.run(eng, 60.0);
   const RmStatus& st = eng.status();
   ASSERT_TRUE(st.axial_scale_valid);
   EXPECT_NEAR(st.axial_scale, 0.001, 1e-7);
@@ -204,9 +204,9 @@ TEST(RmEngine, CouplingNoneLeavesTheTiltError) {
   s.tilt = {0.0044, 0.0};
   RmOptions o = opts(RmMode::increment);
   o.coupling = CouplingMethod::none;
-  RmEngine eng(o);
   Collect c;
-  s.run(eng, c, 60.0);
+  RmEngine eng(o, c);
+  s.run(eng, 60.0);
   Eigen::Vector3d dth = Eigen::Vector3d::Zero();
   double T = 0.0;
   for (const Output& x : c.out)
@@ -219,9 +219,9 @@ TEST(RmEngine, CouplingNoneLeavesTheTiltError) {
 TEST(RmEngine, ContinuousIsExact) {
   Synth s;
   s.f_body = {0.0, 9.81, 0.0};
-  RmEngine eng(opts(RmMode::continuous));
   Collect c;
-  s.run(eng, c, 40.0);
+  RmEngine eng(opts(RmMode::continuous), c);
+  s.run(eng, 40.0);
   std::size_t rm = 0;
   for (const Output& o : c.out) {
     EXPECT_EQ(o.cp, -1);
@@ -239,9 +239,9 @@ TEST(RmEngine, ContinuousIsExact) {
 TEST(RmEngine, PaperReproducesItsLimitation) {
   Synth s;
   s.f_body = {9.81, 0.0, 0.0};
-  RmEngine eng(opts(RmMode::paper));
   Collect c;
-  s.run(eng, c, 40.0);
+  RmEngine eng(opts(RmMode::paper), c);
+  s.run(eng, 40.0);
   // The seed's limits: the raw sample interpolated linearly in the sensor frame (chord
   // error (ωh)²/8 of the rotating signal), and Eq. 12's discrete mean over the N or N+1
   // samples that fall into a revolution (one sample too many leaks g/N).
@@ -264,9 +264,9 @@ TEST(RmEngine, PaperWithMagnetOffsetsLeaksGravity) {
   Synth s;
   s.f_body = {9.81, 0.0, 0.0};
   s.magnet_offset = {0, 0.5 * kDeg, 0.0, 0.0};
-  RmEngine eng(opts(RmMode::paper));
   Collect c;
-  s.run(eng, c, 30.0);
+  RmEngine eng(opts(RmMode::paper), c);
+  s.run(eng, 30.0);
   double worst = 0.0;
   for (const Output& o : c.out)
     if (o.rm && o.cp == 1) worst = std::max(worst, std::abs(o.acc.y()));
@@ -278,9 +278,9 @@ TEST_P(PointsTest, OutputsAtUsedMagnetsAreExact) {
   const auto [mode, points] = GetParam();
   Synth s;
   s.f_body = {6.0, 7.0, 3.0};
-  RmEngine eng(opts(mode, points));
   Collect c;
-  s.run(eng, c, 50.0);
+  RmEngine eng(opts(mode, points), c);
+  s.run(eng, 50.0);
   const int every = 4 / points;
   std::vector<Output> rm_out;
   for (const Output& o : c.out)
@@ -312,10 +312,10 @@ TEST(RmEngine, MissedSpuriousAndBouncingClosures) {
   s.bounce_s = 0.002;
   s.drop_closure = [](int n) { return n % 7 == 3; };
   RmOptions o = opts(RmMode::increment);
-  RmEngine eng(o);
   Collect c;
+  RmEngine eng(o, c);
   // Spurious closures injected by hand at 40° past a magnet.
-  s.run(eng, c, 60.0);
+  s.run(eng, 60.0);
   const RmStatus& st = eng.status();
   EXPECT_GT(st.counters.closures_missed, 10u);
   EXPECT_GT(st.counters.edges_debounced, 100u);
@@ -332,17 +332,17 @@ TEST(RmEngine, MissedSpuriousAndBouncingClosures) {
 // Feeds a stream sample by sample with extra edges.
 struct Driver {
   Synth s;
-  RmEngine eng;
   Collect c;
+  RmEngine eng;
   double t;
-  explicit Driver(const RmOptions& o) : eng(o), t(s.t_start) {}
+  explicit Driver(const RmOptions& o) : eng(o, c), t(s.t_start) {}
   void to(double t_end, const std::vector<std::pair<double, bool>>& edges = {}) {
     std::size_t ei = 0;
     const double h = 1.0 / s.rate_hz;
     for (; t <= t_end; t += h) {
-      eng.push_sample(s.sample(t), c);
+      eng.push_sample(s.sample(t));
       while (ei < edges.size() && edges[ei].first < t + h) {
-        eng.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0}, c);
+        eng.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0});
         ++ei;
       }
     }
@@ -352,21 +352,9 @@ struct Driver {
 TEST(RmEngine, SpuriousClosureIsIgnored) {
   Synth s;
   s.f_body = {9.81, 0.0, 0.0};
-  RmEngine eng(opts(RmMode::increment));
-  Collect c;
-  // Run normally, then inject spurious closures by a second pass with extra edges.
-  std::vector<Synth::CpTruth> cps;
-  Synth s2 = s;
-  s2.run(eng, c, 0.0, nullptr, false);  // nothing: just to have the type used
-  RmEngine eng2(opts(RmMode::increment));
   Collect c2;
-  // Build: real closures from the generator + spurious ones 40° after some magnets.
-  struct Sink2 : RmSink {
-    RmEngine* e;
-    Collect* c;
-    void on_output(const Output& o) override { c->on_output(o); }
-    void on_event(const RmEvent& ev) override { c->on_event(ev); }
-  };
+  RmEngine eng2(opts(RmMode::increment), c2);
+  // Real closures from the generator + spurious ones 40° after some magnets.
   const double h = 1.0 / s.rate_hz;
   std::vector<std::pair<double, bool>> edges;
   const double W = std::abs(s.omega);
@@ -385,13 +373,13 @@ TEST(RmEngine, SpuriousClosureIsIgnored) {
   std::sort(edges.begin(), edges.end());
   std::size_t ei = 0;
   for (double t = s.t_start; t < t_move + 60.0; t += h) {
-    eng2.push_sample(s.sample(t), c2);
+    eng2.push_sample(s.sample(t));
     while (ei < edges.size() && edges[ei].first < t + h) {
-      eng2.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0}, c2);
+      eng2.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0});
       ++ei;
     }
   }
-  eng2.finish(c2);
+  eng2.finish();
   EXPECT_GE(eng2.status().counters.closures_spurious, 15u);
   EXPECT_EQ(eng2.status().counters.tracking_lost, 0u);
   int rm = 0;
@@ -406,9 +394,9 @@ TEST(RmEngine, SpuriousClosureIsIgnored) {
 TEST(RmEngine, StallStopAndRestartKeepTracking) {
   Synth s;
   s.stop_after = 30.0;
-  RmEngine eng(opts(RmMode::increment));
   Collect c;
-  s.run(eng, c, 45.0);
+  RmEngine eng(opts(RmMode::increment), c);
+  s.run(eng, 45.0);
   EXPECT_TRUE(c.has_event("rotation_stalled"));
   EXPECT_TRUE(c.has_event("rotation_stopped"));
   EXPECT_EQ(eng.status().state, RmState::locked);
@@ -422,9 +410,9 @@ TEST(RmEngine, TurningBackwardsFromRestStartsAtLastMagnet) {
   Synth s;
   s.omega = -150.0 * kDeg;
   s.f_body = {9.81, 0.0, 0.0};
-  RmEngine eng(opts(RmMode::increment));
   Collect c;
-  s.run(eng, c, 40.0);
+  RmEngine eng(opts(RmMode::increment), c);
+  s.run(eng, 40.0);
   int first_cp = -2;
   for (const Output& o : c.out)
     if (o.rm) {
@@ -446,9 +434,9 @@ TEST(RmEngine, WideIndexAcquiresWithoutRest) {
   o.axial_calibration = false;
   s.gyr_z_bias = 0.0;
   s.w_body.z() = 0.0;
-  RmEngine eng(o);
   Collect c;
-  s.run(eng, c, 40.0);
+  RmEngine eng(o, c);
+  s.run(eng, 40.0);
   EXPECT_TRUE(c.has_event("index_acquired"));
   int rm = 0;
   for (const Output& x : c.out)
@@ -462,30 +450,30 @@ TEST(RmEngine, WideIndexAcquiresWithoutRest) {
 TEST(RmEngine, StartModeWhileAlreadyTurningIsLost) {
   Synth s;
   s.t_lock = -0.5;  // turning before the first sample
-  RmEngine eng(opts(RmMode::increment));
   Collect c;
-  s.run(eng, c, 10.0);
+  RmEngine eng(opts(RmMode::increment), c);
+  s.run(eng, 10.0);
   EXPECT_EQ(eng.status().state, RmState::lost);
   for (const Output& o : c.out) EXPECT_FALSE(o.rm);
 }
 
 TEST(RmEngine, BadInputIsCountedAndDropped) {
   Synth s;
-  RmEngine eng(opts(RmMode::increment));
   Collect c;
+  RmEngine eng(opts(RmMode::increment), c);
   ImuSample a = s.sample(s.t_start);
-  eng.push_sample(a, c);
-  eng.push_sample(a, c);  // same time: out of order
+  eng.push_sample(a);
+  eng.push_sample(a);  // same time: out of order
   ImuSample nan = s.sample(s.t_start + 0.01);
   nan.gyr.x() = std::nan("");
-  eng.push_sample(nan, c);
+  eng.push_sample(nan);
   ImuSample clip = s.sample(s.t_start + 0.02);
   clip.status = status_bits::acc_clip_x;
-  eng.push_sample(clip, c);
-  eng.push_edge(ReedEdge{s.t_start - 1.0, true, 0}, c);  // before the last sample
-  eng.push_edge(ReedEdge{std::nan(""), true, 0}, c);
-  for (int i = 3; i < 10; ++i) eng.push_sample(s.sample(s.t_start + 0.01 * i), c);
-  eng.push_sample(s.sample(s.t_start + 0.5), c);  // a gap
+  eng.push_sample(clip);
+  eng.push_edge(ReedEdge{s.t_start - 1.0, true, 0});  // before the last sample
+  eng.push_edge(ReedEdge{std::nan(""), true, 0});
+  for (int i = 3; i < 10; ++i) eng.push_sample(s.sample(s.t_start + 0.01 * i));
+  eng.push_sample(s.sample(s.t_start + 0.5));  // a gap
   const RmCounters& k = eng.status().counters;
   EXPECT_EQ(k.samples, 12u);
   EXPECT_EQ(k.samples_out_of_order, 1u);
@@ -503,8 +491,8 @@ TEST(RmEngine, WideReacquiresAfterTrackingLoss) {
   s.f_body = {9.81, 0.0, 0.0};
   RmOptions o = opts(RmMode::increment);
   o.index = IndexAcquisition::wide;
-  RmEngine eng(o);
   Collect c;
+  RmEngine eng(o, c);
   const double h = 1.0 / s.rate_hz;
   std::vector<Synth::CpTruth> cps;
   // Generate edges with the helper by running a copy into a null engine is awkward; build
@@ -523,14 +511,14 @@ TEST(RmEngine, WideReacquiresAfterTrackingLoss) {
     if (t > hole0 && t < hole1) continue;
     ImuSample x = s.sample(t);
     if (t >= hole1) x.gyr.z() += 0.0;  // the hole alone: the trapezoid spans it
-    eng.push_sample(x, c);
+    eng.push_sample(x);
     while (ei < edges.size() && edges[ei].first < t + h) {
       if (!(edges[ei].first > hole0 && edges[ei].first < hole1))
-        eng.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0}, c);
+        eng.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0});
       ++ei;
     }
   }
-  eng.finish(c);
+  eng.finish();
   EXPECT_GE(eng.status().counters.gaps, 1u);
   EXPECT_EQ(eng.status().state, RmState::rotating);
   for (const Output& x : c.out)

@@ -33,9 +33,9 @@ InPlane run_window(double hz, RmMode mode, Sampling sampling) {
   RmOptions o;
   o.mode = mode;
   o.sampling = sampling;
-  RmEngine eng(o);
   Collect c;
-  s.run(eng, c, s.t_lock + 90.0);
+  RmEngine eng(o, c);
+  s.run(eng, s.t_lock + 90.0);
   Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dth = Eigen::Vector3d::Zero();
   double span = 0.0;
   InPlane r;

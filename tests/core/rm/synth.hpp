@@ -126,7 +126,7 @@ struct Synth {
 
   /// Runs the engine from t_start over `duration` seconds; a reed switch closes and opens
   /// at half its width either side of each magnet (symmetric in angle, as a real one).
-  void run(RmEngine& eng, RmSink& sink, double duration, std::vector<CpTruth>* cps = nullptr,
+  void run(RmEngine& eng, double duration, std::vector<CpTruth>* cps = nullptr,
            bool finish = true) const {
     rng.seed(seed);
     const double h = 1.0 / rate_hz;
@@ -167,14 +167,14 @@ struct Synth {
     for (long long i = 0;; ++i) {
       const double t = t_start + static_cast<double>(i) * h;
       if (t > t_end) break;
-      eng.push_sample(sample(t), sink);
+      eng.push_sample(sample(t));
       const double t_next = t + h;
       while (ei < edges.size() && edges[ei].t < t_next) {
-        eng.push_edge(ReedEdge{edges[ei].t, edges[ei].closed, 0}, sink);
+        eng.push_edge(ReedEdge{edges[ei].t, edges[ei].closed, 0});
         ++ei;
       }
     }
-    if (finish) eng.finish(sink);
+    if (finish) eng.finish();
   }
 };
 
