@@ -10,16 +10,16 @@ boost::system::error_code errno_code(int err) {
   return {err, boost::system::system_category()};
 }
 
-std::string failure_hint(const boost::system::error_code& code, LinkKind kind) {
+std::string failure_hint(const boost::system::error_code& code, TransportKind kind) {
   if (code == boost::asio::error::eof) {
     switch (kind) {
-      case LinkKind::serial: return "the device was unplugged or reset (check dmesg)";
-      case LinkKind::tcp: return "the bridge or server closed the connection";
-      case LinkKind::rfcomm: return "the bridge closed the connection (powered off, out of range?)";
+      case TransportKind::serial: return "the device was unplugged or reset (check dmesg)";
+      case TransportKind::tcp: return "the bridge or server closed the connection";
+      case TransportKind::rfcomm: return "the bridge closed the connection (powered off, out of range?)";
     }
   }
   if (code == boost::asio::error::timed_out) {
-    return kind == LinkKind::rfcomm ? "is the bridge powered, paired and in range?"
+    return kind == TransportKind::rfcomm ? "is the bridge powered, paired and in range?"
                                     : "is the host reachable (address, firewall, IPAddressAllow=)?";
   }
   if (code.category() != boost::system::system_category()) {
@@ -28,8 +28,8 @@ std::string failure_hint(const boost::system::error_code& code, LinkKind kind) {
   switch (code.value()) {
     case EACCES:
     case EPERM:
-      if (kind == LinkKind::serial) return "is the user in the dialout group (ls -l the device)?";
-      if (kind == LinkKind::rfcomm) return "is the bridge paired and trusted (bluetoothctl)?";
+      if (kind == TransportKind::serial) return "is the user in the dialout group (ls -l the device)?";
+      if (kind == TransportKind::rfcomm) return "is the bridge paired and trusted (bluetoothctl)?";
       return "is the address allowed (IPAddressAllow= in the unit)?";
     case ENOENT:
       return "is the device plugged in and the path right (ls /dev/ttyUSB* /dev/serial/by-id/)?";
@@ -40,12 +40,12 @@ std::string failure_hint(const boost::system::error_code& code, LinkKind kind) {
       return "another program holds the port open (another rimud, ModemManager, a terminal "
              "program: fuser -v the device)";
     case EIO:
-      return kind == LinkKind::serial ? "the device was unplugged or reset (check dmesg)"
+      return kind == TransportKind::serial ? "the device was unplugged or reset (check dmesg)"
                                       : "the link dropped";
     case ENOTTY:
       return "this is not a serial port";
     case ECONNREFUSED:
-      return kind == LinkKind::rfcomm
+      return kind == TransportKind::rfcomm
                  ? "is the RFCOMM channel right (sdptool browse) and the bridge's SPP server up?"
                  : "is the bridge, ser2net or rimu-sim listening on that port?";
     case ECONNRESET:
@@ -54,21 +54,21 @@ std::string failure_hint(const boost::system::error_code& code, LinkKind kind) {
     case EHOSTUNREACH:
     case EHOSTDOWN:
     case ENETUNREACH:
-      return kind == LinkKind::rfcomm ? "is the bridge powered and in range?"
+      return kind == TransportKind::rfcomm ? "is the bridge powered and in range?"
                                       : "is the host reachable (address, network)?";
     case EAFNOSUPPORT:
     case EPROTONOSUPPORT:
       return "no Bluetooth here: is there an adapter, are the bluetooth and rfcomm kernel modules "
              "loaded, and does the unit allow AF_BLUETOOTH (RestrictAddressFamilies=)?";
     case ETIMEDOUT:
-      return kind == LinkKind::rfcomm ? "is the bridge powered, paired and in range?"
+      return kind == TransportKind::rfcomm ? "is the bridge powered, paired and in range?"
                                       : "is the host reachable?";
     default:
       return {};
   }
 }
 
-std::string failure_reason(std::string_view what, const boost::system::error_code& code, LinkKind kind) {
+std::string failure_reason(std::string_view what, const boost::system::error_code& code, TransportKind kind) {
   std::string text(what);
   text += ": ";
   text += code.message();

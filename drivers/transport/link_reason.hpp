@@ -5,18 +5,17 @@
 #include <string>
 #include <string_view>
 
-namespace rimu::transport {
+#include "drivers/transport/transport_kind.hpp"
 
-/// What kind of link failed, to choose the hint.
-enum class LinkKind { serial, tcp, rfcomm };
+namespace rimu::transport {
 
 /// "<what>: <OS message> — <hint>", e.g. ("cannot open /dev/ttyUSB0", EACCES, serial) →
 /// "cannot open /dev/ttyUSB0: Permission denied — is the user in the dialout group?".
 /// Without a hint for the error, just "<what>: <OS message>".
-std::string failure_reason(std::string_view what, const boost::system::error_code& code, LinkKind kind);
+std::string failure_reason(std::string_view what, const boost::system::error_code& code, TransportKind kind);
 
 /// The hint alone for an error on a kind of link ("" when there is none).
-std::string failure_hint(const boost::system::error_code& code, LinkKind kind);
+std::string failure_hint(const boost::system::error_code& code, TransportKind kind);
 
 /// An error_code from an errno value.
 boost::system::error_code errno_code(int err);

@@ -1,6 +1,7 @@
 #pragma once
 // Knows how to (re)open one configured link; the Reconnector calls it after every loss.
 #include "drivers/transport/transport.hpp"
+#include "drivers/transport/transport_kind.hpp"
 
 #include <boost/system/error_code.hpp>
 
@@ -36,6 +37,8 @@ class Opener {
   virtual void cancel() = 0;
   /// The link's description, as the opened Transport will report it.
   virtual std::string description() const = 0;
+  /// The kind of link it opens (what a failure's hint is chosen by).
+  virtual TransportKind kind() const = 0;
 };
 
 }  // namespace rimu::transport

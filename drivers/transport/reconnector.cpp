@@ -87,18 +87,12 @@ struct Reconnector::Impl : std::enable_shared_from_this<Reconnector::Impl> {
 
   void on_read(const boost::system::error_code& ec, std::size_t n) {
     if (ec) {
-      lost(failure_reason(transport->description() + ": read failed", ec, kind_of(transport->description())));
+      lost(failure_reason(transport->description() + ": read failed", ec, opener->kind()));
       return;
     }
     const std::shared_ptr<ReadSession> session = read_session;
     callbacks.on_data(std::span<const std::byte>(buffer.data(), n));
     if (session->alive && state == LinkState::up) read();
-  }
-
-  static LinkKind kind_of(const std::string& description) {
-    if (description.rfind("tcp:", 0) == 0) return LinkKind::tcp;
-    if (description.rfind("rfcomm:", 0) == 0) return LinkKind::rfcomm;
-    return LinkKind::serial;
   }
 
   void drop_transport() {

@@ -79,7 +79,7 @@ void RfcommOpener::async_open(OpenHandler handler) {
   attempt->socket.open(stream_protocol(af_bluetooth, btproto_rfcomm), ec);
   if (ec) {
     OpenFailure failure{ec, failure_reason("cannot create a Bluetooth RFCOMM socket for " + target, ec,
-                                           LinkKind::rfcomm)};
+                                           TransportKind::rfcomm)};
     asio::post(io_, [attempt, failure] { attempt->finish(nullptr, failure); });
     return;
   }
@@ -97,7 +97,7 @@ void RfcommOpener::async_open(OpenHandler handler) {
         if (cec) {
           if (attempt->timed_out) cec = asio::error::timed_out;
           attempt->finish(nullptr, OpenFailure{cec, failure_reason("cannot connect to Bluetooth device " + target,
-                                                                   cec, LinkKind::rfcomm)});
+                                                                   cec, TransportKind::rfcomm)});
           return;
         }
         attempt->finish(std::make_unique<RfcommTransport>(std::move(attempt->socket), desc), OpenFailure{});

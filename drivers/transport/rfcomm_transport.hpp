@@ -45,6 +45,7 @@ class RfcommOpener : public Opener {
   void async_open(OpenHandler handler) override;
   void cancel() override;
   std::string description() const override { return describe(options_); }
+  TransportKind kind() const override { return TransportKind::rfcomm; }
 
  private:
   struct Attempt;

@@ -2,6 +2,7 @@
 
 #include "drivers/transport/link_reason.hpp"
 #include "drivers/transport/tty_ioctl.hpp"
+#include "drivers/xbus/messages.hpp"
 
 #include <boost/asio/post.hpp>
 #include <spdlog/spdlog.h>
@@ -17,9 +18,6 @@
 
 namespace rimu::transport {
 namespace {
-
-constexpr std::array<unsigned, 12> kMtiBauds{4800,   9600,   19200,  38400,   57600,   115200,
-                                             230400, 460800, 921600, 2000000, 3500000, 4000000};
 
 /// The termios B-constant for a rate, or 0 when there is none (then BOTHER is used).
 speed_t standard_speed(unsigned baud) {
@@ -65,7 +63,7 @@ class FdGuard {
 
 bool fail(OpenFailure& failure, std::string_view what, int err) {
   failure.code = errno_code(err);
-  failure.reason = failure_reason(what, failure.code, LinkKind::serial);
+  failure.reason = failure_reason(what, failure.code, TransportKind::serial);
   return false;
 }
 
@@ -107,19 +105,11 @@ bool configure(int fd, const SerialOptions& o, OpenFailure& failure) {
 
 }  // namespace
 
-std::span<const unsigned> mti_baud_rates() { return kMtiBauds; }
-
 std::optional<FieldError> validate(const SerialOptions& o) {
   if (o.path.empty()) return FieldError{"path", "must not be empty", &o.path};
-  for (unsigned b : kMtiBauds) {
-    if (b == o.baud) return std::nullopt;
-  }
-  std::string list;
-  for (unsigned b : kMtiBauds) {
-    if (!list.empty()) list += ", ";
-    list += std::to_string(b);
-  }
-  return FieldError{"baud", std::to_string(o.baud) + " is not a rate the MTi-1 supports (" + list + ")", &o.baud};
+  if (xbus::baud_code_of_rate(o.baud)) return std::nullopt;
+  return FieldError{"baud", std::to_string(o.baud) + " is not a rate the MTi-1 supports (" + xbus::baud_rate_list() + ")",
+                    &o.baud};
 }
 
 std::string describe(const SerialOptions& o) { return "serial:" + o.path + "@" + std::to_string(o.baud); }

@@ -20,8 +20,8 @@ struct SerialOptions {
   /// The tty, reopened by this path after every loss (a udev symlink such as
   /// /dev/rimu-mti0 or /dev/serial/by-id/... follows a re-enumerated device).
   std::string path = "/dev/ttyUSB0";
-  /// Line rate; any rate the MTi-1 supports (see mti_baud_rates()); others are set with
-  /// BOTHER if the driver takes them.
+  /// Line rate: a rate the MTi-1 supports (xbus::baud_code_of_rate, the one baud rule);
+  /// rates without a termios B-constant are set with BOTHER if the driver takes them.
   unsigned baud = 115200;
   /// TIOCEXCL: a second open of the port fails with EBUSY (except for CAP_SYS_ADMIN).
   bool exclusive = true;
@@ -30,9 +30,6 @@ struct SerialOptions {
   /// RTS/CTS hardware flow control (the MTi-1 holds its output while CTS is high).
   bool rtscts = false;
 };
-
-/// The baud rates the MTi-1 speaks (XBUS.md baud codes), ascending.
-std::span<const unsigned> mti_baud_rates();
 
 /// nullopt when usable, else the field and what is wrong (baud: "12345 is not a rate
 /// the MTi-1 supports (4800, …)").
@@ -64,6 +61,7 @@ class SerialOpener : public Opener {
   void async_open(OpenHandler handler) override;
   void cancel() override {}
   std::string description() const override { return describe(options_); }
+  TransportKind kind() const override { return TransportKind::serial; }
   /// The rate the next opens use (after the device was switched with SetBaudrate).
   void set_baud(unsigned baud) { options_.baud = baud; }
   unsigned baud() const { return options_.baud; }

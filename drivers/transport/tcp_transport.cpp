@@ -70,7 +70,7 @@ void TcpOpener::async_open(OpenHandler handler) {
   const TcpOptions o = options_;
   auto fail = [what](const std::shared_ptr<Attempt>& a, boost::system::error_code ec) {
     if (a->timed_out) ec = asio::error::timed_out;
-    a->finish(nullptr, OpenFailure{ec, failure_reason(what, ec, LinkKind::tcp)});
+    a->finish(nullptr, OpenFailure{ec, failure_reason(what, ec, TransportKind::tcp)});
   };
   attempt->timer.expires_after(o.connect_timeout);
   attempt->timer.async_wait([weak = std::weak_ptr<Attempt>(attempt)](const boost::system::error_code& ec) {

@@ -40,6 +40,7 @@ class TcpOpener : public Opener {
   void async_open(OpenHandler handler) override;
   void cancel() override;
   std::string description() const override { return describe(options_); }
+  TransportKind kind() const override { return TransportKind::tcp; }
 
  private:
   struct Attempt;

@@ -15,13 +15,6 @@
 
 namespace rimu::transport {
 
-/// device.transport: serial | rfcomm | tcp.
-enum class TransportKind { serial, rfcomm, tcp };
-
-const char* to_string(TransportKind kind);
-/// Parses "serial" | "rfcomm" | "tcp"; nullopt otherwise.
-std::optional<TransportKind> parse_transport_kind(std::string_view text);
-
 /// Config section `device` (the transport part): the kind and each kind's options.
 struct TransportOptions {
   TransportKind kind = TransportKind::serial;

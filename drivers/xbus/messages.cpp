@@ -116,6 +116,15 @@ std::optional<std::uint8_t> baud_code_of_rate(std::uint32_t baud) {
   return std::nullopt;
 }
 
+std::string baud_rate_list() {
+  std::string list;
+  for (const BaudEntry& e : baud_table) {
+    if (e.code == 0x80) continue;  // legacy 921600, listed once
+    list += (list.empty() ? "" : ", ") + std::to_string(e.baud);
+  }
+  return list;
+}
+
 Expected<BaudrateReply> decode_baudrate(std::span<const std::uint8_t> payload) {
   if (payload.size() != 1) {
     return DecodeError::format("baud rate payload is %zu bytes, expected 1", payload.size());

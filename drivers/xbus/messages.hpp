@@ -84,7 +84,12 @@ Expected<ErrorReply> decode_error(std::span<const std::uint8_t> payload);
 std::optional<std::uint32_t> baud_rate_of_code(std::uint8_t code);
 
 /// The code of a baud rate (921600 -> 0x0A, the current code), or nullopt if unsupported.
+/// The one rule of which line rates an MTi takes (device.serial.baud, device.set_baud,
+/// rimu-sim --baud).
 std::optional<std::uint8_t> baud_code_of_rate(std::uint32_t baud);
+
+/// Every rate that has a code, for messages: "4800, 9600, …, 4000000".
+std::string baud_rate_list();
 
 /// A decoded baud rate reply (SetBaudrateAck with payload, i.e. the ReqBaudrate answer).
 struct BaudrateReply {

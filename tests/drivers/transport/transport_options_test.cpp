@@ -31,18 +31,21 @@ TEST(TransportOptions, MakeOpenerDescribesTheChosenLink) {
   boost::asio::io_context io;
   TransportOptions o;
   EXPECT_EQ(make_opener(io, o)->description(), "serial:/dev/ttyUSB0@115200");
+  EXPECT_EQ(make_opener(io, o)->kind(), TransportKind::serial);  // what a failure's hint is chosen by
   o.kind = TransportKind::tcp;
   EXPECT_EQ(make_opener(io, o)->description(), "tcp:127.0.0.1:4001");
+  EXPECT_EQ(make_opener(io, o)->kind(), TransportKind::tcp);
   o.kind = TransportKind::rfcomm;
   EXPECT_EQ(make_opener(io, o)->description(), "rfcomm:00:11:22:33:44:55@1");
+  EXPECT_EQ(make_opener(io, o)->kind(), TransportKind::rfcomm);
 }
 
 TEST(LinkReason, SaysWhatToCheck) {
-  EXPECT_EQ(failure_reason("cannot open /dev/ttyUSB0", errno_code(EACCES), LinkKind::serial),
+  EXPECT_EQ(failure_reason("cannot open /dev/ttyUSB0", errno_code(EACCES), TransportKind::serial),
             "cannot open /dev/ttyUSB0: Permission denied \u2014 is the user in the dialout group (ls -l the device)?");
-  EXPECT_EQ(failure_reason("x", errno_code(EINVAL), LinkKind::serial), "x: Invalid argument");
-  EXPECT_NE(failure_hint(boost::asio::error::eof, LinkKind::tcp).find("closed the connection"), std::string::npos);
-  EXPECT_NE(failure_hint(errno_code(EHOSTDOWN), LinkKind::rfcomm).find("in range"), std::string::npos);
+  EXPECT_EQ(failure_reason("x", errno_code(EINVAL), TransportKind::serial), "x: Invalid argument");
+  EXPECT_NE(failure_hint(boost::asio::error::eof, TransportKind::tcp).find("closed the connection"), std::string::npos);
+  EXPECT_NE(failure_hint(errno_code(EHOSTDOWN), TransportKind::rfcomm).find("in range"), std::string::npos);
 }
 
 }  // namespace
