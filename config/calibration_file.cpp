@@ -80,7 +80,7 @@ CalibrationLoad load_calibration(const std::string& directory, int magnets) {
   out.present = true;
   try {
     const std::optional<std::string> text = read_text_file(path);
-    if (!text) throw ConfigError("", "cannot read");
+    if (!text) throw ConfigError("", "cannot read", ErrorKind::unreadable);
     InstallationCalibration c = calibration_from_json(parse_json_with_comments(*text, path));
     if (auto bad = c.validate(magnets)) {
       out.problem = path + ": " + bad->text() + " (ignored)";

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <stdexcept>
+#include <limits>
 
 #include "config/json_reader.hpp"
 #include "config/schema.hpp"
@@ -48,9 +48,11 @@ constexpr Unit millimetre{[](double m) { return m * 1000.0; }, [](double mm) { r
 constexpr Unit deg_per_h{[](double rad) { return deg_from_rad(rad) * 3600.0; },
                          [](double dph) { return rad_from_deg(dph / 3600.0); }};
 
+// A line rate's only range: the MTi's baud table is one rule, in drivers/xbus (baud_code_of_rate).
+constexpr std::uint32_t any_rate = std::numeric_limits<std::uint32_t>::max();
+
 // Checks of a present value beyond its range (kept with their messages).
 std::string not_empty(const std::string& s) { return s.empty() ? "must not be empty" : ""; }
-std::string baud_at_least_1200(const unsigned& b) { return b < 1200 ? "must be at least 1200" : ""; }
 std::string channel_1_30(const std::uint8_t& c) { return c < 1 ? "must be 1..30" : ""; }
 std::string port_1_65535(const std::uint16_t& p) { return p < 1 ? "must be 1..65535" : ""; }
 std::string points_1_2_4(const int& p) { return p == 3 ? "expected 1, 2 or 4, got 3" : ""; }
@@ -61,7 +63,7 @@ void describe_link(V& v, Link& link) {  // transport::TransportOptions, the driv
   v.choice("transport", link.kind, transport_names);
   v.object("serial", [&](auto& s) {
     s.text("path", link.serial.path, not_empty);
-    s.count("baud", link.serial.baud, 4000000u, baud_at_least_1200);
+    s.count("baud", link.serial.baud, any_rate);  // which rates: transport::validate (the MTi's baud table)
     s.flag("exclusive", link.serial.exclusive);
     s.flag("low_latency", link.serial.low_latency);
     s.flag("rtscts", link.serial.rtscts);
@@ -86,7 +88,7 @@ void describe_device(V& v, Device& d) {  // DeviceOptions
   v.flag("high_rate", d.high_rate);
   v.number("high_rate_hz", d.high_rate_hz, NumberRange::closed(1, 1000));
   v.choice("inertial", d.inertial, inertial_names);
-  v.count("set_baud", d.session.set_baud, 4000000u);
+  v.count("set_baud", d.session.set_baud, any_rate);  // which rates: session::validate
   v.seconds("step_timeout_s", d.session.step_timeout, NumberRange::closed(0.05, 60));
   v.tries("step_retries", d.session.step_tries, 100);
   v.bound("retries", d.backoff.max_retries, 1000000u);  // transport::BackoffOptions, the driver's struct
@@ -232,13 +234,38 @@ void apply_device_to_stream(DaemonConfig& c) {
   c.stream.nominal_interval_s = 1.0 / c.device.output_rate_hz;
 }
 
-void validate_daemon_config(const DaemonConfig& c) {
+namespace {
+
+/// The file's sections into `c` over its values: types, ranges and unknown keys (the
+/// schema's checks); throws ConfigError naming the key.
+void read_sections(const nlohmann::json& doc, DaemonConfig& c) {
+  ObjectReader top(doc, "");
+  schema::Reader r(top);
+  describe_config(r, c);
+  c.stream.bridge_mid = c.reed.bridge_mid;  // the decoder reads the bridge's edge messages
+  top.finish();
+  apply_device_to_stream(c);
+}
+
+/// The rules the schema cannot hold: each section's validate() (across fields, and what a
+/// value means beyond its range: addresses, the MTi's baud table).
+void validate_sections(const DaemonConfig& c) {
   const auto check = [&](std::string_view section, const std::optional<FieldError>& bad) {
     if (bad) throw ConfigError(config_pointer(c, *bad, section), bad->reason);
   };
   check("/device", c.device.validate());
   check("/publish", c.publish.validate());
   check("/rm", c.rm.validate());
+}
+
+}  // namespace
+
+void validate_daemon_config(const DaemonConfig& c) {
+  // The ranges are the schema's alone: a config made in code is checked by reading it back
+  // as the file that would hold it (the key named, in the file's units).
+  DaemonConfig as_read;
+  read_sections(daemon_config_to_json(c), as_read);
+  validate_sections(c);
 }
 
 std::optional<FieldError> DeviceOptions::validate() const {
@@ -252,7 +279,8 @@ std::optional<FieldError> DeviceOptions::validate() const {
                       &inertial};
   if (session.configure) {
     const double& rate = high_rate ? high_rate_hz : output_rate_hz;
-    if (auto why = session::validate_rate(rate)) return FieldError{high_rate ? "high_rate_hz" : "output_rate_hz", *why, &rate};
+    if (const Expected<void> ok = session::validate_rate(rate); !ok)
+      return FieldError{high_rate ? "high_rate_hz" : "output_rate_hz", ok.error().message, &rate};
   }
   if (auto bad = session::validate(session)) return bad->within("session");
   if (auto bad = transport::validate(backoff)) return bad->within("backoff");
@@ -261,26 +289,14 @@ std::optional<FieldError> DeviceOptions::validate() const {
 
 std::optional<FieldError> PublishOptions::validate() const {
   if (control.empty()) return FieldError{"control", "must be HOST:PORT", &control};
-  if (const std::string bad = net::validate_host_port(control); !bad.empty()) return FieldError{"control", bad, &control};
-  for (std::size_t i = 0; i < allow.size(); ++i) {
-    try {
-      (void)net::Cidr::parse(allow[i]);
-    } catch (const std::invalid_argument& e) {
-      return FieldError{"allow", e.what(), &allow, i};
-    }
-  }
+  if (const Expected<void> ok = net::check_host_port(control); !ok) return FieldError{"control", ok.error().message, &control};
+  for (std::size_t i = 0; i < allow.size(); ++i)
+    if (const Expected<net::Cidr> c = net::Cidr::read(allow[i]); !c) return FieldError{"allow", c.error().message, &allow, i};
   for (std::size_t i = 0; i < destinations.size(); ++i)
-    if (const std::string bad = net::validate_host_port(destinations[i]); !bad.empty())
-      return FieldError{"destinations", bad, &destinations, i};
+    if (const Expected<void> ok = net::check_host_port(destinations[i]); !ok)
+      return FieldError{"destinations", ok.error().message, &destinations, i};
   if (!metrics.empty())
-    if (const std::string bad = net::validate_host_port(metrics); !bad.empty()) return FieldError{"metrics", bad, &metrics};
-  for (std::size_t i = 0; i < destination_streams.size(); ++i) {
-    const std::string& s = destination_streams[i];
-    if (s != "imu" && s != "status" && s != "event" && s != "imu_raw")
-      return FieldError{"destination_streams",
-                        "expected one of imu, status, event, imu_raw, got " + describe(nlohmann::json(s)),
-                        &destination_streams, i};
-  }
+    if (const Expected<void> ok = net::check_host_port(metrics); !ok) return FieldError{"metrics", ok.error().message, &metrics};
   return std::nullopt;
 }
 
@@ -295,21 +311,16 @@ const char* to_string(ReedSource s) {
 
 DaemonConfig load_daemon_config(const nlohmann::json& doc) {
   DaemonConfig c;
-  ObjectReader top(doc, "");
-  schema::Reader r(top);
-  describe_config(r, c);
-  c.stream.bridge_mid = c.reed.bridge_mid;  // the decoder reads the bridge's edge messages
-  top.finish();
-  apply_device_to_stream(c);
+  read_sections(doc, c);
   // What a start checks beyond the types and ranges, but without the world: the same
   // functions the start runs (DeviceLink, PublishSettings), so --check-config says it too.
-  validate_daemon_config(c);
+  validate_sections(c);
   return c;
 }
 
 DaemonConfig load_daemon_config_file(const std::string& path) {
   const std::optional<std::string> text = read_text_file(path);
-  if (!text) throw ConfigError("", "cannot read " + path);
+  if (!text) throw ConfigError("", "cannot read " + path, ErrorKind::unreadable);
   return load_daemon_config(parse_json_with_comments(*text, path));
 }
 

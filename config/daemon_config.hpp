@@ -2,8 +2,9 @@
 // rimud's config file (INTERFACES.md "Config"): every section and its defaults. Sections
 // owned by core/ and drivers/ are their own option structs; the daemon-only sections
 // (publish, record, log, realtime) are defined here. Each section has one JSON description
-// (config/daemon_config.cpp, over config/schema.hpp) that both reads and writes it; what a
-// value means beyond its type and range is the struct's own validate().
+// (config/daemon_config.cpp, over config/schema.hpp) that both reads and writes it, and
+// holds every key's range; what a value means beyond its type and range (rules across
+// fields, address syntax, the MTi's baud table) is the struct's own validate().
 #include <chrono>
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -131,7 +132,8 @@ struct DaemonConfig {
 DaemonConfig load_daemon_config(const nlohmann::json& doc);
 
 /// Reads and parses a file (// comments allowed); throws ConfigError. A file that cannot be
-/// read is a ConfigError with pointer "" and a message starting "cannot read".
+/// read is a ConfigError of kind ErrorKind::unreadable (pointer "", "cannot read PATH"); one
+/// that is not JSON is ErrorKind::syntax.
 DaemonConfig load_daemon_config_file(const std::string& path);
 
 /// The JSON pointer of the key a section's validate() error names: the key that holds its
@@ -142,9 +144,10 @@ std::string config_pointer(const DaemonConfig& c, const FieldError& e, std::stri
 /// load_daemon_config runs it.
 void apply_device_to_stream(DaemonConfig& c);
 
-/// Runs every section's validate() (what a start checks without the world), and the rules
-/// across sections (device.inertial `increments` needs sensor.sampling `mean`); throws
-/// ConfigError naming the key to fix. load_daemon_config runs it.
+/// Checks a config made in code as loading checks a file: the schema's types and ranges
+/// (the ranges are written there only, in the file's units), then every section's
+/// validate() (the rules across fields, and what a start checks without the world); throws
+/// ConfigError naming the key to fix. load_daemon_config runs the same checks.
 void validate_daemon_config(const DaemonConfig& c);
 
 /// The effective config, every key with its value (rimud --check-config).

@@ -47,10 +47,10 @@ std::string parse_reason(const std::string& what) {
 
 // ---- ConfigError -----------------------------------------------------------------------
 
-ConfigError::ConfigError(std::string pointer_, std::string message_)
-    : std::runtime_error(pointer_.empty() ? message_ : pointer_ + ": " + message_),
-      pointer(std::move(pointer_)),
-      message(std::move(message_)) {}
+ConfigError::ConfigError(std::string pointer_, std::string message_, ErrorKind kind_)
+    : ConfigError(Error{kind_, std::move(pointer_), std::move(message_)}) {}
+
+ConfigError::ConfigError(Error e) : std::runtime_error(e.text()), Error(std::move(e)) {}
 
 // ---- documents -------------------------------------------------------------------------
 
@@ -70,10 +70,10 @@ nlohmann::json parse_json_with_comments(std::string_view text, std::string_view 
       }
     }
     throw ConfigError("", std::string(source) + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                              ": " + parse_reason(e.what()));
+                              ": " + parse_reason(e.what()), ErrorKind::syntax);
   } catch (const nlohmann::json::exception& e) {
     // A number too large for a double (1E400) is out_of_range.406, which has no position.
-    throw ConfigError("", std::string(source) + ": " + parse_reason(e.what()));
+    throw ConfigError("", std::string(source) + ": " + parse_reason(e.what()), ErrorKind::syntax);
   }
 }
 

@@ -26,13 +26,17 @@
 #include <utility>
 #include <vector>
 
+#include "core/expected.hpp"
+
 namespace rimu::config {
 
-/// A config value that is wrong: where (JSON pointer, "" for the document itself) and what.
-struct ConfigError : std::runtime_error {
-  ConfigError(std::string pointer, std::string message);
-  std::string pointer;  ///< e.g. "/reed/gpio/line"
-  std::string message;  ///< e.g. `expected unsigned integer, got "7"`
+/// A config that cannot be used, thrown by the readers: the project's Error (core/expected.hpp)
+/// — its kind (a file that cannot be read, bad JSON, a bad value), where (`pointer`, e.g.
+/// "/reed/gpio/line"; "" for the document itself) and what (`message`, e.g. `expected
+/// unsigned integer, got "7"`) — with what() "<pointer>: <message>".
+struct ConfigError : std::runtime_error, Error {
+  ConfigError(std::string pointer, std::string message, ErrorKind kind = ErrorKind::invalid);
+  explicit ConfigError(Error e);
 };
 
 /// Parses JSON that may contain // (and /* */) comments outside strings. A syntax error is a

@@ -16,5 +16,5 @@ rimu_add_library(rimu_daemon ${CMAKE_CURRENT_SOURCE_DIR} rimu_core rimu_rm rimu_
 file(GLOB _rimu_pipeline_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp)
 target_sources(rimu_daemon PRIVATE ${_rimu_pipeline_src})
 add_executable(rimud main/rimud.cpp)
-target_link_libraries(rimud PRIVATE rimu_daemon rimu_warnings)
+target_link_libraries(rimud PRIVATE rimu_daemon CLI11::CLI11 rimu_warnings)
 install(TARGETS rimud RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

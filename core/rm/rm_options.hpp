@@ -1,6 +1,8 @@
 #pragma once
 // Options of the RM core: the `rm` and `reed` config sections (INTERFACES.md) plus `site`.
-// Validation of each value lives here, next to the field (ARCHITECTURE.md).
+// The ranges of the keys the config file has live in its schema (config/daemon_config.cpp,
+// in the file's units); validate() holds the rules that span fields and the ranges of the
+// tuning constants without a key.
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -111,8 +113,10 @@ struct RmOptions {
   /// 15 °/s turn. Known, it is removed per sample (Correction::acc_c = −r).
   Eigen::Vector2d lever_arm_m = Eigen::Vector2d::Zero();
 
-  /// nullopt when valid; otherwise the first bad field (named by its member, e.g.
-  /// "points"; config/ finds the member's key in the file) and what is wrong.
+  /// nullopt when the rules across fields hold (magnets a multiple of points, the buffer's
+  /// size, axial_bias_min_s within the window) and the tuning constants without a config
+  /// key are in range; otherwise the member at fault (config/ finds its key in the file)
+  /// and what is wrong. A key's own range is the config schema's.
   std::optional<FieldError> validate() const;
 
   /// Samples the engine's ring buffer holds: one slowest revolution at the highest rate.

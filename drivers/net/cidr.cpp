@@ -29,11 +29,17 @@ bool prefix_equal(const std::uint8_t* a, const std::uint8_t* b, unsigned bits) {
 }  // namespace
 
 Cidr Cidr::parse(std::string_view text) {
+  Expected<Cidr> c = read(text);
+  if (!c) throw std::invalid_argument(c.error().message);
+  return *c;
+}
+
+Expected<Cidr> Cidr::read(std::string_view text) {
   const std::size_t slash = text.find('/');
   const std::string addr_text(text.substr(0, slash));
   boost::system::error_code ec;
   const ip::address a = ip::make_address(addr_text, ec);
-  if (ec) throw std::invalid_argument("not an IP address: \"" + addr_text + "\"");
+  if (ec) return Error{ErrorKind::invalid, "", "not an IP address: \"" + addr_text + "\""};
   Cidr c;
   c.v4_ = a.is_v4();
   const unsigned max_bits = c.v4_ ? 32 : 128;
@@ -43,7 +49,7 @@ Cidr Cidr::parse(std::string_view text) {
     unsigned bits = 0;
     const auto [end, err] = std::from_chars(len.data(), len.data() + len.size(), bits);
     if (len.empty() || err != std::errc() || end != len.data() + len.size() || bits > max_bits)
-      throw std::invalid_argument("prefix length must be 0-" + std::to_string(max_bits));
+      return Error{ErrorKind::invalid, "", "prefix length must be 0-" + std::to_string(max_bits)};
     c.prefix_ = bits;
   }
   if (c.v4_) {

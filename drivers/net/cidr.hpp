@@ -8,13 +8,19 @@
 #include <string>
 #include <string_view>
 
+#include "core/expected.hpp"
+
 namespace rimu::net {
 
 /// One prefix. IPv4-mapped IPv6 sources (::ffff:a.b.c.d, as a dual-stack socket sees
 /// IPv4 clients) are matched as the IPv4 address they carry.
 class Cidr {
  public:
-  /// Parses "ADDR/LEN" or "ADDR". Throws std::invalid_argument with a short reason.
+  /// Parses "ADDR/LEN" or "ADDR"; else an Error with a short reason (no pointer: the
+  /// caller names the key).
+  static Expected<Cidr> read(std::string_view text);
+  /// read() in the shape daemon/publish still calls it by (to go when it moves onto
+  /// Expected): throws std::invalid_argument with the reason.
   static Cidr parse(std::string_view text);
 
   bool contains(const boost::asio::ip::address& a) const;

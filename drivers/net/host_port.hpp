@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include "core/expected.hpp"
+
 namespace rimu::net {
 
 struct HostPort {
@@ -14,14 +16,21 @@ struct HostPort {
   std::uint16_t port = 0;
 };
 
-/// Splits "host:port" / "[v6]:port". nullopt (and `error` set to a short sentence) when the
-/// text has no port, a bad port (1–65535), an empty host or an unbalanced bracket.
-std::optional<HostPort> parse_host_port(std::string_view text, std::string& error);
+/// Splits "host:port" / "[v6]:port". An Error (a short sentence, no pointer: the caller
+/// names the key) when the text has no port, a bad port (1–65535), an empty host or an
+/// unbalanced bracket.
+Expected<HostPort> read_host_port(std::string_view text);
 
-/// Empty when `text` is an address rimud could use as far as can be told without resolving
-/// names: the syntax of parse_host_port, a bracketed host an IP literal, and a host of
-/// digits and dots only (never a host name, RFC 1123 §2.1) a dotted-quad IPv4 literal.
-/// Otherwise why not, the text quoted: `"nowhere": expected HOST:PORT`.
+/// Nothing when `text` is an address rimud could use as far as can be told without
+/// resolving names: the syntax of read_host_port, a bracketed host an IP literal, and a
+/// host of digits and dots only (never a host name, RFC 1123 §2.1) a dotted-quad IPv4
+/// literal. Otherwise the Error saying why not, the text quoted:
+/// `"nowhere": expected HOST:PORT`.
+Expected<void> check_host_port(std::string_view text);
+
+// The two above in the shapes daemon/publish still calls them by (to go when it moves
+// onto Expected): nullopt and `error` set; "" when fine, else the message.
+std::optional<HostPort> parse_host_port(std::string_view text, std::string& error);
 std::string validate_host_port(std::string_view text);
 
 }  // namespace rimu::net

@@ -29,12 +29,12 @@ std::vector<xbus::OutputSetting> output_settings(double output_rate_hz, bool hig
   };
 }
 
-std::optional<std::string> validate_rate(double hz) {
+Expected<void> validate_rate(double hz) {
   if (!std::isfinite(hz) || hz < 1.0 || hz > 65534.0) {
-    return "must be between 1 and 65534 Hz";
+    return Error{ErrorKind::invalid, "", "must be between 1 and 65534 Hz"};
   }
-  if (std::fabs(hz - std::round(hz)) > 1e-9) return "must be a whole number of Hz";
-  return std::nullopt;
+  if (std::fabs(hz - std::round(hz)) > 1e-9) return Error{ErrorKind::invalid, "", "must be a whole number of Hz"};
+  return {};
 }
 
 std::optional<FieldError> validate(const SessionOptions& o) {

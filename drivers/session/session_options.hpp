@@ -1,6 +1,7 @@
 #pragma once
 // What the device session does on connect: the output configuration it asks for, the baud
 // rate change, and the per-step timeout and tries (from rimud's config section `device`).
+#include "core/expected.hpp"
 #include "core/field_error.hpp"
 #include <chrono>
 #include <cstdint>
@@ -62,9 +63,10 @@ struct SessionOptions {
 std::vector<xbus::OutputSetting> output_settings(double output_rate_hz, bool high_rate, double high_rate_hz,
                                                  xbus::InertialInput inertial = xbus::InertialInput::rates);
 
-/// nullopt when `hz` is a whole number of Hz the protocol can carry (1 … 65534), else why
-/// not (the caller names the field: the rate is a value, not a struct).
-std::optional<std::string> validate_rate(double hz);
+/// Nothing when `hz` is a whole number of Hz the protocol can carry (1 … 65534), else the
+/// Error saying why not, without a pointer (the caller names the field: the rate is a
+/// value, not a struct).
+Expected<void> validate_rate(double hz);
 
 /// nullopt when usable, else the field and what is wrong (set_baud: "12345 has no MTi baud code").
 std::optional<FieldError> validate(const SessionOptions& options);

@@ -42,13 +42,31 @@ void expect_pointers(const std::vector<PointerCase>& cases) {
   }
 }
 
-// Every failure RmOptions::validate() can report: the key of its member wherever the file
+// Every bad RmOptions value validate_daemon_config finds in a config made in code: a key's
+// range by the schema (the file's names and units), the rules across fields and the tuning
+// constants without a key by RmOptions::validate(), the key of its member wherever the file
 // keeps it (reed, site, sensor: other sections, other units), else its name under /rm.
 TEST(ConfigPointer, EveryRmOptionsFailureNamesTheFilesKey) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   expect_pointers({
       {"/rm/mode", [](DaemonConfig& c) { c.rm.mode = static_cast<RmMode>(7); }},
       {"/rm/points", [](DaemonConfig& c) { c.rm.points = 0; }},
+      {"/rm/points", [](DaemonConfig& c) { c.rm.points = 3; }},
+      {"/rm/passthrough_period_s", [](DaemonConfig& c) { c.rm.passthrough_period_s = 0.0; }},
+      {"/rm/axial_bias_margin_s", [](DaemonConfig& c) { c.rm.axial_bias_margin_s = -0.1; }},
+      {"/rm/axial_bias_margin_s", [=](DaemonConfig& c) { c.rm.axial_bias_margin_s = nan; }},
+      {"/rm/coupling_revs", [](DaemonConfig& c) { c.rm.coupling_revs = 100001; }},
+      {"/rm/axial_acc_max_tilt_deg", [](DaemonConfig& c) { c.rm.axial_acc_max_tilt_deg = 81.0; }},
+      {"/rm/axial_acc_max_change", [](DaemonConfig& c) { c.rm.axial_acc_max_change = -1.0; }},
+      {"/reed/magnets", [](DaemonConfig& c) { c.rm.magnets = 1; }},
+      {"/site/height_m", [](DaemonConfig& c) { c.rm.height_m = 30000.0; }},
+      {"/sensor/hr_delay_s", [](DaemonConfig& c) { c.rm.hr_delay_s = -0.01; }},
+      {"/sensor/gyro/bias_instability_dph", [](DaemonConfig& c) { c.rm.gyro_bias_instability = -1.0; }},
+      {"/sensor/gyro/bias_corr_time_s", [](DaemonConfig& c) { c.rm.gyro_bias_corr_time_s = 0.0; }},
+      {"/sensor/gyro/turn_on_bias_spread_dps", [](DaemonConfig& c) { c.rm.gyro_bias_spread = 10.0; }},
+      {"/sensor/acc/bias_instability_mg", [](DaemonConfig& c) { c.rm.acc_bias_instability = 11.0; }},
+      {"/sensor/acc/bias_corr_time_s", [](DaemonConfig& c) { c.rm.acc_bias_corr_time_s = 2e7; }},
+      {"/sensor/acc/turn_on_bias_spread_mg", [](DaemonConfig& c) { c.rm.acc_bias_spread = 200.0; }},
       {"/rm/bias", [](DaemonConfig& c) { c.rm.bias = static_cast<BiasMethod>(9); }},
       {"/rm/passthrough_period_s", [=](DaemonConfig& c) { c.rm.passthrough_period_s = nan; }},
       {"/rm/axial_bias_window_s", [](DaemonConfig& c) { c.rm.axial_bias_window_s = -1.0; }},

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <functional>
 
+#include "config/daemon_config.hpp"
 #include "config/json_reader.hpp"
 
 namespace rimu::config {
@@ -43,6 +44,7 @@ TEST(ParseJsonWithComments, LineCommentsOutsideStringsAreIgnored) {
 TEST(ParseJsonWithComments, SyntaxErrorsGiveSourceLineAndColumn) {
   const ConfigError e = error_of([] { parse_json_with_comments("{\n  \"a\": 1,\n  \"b\": x\n}", "my.json"); });
   EXPECT_EQ(e.pointer, "");
+  EXPECT_EQ(e.kind, ErrorKind::syntax);
   EXPECT_EQ(std::string(e.what()).rfind("my.json:3:", 0), 0u) << e.what();
   EXPECT_NE(std::string(e.what()).find("syntax error"), std::string::npos) << e.what();
   EXPECT_EQ(std::string(e.what()).find("json.exception"), std::string::npos) << e.what();
@@ -55,6 +57,16 @@ TEST(ConfigError, MessageIsPointerColonText) {
   EXPECT_STREQ(e.what(), "/reed/gpio/line: expected unsigned integer, got \"7\"");
   EXPECT_EQ(e.pointer, "/reed/gpio/line");
   EXPECT_EQ(e.message, "expected unsigned integer, got \"7\"");
+  EXPECT_EQ(e.kind, ErrorKind::invalid);
+  EXPECT_EQ(e.text(), e.what());  // the project's Error, as thrown
+}
+
+// What a program chooses its exit status by: the kind, never the text.
+TEST(ConfigError, AFileThatCannotBeReadIsUnreadable) {
+  const ConfigError e = error_of([] { (void)load_daemon_config_file("/nonexistent/rimud.json"); });
+  EXPECT_EQ(e.kind, ErrorKind::unreadable);
+  EXPECT_EQ(e.pointer, "");
+  EXPECT_STREQ(e.what(), "cannot read /nonexistent/rimud.json");
 }
 
 TEST(ObjectReader, ReadsEveryTypeAndKeepsDefaultsForAbsentKeys) {

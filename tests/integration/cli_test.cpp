@@ -68,6 +68,7 @@ const std::vector<HelpCase> help_cases = {
     {{"rimuctl", {"export"}},
      {"--help", "IN.jsonl", "--format", "kf-gins", "csv", "--frame", "--time-offset", "--from", "--to", "--rm-only",
       "--frd", "--strict"}},
+    {{"rimud", {}}, {"--help", "--version", "--config", "--replay", "--jsonl", "--state", "--raw", "--check-config"}},
     {{"rimu-sim", {}},
      {"--help", "--version", "--config", "--set", "--seed", "--randomize", "--out", "--truth", "--print-config", "--pty", "--tcp",
       "--port-file", "--speed", "--loop", "--baud", "--wake-window", "--play"}},
@@ -125,6 +126,8 @@ TEST(CliErrors, UnknownFlagExits64AndNamesIt) {
       {{"rimuctl", with(eval_ok, {"--frobnicate"})}, {"--frobnicate", "rimuctl eval"}},
       {{"rimuctl", {"calibration", "show", "--frobnicate"}}, {"--frobnicate", "rimuctl calibration"}},
       {{"rimu-sim", with(sim_ok, {"--frobnicate"})}, {"--frobnicate", "rimu-sim"}},
+      {{"rimud", {"--config", "c.json", "--frobnicate"}}, {"--frobnicate", "rimud"}},
+      {{"rimud", {"--replay"}}, {"--replay"}},
       {{"rimuctl", {"frobnicate"}}, {"frobnicate"}},  // an unknown command
   };
   for (const UsageCase& u : cases) expect_usage_error(u);
@@ -188,6 +191,10 @@ TEST(CliErrors, MissingOrConflictingOptionsExit64AndNameThem) {
       {{"rimuctl", {"decode", "a.xbus", "b.xbus"}}, {"b.xbus"}},
       {{"rimuctl", {"calibration"}}, {"ACTION"}},
       {{"rimud", {"--config", "c.json", "--raw"}}, {"--raw", "--replay"}},
+      {{"rimud", {"--config", "c.json", "--jsonl", "out.jsonl"}}, {"--jsonl", "--replay"}},
+      {{"rimud", {"--state", "d"}}, {"--state", "--replay"}},
+      {{"rimud", {"--check-config", "c.json", "--replay", "-"}}, {"--check-config"}},
+      {{"rimud", {}}, {"--config"}},
       {{"rimu-sim", {}}, {"--out"}},
       {{"rimu-sim", with(sim_ok, {"--speed", "2"})}, {"--speed", "--pty"}},
       {{"rimu-sim", with(sim_ok, {"--loop"})}, {"--loop"}},

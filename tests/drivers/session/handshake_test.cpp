@@ -124,9 +124,12 @@ TEST(Handshake, TheRequestedOutputIsTheDaemonsDefault) {
                                                   {0x8040, 1000},   {0xE020, 0xFFFF}};
   EXPECT_EQ(hr, expect_hr);
   EXPECT_EQ(describe(normal), "PacketCounter@every, SampleTimeFine@every, Acceleration@100Hz, RateOfTurn@100Hz, StatusWord@every");
-  EXPECT_FALSE(validate_rate(100.0));
-  EXPECT_EQ(validate_rate(99.5), "must be a whole number of Hz");
-  EXPECT_EQ(validate_rate(0.0), "must be between 1 and 65534 Hz");
+  EXPECT_TRUE(validate_rate(100.0));
+  ASSERT_FALSE(validate_rate(99.5));
+  EXPECT_EQ(validate_rate(99.5).error().message, "must be a whole number of Hz");
+  ASSERT_FALSE(validate_rate(0.0));
+  EXPECT_EQ(validate_rate(0.0).error().message, "must be between 1 and 65534 Hz");
+  EXPECT_EQ(validate_rate(0.0).error().kind, ErrorKind::invalid);
   SessionOptions bad;
   bad.set_baud = 12345;
   EXPECT_EQ(validate(bad)->text(), "set_baud: 12345 has no MTi baud code");
