@@ -38,7 +38,7 @@ set_tests_properties(package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 # out, booted in systemd-nspawn (tests/integration/systemd/run.sh). Exit 77 = skipped (no
 # systemd-nspawn: Debian package systemd-container; or not root). The container has its own
 # network namespace: its fixed loopback ports meet no other test's.
-# Not in the ThreadSanitizer tree, which builds only tsan_subset (no rimuctl to install).
+# Not in the ThreadSanitizer tree, which builds only tsan_subset (not every program to install).
 # RESOURCE_LOCK: both tests run the install rules, which write packaging/install-work/ of
 # the build tree.
 if(NOT RIMU_SANITIZE_THREAD)
@@ -109,19 +109,22 @@ add_dependencies(eval_plot_test rimuctl)
 # placeholders are filtered out in CMakePresets.json).
 #   daemon_test      the pipeline stages, the publisher's request handling, the recorder thread
 #   service_test     signal fd, sd_notify, the watchdog, scheduling
-#   tsan_live_test   the real rimud (built with TSan) fed by a TCP "device" and driven over
-#                    UDP: its I/O, core, publisher and main threads, reconnects, SIGHUP
-#                    reloads, SIGTERM. The same sources are in integration_test; the TSan
-#                    reports of rimud come back through the tests (TSAN_OPTIONS exitcode).
+#   tsan_live_test   every live test (tests/integration/live_*.cpp; the same sources are in
+#                    integration_test) with the real rimud, rimu-sim and rimuctl, all built
+#                    with TSan: rimud fed by a TCP "device", rimu-sim's pty, the modem line,
+#                    subscribers over UDP, reconnects, SIGHUP reloads, SIGTERM, rimuctl watch
+#                    and status, examples/subscribe.py. The TSan reports of every process come
+#                    back through the tests (TSAN_OPTIONS exitcode) and the log directory.
+#                    RIMU_TSAN_BUILD=1: a test that plays a stream faster than real time
+#                    slows it where rimud under TSan would fall behind (live_harness.hpp).
 if(RIMU_SANITIZE_THREAD AND TARGET GTest::gtest_main)
-  set(_int ${CMAKE_CURRENT_SOURCE_DIR}/integration)
-  add_executable(tsan_live_test EXCLUDE_FROM_ALL ${_int}/live_harness.cpp
-    ${_int}/live_publish_test.cpp ${_int}/live_control_test.cpp ${_int}/live_link_test.cpp
-    ${_int}/live_service_test.cpp ${_int}/live_metrics_test.cpp)
+  file(GLOB _live_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/live_*.cpp)
+  add_executable(tsan_live_test EXCLUDE_FROM_ALL ${_live_src})
   target_include_directories(tsan_live_test PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(tsan_live_test PRIVATE rimu_test_support nlohmann_json::nlohmann_json GTest::gtest_main Threads::Threads rimu_warnings)
   target_compile_definitions(tsan_live_test PRIVATE RIMU_SHARED_DIR="${RIMU_SHARED_DIR}"
-                             RIMU_BIN_DIR="${CMAKE_BINARY_DIR}/bin" RIMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                             RIMU_BIN_DIR="${CMAKE_BINARY_DIR}/bin" RIMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             RIMU_TSAN_BUILD=1)
   gtest_discover_tests(tsan_live_test TEST_PREFIX "tsan." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
-  add_custom_target(tsan_subset DEPENDS daemon_test service_test tsan_live_test rimud rimu-sim)
+  add_custom_target(tsan_subset DEPENDS daemon_test service_test tsan_live_test rimud rimu-sim rimuctl)
 endif()

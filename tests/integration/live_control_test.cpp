@@ -170,7 +170,7 @@ struct FloodRun {
 FloodRun publish_under_a_flood(std::size_t expected_imu) {
   FloodRun run;
   TempDir dir;
-  StreamServer server(test_stream(), 110000.0);
+  StreamServer server(test_stream(), paced(110000.0));
   Daemon d(dir, live_config(server.port(), free_udp_port()));
   if (!d.wait_ready(5s)) return run;
   UdpClient sub;
@@ -201,12 +201,12 @@ FloodRun publish_under_a_flood(std::size_t expected_imu) {
   const auto flooding = Clock::now() + 5s;
   while (sent < 2000 && Clock::now() < flooding) std::this_thread::yield();
   server.go();
-  if (server.wait_played(15s) && c.wait_event("link_down", 5s)) {
+  if (server.wait_played(catch_up) && c.wait_event("link_down", catch_up)) {
     // The next periodic status after the playback (a request would compete with the flood).
     const std::size_t statuses = c.count("status");
-    if (c.wait_count("status", statuses + 1, 3s)) run.counters = c.messages("status").back()["counters"];
+    if (c.wait_count("status", statuses + 1, catch_up)) run.counters = c.messages("status").back()["counters"];
     d.signal(SIGTERM);  // the engine finishes: what it still holds is published too
-    if (d.wait(3s) == 0) c.wait_count("imu", expected_imu, 5s);
+    if (d.wait(catch_up) == 0) c.wait_count("imu", expected_imu, catch_up);
   }
   // … and ends after rimud has exited.
   stop = true;

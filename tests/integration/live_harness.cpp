@@ -289,7 +289,6 @@ void Collector::run() {
     client_.take_challenge(j);  // the client's next renewal carries the new cookie
     std::lock_guard<std::mutex> lock(mu_);
     const std::string t = j.value("type", "?");
-    if (t == "imu") last_imu_ = Clock::now();
     by_type_[t].push_back(std::move(j));
   }
 }
@@ -329,23 +328,6 @@ std::optional<nlohmann::json> Collector::wait_event(const std::string& name, std
     if (Clock::now() >= end) return std::nullopt;
     std::this_thread::sleep_for(10ms);
   }
-}
-
-bool Collector::wait_quiet(const std::string& type, std::chrono::milliseconds quiet, std::chrono::milliseconds timeout) const {
-  const auto end = Clock::now() + timeout;
-  std::size_t last = count(type);
-  auto since = Clock::now();
-  while (Clock::now() < end) {
-    std::this_thread::sleep_for(20ms);
-    const std::size_t n = count(type);
-    if (n != last) {
-      last = n;
-      since = Clock::now();
-    } else if (Clock::now() - since >= quiet) {
-      return true;
-    }
-  }
-  return false;
 }
 
 // ---- Daemon -----------------------------------------------------------------------------

@@ -26,6 +26,24 @@ namespace rimu::test {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
+/// How long a test waits for what a stream it played has made (the link_down after the
+/// last byte, the last imu message): a bound against hanging, not an expected speed. On a
+/// loaded machine, or under ThreadSanitizer, the readers (rimud's and the test's own) fall
+/// seconds behind the playback; a wait returns as soon as its event is there.
+inline constexpr std::chrono::milliseconds catch_up = 30s;
+
+/// The play rate of a stream faster than real time, for this build: `bytes_per_s`, or a
+/// third of it under ThreadSanitizer (RIMU_TSAN_BUILD, tests/CMakeLists.txt), where rimud,
+/// rimuctl and the tests' readers run 5-15x slower: there a reader that cannot keep up
+/// loses datagrams at its full socket buffer, and a test would measure the machine.
+constexpr double paced(double bytes_per_s) {
+#ifdef RIMU_TSAN_BUILD
+  return bytes_per_s / 3;
+#else
+  return bytes_per_s;
+#endif
+}
+
 /// The bytes of a rimu-sim stream (`rimu-sim --set … --out`), cached per argument list.
 const std::string& sim_stream(const std::vector<std::string>& sets);
 
@@ -136,8 +154,6 @@ class Collector {
   bool wait_count(const std::string& type, std::size_t n, std::chrono::milliseconds timeout) const;
   /// Waits for an event of that name (returns it).
   std::optional<nlohmann::json> wait_event(const std::string& name, std::chrono::milliseconds timeout) const;
-  /// Waits until no message of `type` arrived for `quiet` (false if still flowing at `timeout`).
-  bool wait_quiet(const std::string& type, std::chrono::milliseconds quiet, std::chrono::milliseconds timeout) const;
   void stop();
 
  private:
@@ -145,7 +161,6 @@ class Collector {
   const UdpClient& client_;
   mutable std::mutex mu_;
   std::map<std::string, std::vector<nlohmann::json>> by_type_;
-  Clock::time_point last_imu_ = Clock::now();
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -14,25 +14,24 @@ TEST(LiveLink, ReconnectsAfterTheSourceIsKilledAndRestarted) {
   TempDir dir;
   // A reserved port: nothing else can take it while the source is away.
   const std::uint16_t port = free_tcp_port();
-  auto server = std::make_unique<StreamServer>(test_stream(), 110000.0, port);
+  auto server = std::make_unique<StreamServer>(test_stream(), paced(110000.0), port);
   Daemon d(dir, live_config(port, free_udp_port()));
   ASSERT_TRUE(d.wait_ready(5s)) << d.log();
   UdpClient sub;
   ASSERT_TRUE(sub.request(d.control_port(), subscribe_request({"imu", "event"})));
   Collector c(sub);
   server->go();
-  ASSERT_TRUE(c.wait_count("imu", 1000, 5s)) << d.log();
+  ASSERT_TRUE(c.wait_count("imu", 1000, catch_up)) << d.log();
   server.reset();  // killed mid-stream
-  ASSERT_TRUE(c.wait_event("link_down", 3s)) << d.log();
-  c.wait_quiet("imu", 200ms, 2s);
+  ASSERT_TRUE(c.wait_event("link_down", catch_up)) << d.log();  // after the old stream's last imu
   const std::size_t before = c.count("imu");
   const std::uint64_t last_seq = c.messages("imu").back()["seq"].get<std::uint64_t>();
   // A few failed reconnects (the reconnector's debug line of each repeat).
   ASSERT_TRUE(wait_until([&] { return d.log().find("(attempt 3, next in") != std::string::npos; }, 5s)) << d.log();
   // The source restarts on the same port, playing from the start (the device restarted).
-  server = std::make_unique<StreamServer>(test_stream(), 110000.0, port);
+  server = std::make_unique<StreamServer>(test_stream(), paced(110000.0), port);
   server->go();
-  ASSERT_TRUE(c.wait_count("imu", before + 1000, 8s)) << d.log();
+  ASSERT_TRUE(c.wait_count("imu", before + 1000, catch_up)) << d.log();
   EXPECT_TRUE(d.running());
   const auto names = c.event_names();
   const auto down = std::find(names.begin(), names.end(), "link_down");

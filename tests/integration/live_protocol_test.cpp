@@ -215,8 +215,7 @@ TEST(LiveProtocol, ForgedSubscribesBringTheVictimNoStream) {
     std::this_thread::sleep_for(2ms);  // paced: the control socket's buffer is not what is tested
   }
   // The whole stream plays out: time for anything rimud would send the victim.
-  ASSERT_TRUE(seen.wait_event("link_down", 15s)) << d.log();
-  seen.wait_quiet("imu", 300ms, 3s);
+  ASSERT_TRUE(seen.wait_event("link_down", catch_up)) << d.log();  // after every imu message
 
   std::size_t datagrams = 0, bytes = 0;
   while (const auto m = victim.receive(200ms)) {

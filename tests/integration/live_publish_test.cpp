@@ -21,8 +21,8 @@
 namespace rimu::test {
 namespace {
 
-constexpr double fast = 110000.0;  // bytes/s: ~2000 samples/s, the 40 s stream in ~2 s
-constexpr double slow = 43000.0;   // ~800 samples/s, ~5 s
+constexpr double fast = paced(110000.0);  // bytes/s: ~2000 samples/s, the 40 s stream in ~2 s
+constexpr double slow = paced(43000.0);   // ~800 samples/s, ~5 s
 
 void expect_increasing_seq(const std::vector<nlohmann::json>& imu) {
   for (std::size_t i = 1; i < imu.size(); ++i)
@@ -39,13 +39,13 @@ TEST(LivePublish, ImuFlowsToTwoSubscribersWithIncreasingSeq) {
   ASSERT_TRUE(d.wait_ready(5s)) << d.log();
   UdpClient a, b;
   ASSERT_EQ(a.request(d.control_port(), subscribe_request({"imu", "status", "event"}))->value("type", ""), "ack");
-  ASSERT_EQ(b.request(d.control_port(), subscribe_request({"imu"}))->value("type", ""), "ack");
+  ASSERT_EQ(b.request(d.control_port(), subscribe_request({"imu", "event"}))->value("type", ""), "ack");
   Collector ca(a), cb(b);
   server.go();
-  ASSERT_TRUE(server.wait_played(10s)) << d.log();
-  ASSERT_TRUE(ca.wait_event("link_down", 5s)) << d.log();  // the server closed: all data is in
-  ca.wait_quiet("imu", 300ms, 3s);
-  cb.wait_quiet("imu", 300ms, 3s);
+  ASSERT_TRUE(server.wait_played(catch_up)) << d.log();
+  // The server closed: the link_down comes after every imu message of the stream.
+  ASSERT_TRUE(ca.wait_event("link_down", catch_up)) << d.log();
+  ASSERT_TRUE(cb.wait_event("link_down", catch_up)) << d.log();
   const auto imu_a = ca.messages("imu"), imu_b = cb.messages("imu");
   EXPECT_GT(imu_a.size(), 3900u);
   EXPECT_EQ(imu_a.size(), imu_b.size());
@@ -55,7 +55,7 @@ TEST(LivePublish, ImuFlowsToTwoSubscribersWithIncreasingSeq) {
   ASSERT_FALSE(imu_a.empty());
   EXPECT_EQ(imu_a.front()["seq"], 0);
   EXPECT_TRUE(imu_a.front().contains("host_time"));
-  EXPECT_EQ(cb.count("status"), 0u);  // b asked for imu only
+  EXPECT_EQ(cb.count("status"), 0u);  // b did not ask for status
   EXPECT_GE(ca.count("status"), 2u);
   const auto events = ca.event_names();
   EXPECT_NE(std::find(events.begin(), events.end(), "rotation_started"), events.end());
@@ -87,10 +87,9 @@ TEST(LivePublish, ImuRawGivesEverySampleAsReportedAndOnlyToWhoNamesIt) {
   ASSERT_EQ(imu_only.request(d.control_port(), subscribe_request({"imu", "event"}))->value("type", ""), "ack");
   Collector cr(raw), ci(imu_only);
   server.go();
-  ASSERT_TRUE(server.wait_played(10s)) << d.log();
-  ASSERT_TRUE(cr.wait_event("link_down", 5s)) << d.log();
-  cr.wait_quiet("imu_raw", 300ms, 3s);
-  ci.wait_quiet("imu", 300ms, 3s);
+  ASSERT_TRUE(server.wait_played(catch_up)) << d.log();
+  ASSERT_TRUE(cr.wait_event("link_down", catch_up)) << d.log();  // after every sample's message
+  ASSERT_TRUE(ci.wait_event("link_down", catch_up)) << d.log();
   const auto got = cr.messages("imu_raw");
   EXPECT_EQ(cr.count("imu"), 0u) << "an imu_raw subscriber gets no imu";
   EXPECT_EQ(ci.count("imu_raw"), 0u) << "an imu subscriber gets no imu_raw";
@@ -169,9 +168,8 @@ TEST(LivePublish, StaticDestinationsReceiveWithoutSubscribing) {
   ASSERT_TRUE(d.wait_ready(5s)) << d.log();
   Collector c(dest);
   server.go();
-  ASSERT_TRUE(server.wait_played(10s));
-  ASSERT_TRUE(c.wait_event("link_down", 5s)) << d.log();
-  c.wait_quiet("imu", 300ms, 3s);
+  ASSERT_TRUE(server.wait_played(catch_up));
+  ASSERT_TRUE(c.wait_event("link_down", catch_up)) << d.log();  // after every imu message
   EXPECT_GT(c.count("imu"), 3900u);
   expect_increasing_seq(c.messages("imu"));
   EXPECT_EQ(c.count("status"), 0u);  // not among the destination streams
@@ -207,7 +205,7 @@ TEST(LivePublish, MulticastDestinationReceivesWithItsTtl) {
     GTEST_SKIP() << "no route for multicast on this host: " << std::strerror(errno);
   }
   TempDir dir;
-  StreamServer server(test_stream(), 110000.0);
+  StreamServer server(test_stream(), fast);
   nlohmann::json cfg = live_config(server.port(), free_udp_port());
   cfg["publish"]["destinations"] = {"239.255.42.42:" + std::to_string(port)};
   cfg["publish"]["multicast_ttl"] = 0;  // never leaves this host
@@ -215,7 +213,7 @@ TEST(LivePublish, MulticastDestinationReceivesWithItsTtl) {
   ASSERT_TRUE(d.wait_ready(5s)) << d.log();
   server.go();
   std::size_t imu = 0;
-  const auto end = Clock::now() + 5s;
+  const auto end = Clock::now() + catch_up;
   char buf[65536];
   while (Clock::now() < end && imu < 1000) {
     pollfd p{fd, POLLIN, 0};

@@ -62,7 +62,7 @@ TEST(LiveService, SigtermExitsZeroWithinTwoSecondsWithTheRecordingFlushed) {
 
 TEST(LiveService, ARecordedSessionReplaysToTheSameImuMessages) {
   TempDir dir;
-  StreamServer server(test_stream(), 110000.0);
+  StreamServer server(test_stream(), paced(110000.0));
   nlohmann::json cfg = live_config(server.port(), free_udp_port());
   cfg["rm"]["mode"] = "increment";
   cfg["record"] = {{"directory", dir.file("rec")}, {"rotate_mb", 0.05}};  // ~50 kB files
@@ -72,19 +72,21 @@ TEST(LiveService, ARecordedSessionReplaysToTheSameImuMessages) {
   ASSERT_TRUE(sub.request(d.control_port(), subscribe_request({"imu", "event"})));
   Collector c(sub);
   server.go();
-  ASSERT_TRUE(server.wait_played(10s));
-  ASSERT_TRUE(c.wait_event("link_down", 5s));
+  ASSERT_TRUE(server.wait_played(catch_up));
+  ASSERT_TRUE(c.wait_event("link_down", catch_up));
   d.signal(SIGTERM);  // the engine finishes: what it still holds is published too
-  ASSERT_EQ(d.wait(3s), 0) << d.log();
-  c.wait_quiet("imu", 300ms, 2s);
+  ASSERT_EQ(d.wait(catch_up), 0) << d.log();
   std::size_t files = 0;
   const std::string recorded = concatenated_recording(dir.file("rec"), &files);
   EXPECT_GE(files, 4u) << "rotation";
   std::vector<nlohmann::json> replayed;
   for (nlohmann::json& j : replay(recorded, R"({"rm":{"mode":"increment"}})"))
     if (j["type"] == "imu") replayed.push_back(std::move(j));
-  const auto live = without_host_time(c.messages("imu"));
   ASSERT_GT(replayed.size(), 50u);
+  // rimud has exited: every message it sent is in the subscriber's socket; one more would
+  // show as a size mismatch below (the wait returns at the replay's count).
+  c.wait_count("imu", replayed.size(), catch_up);
+  const auto live = without_host_time(c.messages("imu"));
   ASSERT_EQ(live.size(), replayed.size());
   for (std::size_t i = 0; i < live.size(); ++i) ASSERT_EQ(live[i], replayed[i]) << "message " << i;
 }

@@ -52,9 +52,10 @@ std::string t_text(double t) {
   return buf;
 }
 
-/// 12 s locked, then spin-up and 18 s turning (≈ 160 kB), played ≈ 6× real time.
+/// 12 s locked, then spin-up and 18 s turning (≈ 160 kB), played ≈ 6× real time (2× under
+/// ThreadSanitizer, where rimuctl watch would not keep up: paced()).
 const std::string& watch_stream() { return sim_stream({"duration_s=30", "platform.locked_s=12"}); }
-constexpr double watch_rate = 32000.0;
+constexpr double watch_rate = paced(32000.0);
 
 /// rimud on a StreamServer, increment mode, a status every 0.1 s.
 struct Rig {
@@ -86,9 +87,9 @@ struct Rig {
     if (!own.request(daemon->control_port(), subscribe_request({"event", "status"}))) return false;
     Collector seen(own);
     server.go();
-    if (!server.wait_played(60s) || !seen.wait_event("link_down", 10s)) return false;
+    if (!server.wait_played(60s) || !seen.wait_event("link_down", catch_up)) return false;
     const std::size_t statuses = seen.count("status");
-    const bool done = seen.wait_count("status", statuses + 5, 10s);
+    const bool done = seen.wait_count("status", statuses + 5, catch_up);
     own.send_to(daemon->control_port(), R"({"cmd":"unsubscribe"})");
     return done;
   }

@@ -146,14 +146,15 @@ TEST(LiveReplay, TheSameBytesGiveTheSameImuMessagesLiveAndReplayed) {
   // The file plays once (9 s at 20×), then rimu-sim exits and the link goes down.
   ASSERT_EQ(sim.wait(replay_patience), 0) << sim.log();
   EXPECT_NE(sim.log().find("file played"), std::string::npos) << sim.log();
-  ASSERT_TRUE(c.wait_event("link_down", 10s)) << daemon.log();
+  ASSERT_TRUE(c.wait_event("link_down", catch_up)) << daemon.log();
   daemon.signal(SIGTERM);  // the engine finishes: what it still holds is published too
-  ASSERT_EQ(daemon.wait(5s), 0) << daemon.log();
-  c.wait_quiet("imu", 300ms, 3s);
-  const auto live = without_host_time(c.messages("imu"));
-
+  ASSERT_EQ(daemon.wait(catch_up), 0) << daemon.log();
   const auto replayed = of_type(replay(restart_stream(d.file("")), R"({"rm":{"mode":"increment"}})"), "imu");
   ASSERT_GT(replayed.size(), 100u);
+  // rimud has exited: everything it sent is in the socket (the wait returns at the count;
+  // one message more shows as a size mismatch below).
+  c.wait_count("imu", replayed.size(), catch_up);
+  const auto live = without_host_time(c.messages("imu"));
   EXPECT_LT(restart_index(replayed), replayed.size());
   ASSERT_EQ(live.size(), replayed.size()) << daemon.log() << "\n--- rimu-sim:\n" << sim.log();
   for (std::size_t i = 0; i < live.size(); ++i) ASSERT_TRUE(same_json(live[i], replayed[i])) << "imu message " << i;
