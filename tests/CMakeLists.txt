@@ -111,12 +111,14 @@ add_dependencies(eval_plot_test rimuctl)
 #   service_test     signal fd, sd_notify, the watchdog, scheduling
 #   tsan_live_test   every live test (tests/integration/live_*.cpp; the same sources are in
 #                    integration_test) with the real rimud, rimu-sim and rimuctl, all built
-#                    with TSan: rimud fed by a TCP "device", rimu-sim's pty, the modem line,
-#                    subscribers over UDP, reconnects, SIGHUP reloads, SIGTERM, rimuctl watch
-#                    and status, examples/subscribe.py. The TSan reports of every process come
-#                    back through the tests (TSAN_OPTIONS exitcode) and the log directory.
-#                    RIMU_TSAN_BUILD=1: a test that plays a stream faster than real time
-#                    slows it where rimud under TSan would fall behind (live_harness.hpp).
+#                    with TSan: rimud fed by a TCP "device" and by rimu-sim (TCP, pty, baud
+#                    changes), subscribers over UDP, reconnects, SIGHUP reloads, SIGTERM,
+#                    rimuctl watch and status, examples/subscribe.py. The TSan reports of
+#                    every process come back through the tests (TSAN_OPTIONS exitcode) and
+#                    the log directory.
+#                    RIMU_TSAN_BUILD=1: the streams played faster than real time play at a
+#                    third of their rate (paced() in live_harness.hpp), where rimud, rimuctl
+#                    and the tests' readers would fall behind.
 if(RIMU_SANITIZE_THREAD AND TARGET GTest::gtest_main)
   file(GLOB _live_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/live_*.cpp)
   add_executable(tsan_live_test EXCLUDE_FROM_ALL ${_live_src})
