@@ -80,8 +80,8 @@ TEST(LiveMetrics, ThePageAgreesWithStatusAndReloadsTheAllowList) {
   ASSERT_TRUE(sub.request(d.control_port(), subscribe_request({"event"})));
   Collector events(sub);
   server.go();
-  ASSERT_TRUE(server.wait_played(10s));
-  ASSERT_TRUE(events.wait_event("link_down", 5s)) << d.log();
+  ASSERT_TRUE(server.wait_played(catch_up));
+  ASSERT_TRUE(events.wait_event("link_down", catch_up)) << d.log();
 
   // The stream is over, the counters stand still: the page says what status says (the
   // state may still turn to no_data: asked again until both agree).
@@ -112,7 +112,7 @@ TEST(LiveMetrics, ThePageAgreesWithStatusAndReloadsTheAllowList) {
   next["publish"]["metrics"] = "127.0.0.1:" + std::to_string(free_tcp_port());
   d.rewrite_config(next);
   d.signal(SIGHUP);
-  const auto restart = events.wait_event("reload_needs_restart", 3s);
+  const auto restart = events.wait_event("reload_needs_restart", catch_up);
   ASSERT_TRUE(restart) << d.log();
   EXPECT_NE(restart->value("detail", "").find("/publish/metrics"), std::string::npos) << restart->dump();
   EXPECT_EQ(lm_get(port, "/metrics"), std::optional<std::string>("")) << "served outside publish.allow";

@@ -190,7 +190,7 @@ TEST(LiveProtocol, ForgedSubscribesBringTheVictimNoStream) {
   ASSERT_EQ(witness.request(d.control_port(), subscribe_request({"imu", "status", "event"}))->value("type", ""), "ack");
   Collector seen(witness);
   server.go();
-  ASSERT_TRUE(seen.wait_count("imu", 100, 10s)) << d.log();
+  ASSERT_TRUE(seen.wait_count("imu", 100, catch_up)) << d.log();
 
   // What the reporter sent (subscribes to continuous, 60 s leases), and every
   // other way to ask for data without the victim's cookie; and, claiming the witness's

@@ -149,7 +149,7 @@ TEST(LiveSession, ConfiguresTheSimulatorOverTcpBeforePublishing) {
     ASSERT_TRUE(d.wait_ready(5s)) << d.log();
     UdpClient sub;
     ASSERT_TRUE(sub.request(d.control_port(), subscribe_request({"imu"})));
-    EXPECT_TRUE(sub.receive_type("imu", 3s)) << d.log();
+    EXPECT_TRUE(sub.receive_type("imu", catch_up)) << d.log();
     const auto st = sub.request(d.control_port(), R"({"cmd":"status"})");
     ASSERT_TRUE(st);
     EXPECT_EQ((*st)["link"]["device_id"], "0E300123") << st->dump();

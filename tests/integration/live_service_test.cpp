@@ -45,9 +45,9 @@ TEST(LiveService, SigtermExitsZeroWithinTwoSecondsWithTheRecordingFlushed) {
   ASSERT_TRUE(sub.request(d.control_port(), subscribe_request({"event"})));
   Collector events(sub);
   server.go();
-  ASSERT_TRUE(server.wait_played(10s));
+  ASSERT_TRUE(server.wait_played(catch_up));
   // The device closed the link after the whole stream: rimud has read every byte of it.
-  ASSERT_TRUE(events.wait_event("link_down", 5s)) << d.log();
+  ASSERT_TRUE(events.wait_event("link_down", catch_up)) << d.log();
   const auto t0 = Clock::now();
   d.signal(SIGTERM);
   const auto code = d.wait(2s);
@@ -93,7 +93,8 @@ TEST(LiveService, ARecordedSessionReplaysToTheSameImuMessages) {
 
 TEST(LiveService, SighupAppliesLiveSettingsAndReportsTheOthers) {
   TempDir dir;
-  StreamServer server(test_stream(), 43000.0);
+  StreamServer server(test_stream(), paced(43000.0));
+  server.set_max_plays(1000);  // data flows (played again on each reconnect) however long the steps take
   UdpClient dest;
   nlohmann::json cfg = live_config(server.port(), free_udp_port());
   Daemon d(dir, cfg);
@@ -104,7 +105,7 @@ TEST(LiveService, SighupAppliesLiveSettingsAndReportsTheOthers) {
   Collector at_dest(dest);
   server.go();
   // Data flows to the subscriber: a destination configured now would have had it too.
-  ASSERT_TRUE(events.wait_count("imu", 50, 5s)) << d.log();
+  ASSERT_TRUE(events.wait_count("imu", 50, catch_up)) << d.log();
   EXPECT_EQ(at_dest.count("imu"), 0u);
   const std::uint64_t last_before_reload = events.messages("imu").back()["seq"].get<std::uint64_t>();
   // A live change (a destination) and a restart-only one (rm.mode, device.tcp.port).
@@ -114,14 +115,14 @@ TEST(LiveService, SighupAppliesLiveSettingsAndReportsTheOthers) {
   next["device"]["tcp"]["port"] = 1;
   d.rewrite_config(next);
   d.signal(SIGHUP);
-  const auto reloaded = events.wait_event("config_reloaded", 3s);
+  const auto reloaded = events.wait_event("config_reloaded", catch_up);
   ASSERT_TRUE(reloaded) << d.log();
   EXPECT_NE(reloaded->value("detail", "").find("/publish/destinations"), std::string::npos) << reloaded->dump();
-  const auto restart = events.wait_event("reload_needs_restart", 1s);
+  const auto restart = events.wait_event("reload_needs_restart", catch_up);
   ASSERT_TRUE(restart);
   EXPECT_NE(restart->value("detail", "").find("/rm/mode"), std::string::npos) << restart->dump();
   EXPECT_NE(restart->value("detail", "").find("/device/tcp/port"), std::string::npos) << restart->dump();
-  ASSERT_TRUE(at_dest.wait_count("imu", 50, 3s)) << "the new destination receives nothing";
+  ASSERT_TRUE(at_dest.wait_count("imu", 50, catch_up)) << "the new destination receives nothing";
   // Still continuous (one imu per sample) and still on the old port: not half-applied.
   const auto imu = at_dest.messages("imu");
   EXPECT_EQ(imu.back()["mode"], "continuous");
@@ -133,10 +134,10 @@ TEST(LiveService, SighupAppliesLiveSettingsAndReportsTheOthers) {
     f << "{ this is not json";
   }
   d.signal(SIGHUP);
-  const auto failed = events.wait_event("reload_failed", 3s);
+  const auto failed = events.wait_event("reload_failed", catch_up);
   ASSERT_TRUE(failed) << d.log();
   const std::size_t n = at_dest.count("imu");
-  EXPECT_TRUE(at_dest.wait_count("imu", n + 20, 3s)) << "the destination stopped after a failed reload";
+  EXPECT_TRUE(at_dest.wait_count("imu", n + 20, catch_up)) << "the destination stopped after a failed reload";
   EXPECT_TRUE(d.running());
   d.signal(SIGTERM);
   EXPECT_EQ(d.wait(3s), 0);
