@@ -6,18 +6,20 @@
 #                the packaged units in systemd-nspawn (~30 s, beside the other tests; it
 #                skips without systemd-nspawn, i.e. the Debian package systemd-container)
 #   3. tsan      the `tsan` presets: ThreadSanitizer build of the target tsan_subset only
-#                (daemon_test, service_test, tsan_live_test with the real rimud and rimu-sim;
-#                tests/CMakeLists.txt) and ctest of what it built; reports of every process
-#                (the rimud the live tests start included) land in build/tsan/tsan-logs/, and
-#                any report fails the stage. On by default; RIMU_TSAN=0 leaves it out.
+#                (daemon_test, service_test, tsan_live_test: every live test, with the real
+#                rimud, rimu-sim and rimuctl; tests/CMakeLists.txt) and ctest of what it
+#                built; reports of every process (the rimud the live tests start
+#                included) land in build/tsan/tsan-logs/, and any report fails the stage.
+#                On by default; RIMU_TSAN=0 leaves it out.
 #   4. fuzz      a short libFuzzer smoke of every fuzz target (scripts/fuzz.sh --list),
 #                RIMU_FUZZ_SECONDS each (default 4: the smoke shows the targets build and
 #                run their seeds), built with the `fuzz-smoke` preset (-O0); long runs are
 #                scripts/fuzz.sh SECONDS (the optimised `fuzz` preset) on their own.
 # Budget: the whole run under 20 minutes on 2 cores. Measured on a clean clone (2 cores, no
 # other load): dev 825 s (unity build 372 s, ctest of 662 tests ~440 s), tsan ~170 s (build
-# and 118 tests); the fuzz smoke ~150-270 s (270 s measured with the machine shared). Non-zero
-# on any failure.
+# and 118 tests, before every live test ran there; with them, 167 tests: ctest 172 s with the
+# machine shared, load ~7, and the build ~17 % longer for rimuctl); the fuzz smoke
+# ~150-270 s (270 s measured with the machine shared). Non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
