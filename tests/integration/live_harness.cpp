@@ -383,6 +383,11 @@ nlohmann::json live_config(std::uint16_t tcp_port, std::uint16_t control_port) {
         {"status_period_s", 0.5},
         {"max_leases_per_host", 32},
         {"host_request_rate_per_s", 1000}}},
+      // Normal scheduling: as root rimud's I/O thread would take SCHED_FIFO 10 (the
+      // default) and, busy with a fast stream (under TSan most of a core), starve the
+      // test's own readers on this machine until their socket buffers overflow. The
+      // priority itself is checked under systemd (tests/integration/systemd/checks.sh).
+      {"realtime", {{"priority", 0}}},
       {"log", {{"level", "debug"}}},
   };
 }

@@ -195,7 +195,7 @@ class Daemon {
 };
 
 /// A config for a daemon reading from a StreamServer on `tcp_port`, continuous mode (one
-/// imu message per sample), control on `control_port`.
+/// imu message per sample), control on `control_port`. Normal scheduling (realtime.priority 0).
 nlohmann::json live_config(std::uint16_t tcp_port, std::uint16_t control_port);
 
 /// `{"cmd":"subscribe","streams":[…],"lease_s":…}`.
