@@ -30,16 +30,22 @@ function(rimu_add_library name dir)
   endif()
 endfunction()
 
-# rimu_add_gtest(NAME DIR DEPS...): one test program from every .cpp in DIR (tests and their helpers).
+# rimu_add_gtest(NAME DIR DEPS... [COST N]): one test program from every .cpp in DIR (tests
+# and their helpers). COST: ctest starts tests of a higher cost first (-j2 on a clean tree has
+# no timings yet), so that the long ones do not end the run alone.
 function(rimu_add_gtest name dir)
+  cmake_parse_arguments(G "" "COST" "" ${ARGN})
+  if(NOT G_COST)
+    set(G_COST 0)
+  endif()
   file(GLOB _src CONFIGURE_DEPENDS ${dir}/*.cpp)
   if(NOT _src)
     return()
   endif()
   add_executable(${name} ${_src})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock rimu_warnings)
+  target_link_libraries(${name} PRIVATE ${G_UNPARSED_ARGUMENTS} GTest::gtest_main GTest::gmock rimu_warnings)
   target_compile_definitions(${name} PRIVATE
     RIMU_SHARED_DIR="${RIMU_SHARED_DIR}" RIMU_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
     RIMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST ${G_COST})
 endfunction()

@@ -3,6 +3,10 @@
 #   scripts/fuzz.sh --list                 the target names, one per line
 #   scripts/fuzz.sh [SECONDS [TARGET...]]  build and run each named target (all when none)
 #                                          for SECONDS each (default 20)
+#   scripts/fuzz.sh --replay BINARY TARGET lay TARGET's seeds out in a temporary directory and
+#                                          run BINARY (a TARGET_fuzz_seeds of the `dev` build:
+#                                          tests/fuzz/seed_replay_main.cpp) once on each; what
+#                                          ctest's fuzz_seeds.TARGET runs
 # Targets (tests/fuzz/NAME_fuzz.cpp):
 #   xbus     the Xbus codec; seeds: the frames of shared/testdata/xbus/peer-vectors.txt
 #   config   JSON text into the rimud and rimu-sim config loaders; seeds: config/examples/*.json
@@ -24,14 +28,20 @@ set -euo pipefail
 export LC_ALL=C  # byte-wise strings (the request seeds carry 0xFF separators)
 
 targets_all=(xbus config request rm)
-usage() { echo "usage: $0 --list | $0 [SECONDS [TARGET...]]   (targets: ${targets_all[*]})" >&2; exit 64; }
+usage() { echo "usage: $0 --list | $0 [SECONDS [TARGET...]] | $0 --replay BINARY TARGET   (targets: ${targets_all[*]})" >&2; exit 64; }
 
 if [ "${1:-}" = "--list" ]; then
   [ $# -eq 1 ] || usage
   printf '%s\n' "${targets_all[@]}"
   exit 0
 fi
-case "${1:-}" in -h|--help) echo "usage: $0 --list | $0 [SECONDS [TARGET...]]"; exit 0 ;; esac
+case "${1:-}" in -h|--help) echo "usage: $0 --list | $0 [SECONDS [TARGET...]] | $0 --replay BINARY TARGET"; exit 0 ;; esac
+replay_bin=""
+if [ "${1:-}" = "--replay" ]; then
+  [ $# -eq 3 ] || usage
+  replay_bin="$2"
+  set -- 0 "$3"
+fi
 
 seconds="${1:-20}"
 case "$seconds" in
@@ -57,8 +67,10 @@ esac
 build="$root/build/$preset"
 
 cd "$root"
-cmake --preset "$preset" >/dev/null
-cmake --build --preset "$preset" --target "${targets[@]/%/_fuzz}"
+if [ -z "$replay_bin" ]; then
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" --target "${targets[@]/%/_fuzz}"
+fi
 
 # hex "FA FF 30 00 D1" -> printf escapes; the two leading control bytes pick chunk sizes.
 to_bytes() { printf '%b' "$(sed -E 's/[[:space:]]+$//; s/([0-9A-Fa-f]{2}) ?/\\x\1/g' <<<"$1")"; }
@@ -114,6 +126,16 @@ max_len() {
     rm) echo 2048 ;;       # 400 operations at most (rm_fuzz.cpp), some with value bytes
   esac
 }
+
+if [ -n "$replay_bin" ]; then
+  t="${targets[0]}"
+  seeds="$(mktemp -d)"
+  trap 'rm -rf "$seeds"' EXIT
+  "seed_$t" "$seeds"
+  echo "fuzz.sh: $t: replaying $(find "$seeds" -type f | wc -l) seeds" >&2
+  "$replay_bin" "$seeds"
+  exit
+fi
 
 failed=()
 for t in "${targets[@]}"; do

@@ -4,22 +4,26 @@
 #   2. dev       configure, build and ctest the `dev` preset: Debug + AddressSanitizer +
 #                UndefinedBehaviorSanitizer, every test — `systemd` included, which boots
 #                the packaged units in systemd-nspawn (~30 s, beside the other tests; it
-#                skips without systemd-nspawn, i.e. the Debian package systemd-container)
+#                skips without systemd-nspawn, i.e. the Debian package systemd-container).
+#                ctest runs 3 tests at a time on 2 cores (the dev test preset): the live
+#                tests spend most of their time waiting on real-time streams; the
+#                end-to-end tests start first (COST in tests/CMakeLists.txt)
 #   3. tsan      the `tsan` presets: ThreadSanitizer build of the target tsan_subset only
 #                (daemon_test, service_test, tsan_live_test: every live test, with the real
 #                rimud, rimu-sim and rimuctl; tests/CMakeLists.txt) and ctest of what it
 #                built; reports of every process (the rimud the live tests start
 #                included) land in build/tsan/tsan-logs/, and any report fails the stage.
 #                On by default; RIMU_TSAN=0 leaves it out.
-#   4. fuzz      a short libFuzzer smoke of every fuzz target (scripts/fuzz.sh --list),
-#                RIMU_FUZZ_SECONDS each (default 4: the smoke shows the targets build and
-#                run their seeds), built with the `fuzz-smoke` preset (-O0); long runs are
-#                scripts/fuzz.sh SECONDS (the optimised `fuzz` preset) on their own.
+#   4. fuzz      only when RIMU_FUZZ_SECONDS is set: a libFuzzer run of every fuzz target
+#                (scripts/fuzz.sh --list) for that many seconds each, built with the
+#                `fuzz-smoke` preset (-O0; RIMU_FUZZ_PRESET=fuzz for the optimised one). Off
+#                by default: stage 2 already replays every target's seeds and kept findings
+#                under ASan + UBSan (ctest fuzz_seeds.*: tests/fuzz/seed_replay_main.cpp), and
+#                4 s of fuzzing a target is a smoke, not a search, that cost CI ~120 s of
+#                clang build; searching is scripts/fuzz.sh SECONDS (the `fuzz` preset).
 # Budget: the whole run under 20 minutes on 2 cores. Measured on a clean clone (2 cores, no
-# other load): dev 825 s (unity build 372 s, ctest of 662 tests ~440 s), tsan ~170 s (build
-# and 118 tests, before every live test ran there; with them, 167 tests: ctest 172 s with the
-# machine shared, load ~7, and the build ~17 % longer for rimuctl); the fuzz smoke
-# ~150-270 s (270 s measured with the machine shared). Non-zero on any failure.
+# other load), stop 25: deps 1 s, dev 1043 s (unity build ~410 s, ctest of 837 tests 633 s),
+# tsan 240 s (build and 167 tests), fuzz 137 s (now off by default).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -52,7 +56,7 @@ if [ "${RIMU_TSAN:-1}" != 0 ]; then
   stage tsan
 fi
 
-if [ -x scripts/fuzz.sh ]; then
-  RIMU_FUZZ_PRESET="${RIMU_FUZZ_PRESET:-fuzz-smoke}" scripts/fuzz.sh "${RIMU_FUZZ_SECONDS:-4}"
+if [ -n "${RIMU_FUZZ_SECONDS:-}" ]; then
+  RIMU_FUZZ_PRESET="${RIMU_FUZZ_PRESET:-fuzz-smoke}" scripts/fuzz.sh "$RIMU_FUZZ_SECONDS"
   stage fuzz
 fi

@@ -19,7 +19,10 @@ rimu_add_gtest(config_test ${CMAKE_CURRENT_SOURCE_DIR}/config rimu_config rimu_t
 rimu_add_gtest(daemon_test ${CMAKE_CURRENT_SOURCE_DIR}/daemon rimu_daemon rimu_test_support)
 rimu_add_gtest(metrics_test ${CMAKE_CURRENT_SOURCE_DIR}/daemon/metrics rimu_metrics rimu_daemon rimu_test_support)
 rimu_add_gtest(service_test ${CMAKE_CURRENT_SOURCE_DIR}/daemon/service rimu_service rimu_test_support)
-rimu_add_gtest(integration_test ${CMAKE_CURRENT_SOURCE_DIR}/integration rimu_xbus rimu_sim rimu_session nlohmann_json::nlohmann_json rimu_test_support)
+# COST: the real binaries' end-to-end runs take seconds to minutes each under ASan; started
+# first, the unit tests fill the gaps after them.
+rimu_add_gtest(integration_test ${CMAKE_CURRENT_SOURCE_DIR}/integration rimu_xbus rimu_sim rimu_session nlohmann_json::nlohmann_json rimu_test_support
+               COST 100)
 if(TARGET integration_test)
   add_dependencies(integration_test rimud rimuctl)
   if(TARGET rimu-sim)
@@ -32,7 +35,7 @@ add_subdirectory(golden)  # golden streams and their checked-in outputs (scripts
 # with dpkg-deb -x and checked (layout, packaged rimud, systemd-analyze verify). Exit 77 =
 # skipped (no dpkg-deb).
 add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/package_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-set_tests_properties(package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
+set_tests_properties(package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 COST 200)
 
 # The packaged units under a real systemd: this build tree installed as the package lays it
 # out, booted in systemd-nspawn (tests/integration/systemd/run.sh). Exit 77 = skipped (no
@@ -43,7 +46,7 @@ set_tests_properties(package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180)
 # the build tree.
 if(NOT RIMU_SANITIZE_THREAD)
   add_test(NAME systemd COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integration/systemd/run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-  set_tests_properties(systemd PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RESOURCE_LOCK rimu_install_work)
+  set_tests_properties(systemd PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RESOURCE_LOCK rimu_install_work COST 200)
   set_tests_properties(package PROPERTIES RESOURCE_LOCK rimu_install_work)
 endif()
 
@@ -66,7 +69,7 @@ if(NOT RIMU_SANITIZE_THREAD AND TARGET rimu-sim)
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/experiments.py --bin ${CMAKE_BINARY_DIR}/bin
                      --sweep 3 --seed 123 --sweep-t 50 --sweep-standstill 20
                      --sweep-out ${CMAKE_BINARY_DIR}/experiments/sweep-subset)
-    set_tests_properties(experiments_sweep_subset PROPERTIES TIMEOUT 180 LABELS "sweep")
+    set_tests_properties(experiments_sweep_subset PROPERTIES TIMEOUT 180 LABELS "sweep" COST 200)
   endif()
 endif()
 
@@ -129,4 +132,24 @@ if(RIMU_SANITIZE_THREAD AND TARGET GTest::gtest_main)
                              RIMU_TSAN_BUILD=1)
   gtest_discover_tests(tsan_live_test TEST_PREFIX "tsan." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   add_custom_target(tsan_subset DEPENDS daemon_test service_test tsan_live_test rimud rimu-sim rimuctl)
+endif()
+
+# The fuzz targets' seeds, replayed by ctest under AddressSanitizer + UndefinedBehaviorSanitizer
+# (the `dev` preset): NAME_fuzz_seeds is tests/fuzz/NAME_fuzz.cpp with seed_replay_main.cpp
+# instead of libFuzzer, linked against the ordinary libraries; the test fuzz_seeds.NAME lays
+# the seeds out as scripts/fuzz.sh does (`fuzz.sh --replay`) and runs each once. Every
+# invariant a target checks is checked on every seed, every kept finding included
+# (tests/fuzz/seeds/). Fuzzing itself is scripts/fuzz.sh (clang, libFuzzer), off CI.
+if(RIMU_SANITIZE AND NOT RIMU_BUILD_FUZZ)
+  set(_fuzz_libs_xbus rimu_xbus Eigen3::Eigen)
+  set(_fuzz_libs_config rimu_config nlohmann_json::nlohmann_json)
+  set(_fuzz_libs_request rimu_daemon rimu_publish rimu_rm PkgConfig::SODIUM Boost::boost fmt::fmt nlohmann_json::nlohmann_json)
+  set(_fuzz_libs_rm rimu_rm rimu_core Eigen3::Eigen)
+  foreach(_t xbus config request rm)
+    add_executable(${_t}_fuzz_seeds ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/${_t}_fuzz.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seed_replay_main.cpp)
+    target_include_directories(${_t}_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${_t}_fuzz_seeds PRIVATE ${_fuzz_libs_${_t}} rimu_warnings)
+    add_test(NAME fuzz_seeds.${_t} COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --replay $<TARGET_FILE:${_t}_fuzz_seeds> ${_t})
+    set_tests_properties(fuzz_seeds.${_t} PROPERTIES TIMEOUT 300 ENVIRONMENT "RIMU_SHARED_DIR=${RIMU_SHARED_DIR}")
+  endforeach()
 endif()

@@ -72,7 +72,12 @@
 #include "core/rm/rm_options.hpp"
 #include "core/rm/rm_status.hpp"
 
+#if __has_include(<sanitizer/allocator_interface.h>)
 #include <sanitizer/allocator_interface.h>
+#else  // GCC's libasan has the hook (the `dev` build's rm_fuzz_seeds), not the header
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+#endif
 
 // Heap allocations while the engine runs (counted only when `counting`), through the
 // sanitizer allocator's hook (replacing operator new would clash with ASan's).
