@@ -84,19 +84,21 @@ TEST(LiveMetrics, ThePageAgreesWithStatusAndReloadsTheAllowList) {
   ASSERT_TRUE(events.wait_event("link_down", catch_up)) << d.log();
 
   // The stream is over, the counters stand still: the page says what status says (the
-  // state may still turn to no_data: asked again until both agree).
+  // state may still turn to no_data: asked again until both agree). Asked from a socket of
+  // its own: the Collector's thread reads `sub` and would take the reply.
+  UdpClient asker;
   std::optional<nlohmann::json> status;
   std::string page;
   ASSERT_TRUE(lm_wait_until(
       [&] {
-        status = sub.request(d.control_port(), R"({"cmd":"status"})");
+        status = asker.request(d.control_port(), R"({"cmd":"status"})");
         if (!status || (*status)["type"] != "status") return false;
         page = lm_get(port, "/metrics").value_or("");
         const std::string state = (*status)["state"];
         return lm_value(page, "rimu_frames_total") == (*status)["counters"]["frames"].get<double>() &&
                lm_value(page, "rimu_rm_state{state=\"" + state + "\"}") == 1.0;
       },
-      5s))
+      catch_up))
       << (status ? status->dump() : "no status") << "\n" << page.substr(0, 3000);
   EXPECT_GT(lm_value(page, "rimu_frames_total"), 1000.0);
   EXPECT_EQ(page.rfind("HTTP/1.1 200 OK\r\n", 0), 0u);

@@ -129,32 +129,57 @@ TEST(LivePublish, UnsubscribeStopsTheFlow) {
 }
 
 TEST(LivePublish, LeaseExpiresAndRenewalKeepsItAlive) {
+  // The expiry is read off the daemon's own status (its subscriber count), not off a clock
+  // of the test's: the lapsing client's 1 s lease has run out when a status says 1.
   TempDir dir;
   StreamServer server(test_stream(), slow);
   Daemon d(dir, live_config(server.port(), free_udp_port()));
   ASSERT_TRUE(d.wait_ready(5s)) << d.log();
   UdpClient lapsing, renewing;
   ASSERT_EQ(lapsing.request(d.control_port(), subscribe_request({"imu"}, 1))->value("type", ""), "ack");
-  const auto ack = renewing.request(d.control_port(), subscribe_request({"imu"}, 1));
+  const auto ack = renewing.request(d.control_port(), subscribe_request({"imu", "status"}, 1));
   ASSERT_TRUE(ack);
   EXPECT_EQ((*ack)["lease_s"], 1.0);
   server.go();
-  ASSERT_TRUE(lapsing.receive_type("imu", 3s)) << d.log();
-  const auto start = Clock::now();
-  std::size_t renewing_late = 0;
-  // Renew every 0.4 s for 2.5 s; the other lease (1 s) runs out.
-  while (Clock::now() - start < 2500ms) {
-    renewing.send_to(d.control_port(), subscribe_request({"imu"}, 1));
-    const auto until = Clock::now() + 400ms;
+  // Both renew every 0.1 s (a tenth of the lease); the lapsing client stops once it has had
+  // an imu message. Then until the daemon reports one subscriber, and until the renewing
+  // client has had 100 more imu messages.
+  bool lapsing_got_imu = false;
+  std::size_t subscribers_seen_max = 0;
+  bool lapsed = false;
+  std::size_t renewing_after = 0;
+  const auto deadline = Clock::now() + catch_up;
+  while (Clock::now() < deadline && renewing_after <= 100) {
+    renewing.send_to(d.control_port(), subscribe_request({"imu", "status"}, 1));
+    if (!lapsing_got_imu) {
+      lapsing.send_to(d.control_port(), subscribe_request({"imu"}, 1));
+      while (const auto m = lapsing.receive(1ms)) {
+        const nlohmann::json j = nlohmann::json::parse(*m, nullptr, false);
+        if (j.is_object() && j.value("type", "") == "imu") lapsing_got_imu = true;
+      }
+    }
+    const auto until = Clock::now() + 100ms;
     while (Clock::now() < until) {
-      const auto m = renewing.receive(50ms);
-      if (m && Clock::now() - start > 1800ms && m->find("\"imu\"") != std::string::npos) ++renewing_late;
+      const auto m = renewing.receive(20ms);
+      if (!m) continue;
+      const nlohmann::json j = nlohmann::json::parse(*m, nullptr, false);
+      if (!j.is_object()) continue;
+      if (j.value("type", "") == "status") {
+        const std::size_t n = j["counters"].value("subscribers", std::size_t{0});
+        subscribers_seen_max = std::max(subscribers_seen_max, n);
+        if (n == 1 && lapsing_got_imu && subscribers_seen_max == 2) lapsed = true;
+      } else if (lapsed && j.value("type", "") == "imu") {
+        ++renewing_after;
+      }
     }
   }
+  ASSERT_TRUE(lapsing_got_imu) << d.log();
+  EXPECT_EQ(subscribers_seen_max, 2u) << "both subscriptions were never counted";
+  ASSERT_TRUE(lapsed) << "no status with 1 subscriber: the 1 s lease did not expire\n" << d.log();
+  EXPECT_GT(renewing_after, 100u) << "renewal did not keep the subscription";
   while (lapsing.receive(20ms)) {
-  }
-  EXPECT_FALSE(lapsing.receive_type("imu", 500ms)) << "the 1 s lease did not expire";
-  EXPECT_GT(renewing_late, 100u) << "renewal did not keep the subscription";
+  }  // what was on its way before the expiry
+  EXPECT_FALSE(lapsing.receive_type("imu", 500ms)) << "imu after the lease expired";
 }
 
 TEST(LivePublish, StaticDestinationsReceiveWithoutSubscribing) {

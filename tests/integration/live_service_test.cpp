@@ -8,10 +8,12 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "tests/integration/live_harness.hpp"
@@ -34,7 +36,9 @@ std::string concatenated_recording(const std::string& dir, std::size_t* files = 
   return all;
 }
 
-TEST(LiveService, SigtermExitsZeroWithinTwoSecondsWithTheRecordingFlushed) {
+// The bound is the contract's: the units' TimeoutStopSec=5 (systemd/rimud.service), after
+// which systemd kills rimud and a recording's tail would be lost.
+TEST(LiveService, SigtermExitsZeroWithinTheUnitsStopTimeoutWithTheRecordingFlushed) {
   TempDir dir;
   StreamServer server(test_stream(), 200000.0);
   nlohmann::json cfg = live_config(server.port(), free_udp_port());
@@ -50,11 +54,11 @@ TEST(LiveService, SigtermExitsZeroWithinTwoSecondsWithTheRecordingFlushed) {
   ASSERT_TRUE(events.wait_event("link_down", catch_up)) << d.log();
   const auto t0 = Clock::now();
   d.signal(SIGTERM);
-  const auto code = d.wait(2s);
+  const auto code = d.wait(5s);
   const auto took = Clock::now() - t0;
-  ASSERT_TRUE(code) << "still running 2 s after SIGTERM\n" << d.log();
+  ASSERT_TRUE(code) << "still running 5 s after SIGTERM\n" << d.log();
   EXPECT_EQ(*code, 0) << d.log();
-  EXPECT_LT(took, 2s);
+  EXPECT_LT(took, 5s);
   const std::string recorded = concatenated_recording(dir.file("rec"));
   EXPECT_EQ(recorded.size(), test_stream().size());
   EXPECT_TRUE(recorded == test_stream()) << "the recording is not the stream";
@@ -154,10 +158,17 @@ class NotifySocket {
     ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a);
   }
   ~NotifySocket() { ::close(fd_); }
-  /// Every message received during the next `duration`.
+  /// Every message received during the next `duration` (for what must not come: a slow
+  /// machine makes it fewer, never more).
   std::vector<std::string> drain(std::chrono::milliseconds duration) {
+    return collect([](const std::string&) { return false; }, duration);
+  }
+  /// Every message up to and including the first for which `until` is true, or all that
+  /// came in `deadline` if none was (the caller checks the last one).
+  std::vector<std::string> collect(const std::function<bool(const std::string&)>& until,
+                                   std::chrono::milliseconds deadline) {
     std::vector<std::string> out;
-    const auto end = Clock::now() + duration;
+    const auto end = Clock::now() + deadline;
     for (;;) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
       if (left.count() <= 0) return out;
@@ -165,8 +176,14 @@ class NotifySocket {
       if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) return out;
       char buf[4096];
       const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
-      if (n > 0) out.emplace_back(buf, static_cast<std::size_t>(n));
+      if (n <= 0) continue;
+      out.emplace_back(buf, static_cast<std::size_t>(n));
+      if (until(out.back())) return out;
     }
+  }
+  /// Messages up to the first that contains `what` (deadline: `deadline`).
+  std::vector<std::string> until_has(const std::string& what, std::chrono::milliseconds deadline) {
+    return collect([&](const std::string& m) { return m.find(what) != std::string::npos; }, deadline);
   }
   const std::string& path() const { return path_; }
 
@@ -182,42 +199,56 @@ bool has(const std::vector<std::string>& v, const std::string& what) {
 }
 
 TEST(LiveService, SdNotifyReadyWatchdogOnlyWithDataStopping) {
+  // What must come is waited for (with a deadline); what must not is looked for in a window
+  // (a slow machine makes it less likely to come, never more), bounded by the daemon's own
+  // messages where it can be.
   TempDir dir;
   NotifySocket notify(dir.file("notify.sock"));
   StreamServer server(test_stream(), 43000.0);
   Daemon d(dir, live_config(server.port(), free_udp_port()),
            {{"NOTIFY_SOCKET", notify.path()}, {"WATCHDOG_USEC", "200000"}});
-  // Before data: READY (and STATUS), but no WATCHDOG=1.
-  std::vector<std::string> before = notify.drain(1000ms);
+  // Before data: READY (and STATUS) first, then no WATCHDOG=1 for 1 s (it would come every
+  // 100 ms if the gate let it through).
+  std::vector<std::string> before = notify.until_has("READY=1", 10s);
   ASSERT_FALSE(before.empty()) << d.log();
   EXPECT_NE(before.front().find("READY=1"), std::string::npos) << before.front();
+  for (const std::string& m : notify.drain(1000ms)) before.push_back(m);
   EXPECT_FALSE(has(before, "WATCHDOG=1")) << "watchdog pinged without data";
   EXPECT_FALSE(has(before, "STOPPING=1"));
-  // Data flows: WATCHDOG=1 at most every 100 ms.
+  // Data flows: WATCHDOG=1, and a STATUS= update.
   server.go();
-  std::vector<std::string> during = notify.drain(1200ms);
-  EXPECT_TRUE(has(during, "WATCHDOG=1")) << d.log();
+  std::vector<std::string> during = notify.until_has("WATCHDOG=1", catch_up);
+  ASSERT_TRUE(has(during, "WATCHDOG=1")) << d.log();
+  if (!has(during, "STATUS=")) during = notify.until_has("STATUS=", catch_up);
   EXPECT_TRUE(has(during, "STATUS=")) << "no STATUS= update";
   // Reload: RELOADING=1 then READY=1.
   d.signal(SIGHUP);
-  std::vector<std::string> reload = notify.drain(500ms);
+  std::vector<std::string> reload = notify.until_has("RELOADING=1", catch_up);
   ASSERT_TRUE(has(reload, "RELOADING=1")) << d.log();
-  std::size_t i_reloading = 0, i_ready = 0;
-  for (std::size_t i = 0; i < reload.size(); ++i) {
-    if (reload[i].find("RELOADING=1") != std::string::npos) i_reloading = i;
-    if (reload[i].find("READY=1") != std::string::npos) i_ready = i;
-  }
-  EXPECT_GT(i_ready, i_reloading);
-  // The data ends: the pings stop.
-  ASSERT_TRUE(server.wait_played(10s));
-  notify.drain(400ms);
-  EXPECT_FALSE(has(notify.drain(800ms), "WATCHDOG=1")) << "watchdog pinged without data";
+  const std::vector<std::string> ready = notify.until_has("READY=1", catch_up);
+  EXPECT_TRUE(has(ready, "READY=1")) << "no READY=1 after RELOADING=1\n" << d.log();
+  // The data ends and the device goes away: STATUS= says the link is down. By then every
+  // sample has been counted (one thread reads, counts and pings), so at most the ping for
+  // data since the last one follows; with data gone no more (every 100 ms otherwise).
+  ASSERT_TRUE(server.wait_played(catch_up));
+  server.stop();
+  const std::vector<std::string> down = notify.until_has("link down", catch_up);
+  ASSERT_TRUE(has(down, "link down")) << d.log();
+  const std::vector<std::string> quiet = notify.drain(800ms);
+  EXPECT_LE(std::count_if(quiet.begin(), quiet.end(),
+                          [](const std::string& m) { return m.find("WATCHDOG=1") != std::string::npos; }),
+            1)
+      << "watchdog pinged without data";
   // Stop: STOPPING=1 and no READY after it.
   d.signal(SIGTERM);
   ASSERT_EQ(d.wait(3s), 0) << d.log();
-  std::vector<std::string> after = notify.drain(200ms);
+  std::vector<std::string> after = notify.until_has("STOPPING=1", 3s);
   ASSERT_TRUE(has(after, "STOPPING=1"));
-  EXPECT_FALSE(has(after, "READY=1"));
+  for (const std::string& m : notify.drain(200ms)) after.push_back(m);
+  const auto stopping = std::find_if(after.begin(), after.end(),
+                                     [](const std::string& m) { return m.find("STOPPING=1") != std::string::npos; });
+  EXPECT_FALSE(std::any_of(stopping, after.end(),
+                           [](const std::string& m) { return m.find("READY=1") != std::string::npos; }));
 }
 
 }  // namespace

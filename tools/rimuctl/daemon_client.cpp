@@ -24,6 +24,12 @@ DaemonClient::DaemonClient(const std::string& address) : address_(address) {
   const boost::asio::ip::udp::endpoint ep = target_of(address);
   fd_ = ::socket(ep.address().is_v6() ? AF_INET6 : AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw std::system_error(errno, std::generic_category(), "socket");
+  // A large receive buffer: a watch that falls behind for a moment (a busy machine, a slow
+  // terminal) loses nothing of a 1 kHz stream until 4 MiB wait. The kernel caps SO_RCVBUF
+  // at net.core.rmem_max; SO_RCVBUFFORCE (CAP_NET_ADMIN, e.g. root) goes beyond it.
+  constexpr int receive_buffer = 4 << 20;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &receive_buffer, sizeof receive_buffer) != 0)
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
   // connect(): replies only from the daemon, and ICMP "port unreachable" becomes an error.
   if (::connect(fd_, ep.data(), static_cast<socklen_t>(ep.size())) != 0)
     throw std::system_error(errno, std::generic_category(), "connect to " + address);
