@@ -27,6 +27,12 @@ double MagnetCalibration::angle(int k) const {
   return a;
 }
 
+MagnetCalibration::Angles MagnetCalibration::angles() const {
+  Angles a{};
+  for (int k = 0; k < m_; ++k) a[static_cast<std::size_t>(k)] = angle(k);
+  return a;
+}
+
 double MagnetCalibration::position(std::int64_t p) const {
   const std::int64_t turns = floor_div(p, m_);
   const int k = static_cast<int>(p - turns * m_);

@@ -23,6 +23,9 @@ class MagnetCalibration {
   int magnets() const { return m_; }
   /// Angle of magnet k in [0, 2π): the estimate, or nominal k·2π/M before one is known.
   double angle(int k) const;
+  using Angles = std::array<double, kMax>;
+  /// angle(k) of magnets 0..M−1 [rad], 0 beyond.
+  Angles angles() const;
   /// Unwrapped angle of absolute magnet position p (p mod M is the magnet).
   double position(std::int64_t p) const;
   /// Known signed angle travelled from absolute position p to p + n.

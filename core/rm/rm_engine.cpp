@@ -22,6 +22,7 @@
 #include "core/rm/reed_debouncer.hpp"
 #include "core/rm/ripple_profile.hpp"
 #include "core/rm/sample_buffer.hpp"
+#include "core/rm/segment.hpp"
 #include "core/rm/turn_detector.hpp"
 #include "core/rm/vehicle_dynamics.hpp"
 #include "core/floor_div.hpp"
@@ -66,6 +67,36 @@ struct LockedGyroMean {
   void clear() { *this = LockedGyroMean{}; }
   double seconds() const { return n > 1.0 ? t1 - t0 : 0.0; }
 };
+
+/// What the engine itself decides or latches, which no component holds: its state machine,
+/// the revolution count, the counters, the last control point, rm_quality, and the moments
+/// some figures are reported at. RmStatus is assembled from it and the components
+/// (RmEngine::Impl::status); each field means what the RmStatus field of that name does.
+struct EngineState {
+  RmState state = RmState::locked;
+  std::uint64_t rev = 0;
+  RmCounters counters;  ///< edges_debounced, edges_lost: the debouncer's, copied as they change
+  // The last segment of non-zero duration, and the last bias solution (on_bias_solution).
+  double rate_rad_s = 0.0;  ///< its mean platform rate, signed [rad/s] (0: none yet)
+  double period_s = 0.0;    ///< the solution's revolution period [s] (0: none yet)
+  /// The solution window's mean axial rate and its RMS [rad/s]: the in-plane biases are
+  /// reported at them (what the sensor shows while turning).
+  double bias_rate_gyr = 0.0, bias_rate_acc = 0.0;
+  bool index_acquired = false;
+  // The last control point.
+  int magnet = -1;
+  int direction = 0;
+  double last_cp_t = 0.0;
+  // rm_quality (update_quality): its verdict and what the installation's learning waits for.
+  bool rm_good = false;
+  RmCause rm_quality_reason = RmCause::not_rotating;
+  const char* waiting_for = "";
+  int axial_bias_updates = 0;  ///< standstill updates of the axial bias (AxialZupt)
+  // The axial accelerometer's error: what it waits for or holds, and the quiet standing
+  // seconds behind the value applied (AxialAccelerometer; or the saved constants').
+  AxialAccState axial_acc_state = AxialAccState::no_site;
+  double axial_acc_s = 0.0;
+};
 }  // namespace
 
 struct RmEngine::Impl : OutputIntegrator::Emit {
@@ -94,17 +125,15 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
                                  o.acc_bias_spread}),
         spacing(two_pi / o.magnets),
         sink(&sink_) {
-    st.magnets = o.magnets;
     st.axial_acc_state = o.axial_acc && axial_acc.site_known() ? AxialAccState::learning : AxialAccState::no_site;
     if (saved && saved->any() && !saved->validate(o.magnets)) load(*saved);
-    refresh_magnets();
   }
 
   RmOptions o;
   /// Not `paper`: the vehicle's state matters (vehicle dynamics, standstill-only learning,
   /// saved constants, the quality's checks) and the in-plane bias is tracked, not Eq. 12's.
   const bool aware;
-  RmStatus st;
+  EngineState st;
   InputConditioner ic;
   SampleBuffer buf;
   ReedDebouncer deb;
@@ -161,33 +190,22 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       axial.load_scale(c.axial_scale, c.axial_scale_revs);
       corr.axial_scale = axial.scale();
       trk.set_axial_scale(axial.scale());
-      st.axial_scale_valid = true;
-      st.axial_scale = axial.scale();
     }
-    if (c.coupling_revs > 0 && o.coupling == CouplingMethod::joint) {
-      coupling.load(c.gyr_coupling, c.coupling_revs);
-      st.coupling_valid = true;
-      st.coupling_revs = c.coupling_revs;
-    }
+    if (c.coupling_revs > 0 && o.coupling == CouplingMethod::joint) coupling.load(c.gyr_coupling, c.coupling_revs);
     if (c.profile_revs > 0 && o.ripple_phase) {
       RippleProfile::Coefficients k;
       k(0) = 1.0;
       for (std::size_t i = 0; i < InstallationCalibration::profile_terms; ++i)
         k(static_cast<Eigen::Index>(i + 1)) = c.rate_profile[i];
-      if (ripple.load(k, c.profile_revs)) {
-        st.profile_valid = true;
-        st.profile_revs = ripple.revolutions();
-      }
+      ripple.load(k, c.profile_revs);  // false: refused, not in use
     }
     if (c.axial_acc_s > 0.0 && o.axial_acc && axial_acc.site_known() && aware) {
       corr.axial_acc = c.axial_acc;
-      st.axial_acc = c.axial_acc;
       st.axial_acc_s = c.axial_acc_s;
       st.axial_acc_state = AxialAccState::estimated;
     }
     saved_ = c;
     loaded = true;
-    st.calibration_loaded = true;
   }
 
   InstallationCalibration installation() const {
@@ -240,16 +258,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     out.set_theta_hold(wrap_2pi(output_turn_valid() ? output_turn(buf.back()).theta : out.theta_hold()));
   }
 
-  void refresh_magnets() {
+  /// New magnet angles (from `before`): the vehicle detector's per-slot references hold the
+  /// segments' means at the old angles; a change that moves gravity in-plane by a tenth of
+  /// still_force_m_s2 restarts them.
+  void magnets_moved(const MagnetCalibration::Angles& before) {
     double moved = 0.0;
-    for (int k = 0; k < RmStatus::max_magnets; ++k) {
-      const double a = k < o.magnets ? mag.angle(k) : 0.0;
-      moved = std::max(moved, std::abs(a - st.magnet_angles[static_cast<std::size_t>(k)]));
-      st.magnet_angles[static_cast<std::size_t>(k)] = a;
-    }
-    st.magnet_revs = mag.revolutions();
-    // The detector's per-slot references hold the segments' means at the old angles: a
-    // change that moves gravity in-plane by a tenth of still_force_m_s2 restarts them.
+    for (int k = 0; k < o.magnets; ++k)
+      moved = std::max(moved, std::abs(mag.angle(k) - before[static_cast<std::size_t>(k)]));
     if (moved * standard_gravity > 0.1 * o.still_force_m_s2) vd.magnets_changed();
   }
 
@@ -381,10 +396,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         corr.axial_bias = axial.bias();
         axial_ref = BiasReference{true, std::min(axial.locked_seconds(), o.axial_bias_window_s),
                                   t - o.axial_bias_margin_s, earth_absorbed_var()};
-        st.axial_bias_valid = true;
-        st.axial_bias = axial.bias();
-        st.axis_vertical = axial.vertical();
-        st.earth_rate_kept = axial.earth_kept();
         if (axial.earth_kept() && o.latitude_deg && o.axis_azimuth_deg)
           azimuth.emplace(rad_from_deg(*o.latitude_deg), rad_from_deg(*o.axis_azimuth_deg));
         RmEvent ev = make_event(t, RmEventKind::axial_bias_estimated);
@@ -561,29 +572,43 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
 
   /// The segment from the last control point to this one: processed; true when usable.
   bool close_segment(const TrackDecision& d, const ClosureObservation& obs, std::int64_t p0, std::int64_t p1) {
-    PhaseSegment seg{seg_t0, obs.t, seg_a0, obs.angle, seg_alpha0, d.known};
-    const int dir = d.known > 0 ? 1 : -1;
+    const Segment s = closed_segment(d, obs, p0, p1);
+    if (last_dir != 0 && s.direction != last_dir) on_direction_change(obs.t, s.direction);
+    last_dir = s.direction;
+    process_segment(s);
+    return s.usable;
+  }
+
+  /// The open segment closed by the control point (d, obs) at position p1.
+  Segment closed_segment(const TrackDecision& d, const ClosureObservation& obs, std::int64_t p0, std::int64_t p1) const {
+    Segment s;
+    s.phase = PhaseSegment{seg_t0, obs.t, seg_a0, obs.angle, seg_alpha0, d.known};
+    s.p0 = p0;
+    s.p1 = p1;
+    s.magnet = d.magnet;
+    s.direction = d.known > 0 ? 1 : -1;
     // Two control points at one time (device times rounded that coarse) make no segment:
     // its rate would be infinite.
-    bool usable = !seg_broken && (obs.angle - seg_a0) * d.known > 0.0 && buf.front().t <= seg_t0 && obs.t > seg_t0;
-    if (last_dir != 0 && dir != last_dir) {
-      usable = false;
-      restart_windows();
-      RmEvent ev = make_event(obs.t, RmEventKind::direction_changed);
-      ev.direction = dir;
-      event(ev);
-      if (st.state == RmState::rotating)
-        set_state(RmState::spinup, obs.t, RmEventKind::rm_inactive, RmCause::direction_changed);
-    }
-    last_dir = dir;
-    process_segment(seg, usable, p0, p1, d.magnet);
-    return usable;
+    s.usable = !seg_broken && (obs.angle - seg_a0) * d.known > 0.0 && buf.front().t <= seg_t0 && obs.t > seg_t0 &&
+               (last_dir == 0 || s.direction == last_dir);
+    s.i0 = buf.upper_index(seg_t0);
+    s.i1 = buf.upper_index(obs.t);
+    return s;
+  }
+
+  void on_direction_change(double t, int dir) {
+    restart_windows();
+    RmEvent ev = make_event(t, RmEventKind::direction_changed);
+    ev.direction = dir;
+    event(ev);
+    if (st.state == RmState::rotating) set_state(RmState::spinup, t, RmEventKind::rm_inactive, RmCause::direction_changed);
   }
 
   /// The magnet angles and the axial scale, from whole revolutions of a standing vehicle.
   void revolution_calibrations(std::int64_t p1, const ClosureObservation& obs, bool still_ok) {
+    const MagnetCalibration::Angles before = mag.angles();
     if (mag.on_control_point(p1, obs.angle, still_ok)) {
-      refresh_magnets();
+      magnets_moved(before);
       if (!magnets_event_sent) {
         magnets_event_sent = true;
         RmEvent ev = make_event(obs.t, RmEventKind::magnets_calibrated);
@@ -596,7 +621,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       // uses it); standstill updates made with an earlier (saved) scale start over.
       if (corr.axial_bias != axial.bias()) {
         corr.axial_bias = axial.bias();
-        st.axial_bias = axial.bias();
         zupt.reset();
         stillness.interrupt();
       }
@@ -605,8 +629,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       // (AxialCalibration): they are the estimate's window.
       axial_ref = BiasReference{true, axial.scale_t1() - axial.scale_t0(), axial.scale_t1(), earth_absorbed_var()};
       trk.set_axial_scale(axial.scale());
-      st.axial_scale_valid = true;
-      st.axial_scale = axial.scale();
     }
     if (axial.done() && axial.scale_valid() && !axial_event_sent && !axial.scale_loaded()) {
       axial_event_sent = true;
@@ -623,8 +645,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
 
   /// A new rate profile: saved with the installation; the first one is an event.
   void on_profile(double t, bool first) {
-    st.profile_valid = true;
-    st.profile_revs = ripple.revolutions();
     if (profile_relearning || first) {
       profile_relearning = false;
       platform.restart_check();  // a new profile is judged on its own control points
@@ -643,9 +663,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   /// revolution's mean follows, or the profile is not this platform's) degrades rm_quality;
   /// standing, the profile is learned afresh.
   void check_platform_model(double t) {
-    st.platform_misfit_rad = platform.misfit_rad();
-    st.profile_valid = ripple.valid();
-    st.profile_revs = ripple.revolutions();
     const double limit = platform_misfit ? 0.5 * o.platform_misfit_rad : o.platform_misfit_rad;  // hysteresis
     const bool misfit = platform.checks() >= static_cast<std::size_t>(o.magnets) && platform.misfit_rad() > limit;
     if (misfit && !profile_relearning && vd.state() == VehicleState::standing) {
@@ -693,7 +710,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
 
   void on_vehicle(double t) {
     const VehicleState v = vd.state();
-    st.vehicle = v;
     if (v == VehicleState::moving) {
       zupt_event_sent = false;
       zupt_standing_s = 0.0;
@@ -713,7 +729,9 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   /// The axial bias followed across standstills (AxialZupt) from each segment after the
   /// start-up axial calibration (which the standing revolutions would otherwise disturb):
   /// time passes on every segment, a standing one also measures.
-  void axial_standstill(const PhaseSegment& seg, double t) {
+  void axial_standstill(const Segment& s) {
+    const PhaseSegment& seg = s.phase;
+    const double t = s.t1();
     if (!o.axial_zupt || !axial.bias_valid()) return;
     if (!(axial.done() || axial.scale_loaded())) return;
     zupt.predict(t);
@@ -734,7 +752,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       }
     }
     corr.axial_bias = axial.bias() + zupt.correction();
-    st.axial_bias = corr.axial_bias;
     if (vd.state() == VehicleState::standing && !zupt_event_sent && zupt_standing_s >= 5.0) {
       zupt_event_sent = true;
       RmEvent ev = make_event(t, RmEventKind::axial_bias_updated);
@@ -756,7 +773,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     }
     if (const auto change = axial_acc.update(st.axial_acc_state == AxialAccState::estimated)) {
       corr.axial_acc += *change;
-      st.axial_acc = corr.axial_acc;
       if (st.axial_acc_state != AxialAccState::estimated) {
         RmEvent ev = make_event(t, RmEventKind::axial_acc_estimated);
         ev.value = corr.axial_acc;
@@ -771,50 +787,47 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     }
   }
 
-  void process_segment(const PhaseSegment& seg_gyro, bool usable, std::int64_t p0, std::int64_t p1, int magnet) {
-    PhaseSegment seg = seg_gyro;
+  void process_segment(const Segment& s) {
     HarmonicSums hs;
-    if (usable) segment_vehicle(seg, magnet, hs);
+    if (s.usable) segment_vehicle(s, hs);
     // While the vehicle moves the outputs take θ from the platform's own rate (ripple model).
-    if (o.ripple_phase && ripple.valid() && vd.state() == VehicleState::moving)
-      seg.ripple = &ripple;
+    PhaseSegment seg = s.phase;
+    if (o.ripple_phase && ripple.valid() && vd.state() == VehicleState::moving) seg.ripple = &ripple;
     // What this segment's `continuous` outputs erred by (their variances; before the phase
     // and the correction move on).
-    if (o.mode == RmMode::continuous && usable && st.state == RmState::rotating && output_turn_valid()) {
+    if (o.mode == RmMode::continuous && s.usable && st.state == RmState::rotating && output_turn_valid()) {
       // Against the segment's own phase: the gyro's while standing, the profile's with the
       // segment's known turn while moving (the gyro holds the vehicle's turns).
       PhaseSegment ref = seg;
       if (vd.state() == VehicleState::moving) ref.ripple = &ripple;
       out.measure_continuous(buf, corr, ref, [this](const BufferedSample& b) { return output_turn(b); });
     }
-    const std::uint64_t seg_id = bias.add_segment(hs, seg.delta, seg.duration(), usable);
-    if (seg.duration() > 0.0) {
-      phase.set_scale(seg.scale(), seg.duration());
-      last_rate_est = std::abs(seg.delta) / seg.duration();
-      st.rate_rad_s = seg.delta / seg.duration();
+    const std::uint64_t seg_id = bias.add_segment(hs, s.phase.delta, s.duration(), s.usable);
+    if (s.duration() > 0.0) {
+      phase.set_scale(s.phase.scale(), s.duration());
+      st.rate_rad_s = s.rate();
+      last_rate_est = std::abs(st.rate_rad_s);
     }
-    if (const auto sol = bias.solve()) on_bias_solution(*sol, seg_id, seg.t1);
-    if (usable) axial_standstill(seg, seg.t1);
-    segment_outputs(seg, usable, p0, p1, magnet);
-    update_quality(seg.t1);
+    if (const auto sol = bias.solve()) on_bias_solution(*sol, seg_id, s.t1());
+    if (s.usable) axial_standstill(s);
+    segment_outputs(s, seg);
+    update_quality(s.t1());
   }
 
   /// What the vehicle does over a usable segment (judged with the correction from before
   /// it), and what its standstills teach; the segment's harmonic sums on the way.
-  void segment_vehicle(const PhaseSegment& seg, int magnet, HarmonicSums& hs) {
-    const std::size_t i0 = buf.upper_index(seg.t0), i1 = buf.upper_index(seg.t1);
+  void segment_vehicle(const Segment& s, HarmonicSums& hs) {
     const bool motion = aware;
-    SegmentMotion m = segment_pass(seg, i0, i1, motion, hs);
+    SegmentMotion m = segment_pass(s.phase, s.i0, s.i1, motion, hs);
     if (!motion) return;
-    m.slot = magnet;
-    if (vd.on_segment(m)) on_vehicle(seg.t1);
-    st.motion_ratio = vd.last_ratio();
+    m.slot = s.magnet;
+    if (vd.on_segment(m)) on_vehicle(s.t1());
     if (vd.last_quiet() && vd.state() == VehicleState::standing) {
       if (azimuth && m.has_means) azimuth->set_vertical(m.acc_mean);
-      axial_acc_standstill(m, seg.duration(), seg.t1);
+      axial_acc_standstill(m, s.duration(), s.t1());
       const int before = ripple.revolutions();
       ripple.commit_segment(o.magnets);
-      if (ripple.revolutions() != before) on_profile(seg.t1, before == 0);
+      if (ripple.revolutions() != before) on_profile(s.t1(), before == 0);
     } else {
       ripple.drop_segment();
     }
@@ -847,13 +860,11 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     corr.gyr_c = gc;
     corr.acc_c = ac;
     corr.valid = true;
-    st.bias_valid = true;
-    // Reported as the bias at the window's mean rate (what the sensor shows while turning).
-    st.gyr_bias = corr.gyr_correction(sol.ref_g);
-    st.acc_bias = corr.acc_correction(std::sqrt(std::max(0.0, sol.ref_a)));
-    st.gyr_coupling = gc;
-    st.acc_coupling = ac;
+    // The status reports the bias at the window's mean rate (what the sensor shows while
+    // turning): correction_status.
     st.period_s = sol.period;
+    st.bias_rate_gyr = sol.ref_g;
+    st.bias_rate_acc = std::sqrt(std::max(0.0, sol.ref_a));
   }
 
   /// The rate couplings (gyro gc, accelerometer ac) the configured method gives now.
@@ -863,9 +874,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     switch (o.coupling) {
       case CouplingMethod::joint:
         if (standing && coupling.add_standing_window(sol, t)) {
-          st.coupling_valid = true;
-          st.coupling_revs = coupling.revs();
-          st.coupling_source = coupling.source();
           if (!coupling_event_sent && coupling.confident()) {
             coupling_event_sent = true;
             RmEvent ev = make_event(t, RmEventKind::coupling_learned, coupling.source());
@@ -886,24 +894,83 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   }
 
   /// The segment's outputs (`increment`, `paper`), and RM's activation once a revolution's
-  /// bias solution exists.
-  void segment_outputs(const PhaseSegment& seg, bool usable, std::int64_t p0, std::int64_t p1, int magnet) {
+  /// bias solution exists. `seen`: the segment's phase as the outputs take it (the
+  /// profile's while the vehicle moves).
+  void segment_outputs(const Segment& s, const PhaseSegment& seen) {
     const bool rotating = st.state == RmState::rotating;
+    const double t = s.t1();
     if (rotating && o.mode == RmMode::increment) {
-      out.add_segment(buf, corr, seg, magnet);
-      if (crosses_used(p0, p1)) out.emit_increment(seg.t1, st.rev, *this);
+      out.add_segment(buf, corr, seen, s.magnet);
+      if (crosses_used(s.p0, s.p1)) out.emit_increment(t, st.rev, *this);
     } else if (rotating && o.mode == RmMode::paper) {
-      out.add_segment(buf, corr, seg, magnet);  // the held sample's yardstick (its variance)
-      if (is_used(p1) && corr.valid)
-        out.emit_paper(buf, corr, seg.t1, magnet, seg.delta > 0 ? 1 : -1, st.period_s, rate_scatter, st.rev, *this);
+      out.add_segment(buf, corr, seen, s.magnet);  // the held sample's yardstick (its variance)
+      if (is_used(s.p1) && corr.valid)
+        out.emit_paper(buf, corr, t, s.magnet, s.direction, st.period_s, rate_scatter, st.rev, *this);
     }
-    if ((st.state == RmState::spinup || st.state == RmState::stalled) && corr.valid && usable &&
+    if ((st.state == RmState::spinup || st.state == RmState::stalled) && corr.valid && s.usable &&
         bias.window_complete()) {
-      out.activate(buf, corr, seg.t1, st.rev, *this);
-      set_state(RmState::rotating, seg.t1, RmEventKind::rm_active);
+      out.activate(buf, corr, t, st.rev, *this);
+      set_state(RmState::rotating, t, RmEventKind::rm_active);
     } else if (st.state == RmState::stalled) {
-      set_state(RmState::spinup, seg.t1, RmEventKind::rotation_resumed);
+      set_state(RmState::spinup, t, RmEventKind::rotation_resumed);
     }
+  }
+
+  // ---------------------------------------------------------------- status
+  /// The status: the engine's own state (EngineState) and what the components hold.
+  RmStatus status() const {
+    RmStatus s;
+    s.state = st.state;
+    s.rev = st.rev;
+    s.period_s = st.period_s;
+    s.rate_rad_s = st.rate_rad_s;
+    s.index_acquired = st.index_acquired;
+    s.magnet = st.magnet;
+    s.direction = st.direction;
+    s.last_cp_t = st.last_cp_t;
+    s.rm_good = st.rm_good;
+    s.rm_quality_reason = st.rm_quality_reason;
+    s.waiting_for = st.waiting_for;
+    s.counters = st.counters;
+    s.vehicle = vd.state();
+    s.motion_ratio = vd.last_ratio();
+    correction_status(s);
+    installation_status(s);
+    return s;
+  }
+
+  /// The correction applied (Correction) and its axial calibrations.
+  void correction_status(RmStatus& s) const {
+    s.bias_valid = corr.valid;
+    s.gyr_bias = corr.gyr_correction(st.bias_rate_gyr);
+    s.acc_bias = corr.acc_correction(st.bias_rate_acc);
+    s.gyr_coupling = corr.gyr_c;
+    s.acc_coupling = corr.acc_c;
+    s.axial_bias_valid = axial.bias_valid();
+    s.axial_bias = corr.axial_bias;
+    s.axial_scale_valid = axial.scale_valid();
+    s.axial_scale = axial.scale();
+    s.axis_vertical = axial.vertical();
+    s.earth_rate_kept = axial.earth_kept();
+    s.axial_bias_updates = st.axial_bias_updates;
+    s.axial_acc_state = st.axial_acc_state;
+    s.axial_acc = corr.axial_acc;
+    s.axial_acc_s = st.axial_acc_s;
+  }
+
+  /// The installation's constants, learned or loaded.
+  void installation_status(RmStatus& s) const {
+    s.magnets = o.magnets;
+    static_assert(MagnetCalibration::kMax == RmStatus::max_magnets);
+    s.magnet_angles = mag.angles();
+    s.magnet_revs = mag.revolutions();
+    s.coupling_valid = coupling.valid();
+    s.coupling_source = coupling.source();
+    s.coupling_revs = coupling.revs();
+    s.calibration_loaded = loaded;
+    s.profile_valid = ripple.valid();
+    s.profile_revs = ripple.revolutions();
+    s.platform_misfit_rad = platform.misfit_rad();
   }
 
   void finish() {
@@ -926,7 +993,7 @@ RmEngine::~RmEngine() = default;
 void RmEngine::push_sample(const ImuSample& s) { impl_->push_sample(s); }
 void RmEngine::push_edge(const ReedEdge& e) { impl_->push_edge(e); }
 void RmEngine::finish() { impl_->finish(); }
-const RmStatus& RmEngine::status() const { return impl_->st; }
+RmStatus RmEngine::status() const { return impl_->status(); }
 const RmOptions& RmEngine::options() const { return impl_->o; }
 InstallationCalibration RmEngine::installation() const { return impl_->installation(); }
 

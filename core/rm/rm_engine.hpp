@@ -39,7 +39,9 @@ class RmEngine {
   /// End of input: emit what can still be emitted.
   void finish();
 
-  const RmStatus& status() const;
+  /// The status now, assembled from the engine's parts (a copy: read it per status message,
+  /// not per sample).
+  RmStatus status() const;
   const RmOptions& options() const;
   /// What is known of the installation now (learned or loaded), for saving.
   InstallationCalibration installation() const;

@@ -3,9 +3,9 @@
 // message), and the state changes it reports (the `event` message).
 #include <Eigen/Core>
 
-#include "core/rm/axial_accelerometer.hpp"
 #include <array>
 #include <cstdint>
+
 #include "core/rm/axial_accelerometer.hpp"
 #include "core/rm/rm_event.hpp"
 
@@ -43,6 +43,8 @@ struct RmCounters {
 /// Adds every counter of `b` to `a` (the counters of engines that came one after another).
 RmCounters& operator+=(RmCounters& a, const RmCounters& b);
 
+/// The RM core's status: RmEngine::status assembles it when asked, from the engine's own
+/// state and its components'.
 struct RmStatus {
   RmState state = RmState::locked;
   std::uint64_t rev = 0;
