@@ -71,12 +71,15 @@ bool MagnetCalibration::on_control_point(std::int64_t p, double a, bool segment_
       sane = std::abs(ang - two_pi * static_cast<double>(pts_p_[iu]) / m_) <= quarter;
     }
     if (sane) {
+      const Angles before = angles();
       for (int i = 0; i < n_pts_; ++i) {
         const std::size_t k = static_cast<std::size_t>(pts_p_[static_cast<std::size_t>(i)]);
         sum_[k] += pts_a_[static_cast<std::size_t>(i)];
         ++count_[k];
       }
       ++revs_;
+      moved_ = 0.0;
+      for (int k = 0; k < m_; ++k) moved_ = std::max(moved_, std::abs(angle(k) - before[static_cast<std::size_t>(k)]));
     }
     p0_ = p;  // this control point opens the next revolution
     a0_ = a;

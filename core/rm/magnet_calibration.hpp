@@ -39,6 +39,9 @@ class MagnetCalibration {
   /// Saved angles as if from `revs` revolutions (capped at 16 so that new ones still count).
   void load(const double* angles, int revs);
   int revolutions() const { return revs_; }
+  /// How far the last update (on_control_point true) moved the angles: the largest change
+  /// of one [rad].
+  double last_move() const { return moved_; }
 
  private:
   int m_;
@@ -46,6 +49,7 @@ class MagnetCalibration {
   std::array<double, kMax> sum_{};
   std::array<int, kMax> count_{};
   int revs_ = 0;
+  double moved_ = 0.0;
   // The revolution being collected.
   bool open_ = false;
   std::int64_t p0_ = 0;

@@ -258,16 +258,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     out.set_theta_hold(wrap_2pi(output_turn_valid() ? output_turn(buf.back()).theta : out.theta_hold()));
   }
 
-  /// New magnet angles (from `before`): the vehicle detector's per-slot references hold the
-  /// segments' means at the old angles; a change that moves gravity in-plane by a tenth of
-  /// still_force_m_s2 restarts them.
-  void magnets_moved(const MagnetCalibration::Angles& before) {
-    double moved = 0.0;
-    for (int k = 0; k < o.magnets; ++k)
-      moved = std::max(moved, std::abs(mag.angle(k) - before[static_cast<std::size_t>(k)]));
-    if (moved * standard_gravity > 0.1 * o.still_force_m_s2) vd.magnets_changed();
-  }
-
   /// rm_quality: good only while rotating with learned constants, no strong motion and a
   /// bias from a standing vehicle.
   void update_quality(double t) {
@@ -606,9 +596,10 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
 
   /// The magnet angles and the axial scale, from whole revolutions of a standing vehicle.
   void revolution_calibrations(std::int64_t p1, const ClosureObservation& obs, bool still_ok) {
-    const MagnetCalibration::Angles before = mag.angles();
     if (mag.on_control_point(p1, obs.angle, still_ok)) {
-      magnets_moved(before);
+      // The vehicle detector's per-slot references hold the segments' means at the old
+      // angles: a change that moves gravity in-plane by a tenth of still_force_m_s2 restarts them.
+      if (mag.last_move() * standard_gravity > 0.1 * o.still_force_m_s2) vd.magnets_changed();
       if (!magnets_event_sent) {
         magnets_event_sent = true;
         RmEvent ev = make_event(obs.t, RmEventKind::magnets_calibrated);
