@@ -34,6 +34,25 @@ TEST(MagnetCalibration, ConvergesToScriptedOffsetsWhateverTheGyroScale) {
   EXPECT_NEAR(mag.separation(3, 2), truth[1] + 2 * std::numbers::pi - truth[3], 1e-12);
 }
 
+TEST(MagnetCalibration, AnglesAndTheLastUpdatesMove) {
+  const double truth[4] = {0.0, 90.5 * deg_to_rad, 179.6 * deg_to_rad, 270.3 * deg_to_rad};
+  MagnetCalibration mag(4, true);
+  EXPECT_EQ(mag.last_move(), 0.0);
+  auto revolution = [&](int turns) {
+    bool updated = false;
+    for (std::int64_t p = 4 * turns; p <= 4 * (turns + 1); ++p)
+      updated = mag.on_control_point(p, truth[p % 4] + 2 * std::numbers::pi * static_cast<double>(p / 4), true);
+    return updated;
+  };
+  ASSERT_TRUE(revolution(0));
+  EXPECT_NEAR(mag.last_move(), 0.5 * deg_to_rad, 1e-12) << "from the nominal angles: magnet 1's 0.5°";
+  const MagnetCalibration::Angles a = mag.angles();
+  for (int k = 0; k < MagnetCalibration::kMax; ++k)
+    EXPECT_EQ(a[static_cast<std::size_t>(k)], k < 4 ? mag.angle(k) : 0.0) << k;
+  ASSERT_TRUE(revolution(1));
+  EXPECT_NEAR(mag.last_move(), 0.0, 1e-12) << "the same angles again";
+}
+
 TEST(MagnetCalibration, BackwardsAndDisabled) {
   const double truth[4] = {0.0, 91.0 * deg_to_rad, 180.0 * deg_to_rad, 269.0 * deg_to_rad};
   MagnetCalibration mag(4, true);

@@ -78,6 +78,40 @@ TEST(RmEngine, IncrementHorizontalAxisIsExact) {
   EXPECT_EQ(st.counters.closures_missed, 0u);
 }
 
+// status() is assembled when asked from the engine's parts: a snapshot that agrees with
+// what installation() reads from the same components, and that later input does not change.
+TEST(RmEngine, StatusIsASnapshotOfTheParts) {
+  Synth s;
+  s.magnet_offset = {0, 0.5 * kDeg, -0.4 * kDeg, 0.3 * kDeg};
+  s.gyr_z_scale = 0.001;
+  Collect c;
+  RmEngine eng(opts(RmMode::increment), c);
+  s.run(eng, 60.0, nullptr, false);
+  const RmStatus st = eng.status();
+  const InstallationCalibration cal = eng.installation();
+  EXPECT_EQ(st.magnets, 4);
+  ASSERT_GT(st.magnet_revs, 0);
+  EXPECT_EQ(st.magnet_revs, cal.magnet_revs);
+  for (int k = 0; k < RmStatus::max_magnets; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    EXPECT_EQ(st.magnet_angles[i], k < 4 ? cal.magnet_angles[i] : 0.0) << k;
+  }
+  EXPECT_NEAR(st.magnet_angles[1], 90.5 * kDeg, 1e-6);
+  ASSERT_TRUE(st.axial_scale_valid);
+  EXPECT_EQ(st.axial_scale, cal.axial_scale);
+  EXPECT_EQ(st.coupling_valid, cal.coupling_revs > 0);
+  EXPECT_EQ(st.gyr_coupling, cal.gyr_coupling);
+  EXPECT_FALSE(st.calibration_loaded);
+  EXPECT_EQ(st.direction, 1);
+  EXPECT_NEAR(st.rate_rad_s, s.omega, 1e-3);
+  EXPECT_LE(st.last_cp_t, s.t_start + 60.0);
+  EXPECT_GT(st.last_cp_t, s.t_start + 59.0);
+  const std::uint64_t samples = st.counters.samples;
+  for (int i = 1; i <= 50; ++i) eng.push_sample(s.sample(s.t_start + 60.0 + 0.01 * i));
+  EXPECT_EQ(eng.status().counters.samples, samples + 50);
+  EXPECT_EQ(st.counters.samples, samples) << "a copy, not a view";
+}
+
 TEST(RmEngine, PassThroughWhileLocked) {
   Synth s;
   s.t_lock = 3.0;
