@@ -39,6 +39,18 @@ double MagnetCalibration::position(std::int64_t p) const {
   return angle(k) + two_pi * static_cast<double>(turns);
 }
 
+void MagnetCalibration::add_revolution() {
+  const Angles before = angles();
+  for (int i = 0; i < n_pts_; ++i) {
+    const std::size_t k = static_cast<std::size_t>(pts_p_[static_cast<std::size_t>(i)]);
+    sum_[k] += pts_a_[static_cast<std::size_t>(i)];
+    ++count_[k];
+  }
+  ++revs_;
+  moved_ = 0.0;
+  for (int k = 0; k < m_; ++k) moved_ = std::max(moved_, std::abs(angle(k) - before[static_cast<std::size_t>(k)]));
+}
+
 bool MagnetCalibration::on_control_point(std::int64_t p, double a, bool segment_ok) {
   if (!enabled_) return false;
   if (!segment_ok) open_ = false;
@@ -70,17 +82,7 @@ bool MagnetCalibration::on_control_point(std::int64_t p, double a, bool segment_
       pts_p_[iu] -= floor_div(pts_p_[iu], m_) * m_;
       sane = std::abs(ang - two_pi * static_cast<double>(pts_p_[iu]) / m_) <= quarter;
     }
-    if (sane) {
-      const Angles before = angles();
-      for (int i = 0; i < n_pts_; ++i) {
-        const std::size_t k = static_cast<std::size_t>(pts_p_[static_cast<std::size_t>(i)]);
-        sum_[k] += pts_a_[static_cast<std::size_t>(i)];
-        ++count_[k];
-      }
-      ++revs_;
-      moved_ = 0.0;
-      for (int k = 0; k < m_; ++k) moved_ = std::max(moved_, std::abs(angle(k) - before[static_cast<std::size_t>(k)]));
-    }
+    if (sane) add_revolution();
     p0_ = p;  // this control point opens the next revolution
     a0_ = a;
     n_pts_ = 0;

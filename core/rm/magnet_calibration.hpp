@@ -44,6 +44,9 @@ class MagnetCalibration {
   double last_move() const { return moved_; }
 
  private:
+  /// The revolution collected (pts_, each point's angle in [0, 2π) and its magnet) enters the means.
+  void add_revolution();
+
   int m_;
   bool enabled_;
   std::array<double, kMax> sum_{};
