@@ -23,6 +23,9 @@ class MagnetCalibration {
   int magnets() const { return m_; }
   /// Angle of magnet k in [0, 2π): the estimate, or nominal k·2π/M before one is known.
   double angle(int k) const;
+  using Angles = std::array<double, kMax>;
+  /// angle(k) of magnets 0..M−1 [rad], 0 beyond.
+  Angles angles() const;
   /// Unwrapped angle of absolute magnet position p (p mod M is the magnet).
   double position(std::int64_t p) const;
   /// Known signed angle travelled from absolute position p to p + n.
@@ -36,13 +39,20 @@ class MagnetCalibration {
   /// Saved angles as if from `revs` revolutions (capped at 16 so that new ones still count).
   void load(const double* angles, int revs);
   int revolutions() const { return revs_; }
+  /// How far the last update (on_control_point true) moved the angles: the largest change
+  /// of one [rad].
+  double last_move() const { return moved_; }
 
  private:
+  /// The revolution collected (pts_, each point's angle in [0, 2π) and its magnet) enters the means.
+  void add_revolution();
+
   int m_;
   bool enabled_;
   std::array<double, kMax> sum_{};
   std::array<int, kMax> count_{};
   int revs_ = 0;
+  double moved_ = 0.0;
   // The revolution being collected.
   bool open_ = false;
   std::int64_t p0_ = 0;
