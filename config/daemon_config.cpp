@@ -153,7 +153,7 @@ void describe_publish(V& v, Publish& p) {  // PublishOptions
   v.strings("allow", p.allow);
   v.count("max_subscribers", p.max_subscribers, 1024u);
   v.strings("destinations", p.destinations);
-  v.words("destination_streams", p.destination_streams, {"imu", "status", "event", "imu_raw"});
+  v.words("destination_streams", p.destination_streams, stream_names);
   v.number("status_period_s", p.status_period_s, NumberRange::closed(0.05, 3600));
   v.number("error_rate_per_s", p.error_rate_per_s, NumberRange::closed(0, 10000));
   v.count("max_leases_per_host", p.max_leases_per_host, 1024u, at_least_one);
@@ -222,11 +222,11 @@ void describe_config(V& v, Config& c) {  // DaemonConfig
 
 }  // namespace
 
-std::string config_pointer(const DaemonConfig& c, const FieldError& e, std::string_view section) {
+std::string config_pointer(const DaemonConfig& c, const Error& e, std::string_view section) {
   schema::Locator locator(e.member);
   if (e.member != nullptr) describe_config(locator, c);
-  if (!locator.found()) return std::string(section) + "/" + e.path();  // no key holds it: its path
-  return e.element ? pointer_append(*locator.found(), std::to_string(*e.element)) : *locator.found();
+  if (!locator.found()) return std::string(section) + e.pointer;  // no key holds it: its path
+  return *locator.found();
 }
 
 void apply_device_to_stream(DaemonConfig& c) {
@@ -250,12 +250,12 @@ void read_sections(const nlohmann::json& doc, DaemonConfig& c) {
 /// The rules the schema cannot hold: each section's validate() (across fields, and what a
 /// value means beyond its range: addresses, the MTi's baud table).
 void validate_sections(const DaemonConfig& c) {
-  const auto check = [&](std::string_view section, const std::optional<FieldError>& bad) {
-    if (bad) throw ConfigError(config_pointer(c, *bad, section), bad->reason);
+  const auto check = [&](std::string_view section, const Expected<void>& ok) {
+    if (!ok) throw ConfigError(config_pointer(c, ok.error(), section), ok.error().message);
   };
   check("/device", c.device.validate());
   check("/publish", c.publish.validate());
-  check("/rm", c.rm.validate());
+  check("/rm", to_expected(c.rm.validate()));
 }
 
 }  // namespace
@@ -268,36 +268,36 @@ void validate_daemon_config(const DaemonConfig& c) {
   validate_sections(c);
 }
 
-std::optional<FieldError> DeviceOptions::validate() const {
+Expected<void> DeviceOptions::validate() const {
   // In the file's words: the driver's own check (below) names its members.
-  if (backoff.max < backoff.initial) return FieldError{"backoff/max", "must not be below backoff_initial_s", &backoff.max};
-  if (auto bad = transport::validate(link)) return bad->within("link");
+  if (backoff.max < backoff.initial) return Error::at(&backoff.max, "/backoff/max", "must not be below backoff_initial_s");
+  if (auto ok = transport::validate(link); !ok) return ok.error().within("link");
   if (inertial == xbus::InertialInput::increments && high_rate)
-    return FieldError{"inertial",
-                      "\"increments\" (DeltaQ/DeltaV at output_rate_hz) cannot be combined with high_rate: true "
-                      "(AccelerationHR/RateOfTurnHR); set high_rate to false or inertial to \"rates\"",
-                      &inertial};
+    return Error::at(&inertial, "/inertial",
+                     "\"increments\" (DeltaQ/DeltaV at output_rate_hz) cannot be combined with high_rate: true "
+                     "(AccelerationHR/RateOfTurnHR); set high_rate to false or inertial to \"rates\"");
   if (session.configure) {
     const double& rate = high_rate ? high_rate_hz : output_rate_hz;
     if (const Expected<void> ok = session::validate_rate(rate); !ok)
-      return FieldError{high_rate ? "high_rate_hz" : "output_rate_hz", ok.error().message, &rate};
+      return Error::at(&rate, high_rate ? "/high_rate_hz" : "/output_rate_hz", ok.error().message);
   }
-  if (auto bad = session::validate(session)) return bad->within("session");
-  if (auto bad = transport::validate(backoff)) return bad->within("backoff");
-  return std::nullopt;
+  if (auto ok = session::validate(session); !ok) return ok.error().within("session");
+  if (auto ok = transport::validate(backoff); !ok) return ok.error().within("backoff");
+  return {};
 }
 
-std::optional<FieldError> PublishOptions::validate() const {
-  if (control.empty()) return FieldError{"control", "must be HOST:PORT", &control};
-  if (const Expected<void> ok = net::check_host_port(control); !ok) return FieldError{"control", ok.error().message, &control};
+Expected<void> PublishOptions::validate() const {
+  if (control.empty()) return Error::at(&control, "/control", "must be HOST:PORT");
+  if (const Expected<void> ok = net::check_host_port(control); !ok) return Error::at(&control, "/control", ok.error().message);
   for (std::size_t i = 0; i < allow.size(); ++i)
-    if (const Expected<net::Cidr> c = net::Cidr::read(allow[i]); !c) return FieldError{"allow", c.error().message, &allow, i};
+    if (const Expected<net::Cidr> c = net::Cidr::read(allow[i]); !c)
+      return Error::at(&allow[i], "/allow/" + std::to_string(i), c.error().message);
   for (std::size_t i = 0; i < destinations.size(); ++i)
     if (const Expected<void> ok = net::check_host_port(destinations[i]); !ok)
-      return FieldError{"destinations", ok.error().message, &destinations, i};
+      return Error::at(&destinations[i], "/destinations/" + std::to_string(i), ok.error().message);
   if (!metrics.empty())
-    if (const Expected<void> ok = net::check_host_port(metrics); !ok) return FieldError{"metrics", ok.error().message, &metrics};
-  return std::nullopt;
+    if (const Expected<void> ok = net::check_host_port(metrics); !ok) return Error::at(&metrics, "/metrics", ok.error().message);
+  return {};
 }
 
 const char* to_string(ReedSource s) {

@@ -13,7 +13,8 @@
 #include <string_view>
 #include <vector>
 
-#include "core/field_error.hpp"
+#include "config/stream_names.hpp"
+#include "core/expected.hpp"
 #include "core/rm/rm_options.hpp"
 #include "drivers/reed/gpio_line_request.hpp"
 #include "drivers/reed/modem_line.hpp"
@@ -48,9 +49,9 @@ struct DeviceOptions {
   bool usb_hotplug = true;           ///< libusb hotplug: reconnect at once on arrival
   std::string usb_id = "2639:0300";  ///< VID:PID watched (the Xsens development kit)
 
-  /// nullopt when a start can use it (as far as can be told without opening the device);
-  /// otherwise the member at fault ("link/serial/baud") and what is wrong.
-  std::optional<FieldError> validate() const;
+  /// Nothing when a start can use it (as far as can be told without opening the device);
+  /// otherwise the Error naming the member at fault ("/link/serial/baud") and what is wrong.
+  Expected<void> validate() const;
 };
 
 enum class ReedSource { bridge, gpio, modem };
@@ -74,7 +75,7 @@ struct PublishOptions {
   std::vector<std::string> allow{"127.0.0.0/8", "::1/128"};
   unsigned max_subscribers = 32;
   std::vector<std::string> destinations;  ///< "host:port", unicast or multicast
-  std::vector<std::string> destination_streams{"imu", "status", "event"};
+  std::vector<std::string> destination_streams = default_stream_names();  ///< config/stream_names.hpp
   double status_period_s = 1.0;
   double error_rate_per_s = 20.0;  ///< error and challenge replies per second at most (all sources)
   unsigned max_leases_per_host = 4;  ///< subscriptions of one host (IPv4 address, IPv6 /64)
@@ -84,10 +85,10 @@ struct PublishOptions {
   /// empty: off. A change needs a restart.
   std::string metrics;
 
-  /// nullopt when a start can use it, as far as can be told without resolving host names
-  /// or binding the port; otherwise the member at fault, its path below `publish` the
-  /// key's ("control", "allow/2", "destinations/0"), and what is wrong.
-  std::optional<FieldError> validate() const;
+  /// Nothing when a start can use it, as far as can be told without resolving host names
+  /// or binding the port; otherwise the Error naming the member at fault, its pointer below
+  /// `publish` the key's ("/control", "/allow/2", "/destinations/0"), and what is wrong.
+  Expected<void> validate() const;
 };
 
 /// `record`: raw input bytes to size-rotated files.
@@ -137,8 +138,8 @@ DaemonConfig load_daemon_config(const nlohmann::json& doc);
 DaemonConfig load_daemon_config_file(const std::string& path);
 
 /// The JSON pointer of the key a section's validate() error names: the key that holds its
-/// member (found in the config's description), else `section` + "/" + its path.
-std::string config_pointer(const DaemonConfig& c, const FieldError& e, std::string_view section);
+/// member (found in the config's description), else `section` + its pointer.
+std::string config_pointer(const DaemonConfig& c, const Error& e, std::string_view section);
 
 /// The decoder's settings that follow `device` (inertial, the nominal output interval);
 /// load_daemon_config runs it.

@@ -98,10 +98,10 @@ std::string describe(const nlohmann::json& value) {
   return s;
 }
 
-void apply_set(nlohmann::json& doc, std::string_view text) {
+Expected<void> apply_set(nlohmann::json& doc, std::string_view text) {
   const std::size_t eq = text.find('=');
   if (eq == std::string_view::npos || eq == 0) {
-    throw std::invalid_argument("--set expects KEY=VALUE, got \"" + std::string(text) + "\"");
+    return Error{ErrorKind::syntax, "", "--set expects KEY=VALUE, got \"" + std::string(text) + "\""};
   }
   const std::string_view key = text.substr(0, eq);
   const std::string_view value_text = text.substr(eq + 1);
@@ -110,9 +110,7 @@ void apply_set(nlohmann::json& doc, std::string_view text) {
   for (std::size_t start = 0;;) {
     const std::size_t dot = key.find('.', start);
     const std::string_view seg = key.substr(start, dot == std::string_view::npos ? key.npos : dot - start);
-    if (seg.empty()) {
-      throw std::invalid_argument("--set: empty segment in key \"" + std::string(key) + "\"");
-    }
+    if (seg.empty()) return Error{ErrorKind::syntax, "", "--set: empty segment in key \"" + std::string(key) + "\""};
     segments.emplace_back(seg);
     if (dot == std::string_view::npos) break;
     start = dot + 1;
@@ -131,7 +129,7 @@ void apply_set(nlohmann::json& doc, std::string_view text) {
       pointer = pointer_append(pointer, seg);
       if (last) {
         (*node)[seg] = value;
-        return;
+        return {};
       }
       nlohmann::json& child = (*node)[seg];
       if (child.is_null()) child = nlohmann::json::object();
@@ -139,21 +137,22 @@ void apply_set(nlohmann::json& doc, std::string_view text) {
     } else if (node->is_array()) {
       const bool numeric = std::all_of(seg.begin(), seg.end(), [](char c) { return c >= '0' && c <= '9'; });
       if (!numeric || seg.size() > 9 || std::stoul(seg) >= node->size()) {
-        throw ConfigError(pointer, "no element \"" + seg + "\" in this array of " +
-                                       std::to_string(node->size()));
+        return Error{ErrorKind::invalid, pointer,
+                     "no element \"" + seg + "\" in this array of " + std::to_string(node->size())};
       }
       pointer = pointer_append(pointer, seg);
       nlohmann::json& child = (*node)[std::stoul(seg)];
       if (last) {
         child = value;
-        return;
+        return {};
       }
       node = &child;
     } else {
-      throw ConfigError(pointer, "cannot set \"" + seg + "\" inside a " + type_name(*node) + " (" +
-                                     describe(*node) + ")");
+      return Error{ErrorKind::invalid, pointer,
+                   "cannot set \"" + seg + "\" inside a " + type_name(*node) + " (" + describe(*node) + ")"};
     }
   }
+  return {};  // not reached: the last segment returns
 }
 
 // ---- NumberRange -----------------------------------------------------------------------

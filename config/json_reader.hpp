@@ -56,9 +56,10 @@ std::string describe(const nlohmann::json& value);
 /// a segment that is a number indexes an existing array). VALUE is parsed as JSON when it
 /// parses (100, true, [1,2], {"a":1}), else taken as a string (float64). Missing objects on
 /// the way are created.
-/// @throws std::invalid_argument when the text is not KEY=VALUE or the key is malformed
-/// @throws ConfigError when the path runs through a value that is not an object or array
-void apply_set(nlohmann::json& doc, std::string_view key_eq_value);
+/// Nothing when applied; else the Error: kind syntax when the text is not KEY=VALUE or the
+/// key is malformed (a command-line mistake, pointer ""), kind invalid with the pointer
+/// where the path runs through a value that is not an object, or past an array's end.
+Expected<void> apply_set(nlohmann::json& doc, std::string_view key_eq_value);
 
 /// Bounds of a number; exclusive ends print as ( or ).
 struct NumberRange {

@@ -13,7 +13,7 @@
 // pointer, unknown keys reported by the ObjectReader); schema::Writer runs it to build the
 // effective config (what `rimud --check-config` prints and a reload diffs); schema::Locator
 // runs it to find the key of a member (by its address), which is how a validate()'s
-// FieldError names the key to fix. A key is one line, its name, member, range or names and
+// Error (its `member`) names the key to fix. A key is one line, its name, member, range or names and
 // unit written once. What a value means beyond its type and range (cross-field rules,
 // address syntax) is the struct's own validate().
 #include <algorithm>
@@ -25,6 +25,7 @@
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -125,14 +126,14 @@ class Reader {
   }
   void strings(std::string_view key, std::vector<std::string>& v) { r_.read_strings(key, v); }
   /// An array of strings, each out of `words` (the element's pointer named).
-  void words(std::string_view key, std::vector<std::string>& v, std::initializer_list<std::string_view> allowed) {
+  void words(std::string_view key, std::vector<std::string>& v, std::span<const std::string_view> allowed) {
     const nlohmann::json* j = r_.get(key);
     if (!j) return;
     r_.read_strings(key, v);
     for (std::size_t i = 0; i < v.size(); ++i)
       if (std::find(allowed.begin(), allowed.end(), v[i]) == allowed.end())
         not_a_word(pointer_append(r_.pointer_of(key), std::to_string(i)), (*j)[i],
-                   std::vector<std::string_view>(allowed));
+                   std::vector<std::string_view>(allowed.begin(), allowed.end()));
   }
   /// An array of at most max_len whole numbers within `range`.
   void integers(std::string_view key, std::vector<int>& v, std::size_t max_len, NumberRange range);
@@ -205,7 +206,7 @@ class Writer {
     choice(key, v, names);
   }
   void strings(std::string_view key, const std::vector<std::string>& v) { put(key, v); }
-  void words(std::string_view key, const std::vector<std::string>& v, std::initializer_list<std::string_view>) {
+  void words(std::string_view key, const std::vector<std::string>& v, std::span<const std::string_view>) {
     put(key, v);
   }
   void integers(std::string_view key, const std::vector<int>& v, std::size_t, NumberRange) { put(key, v); }
@@ -234,7 +235,8 @@ class Writer {
 
 /// Finds the key of a member by its address: the description run with the struct the
 /// member lives in (const), found() is then the member's JSON pointer (nullopt: no key
-/// holds it). What turns a validate()'s FieldError into the key to fix.
+/// holds it); an element of an array member is found as the array's key and its index.
+/// What turns a validate()'s Error into the key to fix.
 class Locator {
  public:
   explicit Locator(const void* member, std::string pointer = "") : member_(member), pointer_(std::move(pointer)) {}
@@ -264,13 +266,12 @@ class Locator {
   void choice(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
   template <class T, class... Ignored>
   void word(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
-  template <class T, class... Ignored>
-  void strings(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
-  void words(std::string_view key, const std::vector<std::string>& v, std::initializer_list<std::string_view>) {
-    at(key, &v);
+  void strings(std::string_view key, const std::vector<std::string>& v) { at_array(key, v); }
+  void words(std::string_view key, const std::vector<std::string>& v, std::span<const std::string_view>) {
+    at_array(key, v);
   }
-  template <class T, class... Ignored>
-  void integers(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
+  template <class... Ignored>
+  void integers(std::string_view key, const std::vector<int>& v, Ignored&&...) { at_array(key, v); }
   template <class T, class... Ignored>
   void optional_number(std::string_view key, const T& v, Ignored&&...) { at(key, &v); }
   template <class T, class... Ignored>
@@ -286,6 +287,12 @@ class Locator {
  private:
   void at(std::string_view key, const void* v) {
     if (!found_ && v == member_) found_ = pointer_append(pointer_, key);
+  }
+  template <class T>
+  void at_array(std::string_view key, const std::vector<T>& v) {
+    at(key, &v);
+    for (std::size_t i = 0; i < v.size() && !found_; ++i)
+      if (static_cast<const void*>(&v[i]) == member_) found_ = pointer_append(pointer_append(pointer_, key), std::to_string(i));
   }
 
   const void* member_;

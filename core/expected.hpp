@@ -9,8 +9,20 @@
 // never by the text), where (the JSON pointer of the value at fault in the config or
 // request, "" for the whole input) and what to fix. A hot path that must not allocate
 // uses its own error type: Expected<T, xbus::DecodeError>.
+//
+// An options struct's validate() names the member at fault in the struct's own terms,
+// pointer "/serial/baud" (within() adds the parent's name) and its address in `member`: a
+// config loader finds the member's key in the file by it (config/schema.hpp Locator), so
+// the struct need not know the file's names or units:
+//
+//   Expected<void> validate(const Options& o) {
+//     if (o.points == 3) return Error::at(&o.points, "/points", "must be 1, 2 or 4");
+//     if (auto ok = validate(o.link); !ok) return ok.error().within("link");
+//     return {};
+//   }
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 
@@ -27,8 +39,22 @@ struct Error {
   ErrorKind kind = ErrorKind::invalid;
   std::string pointer;  ///< e.g. "/device/serial/baud"; "" the whole input
   std::string message;  ///< what is wrong and what to fix: "must be 1, 2 or 4"
+  /// The value at fault (its address: a member, or an element of a sequence member) in the
+  /// struct a validate() checked; nullptr: none in particular, or not from a validate().
+  const void* member = nullptr;
+
+  /// A validate()'s rejection of one value (kind invalid).
+  static Error at(const void* member, std::string pointer, std::string message) {
+    return Error{ErrorKind::invalid, std::move(pointer), std::move(message), member};
+  }
   /// "<pointer>: <message>" (just the message without a pointer).
   std::string text() const { return pointer.empty() ? message : pointer + ": " + message; }
+  /// The same error seen from the struct holding this one as `parent`: "/baud" → "/serial/baud".
+  Error within(std::string_view parent) const {
+    Error e = *this;
+    e.pointer.assign(1, '/').append(parent).append(pointer);
+    return e;
+  }
 };
 
 template <class T, class E = Error>

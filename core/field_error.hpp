@@ -1,6 +1,8 @@
 #pragma once
-// What an options struct's validate() returns when the options are not usable: which field
-// and why, as data (no "field: reason" strings to take apart again).
+// What the validate() of core/rm, core/sim and core/clock still returns when the options are
+// not usable: which field and why, as data. The project's one error shape is Error
+// (core/expected.hpp); to_expected() turns this into it, and the checks above core/ return
+// Expected<void> themselves.
 //
 //   std::optional<FieldError> Options::validate() const {
 //     if (points == 3) return FieldError{"points", "must be 1, 2 or 4", &points};
@@ -13,6 +15,8 @@
 // struct need not know the file's names or units.
 #include <cstddef>
 #include <optional>
+
+#include "core/expected.hpp"
 #include <string>
 #include <string_view>
 
@@ -40,5 +44,11 @@ struct FieldError {
     return e;
   }
 };
+
+/// The check's result in the one error shape: pointer "/<path>", the same member.
+inline Expected<void> to_expected(const std::optional<FieldError>& bad) {
+  if (!bad) return {};
+  return Error::at(bad->member, "/" + bad->path(), bad->reason);
+}
 
 }  // namespace rimu

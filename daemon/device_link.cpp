@@ -61,8 +61,8 @@ DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config,
   const config::DeviceOptions& d = config_.device;
   // The config loader ran the same check (DeviceOptions::validate): this only guards a
   // DaemonConfig built in code.
-  if (const auto bad = d.validate())
-    throw std::invalid_argument(config::config_pointer(config_, *bad, "/device") + ": " + bad->reason);
+  if (const Expected<void> ok = d.validate(); !ok)
+    throw std::invalid_argument(config::config_pointer(config_, ok.error(), "/device") + ": " + ok.error().message);
   // What the file does not hold is derived here: the output from the rates (validated
   // above), the line rate and the baud switch from the link (LineRate).
   session_options_ = d.session;

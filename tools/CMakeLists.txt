@@ -1,5 +1,6 @@
 # tools/: rimu-sim (simulated rotating MTi-1) and rimuctl (client, decode, eval, plot).
-# rimu_cli: their command lines' shared CLI11 setup (exit statuses, strict number options).
+# rimu_cli: what only their command lines use (strict number options); the CLI11 setup they
+# share with rimud is config/cli_app.
 rimu_add_library(rimu_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli CLI11::CLI11)
 
 file(GLOB _sim_src CONFIGURE_DEPENDS rimu-sim/*.cpp)

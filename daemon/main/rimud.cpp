@@ -4,8 +4,9 @@
 //                                                (--raw: every device sample as imu_raw too)
 //   rimud --check-config FILE                    validate, print the effective config
 //   rimud --version
-// The command line is CLI11's, set up as rimuctl's and rimu-sim's are (help from the
-// option definitions; --help / --version exit 0, a bad command line 64 naming the flag).
+// The command line is CLI11's, set up as rimuctl's and rimu-sim's are (config/cli_app: help
+// from the option definitions; --help / --version exit 0, a bad command line 64 naming the
+// flag).
 #include <CLI/CLI.hpp>
 
 #include <cerrno>
@@ -15,8 +16,8 @@
 #include <sys/stat.h>
 #include <optional>
 #include <string>
-#include <vector>
 
+#include "config/cli_app.hpp"
 #include "config/daemon_config.hpp"
 #include "config/json_reader.hpp"
 #include "daemon/live.hpp"
@@ -35,8 +36,7 @@ struct CommandLine {
 /// (EX_OK after --help / --version, EX_USAGE after an error, said on stderr).
 std::optional<int> parse(int argc, char** argv, CommandLine& cl) {
   CLI::App app("rimud: the rimu daemon (INTERFACES.md \"rimud\")", "rimud");
-  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  app.get_formatter()->column_width(32);
+  rimu::cli::configure(app);
   app.set_version_flag("--version", std::string("rimud ") + RIMU_VERSION + " (protocol " +
                                         std::to_string(rimu::protocol_version) + ")");
   app.footer(
@@ -62,21 +62,7 @@ std::optional<int> parse(int argc, char** argv, CommandLine& cl) {
   CLI::Option* check = app.add_option("--check-config", cl.check, "validate FILE, print the effective config (JSON); "
                                                                   "takes no other option")
                            ->type_name("FILE");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    app.exit(e);  // on stdout
-    return EX_OK;
-  } catch (const CLI::CallForVersion& e) {
-    app.exit(e);
-    return EX_OK;
-  } catch (const CLI::ParseError& e) {
-    // An unknown flag is the likelier mistake than a missing one: it is named first.
-    const std::vector<std::string> unknown = app.remaining(true);
-    std::cerr << "rimud: " << (unknown.empty() ? e.what() : CLI::ExtrasError(unknown).what())
-              << "\n(see rimud --help)\n";
-    return EX_USAGE;
-  }
+  if (const std::optional<int> done = rimu::cli::parse(app, argc, argv)) return done;
   if (*check && (*config || *replay || *jsonl || *state || *raw)) {
     std::cerr << "rimud: --check-config takes no other option\n(see rimud --help)\n";
     return EX_USAGE;

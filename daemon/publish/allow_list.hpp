@@ -11,9 +11,6 @@
 
 namespace rimu::publish {
 
-/// One prefix (drivers/net: parsed without the world, so the config checks it too).
-using net::Cidr;
-
 /// The whole list. Empty: no source is served.
 class AllowList {
  public:
@@ -25,7 +22,7 @@ class AllowList {
   std::size_t size() const { return prefixes_.size(); }
 
  private:
-  std::vector<Cidr> prefixes_;
+  std::vector<net::Cidr> prefixes_;  ///< drivers/net: parsed without the world, so the config checks them too
 };
 
 }  // namespace rimu::publish

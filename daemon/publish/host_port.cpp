@@ -10,10 +10,8 @@ namespace asio = boost::asio;
 using asio::ip::udp;
 
 udp::endpoint resolve_udp_endpoint(std::string_view text) {
-  const std::string bad = net::validate_host_port(text);
-  if (!bad.empty()) throw std::invalid_argument(bad);
-  std::string error;
-  const std::optional<HostPort> hp = parse_host_port(text, error);
+  if (const Expected<void> ok = net::check_host_port(text); !ok) throw std::invalid_argument(ok.error().message);
+  const Expected<net::HostPort> hp = net::read_host_port(text);  // checked above
   boost::system::error_code ec;
   const asio::ip::address addr = asio::ip::make_address(hp->host, ec);
   if (!ec) return udp::endpoint(addr, hp->port);

@@ -8,15 +8,14 @@
 
 #include "drivers/net/host_port.hpp"
 
-namespace rimu::publish {
+// The syntax alone is drivers/net's (net::read_host_port, net::check_host_port: what the
+// config checks without the world); this adds name resolution.
 
-/// The syntax (drivers/net, checked by the config without the world).
-using net::HostPort;
-using net::parse_host_port;
+namespace rimu::publish {
 
 /// The UDP endpoint of an address literal ("127.0.0.1:47830", "[::1]:47830"), or of the
 /// first address a host name resolves to. Throws std::invalid_argument saying what is
-/// wrong (the text is quoted in the message): net::validate_host_port's reason when the
+/// wrong (the text is quoted in the message): net::check_host_port's message when the
 /// text is wrong as such, "cannot resolve …" when only the world says no.
 boost::asio::ip::udp::endpoint resolve_udp_endpoint(std::string_view text);
 

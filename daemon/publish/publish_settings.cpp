@@ -10,7 +10,7 @@ PublishSettings PublishSettings::from_options(const config::PublishOptions& o) {
   // The config loader ran the same check (PublishOptions::validate); what is left here
   // needs the world (name resolution).
   // The section's members are its keys: the error's path below it names the key.
-  if (const auto bad = o.validate()) throw std::invalid_argument("/publish/" + bad->text());
+  if (const Expected<void> ok = o.validate(); !ok) throw std::invalid_argument("/publish" + ok.error().text());
   PublishSettings s;
   try {
     s.control = resolve_udp_endpoint(o.control);

@@ -1,24 +1,19 @@
 #pragma once
-// The published streams (INTERFACES.md "Messages", "Further contract") and a set of them,
-// as a subscription or a static destination asks for. `imu_raw` (every device sample as
-// reported) is sent only to those that name it: it is not in the default set.
+// A set of the published streams, as a subscription or a static destination asks for.
+// The streams and their names are config/stream_names.hpp's (one table, which the config
+// schema and rimuctl read too). `imu_raw` is sent only to those that name it: it is not
+// in the default set.
 #include <cstdint>
-#include <optional>
 #include <string>
-#include <string_view>
+
+#include "config/stream_names.hpp"
 
 namespace rimu::publish {
 
-/// One stream of messages.
-enum class Stream : std::uint8_t { imu = 1, status = 2, event = 4, imu_raw = 8 };
-
-/// Every stream, in the order StreamSet::to_string lists them.
-inline constexpr Stream all_streams[] = {Stream::imu, Stream::status, Stream::event, Stream::imu_raw};
-
-/// "imu" | "status" | "event" | "imu_raw".
-const char* to_string(Stream s);
-/// The stream named `name`, or nullopt.
-std::optional<Stream> parse_stream(std::string_view name);
+using config::all_streams;
+using config::parse_stream;
+using config::Stream;
+using config::to_string;
 
 /// A set of streams (a value type: four bits).
 class StreamSet {

@@ -11,13 +11,15 @@
 
 namespace rimu::service {
 
-std::optional<FieldError> validate(const RealtimeOptions& o) {
+Expected<void> validate(const RealtimeOptions& o) {
   if (o.fifo_priority < 0 || o.fifo_priority > 99)
-    return FieldError{"fifo_priority", "must be 0 (off) or 1-99", &o.fifo_priority};
-  for (int cpu : o.cpus) {
-    if (cpu < 0 || cpu >= CPU_SETSIZE) return FieldError{"cpus", std::to_string(cpu) + " is not a CPU number", &o.cpus};
+    return Error::at(&o.fifo_priority, "/fifo_priority", "must be 0 (off) or 1-99");
+  for (std::size_t i = 0; i < o.cpus.size(); ++i) {
+    const int& cpu = o.cpus[i];
+    if (cpu < 0 || cpu >= CPU_SETSIZE)
+      return Error::at(&cpu, "/cpus/" + std::to_string(i), std::to_string(cpu) + " is not a CPU number");
   }
-  return std::nullopt;
+  return {};
 }
 
 std::string fifo_error_text(int priority, int error, unsigned long rtprio_limit) {

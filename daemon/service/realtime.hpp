@@ -1,7 +1,7 @@
 #pragma once
 // Optional real-time settings of the daemon: SCHED_FIFO priority and CPU affinity for
 // the calling thread, and mlockall for the process, with errors that say what to grant.
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 
 #include <optional>
 #include <string>
@@ -19,8 +19,8 @@ struct RealtimeOptions {
   bool lock_memory = false;
 };
 
-/// nullopt when usable, else the field at fault and what is wrong.
-std::optional<FieldError> validate(const RealtimeOptions& options);
+/// Nothing when usable, else the Error naming the member at fault ("/path") and what is wrong.
+Expected<void> validate(const RealtimeOptions& options);
 
 /// Each function returns "" on success, else a sentence saying what failed and what is
 /// needed (e.g. "SCHED_FIFO priority 50: Operation not permitted — needs CAP_SYS_NICE or

@@ -28,12 +28,6 @@ bool prefix_equal(const std::uint8_t* a, const std::uint8_t* b, unsigned bits) {
 
 }  // namespace
 
-Cidr Cidr::parse(std::string_view text) {
-  Expected<Cidr> c = read(text);
-  if (!c) throw std::invalid_argument(c.error().message);
-  return *c;
-}
-
 Expected<Cidr> Cidr::read(std::string_view text) {
   const std::size_t slash = text.find('/');
   const std::string addr_text(text.substr(0, slash));

@@ -19,9 +19,6 @@ class Cidr {
   /// Parses "ADDR/LEN" or "ADDR"; else an Error with a short reason (no pointer: the
   /// caller names the key).
   static Expected<Cidr> read(std::string_view text);
-  /// read() in the shape daemon/publish still calls it by (to go when it moves onto
-  /// Expected): throws std::invalid_argument with the reason.
-  static Cidr parse(std::string_view text);
 
   bool contains(const boost::asio::ip::address& a) const;
   std::string to_string() const;

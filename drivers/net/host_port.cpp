@@ -57,16 +57,4 @@ Expected<void> check_host_port(std::string_view text) {
   return {};
 }
 
-std::optional<HostPort> parse_host_port(std::string_view text, std::string& error) {
-  Expected<HostPort> hp = read_host_port(text);
-  if (hp) return std::move(*hp);
-  error = hp.error().message;
-  return std::nullopt;
-}
-
-std::string validate_host_port(std::string_view text) {
-  const Expected<void> ok = check_host_port(text);
-  return ok ? std::string() : ok.error().message;
-}
-
 }  // namespace rimu::net

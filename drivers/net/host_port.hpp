@@ -28,9 +28,4 @@ Expected<HostPort> read_host_port(std::string_view text);
 /// `"nowhere": expected HOST:PORT`.
 Expected<void> check_host_port(std::string_view text);
 
-// The two above in the shapes daemon/publish still calls them by (to go when it moves
-// onto Expected): nullopt and `error` set; "" when fine, else the message.
-std::optional<HostPort> parse_host_port(std::string_view text, std::string& error);
-std::string validate_host_port(std::string_view text);
-
 }  // namespace rimu::net

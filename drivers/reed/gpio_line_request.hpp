@@ -1,7 +1,7 @@
 #pragma once
 // The GPIO character device (uAPI v2) side of the GPIO reed source: which line to ask for
 // and how, as a pure request builder, and the thin ioctl layer that asks the kernel.
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 
 #include <linux/gpio.h>
 
@@ -41,8 +41,8 @@ struct GpioOptions {
   std::string consumer = "rimud";
 };
 
-/// nullopt when usable, else the field at fault and what is wrong.
-std::optional<FieldError> validate(const GpioOptions& options);
+/// Nothing when usable, else the Error naming the member at fault ("/path") and what is wrong.
+Expected<void> validate(const GpioOptions& options);
 
 /// The chip path ("gpiochip0" → "/dev/gpiochip0").
 std::string chip_path(const GpioOptions& options);

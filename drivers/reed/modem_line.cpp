@@ -36,9 +36,9 @@ int modem_line_bit(ModemLine line) {
   return 0;
 }
 
-std::optional<FieldError> validate(const ModemOptions& o) {
-  if (o.path.empty()) return FieldError{"path", "must not be empty", &o.path};
-  return std::nullopt;
+Expected<void> validate(const ModemOptions& o) {
+  if (o.path.empty()) return Error::at(&o.path, "/path", "must not be empty");
+  return {};
 }
 
 }  // namespace rimu::reed

@@ -1,6 +1,6 @@
 #pragma once
 // Which modem status line of a serial port carries the reed switch.
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 
 #include <optional>
 #include <string>
@@ -27,7 +27,7 @@ struct ModemOptions {
   bool invert = false;
 };
 
-/// nullopt when usable, else the field at fault and what is wrong.
-std::optional<FieldError> validate(const ModemOptions& options);
+/// Nothing when usable, else the Error naming the member at fault ("/path") and what is wrong.
+Expected<void> validate(const ModemOptions& options);
 
 }  // namespace rimu::reed

@@ -37,14 +37,14 @@ Expected<void> validate_rate(double hz) {
   return {};
 }
 
-std::optional<FieldError> validate(const SessionOptions& o) {
-  if (o.step_tries < 1) return FieldError{"step_tries", "must be at least 1", &o.step_tries};
-  if (o.step_timeout.count() <= 0) return FieldError{"step_timeout", "must be positive", &o.step_timeout};
-  if (o.silent_retry.count() < 0) return FieldError{"silent_retry", "must not be negative", &o.silent_retry};
+Expected<void> validate(const SessionOptions& o) {
+  if (o.step_tries < 1) return Error::at(&o.step_tries, "/step_tries", "must be at least 1");
+  if (o.step_timeout.count() <= 0) return Error::at(&o.step_timeout, "/step_timeout", "must be positive");
+  if (o.silent_retry.count() < 0) return Error::at(&o.silent_retry, "/silent_retry", "must not be negative");
   if (o.set_baud != 0 && !xbus::baud_code_of_rate(o.set_baud)) {
-    return FieldError{"set_baud", std::to_string(o.set_baud) + " has no MTi baud code", &o.set_baud};
+    return Error::at(&o.set_baud, "/set_baud", std::to_string(o.set_baud) + " has no MTi baud code");
   }
-  return std::nullopt;
+  return {};
 }
 
 std::string describe(const std::vector<xbus::OutputSetting>& settings) {

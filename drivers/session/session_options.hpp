@@ -2,7 +2,7 @@
 // What the device session does on connect: the output configuration it asks for, the baud
 // rate change, and the per-step timeout and tries (from rimud's config section `device`).
 #include "core/expected.hpp"
-#include "core/field_error.hpp"
+
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -68,8 +68,9 @@ std::vector<xbus::OutputSetting> output_settings(double output_rate_hz, bool hig
 /// value, not a struct).
 Expected<void> validate_rate(double hz);
 
-/// nullopt when usable, else the field and what is wrong (set_baud: "12345 has no MTi baud code").
-std::optional<FieldError> validate(const SessionOptions& options);
+/// Nothing when usable, else the Error naming the member at fault ("/set_baud": "12345 has no
+/// MTi baud code").
+Expected<void> validate(const SessionOptions& options);
 
 /// "PacketCounter@every, Acceleration@100Hz, …" (for logs and errors).
 std::string describe(const std::vector<xbus::OutputSetting>& settings);

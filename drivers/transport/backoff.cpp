@@ -4,11 +4,11 @@
 
 namespace rimu::transport {
 
-std::optional<FieldError> validate(const BackoffOptions& o) {
-  if (o.initial.count() < 0) return FieldError{"initial", "must be >= 0", &o.initial};
-  if (o.max < o.initial) return FieldError{"max", "must be >= initial", &o.max};
-  if (!(o.factor >= 1.0) || !std::isfinite(o.factor)) return FieldError{"factor", "must be a finite value >= 1", &o.factor};
-  return std::nullopt;
+Expected<void> validate(const BackoffOptions& o) {
+  if (o.initial.count() < 0) return Error::at(&o.initial, "/initial", "must be >= 0");
+  if (o.max < o.initial) return Error::at(&o.max, "/max", "must be >= initial");
+  if (!(o.factor >= 1.0) || !std::isfinite(o.factor)) return Error::at(&o.factor, "/factor", "must be a finite value >= 1");
+  return {};
 }
 
 std::chrono::milliseconds backoff_delay(const BackoffOptions& o, std::uint32_t attempt) {

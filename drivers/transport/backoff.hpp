@@ -1,6 +1,6 @@
 #pragma once
 // Capped exponential backoff between reconnect attempts (no jitter: one daemon per device).
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -19,8 +19,8 @@ struct BackoffOptions {
   std::optional<std::uint32_t> max_retries;
 };
 
-/// nullopt when usable, else the field at fault and what is wrong.
-std::optional<FieldError> validate(const BackoffOptions& options);
+/// Nothing when usable, else the Error naming the member at fault ("/path") and what is wrong.
+Expected<void> validate(const BackoffOptions& options);
 
 /// The delay before retry number `attempt` (0 = the first retry after a failure or loss):
 /// min(max, initial · factor^attempt). Pure.

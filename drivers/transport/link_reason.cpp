@@ -80,4 +80,11 @@ std::string failure_reason(std::string_view what, const boost::system::error_cod
   return text;
 }
 
+Error open_error(std::string_view what, const boost::system::error_code& code, TransportKind kind,
+                 std::string_view pointer) {
+  const bool invalid = code.category() == boost::system::system_category() && code.value() == ENOTTY;
+  return Error{invalid ? ErrorKind::invalid : ErrorKind::unavailable, invalid ? std::string(pointer) : std::string(),
+               failure_reason(what, code, kind)};
+}
+
 }  // namespace rimu::transport

@@ -1,9 +1,8 @@
 #pragma once
 // Knows how to (re)open one configured link; the Reconnector calls it after every loss.
+#include "core/expected.hpp"
 #include "drivers/transport/transport.hpp"
 #include "drivers/transport/transport_kind.hpp"
-
-#include <boost/system/error_code.hpp>
 
 #include <functional>
 #include <memory>
@@ -11,15 +10,16 @@
 
 namespace rimu::transport {
 
-/// Why an open failed: the OS error and a sentence saying what to check, e.g.
-/// "cannot open /dev/ttyUSB0: Permission denied — is the user in the dialout group?".
-struct OpenFailure {
-  boost::system::error_code code;
-  std::string reason;
-};
+/// An open's outcome: the transport, or the Error whose message says what failed and what
+/// to check ("cannot open /dev/ttyUSB0: Permission denied — is the user in the dialout
+/// group?", link_reason.hpp). Its kind: unavailable when the link cannot be had now
+/// (absent, busy, refused, unreachable, timed out: it may come back), invalid when the
+/// options cannot work with what is there (not a tty: pointer "/path"; a rate the adapter
+/// does not take: "/baud"). The Reconnector retries either (a device may be replaced).
+using OpenResult = Expected<std::unique_ptr<Transport>>;
 
-/// Completion of an open: a transport on success, else nullptr and the failure.
-using OpenHandler = std::function<void(std::unique_ptr<Transport>, const OpenFailure&)>;
+/// Completion of an open.
+using OpenHandler = std::function<void(OpenResult)>;
 
 /// Opens a link afresh each time (by path, address or host name, so a re-enumerated
 /// device or a restarted bridge is found again).

@@ -55,18 +55,18 @@ struct Reconnector::Impl : std::enable_shared_from_this<Reconnector::Impl> {
 
   void open() {
     state = LinkState::opening;
-    opener->async_open([weak = weak_from_this()](std::unique_ptr<Transport> t, const OpenFailure& failure) {
-      if (auto self = weak.lock()) self->opened(std::move(t), failure);
+    opener->async_open([weak = weak_from_this()](OpenResult result) {
+      if (auto self = weak.lock()) self->opened(std::move(result));
     });
   }
 
-  void opened(std::unique_ptr<Transport> t, const OpenFailure& failure) {
+  void opened(OpenResult result) {
     if (state != LinkState::opening) return;  // stopped meanwhile
-    if (!t) {
-      failed(failure.reason);
+    if (!result) {
+      failed(result.error().message);
       return;
     }
-    transport = std::move(t);
+    transport = std::move(*result);
     failures = 0;
     state = LinkState::up;
     last_logged.clear();

@@ -14,15 +14,15 @@ namespace rimu::transport {
 namespace asio = boost::asio;
 using asio::generic::stream_protocol;
 
-std::optional<FieldError> validate(const RfcommOptions& o) {
+Expected<void> validate(const RfcommOptions& o) {
   try {
     (void)parse_bdaddr(o.address);
   } catch (const std::invalid_argument& e) {
-    return FieldError{"address", e.what(), &o.address};
+    return Error::at(&o.address, "/address", e.what());
   }
-  if (o.channel < 1 || o.channel > 30) return FieldError{"channel", "must be 1-30", &o.channel};
-  if (o.connect_timeout.count() <= 0) return FieldError{"connect_timeout", "must be > 0", &o.connect_timeout};
-  return std::nullopt;
+  if (o.channel < 1 || o.channel > 30) return Error::at(&o.channel, "/channel", "must be 1-30");
+  if (o.connect_timeout.count() <= 0) return Error::at(&o.connect_timeout, "/connect_timeout", "must be > 0");
+  return {};
 }
 
 std::string describe(const RfcommOptions& o) {
@@ -43,12 +43,12 @@ struct RfcommOpener::Attempt {
   bool timed_out = false;
   bool done = false;
 
-  void finish(std::unique_ptr<Transport> transport, const OpenFailure& failure) {
+  void finish(OpenResult result) {
     if (done) return;
     done = true;
     timer.cancel();
     OpenHandler h = std::move(handler);
-    h(std::move(transport), failure);
+    h(std::move(result));
   }
   void abort() {
     boost::system::error_code ignored;
@@ -78,9 +78,8 @@ void RfcommOpener::async_open(OpenHandler handler) {
   boost::system::error_code ec;
   attempt->socket.open(stream_protocol(af_bluetooth, btproto_rfcomm), ec);
   if (ec) {
-    OpenFailure failure{ec, failure_reason("cannot create a Bluetooth RFCOMM socket for " + target, ec,
-                                           TransportKind::rfcomm)};
-    asio::post(io_, [attempt, failure] { attempt->finish(nullptr, failure); });
+    Error e = open_error("cannot create a Bluetooth RFCOMM socket for " + target, ec, TransportKind::rfcomm);
+    asio::post(io_, [attempt, e] { attempt->finish(e); });
     return;
   }
   attempt->timer.expires_after(options_.connect_timeout);
@@ -96,11 +95,11 @@ void RfcommOpener::async_open(OpenHandler handler) {
         if (attempt->done) return;
         if (cec) {
           if (attempt->timed_out) cec = asio::error::timed_out;
-          attempt->finish(nullptr, OpenFailure{cec, failure_reason("cannot connect to Bluetooth device " + target,
-                                                                   cec, TransportKind::rfcomm)});
+          attempt->finish(open_error("cannot connect to Bluetooth device " + target, cec, TransportKind::rfcomm));
           return;
         }
-        attempt->finish(std::make_unique<RfcommTransport>(std::move(attempt->socket), desc), OpenFailure{});
+        std::unique_ptr<Transport> transport = std::make_unique<RfcommTransport>(std::move(attempt->socket), desc);
+        attempt->finish(std::move(transport));
       });
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // Bluetooth SPP as an RFCOMM stream socket (AF_BLUETOOTH/BTPROTO_RFCOMM through Asio's
 // generic stream protocol). A bound /dev/rfcommN TTY works through the serial transport.
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 #include "drivers/transport/bluetooth_address.hpp"
 #include "drivers/transport/opener.hpp"
 #include "drivers/transport/stream_transport.hpp"
@@ -24,8 +24,8 @@ struct RfcommOptions {
   std::chrono::milliseconds connect_timeout{10000};  ///< paging a device can take seconds
 };
 
-/// nullopt when usable, else the field at fault and what is wrong.
-std::optional<FieldError> validate(const RfcommOptions& options);
+/// Nothing when usable, else the Error naming the member at fault ("/path") and what is wrong.
+Expected<void> validate(const RfcommOptions& options);
 
 /// "rfcomm:00:11:22:33:44:55@1".
 std::string describe(const RfcommOptions& options);

@@ -61,17 +61,13 @@ class FdGuard {
   int fd_;
 };
 
-bool fail(OpenFailure& failure, std::string_view what, int err) {
-  failure.code = errno_code(err);
-  failure.reason = failure_reason(what, failure.code, TransportKind::serial);
-  return false;
-}
+Error fail(std::string_view what, int err) { return open_error(what, errno_code(err), TransportKind::serial, "/path"); }
 
-/// Raw 8N1 at the configured rate. Returns false with `failure` filled.
-bool configure(int fd, const SerialOptions& o, OpenFailure& failure) {
+/// Raw 8N1 at the configured rate: nothing, or the Error.
+Expected<void> configure(int fd, const SerialOptions& o) {
   termios t{};
   if (::tcgetattr(fd, &t) != 0) {
-    return fail(failure, "cannot configure " + o.path + " (tcgetattr)", errno);
+    return fail("cannot configure " + o.path + " (tcgetattr)", errno);
   }
   ::cfmakeraw(&t);
   t.c_cflag &= ~static_cast<tcflag_t>(CSIZE | PARENB | CSTOPB | CRTSCTS);
@@ -86,53 +82,41 @@ bool configure(int fd, const SerialOptions& o, OpenFailure& failure) {
     ::cfsetospeed(&t, speed);
   }
   if (::tcsetattr(fd, TCSANOW, &t) != 0) {
-    return fail(failure, "cannot configure " + o.path + " (tcsetattr)", errno);
+    return fail("cannot configure " + o.path + " (tcsetattr)", errno);
   }
   if (speed == 0) {
     if (const int err = tty::set_custom_baud(fd, o.baud); err != 0) {
-      return fail(failure, "cannot set " + std::to_string(o.baud) + " baud on " + o.path + " (TCSETS2)", err);
+      Error e = fail("cannot set " + std::to_string(o.baud) + " baud on " + o.path + " (TCSETS2)", err);
+      if (err == EINVAL) e = Error::at(&o.baud, "/baud", e.message);  // a rate the driver does not take
+      return e;
     }
   }
   const unsigned actual = tty::read_baud(fd);
   if (actual != 0 && actual != o.baud) {
-    failure.code = errno_code(EINVAL);
-    failure.reason = o.path + " does not take " + std::to_string(o.baud) + " baud (its driver set " +
-                     std::to_string(actual) + ") \u2014 choose a rate the adapter supports";
-    return false;
+    return Error::at(&o.baud, "/baud",
+                     o.path + " does not take " + std::to_string(o.baud) + " baud (its driver set " +
+                         std::to_string(actual) + ") \u2014 choose a rate the adapter supports");
   }
-  return true;
+  return {};
 }
 
 }  // namespace
 
-std::optional<FieldError> validate(const SerialOptions& o) {
-  if (o.path.empty()) return FieldError{"path", "must not be empty", &o.path};
-  if (xbus::baud_code_of_rate(o.baud)) return std::nullopt;
-  return FieldError{"baud", std::to_string(o.baud) + " is not a rate the MTi-1 supports (" + xbus::baud_rate_list() + ")",
-                    &o.baud};
+Expected<void> validate(const SerialOptions& o) {
+  if (o.path.empty()) return Error::at(&o.path, "/path", "must not be empty");
+  if (xbus::baud_code_of_rate(o.baud)) return {};
+  return Error::at(&o.baud, "/baud",
+                   std::to_string(o.baud) + " is not a rate the MTi-1 supports (" + xbus::baud_rate_list() + ")");
 }
 
 std::string describe(const SerialOptions& o) { return "serial:" + o.path + "@" + std::to_string(o.baud); }
 
-std::unique_ptr<SerialTransport> open_serial(boost::asio::io_context& io, const SerialOptions& o,
-                                             OpenFailure& failure) {
-  failure = {};
+Expected<std::unique_ptr<SerialTransport>> open_serial(boost::asio::io_context& io, const SerialOptions& o) {
   FdGuard fd(::open(o.path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
-  if (fd.get() < 0) {
-    fail(failure, "cannot open " + o.path, errno);
-    return nullptr;
-  }
-  if (::isatty(fd.get()) == 0) {
-    fail(failure, "cannot use " + o.path, ENOTTY);
-    return nullptr;
-  }
-  if (o.exclusive && ::ioctl(fd.get(), TIOCEXCL) != 0) {
-    fail(failure, "cannot lock " + o.path + " (TIOCEXCL)", errno);
-    return nullptr;
-  }
-  if (!configure(fd.get(), o, failure)) {
-    return nullptr;
-  }
+  if (fd.get() < 0) return fail("cannot open " + o.path, errno);
+  if (::isatty(fd.get()) == 0) return fail("cannot use " + o.path, ENOTTY);
+  if (o.exclusive && ::ioctl(fd.get(), TIOCEXCL) != 0) return fail("cannot lock " + o.path + " (TIOCEXCL)", errno);
+  if (Expected<void> ok = configure(fd.get(), o); !ok) return ok.error();
   if (o.low_latency) {
     int err = 0;
     switch (tty::set_low_latency(fd.get(), &err)) {
@@ -154,11 +138,10 @@ SerialOpener::SerialOpener(boost::asio::io_context& io, SerialOptions options)
     : io_(io), options_(std::move(options)) {}
 
 void SerialOpener::async_open(OpenHandler handler) {
-  OpenFailure failure;
-  std::unique_ptr<Transport> transport = open_serial(io_, options_, failure);
-  boost::asio::post(io_, [handler = std::move(handler), transport = std::move(transport),
-                          failure = std::move(failure)]() mutable {
-    handler(std::move(transport), failure);
+  Expected<std::unique_ptr<SerialTransport>> serial = open_serial(io_, options_);
+  OpenResult result = serial ? OpenResult(std::move(*serial)) : OpenResult(serial.error());
+  boost::asio::post(io_, [handler = std::move(handler), result = std::move(result)]() mutable {
+    handler(std::move(result));
   });
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // A serial tty (/dev/ttyUSB*, /dev/ttyACM*, /dev/ttyS*, /dev/rfcommN, a pseudo-terminal)
 // as a Transport: raw 8N1 at any baud rate, exclusive, low latency.
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 #include "drivers/transport/opener.hpp"
 #include "drivers/transport/stream_transport.hpp"
 
@@ -31,9 +31,9 @@ struct SerialOptions {
   bool rtscts = false;
 };
 
-/// nullopt when usable, else the field and what is wrong (baud: "12345 is not a rate
-/// the MTi-1 supports (4800, …)").
-std::optional<FieldError> validate(const SerialOptions& options);
+/// Nothing when usable, else the Error naming the member at fault ("/baud": "12345 is not a
+/// rate the MTi-1 supports (4800, …)").
+Expected<void> validate(const SerialOptions& options);
 
 /// "serial:/dev/ttyUSB0@115200".
 std::string describe(const SerialOptions& options);
@@ -50,9 +50,8 @@ class SerialTransport : public StreamTransport<boost::asio::posix::stream_descri
 /// raw 8N1 (no echo, no line discipline processing, no software flow control), CLOCAL,
 /// the baud rate (B-constants where one exists, else termios2/BOTHER via TCSETS2,
 /// verified by reading it back), low latency, then flushes stale input.
-/// On failure returns nullptr and fills `failure` (reason says what to check).
-std::unique_ptr<SerialTransport> open_serial(boost::asio::io_context& io, const SerialOptions& options,
-                                             OpenFailure& failure);
+/// On failure the Error (OpenResult's kinds; its message says what to check).
+Expected<std::unique_ptr<SerialTransport>> open_serial(boost::asio::io_context& io, const SerialOptions& options);
 
 /// Opener for the serial transport (opens by path each time).
 class SerialOpener : public Opener {

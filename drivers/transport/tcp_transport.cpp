@@ -14,11 +14,11 @@ namespace rimu::transport {
 namespace asio = boost::asio;
 using asio::ip::tcp;
 
-std::optional<FieldError> validate(const TcpOptions& o) {
-  if (o.host.empty()) return FieldError{"host", "must not be empty", &o.host};
-  if (o.port == 0) return FieldError{"port", "must be 1-65535", &o.port};
-  if (o.connect_timeout.count() <= 0) return FieldError{"connect_timeout", "must be > 0", &o.connect_timeout};
-  return std::nullopt;
+Expected<void> validate(const TcpOptions& o) {
+  if (o.host.empty()) return Error::at(&o.host, "/host", "must not be empty");
+  if (o.port == 0) return Error::at(&o.port, "/port", "must be 1-65535");
+  if (o.connect_timeout.count() <= 0) return Error::at(&o.connect_timeout, "/connect_timeout", "must be > 0");
+  return {};
 }
 
 std::string describe(const TcpOptions& o) {
@@ -36,12 +36,12 @@ struct TcpOpener::Attempt : std::enable_shared_from_this<TcpOpener::Attempt> {
   bool timed_out = false;
   bool done = false;
 
-  void finish(std::unique_ptr<Transport> transport, const OpenFailure& failure) {
+  void finish(OpenResult result) {
     if (done) return;
     done = true;
     timer.cancel();
     OpenHandler h = std::move(handler);
-    h(std::move(transport), failure);
+    h(std::move(result));
   }
   void abort() {
     boost::system::error_code ignored;
@@ -70,7 +70,7 @@ void TcpOpener::async_open(OpenHandler handler) {
   const TcpOptions o = options_;
   auto fail = [what](const std::shared_ptr<Attempt>& a, boost::system::error_code ec) {
     if (a->timed_out) ec = asio::error::timed_out;
-    a->finish(nullptr, OpenFailure{ec, failure_reason(what, ec, TransportKind::tcp)});
+    a->finish(open_error(what, ec, TransportKind::tcp));
   };
   attempt->timer.expires_after(o.connect_timeout);
   attempt->timer.async_wait([weak = std::weak_ptr<Attempt>(attempt)](const boost::system::error_code& ec) {
@@ -99,8 +99,9 @@ void TcpOpener::async_open(OpenHandler handler) {
                               attempt->socket.set_option(tcp::no_delay(o.no_delay), ignored);
                               attempt->socket.set_option(asio::socket_base::keep_alive(o.keepalive), ignored);
                               (void)peer;
-                              auto transport = std::make_unique<TcpTransport>(std::move(attempt->socket), describe(o));
-                              attempt->finish(std::move(transport), OpenFailure{});
+                              std::unique_ptr<Transport> transport =
+                                  std::make_unique<TcpTransport>(std::move(attempt->socket), describe(o));
+                              attempt->finish(std::move(transport));
                             });
       });
 }

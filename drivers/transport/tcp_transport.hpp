@@ -1,6 +1,6 @@
 #pragma once
 // A TCP client link: a bridge on Wi-Fi, ser2net in front of a serial port, rimu-sim --tcp.
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 #include "drivers/transport/opener.hpp"
 #include "drivers/transport/stream_transport.hpp"
 
@@ -24,8 +24,8 @@ struct TcpOptions {
   bool keepalive = true;  ///< SO_KEEPALIVE, so a vanished bridge is noticed eventually
 };
 
-/// nullopt when usable, else the field at fault and what is wrong.
-std::optional<FieldError> validate(const TcpOptions& options);
+/// Nothing when usable, else the Error naming the member at fault ("/path") and what is wrong.
+Expected<void> validate(const TcpOptions& options);
 
 /// "tcp:127.0.0.1:4001".
 std::string describe(const TcpOptions& options);

@@ -18,15 +18,15 @@ std::optional<TransportKind> parse_transport_kind(std::string_view text) {
   return std::nullopt;
 }
 
-std::optional<FieldError> validate(const TransportOptions& o) {
-  std::optional<FieldError> error;
+Expected<void> validate(const TransportOptions& o) {
+  Expected<void> ok;
   switch (o.kind) {
-    case TransportKind::serial: error = validate(o.serial); break;
-    case TransportKind::rfcomm: error = validate(o.rfcomm); break;
-    case TransportKind::tcp: error = validate(o.tcp); break;
+    case TransportKind::serial: ok = validate(o.serial); break;
+    case TransportKind::rfcomm: ok = validate(o.rfcomm); break;
+    case TransportKind::tcp: ok = validate(o.tcp); break;
   }
-  if (error) return error->within(to_string(o.kind));
-  return std::nullopt;
+  if (!ok) return ok.error().within(to_string(o.kind));
+  return {};
 }
 
 std::unique_ptr<Opener> make_opener(boost::asio::io_context& io, const TransportOptions& o) {

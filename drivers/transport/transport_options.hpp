@@ -1,6 +1,6 @@
 #pragma once
 // The device section's choice of link and the factory that turns it into an Opener.
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 #include "drivers/transport/opener.hpp"
 #include "drivers/transport/rfcomm_transport.hpp"
 #include "drivers/transport/serial_transport.hpp"
@@ -23,9 +23,9 @@ struct TransportOptions {
   TcpOptions tcp{};
 };
 
-/// Checks the options of the chosen kind; nullopt when usable, else the field below the
-/// kind ("serial/baud") and what is wrong.
-std::optional<FieldError> validate(const TransportOptions& options);
+/// Checks the options of the chosen kind; nothing when usable, else the Error naming the
+/// member below the kind ("/serial/baud") and what is wrong.
+Expected<void> validate(const TransportOptions& options);
 
 /// The Opener for the chosen kind (throws std::invalid_argument for a bad RFCOMM address).
 std::unique_ptr<Opener> make_opener(boost::asio::io_context& io, const TransportOptions& options);

@@ -77,7 +77,7 @@ TEST(DaemonConfig, ReadsTheDocumentedExample) {
 TEST(DaemonConfig, DestinationsMayCarryImuRaw) {
   const DaemonConfig c = load_text(R"({"publish":{"destinations":["127.0.0.1:9"],"destination_streams":["imu_raw","event"]}})");
   EXPECT_EQ(c.publish.destination_streams, (std::vector<std::string>{"imu_raw", "event"}));
-  EXPECT_FALSE(c.publish.validate()) << c.publish.validate()->reason;
+  EXPECT_TRUE(c.publish.validate()) << c.publish.validate().error().text();
 }
 
 TEST(DaemonConfig, EffectiveConfigRoundTrips) {

@@ -250,15 +250,15 @@ TEST(Describe, ShortensLongValues) {
 
 TEST(ApplySet, DottedPathsAndValueParsing) {
   json doc = json::parse(R"({"platform": {"rate_dps": 150}, "reed": {"angle_error_deg": [0, 0, 0, 0]}})");
-  apply_set(doc, "platform.rate_dps=100");
-  apply_set(doc, "sensor.rate_hz=40");  // creates the missing object
-  apply_set(doc, "output.precision=float64");  // not JSON: a string
-  apply_set(doc, "output.bridge_edges=false");
-  apply_set(doc, "output.items=[\"Acceleration\",\"RateOfTurn\"]");
-  apply_set(doc, "reed.angle_error_deg.2=0.5");
-  apply_set(doc, "name=\"quoted\"");
-  apply_set(doc, "empty=");
-  apply_set(doc, "expr=a=b");  // only the first '=' splits
+  ASSERT_TRUE(apply_set(doc, "platform.rate_dps=100"));
+  ASSERT_TRUE(apply_set(doc, "sensor.rate_hz=40"));  // creates the missing object
+  ASSERT_TRUE(apply_set(doc, "output.precision=float64"));  // not JSON: a string
+  ASSERT_TRUE(apply_set(doc, "output.bridge_edges=false"));
+  ASSERT_TRUE(apply_set(doc, "output.items=[\"Acceleration\",\"RateOfTurn\"]"));
+  ASSERT_TRUE(apply_set(doc, "reed.angle_error_deg.2=0.5"));
+  ASSERT_TRUE(apply_set(doc, "name=\"quoted\""));
+  ASSERT_TRUE(apply_set(doc, "empty="));
+  ASSERT_TRUE(apply_set(doc, "expr=a=b"));  // only the first '=' splits
   EXPECT_EQ(doc["platform"]["rate_dps"], 100);
   EXPECT_EQ(doc["sensor"]["rate_hz"], 40);
   EXPECT_EQ(doc["output"]["precision"], "float64");
@@ -269,18 +269,30 @@ TEST(ApplySet, DottedPathsAndValueParsing) {
   EXPECT_EQ(doc["empty"], "");
   EXPECT_EQ(doc["expr"], "a=b");
   json null_doc;
-  apply_set(null_doc, "a.b=1");
+  ASSERT_TRUE(apply_set(null_doc, "a.b=1"));
   EXPECT_EQ(null_doc["a"]["b"], 1);
 }
 
 TEST(ApplySet, BadOverrides) {
   json doc = json::parse(R"({"platform": {"rate_dps": 150}, "list": [1]})");
-  EXPECT_THROW(apply_set(doc, "platform.rate_dps"), std::invalid_argument);
-  EXPECT_THROW(apply_set(doc, "=5"), std::invalid_argument);
-  EXPECT_THROW(apply_set(doc, "platform..rate=5"), std::invalid_argument);
-  EXPECT_STREQ(error_of([&] { apply_set(doc, "platform.rate_dps.x=1"); }).what(),
-               "/platform/rate_dps: cannot set \"x\" inside a number (150)");
-  EXPECT_STREQ(error_of([&] { apply_set(doc, "list.3=1"); }).what(), "/list: no element \"3\" in this array of 1");
+  const json before = doc;
+  // Not KEY=VALUE: a command-line mistake (kind syntax, no pointer).
+  for (const char* bad : {"platform.rate_dps", "=5", "platform..rate=5"}) {
+    const Expected<void> set = apply_set(doc, bad);
+    ASSERT_FALSE(set) << bad;
+    EXPECT_EQ(set.error().kind, ErrorKind::syntax) << bad;
+    EXPECT_EQ(set.error().pointer, "") << bad;
+  }
+  EXPECT_EQ(apply_set(doc, "platform.rate_dps").error().message, "--set expects KEY=VALUE, got \"platform.rate_dps\"");
+  EXPECT_EQ(apply_set(doc, "platform..rate=5").error().message, "--set: empty segment in key \"platform..rate\"");
+  // A path the document does not hold so: kind invalid, the pointer where it stops.
+  const Expected<void> inside = apply_set(doc, "platform.rate_dps.x=1");
+  ASSERT_FALSE(inside);
+  EXPECT_EQ(inside.error().kind, ErrorKind::invalid);
+  EXPECT_EQ(inside.error().pointer, "/platform/rate_dps");
+  EXPECT_EQ(inside.error().text(), "/platform/rate_dps: cannot set \"x\" inside a number (150)");
+  EXPECT_EQ(apply_set(doc, "list.3=1").error().text(), "/list: no element \"3\" in this array of 1");
+  EXPECT_EQ(doc, before);
 }
 
 TEST(ReadTextFile, MissingFileIsNullopt) {

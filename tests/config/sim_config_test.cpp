@@ -192,14 +192,14 @@ TEST(SimConfig, ErrorsNameThePointer) {
 
 TEST(SimConfig, SetOverridesOnTheEffectiveConfig) {
   json j = sim_options_to_json(load_sim_options(json::object()));
-  apply_set(j, "platform.rate_dps=100");
-  apply_set(j, "sensor.rate_hz=40");
-  apply_set(j, "platform.ripple.0.amplitude=0.05");  // indexes the default list
+  ASSERT_TRUE(apply_set(j, "platform.rate_dps=100"));
+  ASSERT_TRUE(apply_set(j, "sensor.rate_hz=40"));
+  ASSERT_TRUE(apply_set(j, "platform.ripple.0.amplitude=0.05"));  // indexes the default list
   const sim::SimOptions o = load_sim_options(j);
   EXPECT_EQ(o.platform.rate_dps, 100.0);
   EXPECT_EQ(o.sensor.rate_hz, 40.0);
   EXPECT_EQ(o.platform.ripple[0].amplitude, 0.05);
-  apply_set(j, "platform.rate_dps=x");
+  ASSERT_TRUE(apply_set(j, "platform.rate_dps=x"));
   EXPECT_THROW(load_sim_options(j), ConfigError);
 }
 

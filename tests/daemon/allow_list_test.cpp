@@ -42,10 +42,11 @@ TEST(AllowList, EverythingAndNothing) {
 }
 
 TEST(AllowList, HostBitsAreIgnored) {
-  const Cidr c = Cidr::parse("192.168.1.77/24");
-  EXPECT_EQ(c.to_string(), "192.168.1.0/24");
-  EXPECT_TRUE(c.contains(make_address("192.168.1.1")));
-  EXPECT_EQ(Cidr::parse("2001:db8::ff/120").to_string(), "2001:db8::/120");
+  const Expected<net::Cidr> c = net::Cidr::read("192.168.1.77/24");
+  ASSERT_TRUE(c) << c.error().text();
+  EXPECT_EQ(c->to_string(), "192.168.1.0/24");
+  EXPECT_TRUE(c->contains(make_address("192.168.1.1")));
+  EXPECT_EQ(net::Cidr::read("2001:db8::ff/120")->to_string(), "2001:db8::/120");
 }
 
 TEST(AllowList, BadEntriesNameTheirIndex) {

@@ -27,20 +27,26 @@ TEST(HostPort, BadTexts) {
     EXPECT_THROW(resolve_udp_endpoint(bad), std::invalid_argument) << bad;
 }
 
+/// check_host_port's message, "" when it accepts the text.
+std::string check_message(std::string_view text) {
+  const Expected<void> ok = net::check_host_port(text);
+  return ok ? std::string() : ok.error().message;
+}
+
 TEST(HostPort, ValidateSaysWhatIsWrongWithoutResolving) {
-  EXPECT_EQ(net::validate_host_port("nowhere"), "\"nowhere\": expected HOST:PORT");
-  EXPECT_EQ(net::validate_host_port("localhost:99999"), "\"localhost:99999\": port must be 1-65535");
-  EXPECT_EQ(net::validate_host_port("300.1.1.1:47830"),
+  EXPECT_EQ(check_message("nowhere"), "\"nowhere\": expected HOST:PORT");
+  EXPECT_EQ(check_message("localhost:99999"), "\"localhost:99999\": port must be 1-65535");
+  EXPECT_EQ(check_message("300.1.1.1:47830"),
             "\"300.1.1.1:47830\": 300.1.1.1 is not an IPv4 address (a.b.c.d, each 0-255)");
-  EXPECT_EQ(net::validate_host_port("no.such.host.invalid:80"), "");  // only the world can tell
-  EXPECT_EQ(net::validate_host_port("[::1]:9"), "");
-  EXPECT_EQ(net::validate_host_port("239.1.2.3:5000"), "");
+  EXPECT_EQ(check_message("no.such.host.invalid:80"), "");  // only the world can tell
+  EXPECT_EQ(check_message("[::1]:9"), "");
+  EXPECT_EQ(check_message("239.1.2.3:5000"), "");
   // The start says the same (resolve_udp_endpoint checks first).
   try {
     resolve_udp_endpoint("300.1.1.1:47830");
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), net::validate_host_port("300.1.1.1:47830"));
+    EXPECT_EQ(std::string(e.what()), check_message("300.1.1.1:47830"));
   }
 }
 

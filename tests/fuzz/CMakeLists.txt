@@ -20,6 +20,7 @@ rimu_add_fuzzer(xbus SOURCES ${_xbus_src} LIBS Eigen3::Eigen)
 
 # config: JSON text into the rimud and rimu-sim config loaders (config/*.cpp instrumented).
 file(GLOB _config_src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/*.cpp)
+list(FILTER _config_src EXCLUDE REGEX "/cli_app\\.cpp$")  # the programs' command lines, not the loaders
 rimu_add_fuzzer(config SOURCES ${_config_src}
   LIBS rimu_core rimu_rm rimu_sim rimu_xbus rimu_transport rimu_session rimu_reed rimu_net nlohmann_json::nlohmann_json)
 
@@ -29,6 +30,7 @@ rimu_add_fuzzer(request SOURCES
   ${_pub}/request.cpp ${_pub}/request_handler.cpp ${_pub}/error_limiter.cpp ${_pub}/token_bucket.cpp
   ${_pub}/cookie.cpp ${_pub}/host_key.cpp ${_pub}/host_budget.cpp
   ${_pub}/allow_list.cpp ${PROJECT_SOURCE_DIR}/drivers/net/cidr.cpp ${_pub}/subscription_table.cpp ${_pub}/stream_set.cpp ${_pub}/reply_budget.cpp
+  ${PROJECT_SOURCE_DIR}/config/stream_names.cpp
   ${PROJECT_SOURCE_DIR}/daemon/reply_format_json.cpp ${PROJECT_SOURCE_DIR}/daemon/message_format.cpp
   ${PROJECT_SOURCE_DIR}/daemon/event_text.cpp
   LIBS rimu_core rimu_rm PkgConfig::SODIUM Boost::boost fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)

@@ -218,5 +218,16 @@ TEST(CliOptions, RepeatedOptionKeepsTheLastAndSetsAccumulate) {
   expect_usage_error({{"rimu-sim", {"--set", "duration_s=5", "seed=7", "--print-config"}}, {"seed=7"}});
 }
 
+// A --set that is not KEY=VALUE is a command-line mistake (64, the help named); one whose
+// path runs through a number is a config error naming the pointer (78).
+TEST(CliErrors, BadSetSaysWhatIsWrong) {
+  const ProcessResult usage = run_process(bin("rimu-sim"), {"--set", "duration_s", "--print-config"});
+  EXPECT_EQ(usage.exit_code, 64) << usage.err;
+  EXPECT_EQ(usage.err, "rimu-sim: --set expects KEY=VALUE, got \"duration_s\"\n(see rimu-sim --help)\n");
+  const ProcessResult config = run_process(bin("rimu-sim"), {"--set", "duration_s.x=1", "--print-config"});
+  EXPECT_EQ(config.exit_code, 78) << config.err;
+  EXPECT_EQ(config.err.rfind("rimu-sim: /duration_s: cannot set \"x\" inside a number (", 0), 0u) << config.err;
+}
+
 }  // namespace
 }  // namespace rimu::test

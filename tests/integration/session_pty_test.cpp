@@ -67,12 +67,12 @@ SessionRun configure(const std::string& path, unsigned baud, const session::Sess
   transport::SerialOptions serial;
   serial.path = path;
   serial.baud = baud;
-  transport::OpenFailure failure;
-  std::unique_ptr<transport::SerialTransport> link = transport::open_serial(io, serial, failure);
-  if (!link) {
-    run.open_error = failure.reason;
+  auto opened = transport::open_serial(io, serial);
+  if (!opened) {
+    run.open_error = opened.error().message;
     return run;
   }
+  std::unique_ptr<transport::SerialTransport> link = std::move(*opened);
   xbus::FrameParser parser;
   auto take = [&](std::span<const std::uint8_t> bytes) {
     parser.feed(bytes, [&](const xbus::Frame& f) {

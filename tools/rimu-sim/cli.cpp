@@ -2,7 +2,7 @@
 
 #include "daemon/exit_status.hpp"
 #include "drivers/xbus/messages.hpp"
-#include "tools/cli/app.hpp"
+#include "config/cli_app.hpp"
 #include "tools/cli/number_option.hpp"
 
 namespace rimu::sim {

@@ -50,12 +50,17 @@ int run(const rimu::sim::CommandLine& cl) {
     }
     if (!cl.sets.empty()) {
       nlohmann::json effective = config::sim_options_to_json(options);
-      for (const std::string& s : cl.sets) config::apply_set(effective, s);
+      for (const std::string& s : cl.sets) {
+        const Expected<void> set = config::apply_set(effective, s);
+        if (set) continue;
+        if (set.error().kind == ErrorKind::syntax) {  // not KEY=VALUE: the command line is wrong
+          std::fprintf(stderr, "rimu-sim: %s\n(see rimu-sim --help)\n", set.error().text().c_str());
+          return EX_USAGE;
+        }
+        throw config::ConfigError(set.error());  // a key the config does not hold so
+      }
       options = config::load_sim_options(effective);
     }
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "rimu-sim: %s\n(see rimu-sim --help)\n", e.what());
-    return EX_USAGE;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "rimu-sim: %s\n", e.what());
     return EX_CONFIG;

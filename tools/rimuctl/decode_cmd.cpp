@@ -9,7 +9,7 @@
 #include "daemon/exit_status.hpp"
 #include "drivers/xbus/decode_json.hpp"
 #include "drivers/xbus/frame_parser.hpp"
-#include "tools/cli/app.hpp"
+#include "config/cli_app.hpp"
 #include "tools/rimuctl/commands.hpp"
 
 namespace rimu::ctl {

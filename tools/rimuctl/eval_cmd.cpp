@@ -28,7 +28,7 @@
 #include "core/units.hpp"
 #include "core/units.hpp"
 #include "daemon/exit_status.hpp"
-#include "tools/cli/app.hpp"
+#include "config/cli_app.hpp"
 #include "tools/cli/number_option.hpp"
 #include "tools/rimuctl/commands.hpp"
 #include "tools/rimuctl/eval_nav.hpp"

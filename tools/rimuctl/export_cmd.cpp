@@ -22,7 +22,7 @@
 #include <string>
 
 #include "daemon/exit_status.hpp"
-#include "tools/cli/app.hpp"
+#include "config/cli_app.hpp"
 #include "tools/cli/number_option.hpp"
 #include "tools/rimuctl/body_axes.hpp"
 #include "tools/rimuctl/commands.hpp"

@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "daemon/exit_status.hpp"
-#include "tools/cli/app.hpp"
+#include "config/cli_app.hpp"
 #include "tools/rimuctl/commands.hpp"
 
 int main(int argc, char** argv) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "config/stream_names.hpp"
 #include "daemon/exit_status.hpp"
 #include "tools/cli/number_option.hpp"
 #include "tools/rimuctl/commands.hpp"
@@ -42,7 +43,7 @@ std::optional<std::vector<std::string>> parse_streams(const std::string& text) {
   for (std::size_t from = 0;;) {
     const std::size_t comma = text.find(',', from);
     const std::string s = text.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
-    if (s != "imu" && s != "status" && s != "event" && s != "imu_raw") return std::nullopt;
+    if (!config::parse_stream(s)) return std::nullopt;
     out.push_back(s);
     if (comma == std::string::npos) return out;
     from = comma + 1;
@@ -51,7 +52,7 @@ std::optional<std::vector<std::string>> parse_streams(const std::string& text) {
 
 struct WatchOptions {
   std::string daemon = default_daemon;
-  std::vector<std::string> streams = {"imu", "status", "event"};
+  std::vector<std::string> streams = config::default_stream_names();
   bool json = false;
   bool lines = false;
   std::optional<unsigned long> count;
@@ -120,13 +121,21 @@ int run_watch(const WatchOptions& o) {
   }
 }
 
-/// --streams: a comma list of imu, status, event, imu_raw.
+/// --streams: a comma list of the stream names (config/stream_names.hpp).
 CLI::Validator stream_list() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        return parse_streams(text) ? "" : "takes a comma list of imu, status, event, imu_raw, got \"" + text + "\"";
+        return parse_streams(text) ? ""
+                                   : "takes a comma list of " + config::stream_name_list() + ", got \"" + text + "\"";
       },
       "");
+}
+
+/// "imu,status,event" (the default set) or "imu,status,event,imu_raw" (every stream).
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ",") + n;
+  return s;
 }
 
 }  // namespace
@@ -145,8 +154,9 @@ Command add_watch(CLI::App& app) {
       ->type_name("HOST:PORT");
   sub->add_option_function<std::string>(
          "--streams", [o](const std::string& text) { o->streams = *parse_streams(text); },
-         "the streams to subscribe to: imu, status, event, imu_raw (default imu,status,event)")
-      ->type_name("imu,status,event,imu_raw")
+         "the streams to subscribe to: " + config::stream_name_list() + " (default " +
+             joined(config::default_stream_names()) + ")")
+      ->type_name(joined({config::stream_names.begin(), config::stream_names.end()}))
       ->check(stream_list());
   sub->add_flag("--json", o->json, "print every message as it came, one JSON object a line");
   cli::add_integer<unsigned long>(*sub, "--count", o->count, 1, std::numeric_limits<unsigned long>::max(),

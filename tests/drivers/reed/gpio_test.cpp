@@ -81,11 +81,13 @@ TEST(GpioLineRequest, ActiveLowBiasAndRealtimeClockFlags) {
 
 TEST(GpioLineRequest, ValidateAndChipPath) {
   GpioOptions o;
-  EXPECT_FALSE(validate(o));
+  EXPECT_TRUE(validate(o));
   o.chip = "gpiochip2";
   EXPECT_EQ(chip_path(o), "/dev/gpiochip2");
   o.consumer = std::string(40, 'x');
-  EXPECT_EQ(validate(o)->text().rfind("consumer:", 0), 0u);
+  EXPECT_EQ(validate(o).error().text().rfind("/consumer: must be 1-", 0), 0u) << validate(o).error().text();
+  EXPECT_EQ(validate(o).error().kind, ErrorKind::invalid);
+  EXPECT_EQ(validate(o).error().member, &o.consumer);
 }
 
 TEST(GpioLineRequest, MissingChipGivesAClearError) {

@@ -291,9 +291,9 @@ TEST(DeviceSession, ConfiguresThroughTheSerialTransportOnAPseudoTerminal) {
 
   transport::SerialOptions serial;
   serial.path = name;
-  transport::OpenFailure failure;
-  std::unique_ptr<transport::SerialTransport> link = transport::open_serial(io, serial, failure);
-  ASSERT_TRUE(link) << failure.reason;
+  auto opened = transport::open_serial(io, serial);
+  ASSERT_TRUE(opened) << opened.error().text();
+  std::unique_ptr<transport::SerialTransport> link = std::move(*opened);
   test::FakeMti device(io, master, {});
   device.start();
 

@@ -132,9 +132,9 @@ TEST(Handshake, TheRequestedOutputIsTheDaemonsDefault) {
   EXPECT_EQ(validate_rate(0.0).error().kind, ErrorKind::invalid);
   SessionOptions bad;
   bad.set_baud = 12345;
-  EXPECT_EQ(validate(bad)->text(), "set_baud: 12345 has no MTi baud code");
-  EXPECT_EQ(validate(bad)->member, &bad.set_baud);
-  EXPECT_FALSE(validate(default_options()));
+  EXPECT_EQ(validate(bad).error().text(), "/set_baud: 12345 has no MTi baud code");
+  EXPECT_EQ(validate(bad).error().member, &bad.set_baud);
+  EXPECT_TRUE(validate(default_options()));
 }
 
 TEST(Handshake, IncrementsAskForDeltaVAndDeltaQAtTheOutputRate) {

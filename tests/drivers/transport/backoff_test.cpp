@@ -48,13 +48,13 @@ TEST(Backoff, HugeAttemptCountsStayAtTheCap) {
 
 TEST(Backoff, ValidateNamesTheField) {
   BackoffOptions o;
-  EXPECT_FALSE(validate(o));
+  EXPECT_TRUE(validate(o));
   o.max = milliseconds(10);
-  EXPECT_EQ(validate(o)->text(), "max: must be >= initial");
-  EXPECT_EQ(validate(o)->member, &o.max);
+  EXPECT_EQ(validate(o).error().text(), "/max: must be >= initial");
+  EXPECT_EQ(validate(o).error().member, &o.max);
   o = {};
   o.factor = 0.5;
-  EXPECT_EQ(validate(o)->text(), "factor: must be a finite value >= 1");
+  EXPECT_EQ(validate(o).error().text(), "/factor: must be a finite value >= 1");
 }
 
 }  // namespace

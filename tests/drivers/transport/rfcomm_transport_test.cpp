@@ -62,13 +62,13 @@ TEST(SockaddrRc, MatchesTheKernelLayoutByteForByte) {
 
 TEST(RfcommOptions, ValidateAndDescribe) {
   RfcommOptions o;
-  EXPECT_FALSE(validate(o));
+  EXPECT_TRUE(validate(o));
   EXPECT_EQ(describe(o), "rfcomm:00:11:22:33:44:55@1");
   o.channel = 31;
-  EXPECT_EQ(validate(o)->text(), "channel: must be 1-30");
+  EXPECT_EQ(validate(o).error().text(), "/channel: must be 1-30");
   o = {};
   o.address = "nonsense";
-  EXPECT_EQ(validate(o)->text().rfind("address: bad Bluetooth address \"nonsense\"", 0), 0u) << validate(o)->text();
+  EXPECT_EQ(validate(o).error().text().rfind("/address: bad Bluetooth address \"nonsense\"", 0), 0u) << validate(o).error().text();
   boost::asio::io_context io;
   EXPECT_THROW(RfcommOpener(io, o), std::invalid_argument);
 }
@@ -78,21 +78,23 @@ TEST(RfcommTransport, WithoutBluetoothTheOpenFailsWithAClearReason) {
   RfcommOptions o;
   o.connect_timeout = std::chrono::milliseconds(2000);
   RfcommOpener opener(io, o);
-  std::optional<OpenFailure> failure;
-  opener.async_open([&](std::unique_ptr<Transport> t, const OpenFailure& f) {
-    EXPECT_EQ(t, nullptr);
-    failure = f;
+  std::optional<Error> failure;
+  opener.async_open([&](OpenResult r) {
+    ASSERT_FALSE(r);
+    failure = r.error();
   });
   ASSERT_TRUE(test::run_until(io, [&] { return failure.has_value(); }));
-  ASSERT_TRUE(failure->code);
-  if (failure->code.value() == EAFNOSUPPORT) {
+  EXPECT_EQ(failure->kind, ErrorKind::unavailable);
+  const std::string& reason = failure->message;
+  const std::string no_family = std::strerror(EAFNOSUPPORT);
+  if (reason.find(no_family) != std::string::npos) {
     // This machine: the kernel has no AF_BLUETOOTH at all.
-    EXPECT_EQ(failure->reason.rfind("cannot create a Bluetooth RFCOMM socket for 00:11:22:33:44:55@1: ", 0), 0u)
-        << failure->reason;
-    EXPECT_NE(failure->reason.find("is there an adapter"), std::string::npos) << failure->reason;
+    EXPECT_EQ(reason.rfind("cannot create a Bluetooth RFCOMM socket for 00:11:22:33:44:55@1: " + no_family, 0), 0u)
+        << reason;
+    EXPECT_NE(reason.find("is there an adapter"), std::string::npos) << reason;
   } else {
     // A machine with Bluetooth support but no such device: the connect fails instead.
-    EXPECT_NE(failure->reason.find("Bluetooth"), std::string::npos) << failure->reason;
+    EXPECT_NE(reason.find("Bluetooth"), std::string::npos) << reason;
   }
 }
 

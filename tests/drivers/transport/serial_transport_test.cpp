@@ -12,6 +12,7 @@
 #include <termios.h>
 
 #include <cerrno>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -30,9 +31,9 @@ SerialOptions options_for(const std::string& path, unsigned baud = 115200) {
 TEST(SerialTransport, OpensRaw8N1AndBytesFlowBothWays) {
   Pty pty;
   boost::asio::io_context io;
-  OpenFailure failure;
-  auto serial = open_serial(io, options_for(pty.slave()), failure);
-  ASSERT_NE(serial, nullptr) << failure.reason;
+  auto opened = open_serial(io, options_for(pty.slave()));
+  ASSERT_TRUE(opened) << opened.error().text();
+  std::unique_ptr<SerialTransport> serial = std::move(*opened);
   EXPECT_EQ(serial->description(), "serial:" + pty.slave() + "@115200");
 
   termios t{};
@@ -77,38 +78,38 @@ TEST(SerialTransport, AcceptsHighAndNonStandardBaudRates) {
   for (unsigned baud : {921600u, 2000000u, 250000u /* no B-constant: BOTHER via TCSETS2 */}) {
     Pty pty;
     boost::asio::io_context io;
-    OpenFailure failure;
-    auto serial = open_serial(io, options_for(pty.slave(), baud), failure);
-    ASSERT_NE(serial, nullptr) << baud << ": " << failure.reason;
-    EXPECT_EQ(tty::read_baud(serial->native_handle()), baud);
+    auto serial = open_serial(io, options_for(pty.slave(), baud));
+    ASSERT_TRUE(serial) << baud << ": " << serial.error().text();
+    EXPECT_EQ(tty::read_baud((*serial)->native_handle()), baud);
   }
 }
 
 TEST(SerialTransport, ExclusiveOpenMakesASecondOpenFailWithEbusy) {
   Pty pty;
   boost::asio::io_context io;
-  OpenFailure failure;
-  auto first = open_serial(io, options_for(pty.slave()), failure);
-  ASSERT_NE(first, nullptr) << failure.reason;
+  auto first = open_serial(io, options_for(pty.slave()));
+  ASSERT_TRUE(first) << first.error().text();
   // CAP_SYS_ADMIN bypasses TIOCEXCL: shed it for the second open as an ordinary user would be.
   test::ScopedCapabilityDrop unprivileged{CAP_SYS_ADMIN};
-  auto second = open_serial(io, options_for(pty.slave()), failure);
-  EXPECT_EQ(second, nullptr);
-  EXPECT_EQ(failure.code.value(), EBUSY);
-  EXPECT_NE(failure.reason.find("cannot open " + pty.slave()), std::string::npos) << failure.reason;
-  EXPECT_NE(failure.reason.find("another program holds the port"), std::string::npos) << failure.reason;
+  auto second = open_serial(io, options_for(pty.slave()));
+  ASSERT_FALSE(second);
+  const Error& e = second.error();
+  EXPECT_EQ(e.kind, ErrorKind::unavailable);  // it may come back: the Reconnector retries
+  EXPECT_EQ(e.pointer, "");
+  EXPECT_EQ(e.message.rfind("cannot open " + pty.slave() + ": " + std::strerror(EBUSY) + " \u2014 another program holds the port", 0), 0u)
+      << e.message;
 }
 
 TEST(SerialTransport, MissingDeviceSaysWhatToCheck) {
   boost::asio::io_context io;
-  OpenFailure failure;
-  EXPECT_EQ(open_serial(io, options_for("/dev/ttyUSB-rimu-missing"), failure), nullptr);
-  EXPECT_EQ(failure.code.value(), ENOENT);
-  EXPECT_EQ(failure.reason.rfind("cannot open /dev/ttyUSB-rimu-missing: No such file or directory \u2014 is the device "
+  const auto opened = open_serial(io, options_for("/dev/ttyUSB-rimu-missing"));
+  ASSERT_FALSE(opened);
+  EXPECT_EQ(opened.error().kind, ErrorKind::unavailable);
+  EXPECT_EQ(opened.error().message.rfind("cannot open /dev/ttyUSB-rimu-missing: No such file or directory \u2014 is the device "
                                  "plugged in",
                                  0),
             0u)
-      << failure.reason;
+      << opened.error().message;
 }
 
 TEST(SerialTransport, PermissionDeniedPointsAtTheDialoutGroup) {
@@ -116,33 +117,35 @@ TEST(SerialTransport, PermissionDeniedPointsAtTheDialoutGroup) {
   ASSERT_EQ(::chmod(pty.slave().c_str(), 0), 0);
   test::ScopedCapabilityDrop unprivileged{CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH, CAP_FOWNER};
   boost::asio::io_context io;
-  OpenFailure failure;
-  EXPECT_EQ(open_serial(io, options_for(pty.slave()), failure), nullptr);
-  EXPECT_EQ(failure.code.value(), EACCES);
-  EXPECT_NE(failure.reason.find("Permission denied \u2014 is the user in the dialout group"), std::string::npos)
-      << failure.reason;
+  const auto opened = open_serial(io, options_for(pty.slave()));
+  ASSERT_FALSE(opened);
+  EXPECT_EQ(opened.error().kind, ErrorKind::unavailable);
+  EXPECT_NE(opened.error().message.find("Permission denied \u2014 is the user in the dialout group"), std::string::npos)
+      << opened.error().message;
 }
 
 TEST(SerialTransport, NotATtyIsRefused) {
   boost::asio::io_context io;
-  OpenFailure failure;
-  EXPECT_EQ(open_serial(io, options_for("/dev/null"), failure), nullptr);
-  EXPECT_EQ(failure.code.value(), ENOTTY);
-  EXPECT_NE(failure.reason.find("not a serial port"), std::string::npos) << failure.reason;
+  const auto opened = open_serial(io, options_for("/dev/null"));
+  ASSERT_FALSE(opened);
+  EXPECT_EQ(opened.error().kind, ErrorKind::invalid);  // the option is wrong, not the world
+  EXPECT_EQ(opened.error().pointer, "/path");
+  EXPECT_EQ(opened.error().message, std::string("cannot use /dev/null: ") + std::strerror(ENOTTY) +
+                                        " \u2014 this is not a serial port");
 }
 
 TEST(SerialOptions, ValidateKnowsTheMtiRates) {
   SerialOptions o;
-  EXPECT_FALSE(validate(o));
+  EXPECT_TRUE(validate(o));
   for (unsigned baud : {4800u, 115200u, 921600u, 2000000u, 4000000u}) {
     o.baud = baud;
-    EXPECT_FALSE(validate(o)) << baud;
+    EXPECT_TRUE(validate(o)) << baud;
   }
   o.baud = 12345;
-  EXPECT_EQ(validate(o)->text().rfind("baud: 12345 is not a rate the MTi-1 supports (4800, ", 0), 0u) << validate(o)->text();
+  EXPECT_EQ(validate(o).error().text().rfind("/baud: 12345 is not a rate the MTi-1 supports (4800, ", 0), 0u) << validate(o).error().text();
   o = {};
   o.path.clear();
-  EXPECT_EQ(validate(o)->text(), "path: must not be empty");
+  EXPECT_EQ(validate(o).error().text(), "/path: must not be empty");
 }
 
 }  // namespace

@@ -108,9 +108,9 @@ TEST(TcpTransport, WritesReachTheServer) {
   to.port = acceptor.local_endpoint().port();
   TcpOpener opener(io, to);
   std::unique_ptr<Transport> link;
-  opener.async_open([&](std::unique_ptr<Transport> t, const OpenFailure& f) {
-    ASSERT_NE(t, nullptr) << f.reason;
-    link = std::move(t);
+  opener.async_open([&](OpenResult r) {
+    ASSERT_TRUE(r) << r.error().text();
+    link = std::move(*r);
   });
   ASSERT_TRUE(test::run_until(io, [&] { return link && peer; }));
   const std::string request("\xFA\xFF\x00\x00\x01", 5);
@@ -127,12 +127,14 @@ TEST(TcpTransport, WritesReachTheServer) {
 
 TEST(TcpOptions, ValidateAndDescribe) {
   TcpOptions o;
-  EXPECT_FALSE(validate(o));
+  EXPECT_TRUE(validate(o));
   EXPECT_EQ(describe(o), "tcp:127.0.0.1:4001");
   o.host = "::1";
   EXPECT_EQ(describe(o), "tcp:[::1]:4001");
   o.port = 0;
-  EXPECT_EQ(validate(o)->text(), "port: must be 1-65535");
+  EXPECT_EQ(validate(o).error().text(), "/port: must be 1-65535");
+  EXPECT_EQ(validate(o).error().kind, ErrorKind::invalid);
+  EXPECT_EQ(validate(o).error().member, &o.port);
 }
 
 }  // namespace

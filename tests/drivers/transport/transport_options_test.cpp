@@ -17,14 +17,14 @@ TEST(TransportOptions, KindsParseAndValidatePrefixesTheSection) {
   EXPECT_EQ(parse_transport_kind("tcp"), TransportKind::tcp);
   EXPECT_FALSE(parse_transport_kind("usb").has_value());
   TransportOptions o;
-  EXPECT_FALSE(validate(o));
+  EXPECT_TRUE(validate(o));
   o.serial.baud = 1;
-  EXPECT_EQ(validate(o)->text().rfind("serial/baud: 1 is not", 0), 0u);
-  EXPECT_EQ(validate(o)->member, &o.serial.baud);
+  EXPECT_EQ(validate(o).error().text().rfind("/serial/baud: 1 is not", 0), 0u);
+  EXPECT_EQ(validate(o).error().member, &o.serial.baud);
   o.kind = TransportKind::tcp;  // the serial section is not checked when not used
-  EXPECT_FALSE(validate(o));
+  EXPECT_TRUE(validate(o));
   o.tcp.host.clear();
-  EXPECT_EQ(validate(o)->text(), "tcp/host: must not be empty");
+  EXPECT_EQ(validate(o).error().text(), "/tcp/host: must not be empty");
 }
 
 TEST(TransportOptions, MakeOpenerDescribesTheChosenLink) {

@@ -1,7 +1,9 @@
 #pragma once
-// CLI11 as rimu's programs use it (rimuctl, rimu-sim): help generated from the option
-// definitions, and the command-line exit statuses of INTERFACES.md — `--help` and
+// CLI11 as rimu's programs use it (rimud, rimuctl, rimu-sim): help generated from the
+// option definitions, and the command-line exit statuses of INTERFACES.md — `--help` and
 // `--version` exit EX_OK, an unknown flag or a bad value exits EX_USAGE naming the flag.
+// Here in config/, below daemon/ and tools/, so that rimud and the tools share it (what
+// only the tools use, the strict number options, is tools/cli/).
 #include <CLI/CLI.hpp>
 
 #include <optional>

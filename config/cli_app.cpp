@@ -1,9 +1,9 @@
-#include "tools/cli/app.hpp"
+#include "config/cli_app.hpp"
+
+#include <sysexits.h>  // the statuses daemon/exit_status.hpp lists (config/ is below it)
 
 #include <iostream>
 #include <vector>
-
-#include "daemon/exit_status.hpp"
 
 namespace rimu::cli {
 namespace {
