@@ -40,7 +40,8 @@ Expected<HostPort> read_host_port(std::string_view text) {
 }
 
 Expected<void> check_host_port(std::string_view text) {
-  const std::string quoted = "\"" + std::string(text) + "\": ";
+  std::string quoted = "\"";  // not "\"" + std::string(text): GCC 12 warns of a false overlap there (-Wrestrict)
+  quoted.append(text).append("\": ");
   const Expected<HostPort> hp = read_host_port(text);
   if (!hp) return bad(quoted + hp.error().message);
   boost::system::error_code ec;
