@@ -40,7 +40,8 @@ Expected<HostPort> read_host_port(std::string_view text) {
 }
 
 Expected<void> check_host_port(std::string_view text) {
-  const std::string quoted = "\"" + std::string(text) + "\": ";
+  std::string quoted = "\"";  // not "\"" + std::string(text): GCC 12 warns of a false overlap there (-Wrestrict)
+  quoted.append(text).append("\": ");
   const Expected<HostPort> hp = read_host_port(text);
   if (!hp) return bad(quoted + hp.error().message);
   boost::system::error_code ec;
@@ -55,18 +56,6 @@ Expected<void> check_host_port(std::string_view text) {
     if (ec) return bad(quoted + hp->host + " is not an IPv4 address (a.b.c.d, each 0-255)");
   }
   return {};
-}
-
-std::optional<HostPort> parse_host_port(std::string_view text, std::string& error) {
-  Expected<HostPort> hp = read_host_port(text);
-  if (hp) return std::move(*hp);
-  error = hp.error().message;
-  return std::nullopt;
-}
-
-std::string validate_host_port(std::string_view text) {
-  const Expected<void> ok = check_host_port(text);
-  return ok ? std::string() : ok.error().message;
 }
 
 }  // namespace rimu::net
