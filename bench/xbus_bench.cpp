@@ -136,7 +136,7 @@ struct CountingSink final : rimu::xbus::StreamSink {
   std::size_t samples = 0;
   std::size_t edges = 0;
   void on_sample(const rimu::ImuSample& x) override {
-    t_sum += x.t;
+    t_sum += static_cast<double>(x.t_ns);
     acc_sum += x.acc.z() + x.gyr.z();
     ++samples;
   }
@@ -144,7 +144,7 @@ struct CountingSink final : rimu::xbus::StreamSink {
     for (const rimu::ImuSample& x : xs) on_sample(x);
   }
   void on_edge(const rimu::ReedEdge& e) override {
-    t_sum += e.t;
+    t_sum += static_cast<double>(e.t_ns);
     ++edges;
   }
 };
@@ -177,8 +177,8 @@ struct CountingCore final : rimu::xbus::StreamSink {
   std::size_t samples = 0;
   std::size_t edges = 0;
   void on_sample(const rimu::ImuSample& s) override {
-    benchmark::DoNotOptimize(clock.stamp(s.t));
-    t_sum += s.t + s.acc.z();
+    benchmark::DoNotOptimize(clock.stamp(s.t_ns));
+    t_sum += static_cast<double>(s.t_ns) + s.acc.z();
     ++samples;
   }
   void on_samples(std::span<const rimu::ImuSample> run) override {

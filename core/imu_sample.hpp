@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "core/device_time.hpp"
+
 namespace rimu {
 
 /// StatusWord bits the core looks at (XBUS.md).
@@ -28,7 +30,7 @@ enum class SampleKind : std::uint8_t {
 
 /// A raw sample in the sensor frame S, timestamped in device time.
 struct ImuSample {
-  double t = 0.0;  ///< device time [s]: SampleTimeFine unwrapped past 2^32, / 10 000
+  DeviceNs t_ns = 0;  ///< device time [ns]: SampleTimeFine unwrapped past 2^32, × 100 000
   Eigen::Vector3d acc = Eigen::Vector3d::Zero();  ///< specific force [m/s^2], frame S
   Eigen::Vector3d gyr = Eigen::Vector3d::Zero();  ///< angular rate [rad/s], frame S
   std::uint32_t status = 0;                       ///< StatusWord (0 when not sent)

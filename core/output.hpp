@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "core/device_time.hpp"
+
 namespace rimu {
 
 /// Output modes (METHOD.md "Output modes"; INTERFACES.md `rm.mode`).
@@ -10,8 +12,8 @@ enum class RmMode { paper, increment, continuous };
 
 /// Compensated IMU data in the body frame B (platform rotation removed).
 struct Output {
-  double t = 0.0;   ///< device time at the end of the interval [s]
-  double dt = 0.0;  ///< interval covered [s]
+  DeviceNs t_ns = 0;  ///< device time at the end of the interval [ns]
+  double dt = 0.0;    ///< interval covered [s]
   Eigen::Vector3d acc = Eigen::Vector3d::Zero();  ///< mean specific force [m/s^2], frame B
   Eigen::Vector3d gyr = Eigen::Vector3d::Zero();  ///< mean angular rate [rad/s], frame B
   Eigen::Vector3d dv = Eigen::Vector3d::Zero();   ///< velocity increment = acc * dt [m/s]

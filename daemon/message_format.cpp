@@ -25,7 +25,7 @@ std::string_view ImuFormatter::format(const Output& out, std::uint64_t seq,
   buf_.clear();
   auto it = std::back_inserter(buf_);
   fmt::format_to(it, FMT_COMPILE("{{\"type\":\"imu\",\"v\":1,\"seq\":{},\"t\":{:.6f},\"dt\":{:.6f}"),
-                 seq, out.t, out.dt);
+                 seq, to_seconds(out.t_ns), out.dt);
   append_vec(buf_, "acc", out.acc);
   append_vec(buf_, "gyr", out.gyr);
   append_vec(buf_, "dv", out.dv);
@@ -46,7 +46,7 @@ std::string_view ImuRawFormatter::format(const ImuSample& sample, std::uint64_t 
                                          std::optional<double> host_time) {
   buf_.clear();
   auto it = std::back_inserter(buf_);
-  fmt::format_to(it, FMT_COMPILE("{{\"type\":\"imu_raw\",\"v\":1,\"seq\":{},\"t\":{:.6f}"), seq, sample.t);
+  fmt::format_to(it, FMT_COMPILE("{{\"type\":\"imu_raw\",\"v\":1,\"seq\":{},\"t\":{:.6f}"), seq, to_seconds(sample.t_ns));
   append_vec(buf_, "acc", sample.acc);
   append_vec(buf_, "gyr", sample.gyr);
   if (host_time) fmt::format_to(it, FMT_COMPILE(",\"host_time\":{:.6f}"), *host_time);

@@ -43,8 +43,8 @@ void DeviceClockModel::reset() {
   count_ = 0;
 }
 
-void DeviceClockModel::observe(double device_t, double host_t) {
-  if (!std::isfinite(device_t) || !std::isfinite(host_t)) {
+void DeviceClockModel::observe(DeviceNs device_t, double host_t) {
+  if (!std::isfinite(host_t)) {
     return;
   }
   if (count_ > 0) {
@@ -58,11 +58,13 @@ void DeviceClockModel::observe(double device_t, double host_t) {
   }
   if (count_ == 0) {
     x_ref_ = device_t;
-    y_ref_ = host_t - device_t;
+    host_ref_ = host_t;
   }
   ++count_;
   last_x_ = device_t;
-  const EnvelopePoint p{device_t - x_ref_, (host_t - device_t) - y_ref_};
+  // Relative coordinates: device seconds since x_ref_, and (host − device) less the first's.
+  const double x = seconds_between(x_ref_, device_t);
+  const EnvelopePoint p{x, (host_t - host_ref_) - x};
   if (open_valid_ && p.x >= open_start_ + options_.bucket_s) {
     close_bucket();
   }
@@ -114,7 +116,7 @@ void DeviceClockModel::refit() {
   }
 }
 
-double DeviceClockModel::offset_at(double device_t) const {
+double DeviceClockModel::level() const {
   double level = 0.0;
   bool have = false;
   if (closed_offset_valid_) {
@@ -127,16 +129,22 @@ double DeviceClockModel::offset_at(double device_t) const {
       level = r;
     }
   }
-  return y_ref_ + level + slope() * (device_t - x_ref_) - options_.fixed_latency_s;
+  return level;
 }
 
-double DeviceClockModel::to_host(double device_t) const { return device_t + offset_at(device_t); }
+double DeviceClockModel::host_since_ref(double x) const { return x + level() + slope() * x - options_.fixed_latency_s; }
 
-double DeviceClockModel::to_device(double host_t) const {
-  // host = x + c + b (x − x_ref)  with c = offset_at(x_ref)  →  x = (host − c + b x_ref) / (1 + b)
-  const double b = slope();
-  const double c = offset_at(x_ref_);
-  return (host_t - c + b * x_ref_) / (1.0 + b);
+double DeviceClockModel::offset_at(DeviceNs device_t) const {
+  const double x = seconds_between(x_ref_, device_t);
+  return (host_ref_ - to_seconds(x_ref_)) + (host_since_ref(x) - x);
+}
+
+double DeviceClockModel::to_host(DeviceNs device_t) const { return host_ref_ + host_since_ref(seconds_between(x_ref_, device_t)); }
+
+DeviceNs DeviceClockModel::to_device(double host_t) const {
+  // host − host_ref = x + level + b·x − latency, x = device − x_ref [s]  →  x = (host − host_ref − level + latency) / (1 + b)
+  const double x = (host_t - host_ref_ - level() + options_.fixed_latency_s) / (1.0 + slope());
+  return add_seconds(x_ref_, x);
 }
 
 }  // namespace rimu::clock

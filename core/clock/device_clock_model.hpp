@@ -2,6 +2,7 @@
 // The relation between the device's clock (SampleTimeFine) and a host clock, estimated
 // from when the device's samples arrive on the host. Used to put host-timestamped reed
 // edges (GPIO line, serial modem line) on the device's time axis.
+#include "core/device_time.hpp"
 #include "core/field_error.hpp"
 #include "core/clock/lower_envelope.hpp"
 #include "core/fixed_ring.hpp"
@@ -55,10 +56,10 @@ class DeviceClockModel {
  public:
   explicit DeviceClockModel(DeviceClockOptions options = {});
 
-  /// One arrival: the device time stamped in a sample and the host time it was received.
-  /// Both in seconds; the host clock must be the one the edges are stamped with
-  /// (CLOCK_MONOTONIC by default).
-  void observe(double device_t, double host_t);
+  /// One arrival: the device time stamped in a sample [ns] and the host time it was
+  /// received [s]; the host clock must be the one the edges are stamped with
+  /// (CLOCK_MONOTONIC by default). A non-finite host time is ignored.
+  void observe(DeviceNs device_t, double host_t);
 
   /// True once at least one arrival was seen since the last (re)start.
   bool ready() const { return count_ > 0; }
@@ -66,13 +67,13 @@ class DeviceClockModel {
   bool drift_ready() const { return slope_valid_; }
 
   /// host − device at device time `device_t` [s] (requires ready()).
-  double offset_at(double device_t) const;
+  double offset_at(DeviceNs device_t) const;
   /// The estimated drift d(host − device)/d(device) (0 until drift_ready()).
   double drift() const { return slope_valid_ ? slope_ : 0.0; }
-  /// Host time of a device time (requires ready()).
-  double to_host(double device_t) const;
-  /// Device time of a host time (requires ready()).
-  double to_device(double host_t) const;
+  /// Host time [s] of a device time (requires ready()).
+  double to_host(DeviceNs device_t) const;
+  /// Device time of a host time [s] (requires ready()); saturated at the int64 range.
+  DeviceNs to_device(double host_t) const;
 
   /// Arrivals used since the last (re)start.
   std::uint64_t observations() const { return count_; }
@@ -89,17 +90,23 @@ class DeviceClockModel {
   /// A bucket point (relative coordinates) with the drift removed.
   double residual(const EnvelopePoint& p) const { return p.y - slope() * p.x; }
   double slope() const { return slope_valid_ ? slope_ : 0.0; }
+  /// The envelope's level (relative y) before the drift.
+  double level() const;
+  /// host − host_ref_ at x device seconds after x_ref_.
+  double host_since_ref(double x) const;
 
   DeviceClockOptions options_;
-  FixedRing<EnvelopePoint> ring_;       // closed buckets, relative to (x_ref_, y_ref_), oldest first
+  FixedRing<EnvelopePoint> ring_;       // closed buckets, relative to (x_ref_, host_ref_ − x_ref_), oldest first
   std::vector<EnvelopePoint> ordered_;  // scratch: the ring in time order
   std::vector<EnvelopePoint> hull_;     // scratch for the envelope fit
   EnvelopePoint open_{};                // the bucket being filled (its least-delayed point)
   double open_start_ = 0.0;
   bool open_valid_ = false;
-  double x_ref_ = 0.0;  // first device time since the last start
-  double y_ref_ = 0.0;  // its host − device
-  double last_x_ = 0.0;
+  // The fit works in seconds relative to the first arrival since the last start: device
+  // times as differences from x_ref_ (doubles stay small whatever the device time).
+  DeviceNs x_ref_ = 0;      // first device time since the last start
+  double host_ref_ = 0.0;   // its host time [s]
+  DeviceNs last_x_ = 0;
   double slope_ = 0.0;
   bool slope_valid_ = false;
   double closed_offset_ = 0.0;  // min residual over the closed buckets in the offset window

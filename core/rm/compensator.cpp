@@ -20,10 +20,9 @@ void Correction::apply(const BufferedSample& s, Eigen::Vector3d& acc, Eigen::Vec
   if (valid) acc.z() += gyr_c.dot(acc.head<2>());
 }
 
-Output make_output(double t1, double dt, const Vector6d& integral, double axial_turn, RmMode mode,
+Output make_output(double dt, const Vector6d& integral, double axial_turn, RmMode mode,
                    bool rm, std::uint64_t rev, int cp) {
   Output o;
-  o.t = t1;
   o.dt = dt;
   o.dv = integral.head<3>();
   o.dth = integral.tail<3>();

@@ -95,9 +95,10 @@ Vector6d integrate(const SampleBuffer& buf, double u0, double u1, F&& f) {
   return sum;
 }
 
-/// Output record from an integral over [t1 − dt, t1]; `axial_turn` (the known platform
-/// angle over it) is subtracted from the axial increment.
-Output make_output(double t1, double dt, const Vector6d& integral, double axial_turn, RmMode mode,
+/// Output record from an integral over an interval of dt (its end time travels beside it,
+/// OutputIntegrator::Emit); `axial_turn` (the known platform angle over it) is subtracted
+/// from the axial increment.
+Output make_output(double dt, const Vector6d& integral, double axial_turn, RmMode mode,
                    bool rm, std::uint64_t rev, int cp);
 
 }  // namespace rimu

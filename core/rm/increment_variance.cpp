@@ -40,9 +40,9 @@ double IncrementVariance::turn_factor(double turn) {
   return 2.0 * (1.0 - std::cos(a)) / (a * a);
 }
 
-void IncrementVariance::apply(Output& out, const IncrementExposure& x, const BiasReference& in_plane,
+void IncrementVariance::apply(Output& out, double t, const IncrementExposure& x, const BiasReference& in_plane,
                               const BiasReference& axial, const BiasReference& axial_acc) const {
-  const double t_mid = out.t - 0.5 * out.dt;
+  const double t_mid = t - 0.5 * out.dt;
   const double dt2 = out.dt * out.dt;
   const double g = turn_factor(x.turn);
   const auto triad = [&](const TriadErrorModel& m, const BiasReference& z_ref, double z_white_s,

@@ -79,11 +79,12 @@ class IncrementVariance {
  public:
   IncrementVariance(const TriadErrorModel& gyro, const TriadErrorModel& acc) : gyro_(gyro), acc_(acc) {}
 
-  /// Sets out.dth_var, out.dv_var (and has_var) for the output `out` over (t − dt, t]:
+  /// Sets out.dth_var, out.dv_var (and has_var) for the output `out` over (t − dt, t] (t in
+  /// the references' seconds, the engine's):
   /// in-plane (x, y) with the estimate `in_plane` (the gyros' and accelerometers' share one
   /// window), the axial gyro with `axial`, the axial accelerometer with `axial_acc` (its
   /// standstill estimate against normal gravity; none: the prior).
-  void apply(Output& out, const IncrementExposure& x, const BiasReference& in_plane, const BiasReference& axial,
+  void apply(Output& out, double t, const IncrementExposure& x, const BiasReference& in_plane, const BiasReference& axial,
              const BiasReference& axial_acc = {}) const;
 
   /// var(b̂ − b(t)) of one axis for an estimate `ref` (the prior when none).

@@ -5,27 +5,27 @@
 
 namespace rimu {
 
-std::optional<BufferedSample> InputConditioner::condition(const ImuSample& s, double axial_bias,
+std::optional<BufferedSample> InputConditioner::condition(const ImuSample& s, double t, double axial_bias,
                                                           RmCounters& c) {
   ++c.samples;
-  if (!std::isfinite(s.t) || !s.acc.allFinite() || !s.gyr.allFinite()) {
+  if (!std::isfinite(t) || !s.acc.allFinite() || !s.gyr.allFinite()) {
     ++c.samples_nonfinite;
     return std::nullopt;
   }
-  if (have_ && !(s.t > last_t_)) {
+  if (have_ && !(t > last_t_)) {
     ++c.samples_out_of_order;
     return std::nullopt;
   }
   BufferedSample b;
-  b.t = s.t;
-  b.stamp = s.t;
+  b.t = t;
+  b.stamp = t;
   b.acc = s.acc;
   b.gyr = s.gyr;
   b.clipped = (s.status & status_bits::any_clip) != 0;
   b.rate = s.gyr.z() - axial_bias;
   double h = 0.0;
   if (have_) {
-    h = s.t - last_t_;
+    h = t - last_t_;
     if (dt_count_ >= 4 && h > o_.gap_factor * nominal_dt_) {
       b.gap_before = true;
       ++c.gaps;
@@ -42,7 +42,7 @@ std::optional<BufferedSample> InputConditioner::condition(const ImuSample& s, do
   if (interval) {
     // The interval the mean is over: the actual one, the nominal one after a gap.
     const double span = have_ && !b.gap_before ? h : nominal_dt_;
-    b.t = s.t - 0.5 * span;
+    b.t = t - 0.5 * span;
     // A plain mean of components in the turning frame is the mid-frame value × sinc(Ω·h/2);
     // an increment (DeltaQ / DeltaV, already in the mid frame) has no such loss.
     if (s.kind == SampleKind::rates) {
@@ -50,14 +50,14 @@ std::optional<BufferedSample> InputConditioner::condition(const ImuSample& s, do
       b.inplane_gain = std::abs(half_turn) > 1e-8 ? half_turn / std::sin(half_turn) : 1.0;
     }
   } else if (s.kind == SampleKind::high_rate) {
-    b.t = s.t - o_.hr_delay_s;
+    b.t = t - o_.hr_delay_s;
   }
-  if (have_ && !(b.t > last_mid_)) b.t = 0.5 * (last_mid_ + s.t);  // an interval shorter than the nominal after a gap
+  if (have_ && !(b.t > last_mid_)) b.t = 0.5 * (last_mid_ + t);  // an interval shorter than the nominal after a gap
   if (have_) cum_ += 0.5 * (last_rate_ + b.rate) * (b.t - last_mid_);  // trapezoid (item 5 end)
   b.angle = cum_;
   if (b.clipped) ++c.samples_clipped;
   have_ = true;
-  last_t_ = s.t;
+  last_t_ = t;
   last_mid_ = b.t;
   last_rate_ = b.rate;
   last_h_ = h;

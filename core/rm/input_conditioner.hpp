@@ -24,7 +24,8 @@ class InputConditioner {
   explicit InputConditioner(const RmOptions& o) : o_(o) {}
 
   /// The conditioned sample, or nothing when it was dropped (counted in `c`).
-  std::optional<BufferedSample> condition(const ImuSample& s, double axial_bias, RmCounters& c);
+  /// `t`: the sample's time in the engine's seconds (RmEngine: since its epoch), not s.t_ns.
+  std::optional<BufferedSample> condition(const ImuSample& s, double t, double axial_bias, RmCounters& c);
 
   bool have() const { return have_; }
   double last_t() const { return last_t_; }

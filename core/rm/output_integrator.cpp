@@ -21,7 +21,7 @@ void OutputIntegrator::passthrough_until(const SampleBuffer& buf, const Correcti
     const double u1 = std::min(t_end, std::max(t_out_ + o_.passthrough_period_s, t_next));
     const Vector6d I = integrate(buf, t_out_, u1, f);
     // White noise: N²·dt (trapezoid weights h over samples of noise N²/h); θ is held.
-    e.output(make_output(u1, u1 - t_out_, I, 0.0, o_.mode, false, rev, -1), IncrementExposure{u1 - t_out_, 0.0});
+    e.output(make_output(u1 - t_out_, I, 0.0, o_.mode, false, rev, -1), u1, IncrementExposure{u1 - t_out_, 0.0});
     t_out_ = u1;
   }
 }
@@ -32,7 +32,7 @@ void OutputIntegrator::continuous(const BufferedSample& s, double dt, double sam
   const Vector6d f = body_integrand(k, s, theta);
   // The body's axial rate: ω_z' minus the platform's rate.
   const double turn_rate = rm ? p.rate : 0.0;
-  Output out = make_output(s.stamp, dt, f * dt, turn_rate * dt, o_.mode, rm, rev, -1);
+  Output out = make_output(dt, f * dt, turn_rate * dt, o_.mode, rm, rev, -1);
   if (dt <= 0.0) {  // the very first sample: no interval yet, the rates still hold
     out.acc = f.head<3>();
     out.gyr = f.tail<3>();
@@ -44,7 +44,7 @@ void OutputIntegrator::continuous(const BufferedSample& s, double dt, double sam
   IncrementExposure x{sample_dt > 0.0 ? dt * dt / sample_dt : dt, turn_rate * dt};
   if (rm && p.gyro_span_s > 0.0) x.axial_white_s = dt * dt / p.gyro_span_s;
   if (rm) add_mode_error(x, dt);
-  e.output(out, x);
+  e.output(out, s.stamp, x);
   t_out_ = s.stamp;
 }
 
@@ -110,7 +110,7 @@ void OutputIntegrator::add_segment(const SampleBuffer& buf, const Correction& k,
 void OutputIntegrator::emit_increment(double t1, std::uint64_t rev, Emit& e) {
   const double dt = acc_any_ ? t1 - t_out_ : 0.0;
   if (dt > 0.0)
-    e.output(make_output(t_out_ + dt, dt, acc_int_, acc_known_, o_.mode, true, rev, acc_cp_),
+    e.output(make_output(dt, acc_int_, acc_known_, o_.mode, true, rev, acc_cp_), t_out_ + dt,
              IncrementExposure{dt, acc_known_});
   t_out_ += dt;
   clear_pending();
@@ -135,7 +135,6 @@ void OutputIntegrator::emit_paper(const SampleBuffer& buf, const Correction& k, 
   gyr.z() -= dir * two_pi / period;
   const double dt = t1 - t_out_;
   Output out;
-  out.t = t1;
   out.dt = dt;
   out.acc = acc;
   out.gyr = gyr;
@@ -168,7 +167,7 @@ void OutputIntegrator::emit_paper(const SampleBuffer& buf, const Correction& k, 
   }
   add_mode_error(x, dt);
   x.dth_extra.z() += dt * dt * rate_scatter;
-  e.output(out, x);
+  e.output(out, t1, x);
   t_out_ = t1;
   clear_pending();
 }

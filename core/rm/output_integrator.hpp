@@ -19,8 +19,9 @@ class OutputIntegrator {
   /// Where outputs go (set by the engine before each call that may emit).
   struct Emit {
     virtual ~Emit() = default;
+    /// `t`: the interval's end in the engine's seconds (the engine sets out.t_ns from it);
     /// `x`: how the interval was formed, for its variance (IncrementVariance).
-    virtual void output(const Output& out, const IncrementExposure& x) = 0;
+    virtual void output(const Output& out, double t, const IncrementExposure& x) = 0;
   };
 
   explicit OutputIntegrator(const RmOptions& o) : o_(o) {}

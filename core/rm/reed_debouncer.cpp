@@ -11,7 +11,7 @@ void ReedDebouncer::finish_pending() {
   state_ = State::open;
 }
 
-void ReedDebouncer::push(const ReedEdge& e) {
+void ReedDebouncer::push(const ReedEdge& e, double t) {
   if (e.lost_before > 0) {
     lost_ += e.lost_before;
     // Edges of the current closure are missing: its centre is unknown.
@@ -20,7 +20,7 @@ void ReedDebouncer::push(const ReedEdge& e) {
   if (e.closed) {
     switch (state_) {
       case State::opening:
-        if (e.t - cur_.t_open < debounce_s_) {  // bounce: re-joins the closure
+        if (t - cur_.t_open < debounce_s_) {  // bounce: re-joins the closure
           debounced_ += 2;
           state_ = State::closed;
           return;
@@ -29,19 +29,19 @@ void ReedDebouncer::push(const ReedEdge& e) {
         break;
       case State::closed:  // two closing edges: the opening edge was lost
         cur_.intact = false;
-        cur_.t_open = e.t;
+        cur_.t_open = t;
         enqueue(cur_);
         break;
       case State::open: break;
     }
-    cur_ = Closure{e.t, e.t, e.lost_before == 0};
+    cur_ = Closure{t, t, e.lost_before == 0};
     state_ = State::closed;
   } else {
     switch (state_) {
       case State::closed:
       case State::opening:  // a second opening edge in the bounce window moves the end
         if (state_ == State::opening) ++debounced_;
-        cur_.t_open = e.t;
+        cur_.t_open = t;
         state_ = State::opening;
         break;
       case State::open:

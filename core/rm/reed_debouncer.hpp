@@ -28,7 +28,8 @@ class ReedDebouncer {
  public:
   explicit ReedDebouncer(double debounce_s) : debounce_s_(debounce_s) {}
 
-  void push(const ReedEdge& e);
+  /// `t`: the edge's time in the engine's seconds (RmEngine: since its epoch), not e.t_ns.
+  void push(const ReedEdge& e, double t);
   /// Releases the next closure that is final at time t (one per call).
   std::optional<Closure> poll(double t);
   /// End of input: the pending closure is final whatever comes next.

@@ -24,6 +24,7 @@
 #include "core/rm/sample_buffer.hpp"
 #include "core/rm/turn_detector.hpp"
 #include "core/rm/vehicle_dynamics.hpp"
+#include "core/device_time.hpp"
 #include "core/floor_div.hpp"
 #include "core/units.hpp"
 
@@ -138,6 +139,20 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   InstallationCalibration saved_;  // what was loaded (kept for installation())
   bool loaded = false;
 
+  // Device time inside the math: seconds since `epoch`, the first input's device time, so
+  // the doubles stay small whatever the device time (issue 21 item 4). Converted once where
+  // a sample or an edge enters (since_epoch) and where an output, event or status leaves.
+  DeviceNs epoch = 0;
+  bool have_epoch = false;
+  double since_epoch(DeviceNs t) {
+    if (!have_epoch) {
+      epoch = t;
+      have_epoch = true;
+    }
+    return seconds_between(epoch, t);
+  }
+  double device_seconds(double t) const { return to_seconds(add_seconds(epoch, t)); }
+
   double last_edge_t = -std::numeric_limits<double>::infinity();
   bool ever_still = false, ever_moved = false;
   double a_still = 0.0;
@@ -224,7 +239,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     ev.cause = cause;
     return ev;
   }
-  void event(const RmEvent& ev) { sink->on_event(ev); }
+  void event(const RmEvent& ev) {
+    RmEvent out = ev;  // its times on the device's axis
+    out.t = device_seconds(ev.t);
+    if (std::isfinite(ev.t0)) out.t0 = device_seconds(ev.t0);
+    if (std::isfinite(ev.t1)) out.t1 = device_seconds(ev.t1);
+    sink->on_event(out);
+  }
   void event(double t, RmEventKind kind, RmCause cause = RmCause::none) { event(make_event(t, kind, cause)); }
 
   void set_state(RmState s, double t, RmEventKind kind, RmCause cause = RmCause::none) {
@@ -280,7 +301,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   }
 
   // Emit (OutputIntegrator's sink)
-  void output(const Output& o_, const IncrementExposure& x) override {
+  void output(const Output& o_, double t, const IncrementExposure& x) override {
     ++st.counters.outputs;
     if (azimuth) azimuth->add(o_.dth, o_.dt, o_.rm, vd.state() == VehicleState::moving);
     Output with_var = o_;
@@ -289,14 +310,16 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     // variance describes — unknown.
     // `paper` (Eq. 14) keeps the raw axial rate: its bias is the prior's.
     if (o_.rm || st.state == RmState::locked)
-      variance.apply(with_var, x, corr.valid ? in_plane_ref : BiasReference{},
+      variance.apply(with_var, t, x, corr.valid ? in_plane_ref : BiasReference{},
                      !aware && o_.rm ? BiasReference{} : axial_ref, axial_acc_ref);
+    with_var.t_ns = add_seconds(epoch, t);
     sink->on_output(with_var);
   }
 
   // ---------------------------------------------------------------- samples
   void push_sample(const ImuSample& s) {
-    const auto cb = ic.condition(s, axial.bias(), st.counters);
+    const double t = since_epoch(s.t_ns);
+    const auto cb = ic.condition(s, t, axial.bias(), st.counters);
     if (!cb) return;
     const BufferedSample& b = *cb;
     if (!buf.push(b) && seg_open && buf.front().t > seg_t0 && !seg_broken) {
@@ -304,21 +327,21 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       ++st.counters.buffer_overflows;
     }
     if (b.gap_before || b.clipped) seg_broken = true;
-    if (!out.started()) out.start(s.t);
+    if (!out.started()) out.start(t);
     if (ic.nominal_dt() > 0.0) vd.set_sample_interval(ic.nominal_dt());
 
-    update_motion(s, b);
+    update_motion(s, t, b);
     while (auto c = deb.poll(b.t)) handle_closure(*c);  // once the buffer covers it (a mean sample holds at its mid-time)
     sync_debouncer_counters();
-    check_stall(s.t);
+    check_stall(t);
 
     const double h = ic.last_interval();
     if (o.mode == RmMode::continuous) {
       const bool rm = st.state == RmState::rotating && output_turn_valid();
       out.continuous(buf.back(), h > 0.0 ? h : ic.nominal_dt(), ic.nominal_dt(), rm, output_turn(buf.back()), corr,
                      st.rev, *this);
-    } else if (st.state != RmState::rotating && s.t - out.t_out() >= o.passthrough_period_s) {
-      out.passthrough_until(buf, corr, s.t, st.rev, *this);
+    } else if (st.state != RmState::rotating && t - out.t_out() >= o.passthrough_period_s) {
+      out.passthrough_until(buf, corr, t, st.rev, *this);
     }
     trim();
   }
@@ -346,26 +369,26 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     buf.drop_before(keep);
   }
 
-  void update_motion(const ImuSample& s, const BufferedSample& b) {
-    switch (turn.update(s.t, s.gyr.z(), axial.locked_mean())) {
-      case TurnDetector::Change::started: on_motion_start(s.t); break;
+  void update_motion(const ImuSample& s, double t, const BufferedSample& b) {
+    switch (turn.update(t, s.gyr.z(), axial.locked_mean())) {
+      case TurnDetector::Change::started: on_motion_start(t); break;
       case TurnDetector::Change::stopped: break;
       case TurnDetector::Change::none: break;
     }
     if (turn.turning()) return;
     if (turn.settled()) {
       vd.add_locked(s.acc, s.gyr);
-      locked_gyr.add(s.t, s.gyr.head<2>());
+      locked_gyr.add(t, s.gyr.head<2>());
       if (st.state == RmState::locked) {
-        axial.add_locked(s.t, s.acc, s.gyr.z());
+        axial.add_locked(t, s.acc, s.gyr.z());
         ever_still = true;
         a_still = b.angle;
       }
     }
     const RmState cur = st.state;
     if ((cur == RmState::spinup || cur == RmState::stalled || cur == RmState::rotating) &&
-        s.t - turn.still_since() >= o.stop_s)
-      set_state(RmState::locked, s.t, RmEventKind::rotation_stopped);
+        t - turn.still_since() >= o.stop_s)
+      set_state(RmState::locked, t, RmEventKind::rotation_stopped);
   }
 
   void on_motion_start(double t) {
@@ -426,12 +449,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   // ---------------------------------------------------------------- edges, closures
   void push_edge(const ReedEdge& e) {
     ++st.counters.edges;
-    if (!std::isfinite(e.t) || e.t < last_edge_t || (ic.have() && e.t < ic.last_t())) {
+    const double t = since_epoch(e.t_ns);
+    if (t < last_edge_t || (ic.have() && t < ic.last_t())) {
       ++st.counters.edges_out_of_order;
       return;
     }
-    last_edge_t = e.t;
-    deb.push(e);
+    last_edge_t = t;
+    deb.push(e, t);
     sync_debouncer_counters();
   }
 
@@ -555,7 +579,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     platform.on_control_point(obs.t, seg_alpha0, d.first ? 0.0 : d.known, segment_ok, theta_before, ripple);
     check_platform_model(obs.t);
     st.magnet = d.magnet;
-    st.last_cp_t = obs.t;
+    st.last_cp_t = device_seconds(obs.t);
     st.direction = trk.direction();
   }
 

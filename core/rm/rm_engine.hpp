@@ -33,7 +33,9 @@ class RmEngine {
   RmEngine& operator=(const RmEngine&) = delete;
 
   /// Samples and edges must arrive in device-time order (an edge after the sample that
-  /// precedes it). Out-of-order input is counted and dropped, never a crash.
+  /// precedes it). Out-of-order input is counted and dropped, never a crash. Device time
+  /// is int64 ns; the math runs in double seconds since the first input's time (the
+  /// engine's epoch), so the resolution does not depend on the device time.
   void push_sample(const ImuSample& s);
   void push_edge(const ReedEdge& e);
   /// End of input: emit what can still be emitted.

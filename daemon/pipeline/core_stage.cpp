@@ -37,13 +37,13 @@ void CoreStage::on_samples(std::span<const ImuSample> samples) {
 void CoreStage::on_sample(const ImuSample& s) {
   SampleIn in;
   in.sample = s;
-  if (const std::optional<double> offset = clock_.stamp(s.t)) {
+  if (const std::optional<double> offset = clock_.stamp(s.t_ns)) {
     in.unix_offset = *offset;
     in.has_time_map = true;
   }
   sample(in);
   // After the sample's outputs (replay: device time paces `status`).
-  if (pacer_.due(s.t)) output_.send_status(0.0, false);
+  if (pacer_.due(to_seconds(s.t_ns))) output_.send_status(0.0, false);
 }
 
 void CoreStage::on_edge(const ReedEdge& e) {
@@ -62,25 +62,25 @@ void CoreStage::on_edge(const ReedEdge& e) {
 void CoreStage::link(const LinkNote& note) {
   if (holding_) resolve(false);  // the link ends before anything confirmed it
   if (note.change == LinkChange::up) after_link_up_ = true;
-  output_.link(note, have_t_ ? last_t_ : NAN);
+  output_.link(note, have_t_ ? to_seconds(last_t_) : NAN);
 }
 
 void CoreStage::raw(const SampleIn& in) {
   const std::uint64_t seq = raw_seq_++;
   if (!raw_wanted_) return;
-  output_.raw(in.sample, seq, in.has_time_map ? std::optional<double>(in.sample.t + in.unix_offset) : std::nullopt);
+  output_.raw(in.sample, seq, in.has_time_map ? std::optional<double>(to_seconds(in.sample.t_ns) + in.unix_offset) : std::nullopt);
 }
 
 void CoreStage::sample(const SampleIn& in) {
   raw(in);  // as reported, also one the engine will drop as out of order
   if (holding_) {
     // The sample after one that went back decides: does it continue the new time line?
-    resolve(in.sample.t >= held_.sample.t && in.sample.t < last_t_);
+    resolve(in.sample.t_ns >= held_.sample.t_ns && in.sample.t_ns < last_t_);
   }
   if (after_link_up_) {
     after_link_up_ = false;
-    if (have_t_ && in.sample.t < last_t_) restart(in.sample.t, "on the new link");
-  } else if (have_t_ && in.sample.t < last_t_) {
+    if (have_t_ && in.sample.t_ns < last_t_) restart(in.sample.t_ns, "on the new link");
+  } else if (have_t_ && in.sample.t_ns < last_t_) {
     holding_ = true;
     held_ = in;
     held_edge_count_ = 0;
@@ -92,7 +92,7 @@ void CoreStage::sample(const SampleIn& in) {
 void CoreStage::resolve(bool restarted) {
   holding_ = false;
   if (restarted) {
-    restart(held_.sample.t, "and went on from there");
+    restart(held_.sample.t_ns, "and went on from there");
     feed(held_);
   } else {
     engine_->push_sample(held_.sample);  // out of order: the engine drops and counts it
@@ -102,11 +102,11 @@ void CoreStage::resolve(bool restarted) {
   held_edge_count_ = 0;
 }
 
-void CoreStage::restart(double t, const char* how) {
+void CoreStage::restart(DeviceNs t, const char* how) {
   engine_->finish();
-  output_.event(t, "stream_restarted",
+  output_.event(to_seconds(t), "stream_restarted",
                 fmt::format("device time went back from {:.4f} s to {:.4f} s {}: the device restarted, RM starts afresh",
-                            last_t_, t, how));
+                            to_seconds(last_t_), to_seconds(t), how));
   const InstallationCalibration known = engine_->installation();  // what the installation taught so far
   carried_ += engine_->status().counters;
   // The old engine goes before the new one is made: its sample buffer (780 kB at 1 kHz)
@@ -122,7 +122,7 @@ void CoreStage::feed(const SampleIn& in) {
     unix_offset_ = in.unix_offset;
     has_time_map_ = true;
   }
-  last_t_ = in.sample.t;
+  last_t_ = in.sample.t_ns;
   have_t_ = true;
   engine_->push_sample(in.sample);
   PipelineStats::bump(stats_.samples_in);

@@ -76,7 +76,7 @@ class CoreStage final : public xbus::StreamSink {
   /// What the installation has taught so far (for the state directory).
   InstallationCalibration installation() const { return engine_->installation(); }
   /// Device time of the last sample fed (nullopt: none yet).
-  std::optional<double> last_t() const { return have_t_ ? std::optional<double>(last_t_) : std::nullopt; }
+  std::optional<double> last_t() const { return have_t_ ? std::optional<double>(to_seconds(last_t_)) : std::nullopt; }
   /// UNIX − device time of the latest sample fed that carried a host-clock mapping.
   std::optional<double> unix_offset() const {
     return has_time_map_ ? std::optional<double>(unix_offset_) : std::nullopt;
@@ -93,7 +93,7 @@ class CoreStage final : public xbus::StreamSink {
   void raw(const SampleIn& in);
   void feed(const SampleIn& in);
   void edge(const ReedEdge& e);
-  void restart(double t, const char* how);
+  void restart(DeviceNs t, const char* how);
   /// The held sample (and its edges): a restart, or out of order for the old engine.
   void resolve(bool restart);
 
@@ -108,7 +108,7 @@ class CoreStage final : public xbus::StreamSink {
   bool raw_wanted_ = false;
   double unix_offset_ = 0.0;
   bool has_time_map_ = false;
-  double last_t_ = 0.0;
+  DeviceNs last_t_ = 0;
   bool have_t_ = false;
   bool after_link_up_ = false;
   bool fresh_engine_ = false;  ///< restarted, no edge yet

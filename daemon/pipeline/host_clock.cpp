@@ -23,9 +23,7 @@ HostClock::HostClock(bool enabled, const clock::DeviceClockOptions& options) : e
 
 std::optional<ReedEdge> HostClock::to_device(const reed::HostEdge& edge) const {
   if (!enabled_) return std::nullopt;
-  std::optional<ReedEdge> e = reed::to_reed_edge(edge, model_);
-  if (e && !std::isfinite(e->t)) return std::nullopt;
-  return e;
+  return reed::to_reed_edge(edge, model_);
 }
 
 double HostClock::since_sample_s(double now_mono_s) const {

@@ -32,8 +32,8 @@ class HostClock {
   void arrived(ArrivalTime at) { arrival_ = at; }
 
   /// One sample of the current read (device time `t`), every one the decoder hands out:
-  /// observed; the UNIX − device offset once the model has one (never while off).
-  std::optional<double> stamp(double t) {
+  /// observed; the UNIX − device offset [s] once the model has one (never while off).
+  std::optional<double> stamp(DeviceNs t) {
     last_sample_mono_s_ = arrival_.mono_s;
     last_sample_t_ = t;
     have_sample_ = true;
@@ -50,7 +50,9 @@ class HostClock {
   double since_sample_s(double now_mono_s) const;
 
   /// Device time of the last sample stamped on this link (none yet: nullopt).
-  std::optional<double> last_sample_t() const { return have_sample_ ? std::optional<double>(last_sample_t_) : std::nullopt; }
+  std::optional<DeviceNs> last_sample_t() const {
+    return have_sample_ ? std::optional<DeviceNs>(last_sample_t_) : std::nullopt;
+  }
 
   const clock::DeviceClockModel& model() const { return model_; }
 
@@ -59,7 +61,7 @@ class HostClock {
   clock::DeviceClockModel model_;
   ArrivalTime arrival_{};
   double last_sample_mono_s_ = -1.0;
-  double last_sample_t_ = 0.0;
+  DeviceNs last_sample_t_ = 0;
   bool have_sample_ = false;
 };
 

@@ -126,15 +126,16 @@ void InputStage::on_outer_frame(const xbus::Frame& f) {
   const std::optional<std::uint32_t> stf = xbus::peek_sample_time_fine(f.payload);
   if (!stf) return;
   emit_upto(f.offset);  // the decoder now knows every frame before this one
-  double t = static_cast<double>(*stf) / 10000.0;
-  if (const std::optional<double> last_t = clock_.last_sample_t()) {
+  DeviceNs t = from_sample_time_fine(*stf);
+  if (const std::optional<DeviceNs> last_t = clock_.last_sample_t()) {
     const std::optional<std::uint32_t> last = decoder_->last_sample_time_fine();
     if (last) {
       const std::uint32_t forward = *stf - *last;  // mod 2^32, like the decoder's unwrap
-      t = forward < 0x80000000u ? *last_t + forward / 10000.0 : *last_t - (*last - *stf) / 10000.0;
+      t = forward < 0x80000000u ? *last_t + from_sample_time_fine(forward)
+                                : *last_t - from_sample_time_fine(*last - *stf);
     }
   }
-  while (!pending_.empty() && pending_.front().t <= t) {
+  while (!pending_.empty() && pending_.front().t_ns <= t) {
     const ReedEdge e = pending_.front();
     pending_.pop_front();
     splice(e);
@@ -161,12 +162,12 @@ void InputStage::emit_upto(std::uint64_t offset) {
 }
 
 void InputStage::splice(const ReedEdge& edge) {
-  const std::optional<double> last_t = clock_.last_sample_t();
+  const std::optional<DeviceNs> last_t = clock_.last_sample_t();
   if (!last_t) {
     ++host_edges_dropped_;  // no MTData2 to time it from
     return;
   }
-  const double us = (edge.t - *last_t) * 1e6 - options_.stream.frame_delay_us;
+  const double us = seconds_between(*last_t, edge.t_ns) * 1e6 - options_.stream.frame_delay_us;
   const double clamped = std::clamp(std::round(us), 0.0, static_cast<double>(std::numeric_limits<std::uint32_t>::max()));
   host_seq_ = static_cast<std::uint16_t>(host_seq_ + 1 + edge.lost_before);
   xbus::BridgeEdge b;

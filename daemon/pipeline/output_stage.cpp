@@ -24,10 +24,10 @@ OutputStage::OutputStage(MessageSink& sink, Upstream upstream, PipelineStats& st
 
 void OutputStage::on_output(const Output& out) {
   const std::uint64_t seq = imu_count_++;
-  last_t_ = out.t;
+  last_t_ = to_seconds(out.t_ns);
   if (sink_.has_receivers(publish::Stream::imu)) {
     const std::optional<double> offset = up_.core.unix_offset();
-    sink_.send(publish::Stream::imu, imu_.format(out, seq, offset ? std::optional<double>(out.t + *offset) : std::nullopt));
+    sink_.send(publish::Stream::imu, imu_.format(out, seq, offset ? std::optional<double>(last_t_ + *offset) : std::nullopt));
   }
   summary_.imu_messages.store(imu_count_, std::memory_order_relaxed);
 }

@@ -7,7 +7,7 @@ std::optional<ReedEdge> to_reed_edge(const HostEdge& edge, const clock::DeviceCl
     return std::nullopt;
   }
   ReedEdge out;
-  out.t = model.to_device(static_cast<double>(edge.host_ns) * 1e-9);
+  out.t_ns = model.to_device(static_cast<double>(edge.host_ns) * 1e-9);
   out.closed = edge.closed;
   out.lost_before = edge.lost_before;
   return out;

@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 #include <optional>
 
+#include "core/device_time.hpp"
+
 namespace rimu::xbus {
 
 /// What the ingest reads as the inertial data (`device.inertial`, INTERFACES.md): the
@@ -51,8 +53,8 @@ class IncrementRates {
 
   /// Notes the time of an MTData2 (every timed one, used or not); `contiguous`: no sample
   /// lost and no restart since the previous one. Returns the frame's interval [s].
-  double note_time(double t, bool contiguous) {
-    if (have_t_ && contiguous && t > last_t_) dt_ = t - last_t_;
+  double note_time(DeviceNs t, bool contiguous) {
+    if (have_t_ && contiguous && t > last_t_) dt_ = seconds_between(last_t_, t);
     have_t_ = true;
     last_t_ = t;
     return dt_;
@@ -63,7 +65,7 @@ class IncrementRates {
 
  private:
   double dt_;
-  double last_t_ = 0.0;
+  DeviceNs last_t_ = 0;
   bool have_t_ = false;
 };
 

@@ -1,6 +1,9 @@
 #pragma once
 // PacketCounter and SampleTimeFine continuity of an MTData2 stream.
+#include <algorithm>
 #include <cstdint>
+
+#include "core/device_time.hpp"
 
 namespace rimu::xbus {
 
@@ -14,7 +17,7 @@ struct SampleSequence {
   bool have_time = false;
   std::uint32_t last_stf = 0;     ///< last SampleTimeFine
   std::uint64_t stf_epoch = 0;    ///< 2^32 * wraps so far
-  double last_t = 0.0;            ///< t of the last timed MTData2 [s]
+  DeviceNs last_t_ns = 0;         ///< device time of the last timed MTData2 [ns]
   bool have_counter = false;
   std::uint16_t last_counter = 0;
 
@@ -30,11 +33,11 @@ struct SampleSequence {
   }
 
   /// Unwraps SampleTimeFine past 2^32 (a step back by more than half the range is a wrap);
-  /// returns t = unwrapped SampleTimeFine / 10 000 [s]. A step back that is no wrap (the
+  /// returns the device time = unwrapped SampleTimeFine × 100 000 [ns], exact. A step back that is no wrap (the
   /// device restarted, or a damaged frame) also drops the PacketCounter's reference: a
   /// restarted device counts from 0 again, and that jump is no lost sample. Call it before
   /// note_counter() for the same frame.
-  double note_time(std::uint32_t stf) {
+  DeviceNs note_time(std::uint32_t stf) {
     if (have_time && stf < last_stf) {
       if (last_stf - stf > 0x80000000u) {
         stf_epoch += std::uint64_t{1} << 32;
@@ -46,9 +49,9 @@ struct SampleSequence {
     }
     have_time = true;
     last_stf = stf;
-    // (signed: the conversion is one instruction; 2^63 ticks are 29 million years)
-    last_t = static_cast<double>(static_cast<std::int64_t>(stf_epoch + stf)) / 10000.0;
-    return last_t;
+    // Saturates past 2^63 ns (292 years of ticks, 21 474 wraps).
+    last_t_ns = from_sample_time_fine(static_cast<std::int64_t>(std::min<std::uint64_t>(stf_epoch + stf, INT64_MAX)));
+    return last_t_ns;
   }
 };
 

@@ -67,7 +67,7 @@ std::size_t StreamDecoder::fast_run_blocks(const std::uint8_t* p, std::size_t n)
   while (pos + size <= n && frame_matches<Blocks>(blocks, block_count, size, p + pos)) {
     ImuSample& s = batch_[batched];
     const std::uint32_t stf = at.decode(p + pos, s);
-    s.t = seq.note_time(stf);
+    s.t_ns = seq.note_time(stf);
     if (counted) seq.note_counter(s.counter);
     pos += size;
     if (++batched == batch_.size()) hand_over();
@@ -106,7 +106,7 @@ void StreamDecoder::handle_mtdata2(const Frame& f) {
   ImuSample fast;
   std::uint32_t stf = 0;
   if (fast_.decode(f.bytes, fast, stf)) {
-    fast.t = sequence_.note_time(stf);
+    fast.t_ns = sequence_.note_time(stf);
     if (fast_.has_counter()) sequence_.note_counter(fast.counter);
     ++counters_.samples;
     sink_.on_sample(fast);
@@ -123,7 +123,7 @@ void StreamDecoder::handle_mtdata2(const Frame& f) {
   if (options_.inertial == InertialInput::rates) fast_.learn(f, mtdata2_);
   const Mtdata2Sample& m = mtdata2_;
   const std::uint64_t lost = sequence_.lost_samples, restarts = sequence_.time_regressions;
-  const double t = m.sample_time_fine ? sequence_.note_time(*m.sample_time_fine) : 0.0;
+  const DeviceNs t = m.sample_time_fine ? sequence_.note_time(*m.sample_time_fine) : 0;
   if (m.packet_counter) sequence_.note_counter(*m.packet_counter);
   if (!m.sample_time_fine) {
     ++counters_.no_time;
@@ -133,7 +133,7 @@ void StreamDecoder::handle_mtdata2(const Frame& f) {
   const double dt =
       increments_.note_time(t, sequence_.lost_samples == lost && sequence_.time_regressions == restarts);
   ImuSample s;
-  s.t = t;
+  s.t_ns = t;
   const bool have_increments = m.delta_q && m.delta_v;
   if (options_.inertial == InertialInput::increments && have_increments) {
     const std::optional<Eigen::Vector3d> angle = rotation_vector(*m.delta_q);
@@ -208,7 +208,7 @@ void StreamDecoder::handle_bridge(const Frame& f) {
     return;
   }
   ReedEdge r;
-  r.t = sequence_.last_t + (options_.frame_delay_us + static_cast<double>(e->elapsed_us)) * 1e-6;
+  r.t_ns = add_seconds(sequence_.last_t_ns, (options_.frame_delay_us + static_cast<double>(e->elapsed_us)) * 1e-6);
   r.closed = e->level == 1;
   r.lost_before = lost;
   ++counters_.edges;

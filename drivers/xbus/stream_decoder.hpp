@@ -77,8 +77,8 @@ class StreamSink {
 /**
  * @brief Turns bytes into samples, edges and messages (the daemon's and replay's ingest).
  *
- * - ImuSample: t = SampleTimeFine unwrapped past its 2^32 wrap / 10 000 (so the first
- *   sample's t is its own SampleTimeFine / 10 000); acc = AccelerationHR if present, else
+ * - ImuSample: t_ns = SampleTimeFine unwrapped past its 2^32 wrap × 100 000, exactly (so
+ *   the first sample's time is its own SampleTimeFine in ns); acc = AccelerationHR if present, else
  *   Acceleration; gyr = RateOfTurnHR if present, else RateOfTurn (kind high_rate when an HR
  *   item is read, else rates); status = StatusWord
  *   (or StatusByte, else 0); counter = PacketCounter (else 0). PacketCounter gaps
@@ -91,7 +91,7 @@ class StreamSink {
  *   values). A DeltaQ not finite or not a unit quaternion, or a DeltaV not finite, is an
  *   mtdata2_errors count and on_rejected(). With `rates`, a frame that has only the
  *   increments is skipped (no_motion) with a reason that names device.inertial.
- * - ReedEdge: t = t of the last MTData2 with a time + frame_delay_us + elapsed_us;
+ * - ReedEdge: t_ns = time of the last MTData2 with a time + frame_delay_us + elapsed_us;
  *   lost_before = gap in seq (mod 2^16); level 1 = closed.
  * - MTData2 without SampleTimeFine, or without acceleration or rate of turn, is counted and
  *   passed to on_rejected() with a reason, as are payloads that fail to decode.

@@ -22,14 +22,14 @@ RmOptions continuous() {
 
 ImuSample at(double t) {
   ImuSample s;
-  s.t = t;
+  s.t_ns = *from_seconds(t);
   s.acc = Eigen::Vector3d(0, 0, 9.81);
   return s;
 }
 
 /// A sample arriving `t` after the host's 100 s, its UNIX time 1.7e9 + t.
 void arrive(Stages& st, const ImuSample& s) {
-  st.clock.arrived(ArrivalTime{100.0 + s.t, 1.7e9 + s.t});
+  st.clock.arrived(ArrivalTime{100.0 + to_seconds(s.t_ns), 1.7e9 + to_seconds(s.t_ns)});
   st.core.on_sample(s);
 }
 
@@ -147,7 +147,7 @@ TEST(CoreStage, DeviceTimeGoingBackAndOnWithinALinkRestartsTheEngine) {
   Stages st(continuous());
   for (int k = 0; k < 100; ++k) arrive(st, at(5000.0 + 0.01 * k));
   ReedEdge held;
-  held.t = 0.005;
+  held.t_ns = 5'000'000;  // 5 ms
   held.closed = true;
   held.lost_before = 7;  // the bridge's seq gap across the restart
   arrive(st, at(0.0));  // held until the next sample decides

@@ -242,8 +242,8 @@ TEST(InputStage, IncrementsBecomeIntervalMeanSamplesAndBadOnesAreCounted) {
   // DeltaQ's rotation into the mid frame.
   const Eigen::Vector3d mid = Eigen::AngleAxisd(0.5 * rate.norm() * dt, rate.normalized()) * force;
   for (const ImuSample& s : samples) {  // the first too: the nominal interval is 1 / 50 Hz
-    EXPECT_NEAR((s.gyr - rate).norm(), 0.0, 1e-12) << s.t;
-    EXPECT_NEAR((s.acc - mid).norm(), 0.0, 1e-12) << s.t;
+    EXPECT_NEAR((s.gyr - rate).norm(), 0.0, 1e-12) << s.t_ns;
+    EXPECT_NEAR((s.acc - mid).norm(), 0.0, 1e-12) << s.t_ns;
     EXPECT_EQ(s.kind, SampleKind::increments);
   }
   EXPECT_EQ(stage.stream_counters().mtdata2_errors, 1u);

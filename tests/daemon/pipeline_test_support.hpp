@@ -75,13 +75,13 @@ struct CaptureBytes final : ByteSink {
 struct DecodedStream final : xbus::StreamSink {
   struct Item {
     bool edge = false;
-    double t = 0;
+    double t = 0;  ///< device time [s]
     bool closed = false;
     friend bool operator==(const Item&, const Item&) = default;
   };
   std::vector<Item> items;
-  void on_sample(const ImuSample& s) override { items.push_back({false, s.t, false}); }
-  void on_edge(const ReedEdge& e) override { items.push_back({true, e.t, e.closed}); }
+  void on_sample(const ImuSample& s) override { items.push_back({false, to_seconds(s.t_ns), false}); }
+  void on_edge(const ReedEdge& e) override { items.push_back({true, to_seconds(e.t_ns), e.closed}); }
   static std::vector<Item> of(std::span<const std::uint8_t> bytes, xbus::StreamDecoderOptions o = {}) {
     DecodedStream d;
     xbus::StreamDecoder dec(d, o);
@@ -100,11 +100,11 @@ struct StampingCapture final : xbus::StreamSink {
   std::vector<ImuSample> samples;
   std::vector<std::optional<double>> offsets;  ///< UNIX − device of each sample
   void on_sample(const ImuSample& s) override {
-    offsets.push_back(clock.stamp(s.t));
+    offsets.push_back(clock.stamp(s.t_ns));
     samples.push_back(s);
-    items.push_back({false, s.t, false});
+    items.push_back({false, to_seconds(s.t_ns), false});
   }
-  void on_edge(const ReedEdge& e) override { items.push_back({true, e.t, e.closed}); }
+  void on_edge(const ReedEdge& e) override { items.push_back({true, to_seconds(e.t_ns), e.closed}); }
 };
 
 /// The stages wired as the Pipeline wires them, each open to the test.

@@ -106,7 +106,7 @@ TEST(OutputStage, WithoutLinkEventsTheLinkStillShowsInStatus) {
   Stages st(continuous(), false, {"configured", false});
   st.output.link(link_note(pipeline::LinkChange::up, "file:a.bin"), NAN);
   Output imu;
-  imu.t = 3.0;
+  imu.t_ns = 3 * ns_per_second;
   imu.dt = 0.01;
   st.output.on_output(imu);
   st.output.send_status(0.0, false);
@@ -139,7 +139,7 @@ TEST(OutputStage, LinkChangesAreEventsAndImuIsSkippedWithoutReceivers) {
 TEST(ImuRawFormatter, TheSampleAsReportedWithItsSeq) {
   ImuRawFormatter f;
   ImuSample s;
-  s.t = 429081.3764;
+  s.t_ns = from_sample_time_fine(4290813764);  // 429081.3764 s
   s.acc = Eigen::Vector3d(0.0123, -0.0045, 9.80612345678);
   s.gyr = Eigen::Vector3d(2.618, -3.4e-05, 1.0 / 3.0);
   const nlohmann::json j = nlohmann::json::parse(f.format(s, 42, 1.797e9 + 0.25));
@@ -161,7 +161,7 @@ TEST(ImuRawFormatter, TheSampleAsReportedWithItsSeq) {
 TEST(OutputStage, ImuRawGoesOutOnlyWhenSomeoneReceivesIt) {
   Stages st(continuous());
   ImuSample raw;
-  raw.t = 1.5;
+  raw.t_ns = 1'500'000'000;
   st.output.raw(raw, 7, std::nullopt);
   ASSERT_EQ(st.sink.messages.size(), 1u);
   EXPECT_EQ(st.sink.messages[0].first, publish::Stream::imu_raw);

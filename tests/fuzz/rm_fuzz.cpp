@@ -16,7 +16,8 @@
 //           (from the next 4 bytes; given to the engine only when they validate)
 //   byte 2  bits 0-1 sample rate (100, 50, 200, 400 Hz), bit 2 a smaller sample buffer
 //           (200 Hz × 0.5 s, else 400 Hz × 1.5 s), bit 3 latitude and azimuth set, bit 4 debounce 0, bit 5
-//           stop_s 0.2, bits 6-7 first sample time (1000, 0, -3, 1.5e15 s)
+//           stop_s 0.2, bits 6-7 first sample time (1000, 0, -3, 9e9 s: 285 years, near the
+//           end of device time's int64 ns range)
 // Each operation is one byte: the low 4 bits the kind, the high 4 bits `p`; some read
 // more bytes. A simulated platform (angle θ, rate ω, magnets equally spaced, a reed
 // switch closed within ±w of each magnet) makes the samples and the edges, so the engine
@@ -26,6 +27,9 @@
 //   7    one raw sample: a mask byte picks which of t, acc, gyr (and the status clip
 //        bits) come from the following value bytes (NaN, ±Inf, ±DBL_MAX, ±FLT_MAX,
 //        denormals, raw 8-byte doubles, …) instead of the platform
+// (The harness keeps its time in seconds; a time enters as device time [ns] through
+// from_seconds, saturated at ±292 years: a non-finite one cannot be a device time and is
+// not pushed.)
 //   8    an extra reed edge (p bit 0: closed) inside the next interval, p>>1 lost before
 //   9    a gap: time (and θ) move gaps[p] without samples; p ≥ 8 loses the edges too
 //   10   time jump: t += jumps[p] (backwards, forwards, beyond the device's range)
@@ -45,7 +49,8 @@
 //  - every output carries the configured mode, a cp in -1..magnets-1 (-1 when rm is
 //    false, and in continuous), a revolution count that never decreases;
 //  - plausible input — every accepted sample within ±FLT_MAX (what the device's float32
-//    data can hold) and times within ±2e15 s (SampleTimeFine unwrapped, / 10 000) — gives
+//    data can hold) and times within ±4e9 s of the first input's (127 years, so that no two
+//    differ beyond int64 ns; the first itself anywhere in the ±292 years) — gives
 //    finite outputs (t, dt, acc, gyr, dv, dth with dv = acc·dt, dth = gyr·dt), finite
 //    event times and a finite status (rates, biases, couplings, magnet angles);
 //  - no heap allocation inside push_sample / push_edge (rm_engine.hpp: "No heap
@@ -64,6 +69,7 @@
 #include <limits>
 #include <numbers>
 
+#include "core/device_time.hpp"
 #include "core/imu_sample.hpp"
 #include "core/output.hpp"
 #include "core/reed_edge.hpp"
@@ -96,7 +102,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t max_ops = 400;
 constexpr std::size_t max_samples = 600;
 constexpr double plausible_value = FLT_MAX;
-constexpr double plausible_time = 2e15;
+constexpr double plausible_time = 4e9;
 
 [[noreturn]] void fail(const char* what, double a = kNaN, double b = kNaN) {
   std::fprintf(stderr, "rm_fuzz invariant violated: %s [%.17g %.17g]\n", what, a, b);
@@ -172,7 +178,7 @@ struct Checker final : RmSink {
   int magnets = 4;
   bool plausible_input = true;  ///< every accepted sample and edge so far is plausible
   bool have_first = false;
-  double first_t = 0.0;         ///< first accepted sample
+  DeviceNs origin = 0;          ///< first accepted sample; the times below are seconds since it
   double last_t = 0.0;          ///< newest accepted sample
   double end = 0.0;             ///< where the previous output ended
   std::uint64_t outputs = 0;
@@ -183,8 +189,10 @@ struct Checker final : RmSink {
 
   void on_output(const Output& o) override {
     ++outputs;
-    if (trace) std::fprintf(stderr, "output t %.17g dt %.17g rm %d cp %d rev %llu\n", o.t, o.dt, o.rm, o.cp,
-                            static_cast<unsigned long long>(o.rev));
+    if (trace)
+      std::fprintf(stderr, "output t %lld ns dt %.17g rm %d cp %d rev %llu\n", static_cast<long long>(o.t_ns), o.dt,
+                   o.rm, o.cp, static_cast<unsigned long long>(o.rev));
+    const double t = seconds_between(origin, o.t_ns);
     check(have_first, "an output before any accepted sample");
     check(o.mode == mode, "output mode is not the configured one");
     check(o.cp >= -1 && o.cp < magnets, "output cp outside -1..magnets-1", o.cp);
@@ -192,16 +200,16 @@ struct Checker final : RmSink {
     check(o.rev >= last_rev, "revolution count decreased", static_cast<double>(o.rev), static_cast<double>(last_rev));
     last_rev = o.rev;
     if (plausible_input) {
-      check(std::isfinite(o.t) && std::isfinite(o.dt), "non-finite output time", o.t, o.dt);
-      check(finite(o.acc) && finite(o.gyr) && finite(o.dv) && finite(o.dth), "non-finite output value", o.t);
-      const double scale_t = std::max(std::abs(o.t), 1.0);
-      check(o.dt >= 0.0, "negative output interval", o.t, o.dt);
-      check(o.t >= end - 1e-12 * scale_t, "output time went backwards", o.t, end);
-      // t − dt carries the rounding of t: a few ulps of it (0.125 s at 10¹⁵ s) on top
+      check(std::isfinite(t) && std::isfinite(o.dt), "non-finite output time", t, o.dt);
+      check(finite(o.acc) && finite(o.gyr) && finite(o.dv) && finite(o.dth), "non-finite output value", t);
+      const double scale_t = std::max(std::abs(t), 1.0);
+      check(o.dt >= 0.0, "negative output interval", t, o.dt);
+      check(t >= end - 1e-12 * scale_t, "output time went backwards", t, end);
+      // t − dt carries the rounding of t (a few ulps) and of both ends to the ns on top
       const double ulp_t = std::nextafter(scale_t, kInf) - scale_t;
-      check(std::abs(o.t - o.dt - end) <= 1e-9 * std::max(1.0, std::abs(end)) + 4.0 * ulp_t,
-            "output does not start where the previous ended", o.t - o.dt, end);
-      check(o.t <= last_t + 1e-9 * scale_t, "output beyond the newest accepted sample", o.t, last_t);
+      check(std::abs(t - o.dt - end) <= 1e-9 * std::max(1.0, std::abs(end)) + 4.0 * ulp_t + 2e-9,
+            "output does not start where the previous ended", t - o.dt, end);
+      check(t <= last_t + 1e-9 * scale_t + 1e-9, "output beyond the newest accepted sample", t, last_t);
       if (o.dt > 0.0) {
         for (int i = 0; i < 3; ++i) {
           const double sv = std::max(std::abs(o.dv(i)), std::abs(o.acc(i) * o.dt)) + 1e-300;
@@ -211,7 +219,7 @@ struct Checker final : RmSink {
         }
       }
     }
-    end = o.t;
+    end = t;
   }
 
   void on_event(const RmEvent& ev) override {
@@ -283,7 +291,7 @@ Options read_options(Reader& r) {
   }
   if (b2 & 0x10) o.debounce_s = 0.0;
   if (b2 & 0x20) o.stop_s = 0.2;
-  static constexpr double starts[] = {1000.0, 0.0, -3.0, 1.5e15};
+  static constexpr double starts[] = {1000.0, 0.0, -3.0, 9e9};
   x.t0 = starts[b2 >> 6];
   // shorter calibration windows, so that inputs of a few hundred samples reach them
   o.axial_scale_revs = 2;
@@ -324,7 +332,9 @@ struct Run {
   bool reed_closed = false;
   std::uint64_t rng = 0x9E3779B97F4A7C15ull;
   std::size_t samples = 0;
-  // mirror of the engine's input rules
+  // mirror of the engine's input rules (in its seconds since the first input, RmEngine's epoch)
+  bool have_epoch = false;
+  DeviceNs epoch = 0;
   bool have = false;
   double last_sample_t = 0.0;
   double last_edge_t = -kInf;
@@ -352,9 +362,18 @@ struct Run {
     return r <= w || spacing - r <= w;
   }
 
+  /// The engine's time of a device time (its epoch the first pushed input's time).
+  double engine_t(DeviceNs t_ns) {
+    if (!have_epoch) {
+      have_epoch = true;
+      epoch = t_ns;
+    }
+    return seconds_between(epoch, t_ns);
+  }
+
   ImuSample platform_sample(double ts) {
     ImuSample s;
-    s.t = ts;
+    s.t_ns = from_seconds(ts).value_or(0);  // the harness's t is always finite
     const double c = std::cos(theta), sn = std::sin(theta);
     const Eigen::Vector3d f_body(0.3 + vibration * noise(), -0.2 + vibration * noise(), 9.81 + vibration * noise());
     const Eigen::Vector3d w_body(1e-5 + 0.1 * vibration * noise(), -2e-5 + 0.1 * vibration * noise(), body_rate);
@@ -370,19 +389,22 @@ struct Run {
 
   void push_sample(const ImuSample& s) {
     ++n_samples;
-    const bool fin = std::isfinite(s.t) && s.acc.allFinite() && s.gyr.allFinite();
+    const double ts = engine_t(s.t_ns);
+    const bool fin = s.acc.allFinite() && s.gyr.allFinite();
     bool accepted = false;
     if (!fin) ++n_nonfinite;
-    else if (have && !(s.t > last_sample_t)) ++n_out_of_order;
+    else if (have && !(ts > last_sample_t)) ++n_out_of_order;
     else accepted = true;
     if (accepted) {
-      if (!plausible(s.t, plausible_time) || !plausible(s.acc) || !plausible(s.gyr)) chk.plausible_input = false;
+      if (!plausible(ts, plausible_time) || !plausible(s.acc) || !plausible(s.gyr))
+        chk.plausible_input = false;
       if (!chk.have_first) {
         chk.have_first = true;
-        chk.first_t = chk.end = s.t;
+        chk.origin = s.t_ns;
       }
       have = true;
-      last_sample_t = chk.last_t = s.t;
+      last_sample_t = ts;
+      chk.last_t = seconds_between(chk.origin, s.t_ns);
     }
     counting = true;
     eng.push_sample(s);
@@ -392,10 +414,11 @@ struct Run {
 
   void push_edge(const ReedEdge& e) {
     ++n_edges;
-    if (!std::isfinite(e.t) || e.t < last_edge_t || (have && e.t < last_sample_t)) ++n_edges_out_of_order;
+    const double te = engine_t(e.t_ns);
+    if (te < last_edge_t || (have && te < last_sample_t)) ++n_edges_out_of_order;
     else {
-      last_edge_t = e.t;
-      if (!plausible(e.t, plausible_time)) chk.plausible_input = false;
+      last_edge_t = te;
+      if (!plausible(te, plausible_time)) chk.plausible_input = false;
     }
     counting = true;
     eng.push_edge(e);
@@ -424,7 +447,7 @@ struct Run {
     const bool closed1 = in_closure(th1);
     if (edges && closed1 != reed_closed) {
       ReedEdge e;
-      e.t = t + 0.5 * h;
+      e.t_ns = from_seconds(t + 0.5 * h).value_or(0);
       e.closed = closed1;
       push_edge(e);
     }
@@ -440,7 +463,8 @@ struct Run {
     t += h;
     theta += omega * h;
     ImuSample s = platform_sample(t);
-    if (mask & 0x01) s.t = r.value();
+    double ts = t;
+    if (mask & 0x01) ts = r.value();
     if (mask & 0x02) s.acc.x() = r.value();
     if (mask & 0x04) s.acc.y() = r.value();
     if (mask & 0x08) s.acc.z() = r.value();
@@ -448,9 +472,12 @@ struct Run {
     if (mask & 0x20) s.gyr.y() = r.value();
     if (mask & 0x40) s.gyr.z() = r.value();
     if (mask & 0x80) s.status = status_bits::gyr_clip_z | status_bits::clipping;
-    push_sample(s);
-    if (std::isfinite(s.t)) t = s.t;
     ++samples;
+    const std::optional<DeviceNs> t_ns = from_seconds(ts);
+    if (!t_ns) return;  // no device time: the ingest cannot make such a sample
+    s.t_ns = *t_ns;
+    push_sample(s);
+    t = ts;
   }
 
   void op(std::uint8_t b, Reader& r) {
@@ -470,7 +497,7 @@ struct Run {
       case 7: raw_sample(r); break;
       case 8: {
         ReedEdge e;
-        e.t = t + h * (0.1 + 0.05 * (p >> 1));
+        e.t_ns = from_seconds(t + h * (0.1 + 0.05 * (p >> 1))).value_or(0);
         e.closed = p & 1;
         e.lost_before = static_cast<std::uint32_t>(p >> 2);
         push_edge(e);
@@ -483,7 +510,7 @@ struct Run {
           const double th1 = theta + omega * dt;
           if (in_closure(th1) != reed_closed) {
             ReedEdge e;
-            e.t = t + 0.5 * dt;
+            e.t_ns = from_seconds(t + 0.5 * dt).value_or(0);
             e.closed = !reed_closed;
             push_edge(e);
             reed_closed = !reed_closed;
@@ -511,8 +538,10 @@ struct Run {
         vibration = (p >> 2) == 0 ? 0.0 : std::pow(10.0, (p >> 2) - 3);
         break;
       case 13: {
+        const std::optional<DeviceNs> t_ns = from_seconds(r.value());
+        if (!t_ns) break;  // no device time
         ReedEdge e;
-        e.t = r.value();
+        e.t_ns = *t_ns;
         e.closed = p & 1;
         e.lost_before = p >> 1;
         push_edge(e);

@@ -12,6 +12,8 @@
 namespace rimu::clock {
 namespace {
 
+DeviceNs ns(double seconds) { return *from_seconds(seconds); }
+
 TEST(LowerEnvelope, LineBelowAllPointsThroughTheHullEdgeAtTheMean) {
   // y = 1 + 0.5 x plus non-negative bumps; the two undelayed points are at x = 1 and x = 3.
   const std::vector<EnvelopePoint> pts{{0, 1.4}, {1, 1.5}, {2, 2.3}, {3, 2.5}, {4, 3.2}};
@@ -65,7 +67,7 @@ struct Synthetic {
       const double t = device_start + i / rate_hz;
       const double e = excess(rng);
       if (t >= device_start + seconds - tail_s) min_excess_tail = std::min(min_excess_tail, e);
-      model.observe(t, t + true_offset(t) + e);
+      model.observe(ns(t), t + true_offset(t) + e);
     }
     return min_excess_tail;
   }
@@ -81,7 +83,7 @@ TEST(DeviceClockModel, RecoversTheOffsetWithinTheLeastDelay) {
   const double least_excess = s.feed(model, 60.0, rng, o.offset_window_s);
   ASSERT_TRUE(model.ready());
   const double t_end = s.device_start + 60.0;
-  const double err = model.offset_at(t_end) - s.true_offset(t_end);
+  const double err = model.offset_at(ns(t_end)) - s.true_offset(t_end);
   // The lower envelope sits on the least-delayed arrival: never below the true floor,
   // and above it by no more than the smallest excess delay in the window (+ rounding).
   EXPECT_GE(err, -1e-9);
@@ -99,15 +101,15 @@ TEST(DeviceClockModel, RecoversDriftAndTracksTheOffset) {
   ASSERT_TRUE(model.drift_ready());
   EXPECT_NEAR(model.drift(), s.drift, 0.2e-6);
   for (double t : {s.device_start + 590.0, s.device_start + 600.0}) {
-    EXPECT_NEAR(model.offset_at(t), s.true_offset(t), 30e-6) << "t=" << t;
+    EXPECT_NEAR(model.offset_at(ns(t)), s.true_offset(t), 30e-6) << "t=" << t;
   }
   // Round trip host → device → host.
   const double device_t = s.device_start + 599.5;
-  EXPECT_NEAR(model.to_device(model.to_host(device_t)), device_t, 1e-9);
+  EXPECT_NEAR(to_seconds(model.to_device(model.to_host(ns(device_t)))), device_t, 1e-9);
   // A host-timed event that happened at device time d (no transport delay) maps to d
   // minus the least delay, which fixed_latency_s exists to remove.
   const double host_event = device_t + s.true_offset(device_t) - s.min_delay;
-  EXPECT_NEAR(model.to_device(host_event), device_t - s.min_delay, 40e-6);
+  EXPECT_NEAR(to_seconds(model.to_device(host_event)), device_t - s.min_delay, 40e-6);
 }
 
 TEST(DeviceClockModel, FixedLatencyIsRemovedFromTheOffset) {
@@ -119,7 +121,7 @@ TEST(DeviceClockModel, FixedLatencyIsRemovedFromTheOffset) {
   std::mt19937_64 rng(3);
   s.feed(model, 30.0, rng, 10.0);
   const double t = s.device_start + 30.0;
-  EXPECT_NEAR(model.offset_at(t), s.offset, 50e-6);
+  EXPECT_NEAR(model.offset_at(ns(t)), s.offset, 50e-6);
 }
 
 TEST(DeviceClockModel, LargeDelaysDoNotMoveTheEstimate) {
@@ -129,22 +131,22 @@ TEST(DeviceClockModel, LargeDelaysDoNotMoveTheEstimate) {
   for (int i = 0; i < 1000; ++i) {
     const double t = i * 0.01;
     const double delay = (i % 50 == 0) ? 0.001 : 0.001 + 0.2;  // mostly stalled by 200 ms
-    model.observe(t, t + 5.0 + delay);
+    model.observe(ns(t), t + 5.0 + delay);
   }
-  EXPECT_NEAR(model.offset_at(10.0), 5.001, 1e-9);
+  EXPECT_NEAR(model.offset_at(ns(10.0)), 5.001, 1e-9);
 }
 
 TEST(DeviceClockModel, StartsOverWhenTheDeviceClockRestarts) {
   DeviceClockOptions o;
   o.estimate_drift = false;
   DeviceClockModel model(o);
-  for (int i = 0; i < 100; ++i) model.observe(500.0 + i * 0.01, 1000.0 + i * 0.01);
-  EXPECT_NEAR(model.offset_at(501.0), 500.0, 1e-9);
+  for (int i = 0; i < 100; ++i) model.observe(ns(500.0 + i * 0.01), 1000.0 + i * 0.01);
+  EXPECT_NEAR(model.offset_at(ns(501.0)), 500.0, 1e-9);
   // The device reset: its time starts again near 0 while the host clock goes on.
-  for (int i = 0; i < 100; ++i) model.observe(i * 0.01, 1001.0 + i * 0.01);
+  for (int i = 0; i < 100; ++i) model.observe(ns(i * 0.01), 1001.0 + i * 0.01);
   EXPECT_EQ(model.resets(), 1u);
-  EXPECT_NEAR(model.offset_at(0.5), 1001.0, 1e-9);
-  EXPECT_NEAR(model.to_device(1001.5), 0.5, 1e-9);
+  EXPECT_NEAR(model.offset_at(ns(0.5)), 1001.0, 1e-9);
+  EXPECT_NEAR(to_seconds(model.to_device(1001.5)), 0.5, 1e-9);
 }
 
 TEST(DeviceClockModel, ValidateNamesTheField) {

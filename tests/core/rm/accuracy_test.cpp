@@ -26,8 +26,8 @@ Eps run_eps(Synth s, RmOptions o, double T) {
   double span = 0.0;
   for (const Output& x : c.out) {
     if (!x.rm) continue;
-    if (t0 < 0) t0 = x.t;
-    if (x.t > t0 + T) break;
+    if (t0 < 0) t0 = to_seconds(x.t_ns);
+    if (to_seconds(x.t_ns) > t0 + T) break;
     dth += x.dth - s.w_body * x.dt;
     dv += x.dv - s.f_body * x.dt - Eigen::Vector3d(0, 0, s.acc_z_bias) * x.dt;
     span += x.dt;

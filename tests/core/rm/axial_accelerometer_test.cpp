@@ -100,8 +100,8 @@ TEST(AxialAccelerometer, TheEngineCorrectsTheAxialOutputAtAStandstillAndHoldsIt)
   EXPECT_TRUE(c.has_event("axial_acc_estimated"));
   int late = 0;
   for (const Output& x : c.out) {
-    if (!x.rm || x.t < s.t_start + 60.0) continue;
-    EXPECT_NEAR(x.acc.z(), fz, 1e-5) << x.t;
+    if (!x.rm || to_seconds(x.t_ns) < s.t_start + 60.0) continue;
+    EXPECT_NEAR(x.acc.z(), fz, 1e-5) << to_seconds(x.t_ns);
     ++late;
   }
   EXPECT_GT(late, 10);

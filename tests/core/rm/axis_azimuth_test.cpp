@@ -96,8 +96,8 @@ TEST(AxisAzimuth, AStopAfterAUTurnLeavesTheAxialBiasWhereItWas) {
   while (sim.next(step)) {
     const sim::SimSample& s = step.sample;
     const double t0 = s.t - s.t_sim;  // device time of simulation time 0
-    for (const sim::SimEdge& e : step.edges) eng.push_edge(ReedEdge{t0 + e.t_sim, e.closed, 0});
-    eng.push_sample(ImuSample{s.t, s.acc, s.gyr, s.status, s.packet_counter, SampleKind::rates});
+    for (const sim::SimEdge& e : step.edges) eng.push_edge(ReedEdge{*from_seconds(t0 + e.t_sim), e.closed, 0});
+    eng.push_sample(ImuSample{*from_seconds(s.t), s.acc, s.gyr, s.status, s.packet_counter, SampleKind::rates});
     if (!have_before && s.t_sim >= drive_t) {
       ASSERT_TRUE(eng.status().axial_bias_valid);
       bias_before = eng.status().axial_bias;

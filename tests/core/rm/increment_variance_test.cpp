@@ -21,17 +21,17 @@ constexpr double N_a = 1.1767980e-3;  // 120 µg/√Hz
 
 TriadErrorModel white_only(double n) { return TriadErrorModel{n, 0.0, 30.0, 0.0}; }
 
-Output interval(double t, double dt) {
+// An output of dt (its end time t is apply()'s argument).
+Output interval(double dt) {
   Output o;
-  o.t = t;
   o.dt = dt;
   return o;
 }
 
 TEST(IncrementVariance, WhiteNoiseOverAnIntervalIsNSquaredDt) {
   const IncrementVariance v(white_only(N_g), white_only(N_a));
-  Output o = interval(100.0, 0.6);
-  v.apply(o, IncrementExposure{0.6, 0.0}, BiasReference{true, 1e9, 100.0}, BiasReference{true, 1e9, 100.0});
+  Output o = interval(0.6);
+  v.apply(o, 100.0, IncrementExposure{0.6, 0.0}, BiasReference{true, 1e9, 100.0}, BiasReference{true, 1e9, 100.0});
   ASSERT_TRUE(o.has_var);
   for (int k = 0; k < 2; ++k) {
     EXPECT_NEAR(o.dth_var[k], N_g * N_g * 0.6, 1e-6 * N_g * N_g * 0.6) << k;
@@ -110,9 +110,9 @@ TEST(IncrementVariance, APlatformTurnAveragesTheInPlaneBiasError) {
   // Only the estimated in-plane axes turn with S; the axial gyro does not.
   const TriadErrorModel a{0.0, 0.0, 80.0, 2e-2};
   const IncrementVariance v(TriadErrorModel{N_g, 0.0, 30.0, 0.0}, a);
-  Output o = interval(50.0, 0.6);
+  Output o = interval(0.6);
   const BiasReference ref{true, 10.0, 50.0};
-  v.apply(o, IncrementExposure{0.0, std::numbers::pi / 2}, ref, ref);
+  v.apply(o, 50.0, IncrementExposure{0.0, std::numbers::pi / 2}, ref, ref);
   const double b = N_g * N_g / 10.0 * 0.36;
   EXPECT_NEAR(o.dth_var.x(), b * 8.0 / (std::numbers::pi * std::numbers::pi), 1e-9 * b);
   EXPECT_DOUBLE_EQ(o.dth_var.x(), o.dth_var.y());
@@ -125,8 +125,8 @@ TEST(IncrementVariance, PassThroughWithoutEstimatesCarriesThePrior) {
   const TriadErrorModel gyro{N_g, 4.8481368e-5, 30.0, 1.7453293e-3};
   const TriadErrorModel acc{N_a, 2.941995e-4, 80.0, 1.96133e-2};
   const IncrementVariance v(gyro, acc);
-  Output o = interval(10.0, 0.5);
-  v.apply(o, IncrementExposure{0.5, 0.0}, BiasReference{}, BiasReference{});
+  Output o = interval(0.5);
+  v.apply(o, 10.0, IncrementExposure{0.5, 0.0}, BiasReference{}, BiasReference{});
   const double sg = gyro.gm_sigma(), sa = acc.gm_sigma();
   for (int k = 0; k < 3; ++k) {
     const double eg = N_g * N_g * 0.5 + 0.25 * (1.7453293e-3 * 1.7453293e-3 + sg * sg);
@@ -138,11 +138,11 @@ TEST(IncrementVariance, PassThroughWithoutEstimatesCarriesThePrior) {
 
 TEST(IncrementVariance, AMethodsExtraTermsAddPerAxis) {
   const IncrementVariance v(white_only(N_g), white_only(N_a));
-  Output o = interval(100.0, 0.01);
+  Output o = interval(0.01);
   IncrementExposure x{0.01, 0.0};
   x.dv_extra = Eigen::Vector3d(1e-6, 2e-6, 3e-6);
   x.dth_extra = Eigen::Vector3d(4e-9, 5e-9, 6e-9);
-  v.apply(o, x, BiasReference{true, 1e9, 100.0}, BiasReference{true, 1e9, 100.0});
+  v.apply(o, 100.0, x, BiasReference{true, 1e9, 100.0}, BiasReference{true, 1e9, 100.0});
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(o.dv_var[k], N_a * N_a * 0.01 + x.dv_extra[k], 1e-9 * o.dv_var[k]) << k;
     EXPECT_NEAR(o.dth_var[k], N_g * N_g * 0.01 + x.dth_extra[k], 1e-9 * o.dth_var[k]) << k;

@@ -22,17 +22,17 @@ RmOptions opts(RmMode mode, int points = 4) {
 
 // Body-frame truth of an output (axial Earth/body rate absorbed by the axial bias: no latitude).
 void expect_truth(const Synth& s, const Output& o, double tol_acc, double tol_gyr) {
-  EXPECT_NEAR(o.acc.x(), s.f_body.x(), tol_acc) << "t=" << o.t;
-  EXPECT_NEAR(o.acc.y(), s.f_body.y(), tol_acc) << "t=" << o.t;
+  EXPECT_NEAR(o.acc.x(), s.f_body.x(), tol_acc) << "t=" << to_seconds(o.t_ns);
+  EXPECT_NEAR(o.acc.y(), s.f_body.y(), tol_acc) << "t=" << to_seconds(o.t_ns);
   // The z axis's lean into the plane is removed with the gyro-learned coupling c: the tilt
   // per measured axial rate (1 + the axial scale error, ≤ 1e-3, off the geometric tilt), and
   // learned from the lock it takes the body's in-plane rate there for tilt (δc ≤ |ω_B,xy|/Ω).
   const double tol_z = tol_acc + (1e-3 * s.tilt.norm() + 2.0 * s.w_body.head<2>().norm() / std::abs(s.omega)) *
                                      s.f_body.head<2>().norm();
-  EXPECT_NEAR(o.acc.z(), s.f_body.z() + s.acc_z_bias, tol_z) << "t=" << o.t;
-  EXPECT_NEAR(o.gyr.x(), s.w_body.x(), tol_gyr) << "t=" << o.t;
-  EXPECT_NEAR(o.gyr.y(), s.w_body.y(), tol_gyr) << "t=" << o.t;
-  EXPECT_NEAR(o.gyr.z(), 0.0, tol_gyr) << "t=" << o.t;
+  EXPECT_NEAR(o.acc.z(), s.f_body.z() + s.acc_z_bias, tol_z) << "t=" << to_seconds(o.t_ns);
+  EXPECT_NEAR(o.gyr.x(), s.w_body.x(), tol_gyr) << "t=" << to_seconds(o.t_ns);
+  EXPECT_NEAR(o.gyr.y(), s.w_body.y(), tol_gyr) << "t=" << to_seconds(o.t_ns);
+  EXPECT_NEAR(o.gyr.z(), 0.0, tol_gyr) << "t=" << to_seconds(o.t_ns);
   EXPECT_NEAR((o.dv - o.acc * o.dt).norm(), 0.0, 1e-12);
   EXPECT_NEAR((o.dth - o.gyr * o.dt).norm(), 0.0, 1e-12);
 }
@@ -42,10 +42,10 @@ void expect_tiling(const std::vector<Output>& out, double t_first, double t_last
   ASSERT_FALSE(out.empty());
   double t = t_first;
   for (const Output& o : out) {
-    if (mode == RmMode::paper && o.rm) { t = o.t; continue; }
-    EXPECT_NEAR(o.t - o.dt, t, 1e-9) << "gap or overlap before t=" << o.t;
+    if (mode == RmMode::paper && o.rm) { t = to_seconds(o.t_ns); continue; }
+    EXPECT_NEAR(to_seconds(o.t_ns) - o.dt, t, 1e-9) << "gap or overlap before t=" << to_seconds(o.t_ns);
     EXPECT_GT(o.dt, 0.0);
-    t = o.t;
+    t = to_seconds(o.t_ns);
   }
   EXPECT_NEAR(t, t_last, 1e-9);
 }
@@ -101,8 +101,9 @@ TEST(RmEngine, PassThroughWhileLocked) {
 // while not rotating: the pass-through output that spans the gap is one output, not one
 // per passthrough_period_s (found by tests/fuzz/rm_fuzz.cpp: 10⁶ s gave 2 million outputs
 // in one push_sample; at t ≳ 10¹⁶ s, where t + 0.5 rounds to t, the loop never ended).
+// Device time is ns now (±292 years): the far jump goes near the end of that range.
 TEST(RmEngine, TimeJumpWhileLockedIsOneOutput) {
-  for (const double jump : {1.0e6, 1.0e17}) {
+  for (const double jump : {1.0e6, 9.0e9}) {
     Synth s;
     Collect c;
     RmEngine eng(opts(RmMode::increment), c);
@@ -113,9 +114,9 @@ TEST(RmEngine, TimeJumpWhileLockedIsOneOutput) {
     eng.push_sample(s.sample(t_jump));
     ASSERT_LE(c.out.size(), before + 2) << "jump " << jump;
     ASSERT_GT(c.out.size(), before) << "jump " << jump;
-    EXPECT_EQ(c.out.back().t, t_jump);
+    EXPECT_EQ(c.out.back().t_ns, *from_seconds(t_jump));
     EXPECT_TRUE(c.out.back().acc.allFinite());
-    const double h = jump < 1e10 ? 0.01 : 16.0;  // 16 s: one ulp at 10¹⁷ s
+    const double h = 0.01;
     for (int i = 1; i < 100; ++i) eng.push_sample(s.sample(t_jump + h * i));
     eng.finish();
     EXPECT_EQ(eng.status().counters.gaps, jump < 1e10 ? 1u : 100u);
@@ -144,7 +145,7 @@ TEST(RmEngine, RippleTiltLeverMagnetOffsetsAxialErrors) {
   Eigen::Vector3d dv = Eigen::Vector3d::Zero(), dth = Eigen::Vector3d::Zero();
   double T = 0.0;
   for (const Output& o : c.out)
-    if (o.rm && o.t > s.t_start + 60.0) {
+    if (o.rm && to_seconds(o.t_ns) > s.t_start + 60.0) {
       dv += o.dv;
       dth += o.dth;
       T += o.dt;
@@ -189,7 +190,7 @@ TEST(RmEngine, ClosuresDuringTheSpinUpRampStillMarkTheirMagnets) {
   // Its outputs then carry no axial error: the mean axial rate is the body's.
   double dth = 0.0, T = 0.0;
   for (const Output& o : c.out)
-    if (o.rm && o.t > s.t_start + 40.0) {
+    if (o.rm && to_seconds(o.t_ns) > s.t_start + 40.0) {
       dth += o.dth.z();
       T += o.dt;
     }
@@ -210,7 +211,7 @@ TEST(RmEngine, CouplingNoneLeavesTheTiltError) {
   Eigen::Vector3d dth = Eigen::Vector3d::Zero();
   double T = 0.0;
   for (const Output& x : c.out)
-    if (x.rm && x.t > s.t_start + 20.0) { dth += x.dth; T += x.dt; }
+    if (x.rm && to_seconds(x.t_ns) > s.t_start + 20.0) { dth += x.dth; T += x.dt; }
   const double err = (dth / T - s.w_body).head<2>().norm();
   const double expected = 0.0044 * 0.02 * std::abs(s.omega) / 2.0;  // tilt·ripple·Ω/2
   EXPECT_NEAR(err, expected, 0.1 * expected);
@@ -342,7 +343,7 @@ struct Driver {
     for (; t <= t_end; t += h) {
       eng.push_sample(s.sample(t));
       while (ei < edges.size() && edges[ei].first < t + h) {
-        eng.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0});
+        eng.push_edge(ReedEdge{*from_seconds(edges[ei].first), edges[ei].second, 0});
         ++ei;
       }
     }
@@ -375,7 +376,7 @@ TEST(RmEngine, SpuriousClosureIsIgnored) {
   for (double t = s.t_start; t < t_move + 60.0; t += h) {
     eng2.push_sample(s.sample(t));
     while (ei < edges.size() && edges[ei].first < t + h) {
-      eng2.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0});
+      eng2.push_edge(ReedEdge{*from_seconds(edges[ei].first), edges[ei].second, 0});
       ++ei;
     }
   }
@@ -386,7 +387,7 @@ TEST(RmEngine, SpuriousClosureIsIgnored) {
   for (const Output& o : c2.out)
     if (o.rm) {
       ++rm;
-      expect_truth(s, o, 1e-9, 1e-9);
+      expect_truth(s, o, 5e-9, 1e-9);  // edges at whole ns (≤ 0.5 ns off: 1.3 nrad at 150 °/s, of g in-plane)
     }
   EXPECT_GT(rm, 50);
 }
@@ -457,6 +458,53 @@ TEST(RmEngine, StartModeWhileAlreadyTurningIsLost) {
   for (const Output& o : c.out) EXPECT_FALSE(o.rm);
 }
 
+// Device time is int64 ns and the engine's math runs in seconds since its first input
+// (issue 21 item 4): a 10 kHz stream (100 µs, one SampleTimeFine tick, apart) near the end
+// of the ±292-year range gives the outputs and events of the same stream near 0. (A double
+// of device seconds there has 2 µs resolution: its sample intervals were off by 2 %.)
+TEST(RmEngine, KeepsTheTickResolutionAtTheLargestDeviceTime) {
+  RmOptions o = opts(RmMode::increment);
+  o.max_sample_rate_hz = 10000.0;
+  o.max_rev_period_s = 3.0;
+  const auto run = [&](DeviceNs shift, Collect& c) {
+    Synth s;
+    s.rate_hz = 10000.0;
+    s.t_start = 0.0;
+    s.t_lock = 2.0;
+    s.omega = 360.0 * kDeg;
+    s.shift_ns = shift;
+    RmEngine eng(o, c);
+    s.run(eng, 12.0);
+    return eng.status().counters;
+  };
+  Collect near0, far;
+  const DeviceNs shift = device_ns_max - 20 * ns_per_second;
+  const RmCounters k0 = run(0, near0), k1 = run(shift, far);
+  EXPECT_EQ(k1.samples_out_of_order, 0u);
+  EXPECT_EQ(k1.edges_out_of_order, 0u);
+  EXPECT_EQ(k1.edges_ok, k0.edges_ok);
+  ASSERT_GT(near0.out.size(), 10u);
+  ASSERT_TRUE(std::any_of(near0.out.begin(), near0.out.end(), [](const Output& x) { return x.rm; }));
+  ASSERT_EQ(far.out.size(), near0.out.size());
+  const auto same = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return (a - b).norm() <= 1e-9 * std::max(1.0, b.norm());
+  };
+  for (std::size_t i = 0; i < near0.out.size(); ++i) {
+    const Output& a = far.out[i];
+    const Output& b = near0.out[i];
+    EXPECT_NEAR(static_cast<double>(a.t_ns - shift - b.t_ns), 0.0, 1.0) << i;  // the ns they were rounded to
+    EXPECT_NEAR(a.dt, b.dt, 1e-9 * b.dt) << i;
+    EXPECT_TRUE(same(a.dv, b.dv) && same(a.dth, b.dth) && same(a.acc, b.acc) && same(a.gyr, b.gyr)) << i;
+    EXPECT_EQ(a.rm, b.rm) << i;
+    EXPECT_EQ(a.cp, b.cp) << i;
+  }
+  ASSERT_EQ(far.ev.size(), near0.ev.size());
+  for (std::size_t i = 0; i < near0.ev.size(); ++i) {
+    EXPECT_EQ(far.ev[i].kind, near0.ev[i].kind) << i;
+    EXPECT_NEAR(far.ev[i].t - to_seconds(shift), near0.ev[i].t, 4e-6) << i;  // in seconds: a double's 2 µs there
+  }
+}
+
 TEST(RmEngine, BadInputIsCountedAndDropped) {
   Synth s;
   Collect c;
@@ -470,8 +518,8 @@ TEST(RmEngine, BadInputIsCountedAndDropped) {
   ImuSample clip = s.sample(s.t_start + 0.02);
   clip.status = status_bits::acc_clip_x;
   eng.push_sample(clip);
-  eng.push_edge(ReedEdge{s.t_start - 1.0, true, 0});  // before the last sample
-  eng.push_edge(ReedEdge{std::nan(""), true, 0});
+  eng.push_edge(ReedEdge{*from_seconds(s.t_start - 1.0), true, 0});  // before the last sample
+  eng.push_edge(ReedEdge{device_ns_min, true, 0});  // the earliest device time
   for (int i = 3; i < 10; ++i) eng.push_sample(s.sample(s.t_start + 0.01 * i));
   eng.push_sample(s.sample(s.t_start + 0.5));  // a gap
   const RmCounters& k = eng.status().counters;
@@ -514,7 +562,7 @@ TEST(RmEngine, WideReacquiresAfterTrackingLoss) {
     eng.push_sample(x);
     while (ei < edges.size() && edges[ei].first < t + h) {
       if (!(edges[ei].first > hole0 && edges[ei].first < hole1))
-        eng.push_edge(ReedEdge{edges[ei].first, edges[ei].second, 0});
+        eng.push_edge(ReedEdge{*from_seconds(edges[ei].first), edges[ei].second, 0});
       ++ei;
     }
   }
@@ -522,7 +570,7 @@ TEST(RmEngine, WideReacquiresAfterTrackingLoss) {
   EXPECT_GE(eng.status().counters.gaps, 1u);
   EXPECT_EQ(eng.status().state, RmState::rotating);
   for (const Output& x : c.out)
-    if (x.rm) expect_truth(s, x, 1e-9, 1e-9);
+    if (x.rm) expect_truth(s, x, 5e-9, 1e-9);  // edges at whole ns, as in SpuriousClosureIsIgnored
 }
 
 }  // namespace

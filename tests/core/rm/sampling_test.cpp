@@ -40,7 +40,7 @@ InPlane run_window(double hz, RmMode mode, Sampling sampling) {
   double span = 0.0;
   InPlane r;
   for (const Output& x : c.out) {
-    if (!x.rm || x.t < s.t_start + s.t_lock + 40.0) continue;
+    if (!x.rm || to_seconds(x.t_ns) < s.t_start + s.t_lock + 40.0) continue;
     dv += x.dv - s.f_body * x.dt;
     dth += x.dth - s.w_body * x.dt;
     span += x.dt;
@@ -89,10 +89,9 @@ TEST(SampleKinds, EachIsKeptWhereItsValuesHold) {
     std::optional<BufferedSample> last;
     for (int k = 0; k < 6; ++k) {
       ImuSample s;
-      s.t = 10.0 + 0.01 * k;
       s.gyr = {0.0, 0.0, rate};
       s.kind = kind;
-      last = in.condition(s, 0.0, c);
+      last = in.condition(s, 10.0 + 0.01 * k, 0.0, c);
     }
     return *last;
   };

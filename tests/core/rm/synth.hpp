@@ -49,7 +49,12 @@ struct Synth {
   double gyr_noise = 0.0;   ///< white noise density [rad/s/√Hz] (0: none)
   double acc_noise = 0.0;   ///< [m/s²/√Hz]
   unsigned seed = 1;
+  /// Added to every device time handed to the engine: the same stream later on the
+  /// device's axis (the math sees the same seconds since its first input).
+  DeviceNs shift_ns = 0;
   mutable std::mt19937_64 rng{1};
+
+  DeviceNs device_ns(double t) const { return *from_seconds(t) + shift_ns; }
 
   double tau(double t) const { return t - t_start - t_lock; }
   double theta(double t) const {
@@ -78,7 +83,7 @@ struct Synth {
       return Eigen::Vector3d(c * v.x() + s * v.y(), -s * v.x() + c * v.y(), v.z());
     };
     ImuSample x;
-    x.t = t;
+    x.t_ns = device_ns(t);
     x.acc = to_sensor(f_body);
     x.acc.head<2>() += acc_bias - w * w * lever;
     x.acc.z() += acc_z_bias - tilt.dot(to_sensor(f_body).head<2>());
@@ -170,7 +175,7 @@ struct Synth {
       eng.push_sample(sample(t));
       const double t_next = t + h;
       while (ei < edges.size() && edges[ei].t < t_next) {
-        eng.push_edge(ReedEdge{edges[ei].t, edges[ei].closed, 0});
+        eng.push_edge(ReedEdge{device_ns(edges[ei].t), edges[ei].closed, 0});
         ++ei;
       }
     }

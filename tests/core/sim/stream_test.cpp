@@ -65,7 +65,7 @@ void expect_same(const Encoded& e, const Collect& c, double tol_rel, double tol_
   for (std::size_t i = 0; i < c.samples.size(); ++i) {
     const SimSample& s = e.run.samples[i];
     const ImuSample& d = c.samples[i];
-    ASSERT_EQ(d.t, s.t) << i;  // the same double: ticks / 10 000
+    ASSERT_EQ(to_seconds(d.t_ns), s.t) << i;  // the same double: ticks × 100 000 / 10⁹ = ticks / 10 000
     ASSERT_EQ(d.counter, s.packet_counter) << i;
     ASSERT_EQ(d.status, s.status) << i;
     for (int a = 0; a < 3; ++a) {
@@ -79,7 +79,7 @@ void expect_same(const Encoded& e, const Collect& c, double tol_rel, double tol_
     const SimEdge& s = e.run.edges[i];
     ASSERT_EQ(c.edges[i].closed, s.closed) << i;
     EXPECT_EQ(c.edges[i].lost_before, 0u);
-    const double err = c.edges[i].t - (e.t0 + s.t_sim);
+    const double err = to_seconds(c.edges[i].t_ns) - (e.t0 + s.t_sim);
     if (s.kind == EdgeKind::initial) {
       // The switch's level at the start can only be reported after the first frame.
       EXPECT_NEAR(err, delay_s, 1e-6);
@@ -117,7 +117,7 @@ TEST(Stream, WrapsFortyHertzDelayAndOddChunks) {
   const Encoded e = encode(o);
   const Collect c = decode(e, o, 7);
   expect_same(e, c, 1.0 / (1 << 23), 1e-30, 0.003);
-  EXPECT_GT(c.samples.back().t, 429496.7296);
+  EXPECT_GT(c.samples.back().t_ns, from_sample_time_fine(std::int64_t{1} << 32));
 }
 
 TEST(Stream, OtherPrecisionsAndItems) {
@@ -181,9 +181,9 @@ TEST(Stream, EdgesFollowTheFrameTheyAreTimedFrom) {
   Collect c = decode(e, o);
   std::size_t s = 0;
   for (const ReedEdge& edge : c.edges) {
-    while (s + 1 < c.samples.size() && c.samples[s + 1].t <= edge.t) ++s;
-    EXPECT_GE(edge.t, c.samples[s].t);
-    EXPECT_LT(edge.t - c.samples[s].t, 0.01 + 1e-6);
+    while (s + 1 < c.samples.size() && c.samples[s + 1].t_ns <= edge.t_ns) ++s;
+    EXPECT_GE(edge.t_ns, c.samples[s].t_ns);
+    EXPECT_LT(seconds_between(c.samples[s].t_ns, edge.t_ns), 0.01 + 1e-6);
   }
   // Bridge edges off: samples only.
   o.output.bridge_edges = false;

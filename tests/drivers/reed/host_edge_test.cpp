@@ -18,11 +18,11 @@ TEST(HostEdge, MapsThroughTheClockModel) {
   // Samples whose least-delayed arrivals are 4000 s + 1 ms after their device time.
   for (int i = 0; i < 200; ++i) {
     const double t = 1000.0 + i * 0.01;
-    model.observe(t, t + 4000.0 + 0.001 + ((i % 10 == 0) ? 0.0 : 0.003));
+    model.observe(*from_seconds(t), t + 4000.0 + 0.001 + ((i % 10 == 0) ? 0.0 : 0.003));
   }
   const auto mapped = to_reed_edge(edge, model);
   ASSERT_TRUE(mapped.has_value());
-  EXPECT_NEAR(mapped->t, 1000.25 - 0.001, 1e-6);
+  EXPECT_NEAR(to_seconds(mapped->t_ns), 1000.25 - 0.001, 1e-6);
   EXPECT_TRUE(mapped->closed);
   EXPECT_EQ(mapped->lost_before, 3u);
 }

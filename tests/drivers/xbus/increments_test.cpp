@@ -92,7 +92,7 @@ TEST(StreamDecoder, IncrementsGiveTheIntervalMeans) {
     EXPECT_EQ(s.kind, SampleKind::increments);
     EXPECT_EQ(s.status, 0x3u);
   }
-  EXPECT_DOUBLE_EQ(r.samples[4].t, 5.04);
+  EXPECT_EQ(r.samples[4].t_ns, 5'040'000'000);
   EXPECT_EQ(r.samples[4].counter, 4u);
   EXPECT_EQ(d.counters().samples, 5u);
   EXPECT_EQ(d.counters().mtdata2_errors, 0u);

@@ -69,7 +69,7 @@ TEST(Mtdata2FastLayout, DecodesLikeTheFullDecoder) {
         Mtdata2Sample full;
         ASSERT_TRUE(decode_mtdata2(frame_of(bytes).payload, full));
         ImuSample quick;
-        quick.t = 12.5;
+        quick.t_ns = 12'500'000'000;
         std::uint32_t stf = 0;
         ASSERT_TRUE(fast.decode(bytes, quick, stf));
         EXPECT_EQ(stf, *full.sample_time_fine);
@@ -77,7 +77,7 @@ TEST(Mtdata2FastLayout, DecodesLikeTheFullDecoder) {
         EXPECT_EQ(quick.gyr, hr ? *full.rate_of_turn_hr : *full.rate_of_turn);
         EXPECT_EQ(quick.status, full.status_word.value_or(0));
         EXPECT_EQ(quick.counter, full.packet_counter.value_or(0));
-        EXPECT_EQ(quick.t, 12.5);  // left to the caller
+        EXPECT_EQ(quick.t_ns, 12'500'000'000);  // left to the caller
       }
     }
   }

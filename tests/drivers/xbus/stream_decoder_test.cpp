@@ -32,7 +32,7 @@ TEST(StreamDecoder, SampleFromThePeerMtiG710Frame) {
   d.feed(test::section_line_bytes("RX MTData2"));
   ASSERT_EQ(r.samples.size(), 1u);
   const ImuSample& s = r.samples[0];
-  EXPECT_DOUBLE_EQ(s.t, 4562336 / 10000.0);
+  EXPECT_EQ(s.t_ns, DeviceNs{4562336} * 100000);  // exact: ticks × 100 µs
   EXPECT_NEAR(s.acc.z(), 9.795761108, 1e-9);
   EXPECT_NEAR(s.gyr.x(), -0.005199015, 1e-9);
   EXPECT_EQ(s.status, 0x81u);
@@ -48,11 +48,11 @@ TEST(StreamDecoder, SampleTimeFineWrapMidStreamKeepsTimeIncreasing) {
   StreamDecoder d(r);
   d.feed(stream);
   ASSERT_EQ(r.samples.size(), 6u);
-  EXPECT_DOUBLE_EQ(r.samples[0].t, start / 10000.0);
+  EXPECT_EQ(r.samples[0].t_ns, from_sample_time_fine(start));
   for (std::size_t i = 1; i < 6; ++i) {
-    EXPECT_NEAR(r.samples[i].t - r.samples[i - 1].t, 0.01, 1e-9) << i;
+    EXPECT_EQ(r.samples[i].t_ns - r.samples[i - 1].t_ns, 10'000'000) << i;
   }
-  EXPECT_DOUBLE_EQ(r.samples[5].t, (static_cast<double>(start) + 500.0) / 10000.0);
+  EXPECT_EQ(r.samples[5].t_ns, from_sample_time_fine(std::int64_t{start} + 500));
   EXPECT_EQ(d.counters().time_wraps, 1u);
   EXPECT_EQ(d.counters().time_regressions, 0u);
 }
@@ -65,7 +65,7 @@ TEST(StreamDecoder, SmallBackwardStepIsARegressionNotAWrap) {
   StreamDecoder d(r);
   d.feed(stream);
   ASSERT_EQ(r.samples.size(), 2u);
-  EXPECT_DOUBLE_EQ(r.samples[1].t, 4.9);
+  EXPECT_EQ(r.samples[1].t_ns, 4'900'000'000);
   EXPECT_EQ(d.counters().time_wraps, 0u);
   EXPECT_EQ(d.counters().time_regressions, 1u);
 }
@@ -82,10 +82,10 @@ TEST(StreamDecoder, BridgeEdgeTimeIsLastSamplePlusDelayPlusElapsed) {
   StreamDecoder d(r, o);
   d.feed(stream);
   ASSERT_EQ(r.edges.size(), 2u);
-  EXPECT_NEAR(r.edges[0].t, 1.0 + 300e-6 + 2500e-6, 1e-12);
+  EXPECT_EQ(r.edges[0].t_ns, 1'002'800'000);  // 1 s + 300 µs + 2500 µs
   EXPECT_TRUE(r.edges[0].closed);
   EXPECT_EQ(r.edges[0].lost_before, 0u);
-  EXPECT_NEAR(r.edges[1].t, 1.01 + 300e-6 + 700e-6, 1e-12);
+  EXPECT_EQ(r.edges[1].t_ns, 1'011'000'000);
   EXPECT_FALSE(r.edges[1].closed);
   EXPECT_EQ(d.counters().edges, 2u);
 }
@@ -210,7 +210,7 @@ TEST(StreamDecoder, HrVariantsArePreferredAndMissingDataIsSkippedWithAReason) {
   EXPECT_EQ(r.samples[0].gyr, Eigen::Vector3d(3, 3, 3));
   EXPECT_EQ(r.samples[0].status, 0x21u);
   EXPECT_EQ(r.samples[0].kind, SampleKind::high_rate);
-  EXPECT_DOUBLE_EQ(r.samples[0].t, 2.0);
+  EXPECT_EQ(r.samples[0].t_ns, 2 * ns_per_second);
   EXPECT_EQ(d.counters().no_time, 1u);
   EXPECT_EQ(d.counters().no_motion, 2u);
   EXPECT_EQ(d.counters().mtdata2_errors, 1u);
@@ -260,7 +260,7 @@ TEST(StreamDecoder, OtherFramesPassThroughAndChunkingDoesNotMatter) {
   ASSERT_EQ(whole.samples.size(), 50u);
   ASSERT_EQ(bytewise.samples.size(), 50u);
   for (std::size_t i = 0; i < 50; ++i) {
-    EXPECT_EQ(whole.samples[i].t, bytewise.samples[i].t);
+    EXPECT_EQ(whole.samples[i].t_ns, bytewise.samples[i].t_ns);
     EXPECT_EQ(whole.samples[i].acc, bytewise.samples[i].acc);
   }
   EXPECT_EQ(whole.edges.size(), 5u);
@@ -287,14 +287,14 @@ struct Reference {
       if (f.mid == mtdata2_mid) {
         Mtdata2Sample m;
         if (!decode_mtdata2(f.payload, m)) return;
-        const double t = m.sample_time_fine ? seq.note_time(*m.sample_time_fine) : 0.0;
+        const DeviceNs t = m.sample_time_fine ? seq.note_time(*m.sample_time_fine) : 0;
         if (m.packet_counter) seq.note_counter(*m.packet_counter);
         if (!m.sample_time_fine) return;
         const auto& acc = m.acceleration_hr ? m.acceleration_hr : m.acceleration;
         const auto& gyr = m.rate_of_turn_hr ? m.rate_of_turn_hr : m.rate_of_turn;
         if (!acc || !gyr) return;
         ImuSample s;
-        s.t = t;
+        s.t_ns = t;
         s.acc = *acc;
         s.gyr = *gyr;
         s.status = m.status_word ? *m.status_word : m.status_byte.value_or(0);
@@ -305,7 +305,7 @@ struct Reference {
         if (!e || e->level > 1 || (last_seq && *last_seq == e->seq)) return;
         last_seq = e->seq;
         if (!seq.have_time) return;
-        edges.push_back(ReedEdge{seq.last_t + e->elapsed_us * 1e-6, e->level == 1, 0});
+        edges.push_back(ReedEdge{seq.last_t_ns + DeviceNs{e->elapsed_us} * 1000, e->level == 1, 0});
       } else {
         messages.push_back(f.mid);
       }
@@ -379,7 +379,7 @@ TEST(StreamDecoder, TheFastPathDecodesExactlyWhatFrameByFrameDecodingGives) {
     decoder.finish();
     ASSERT_EQ(got.samples.size(), ref.samples.size()) << "seed " << seed;
     for (std::size_t i = 0; i < ref.samples.size(); ++i) {
-      ASSERT_EQ(got.samples[i].t, ref.samples[i].t) << "seed " << seed << " sample " << i;
+      ASSERT_EQ(got.samples[i].t_ns, ref.samples[i].t_ns) << "seed " << seed << " sample " << i;
       ASSERT_EQ(got.samples[i].acc, ref.samples[i].acc) << "seed " << seed << " sample " << i;
       ASSERT_EQ(got.samples[i].gyr, ref.samples[i].gyr) << "seed " << seed << " sample " << i;
       ASSERT_EQ(got.samples[i].status, ref.samples[i].status) << "seed " << seed << " sample " << i;
@@ -387,7 +387,7 @@ TEST(StreamDecoder, TheFastPathDecodesExactlyWhatFrameByFrameDecodingGives) {
     }
     ASSERT_EQ(got.edges.size(), ref.edges.size()) << "seed " << seed;
     for (std::size_t i = 0; i < ref.edges.size(); ++i) {
-      EXPECT_EQ(got.edges[i].t, ref.edges[i].t) << "seed " << seed;
+      EXPECT_EQ(got.edges[i].t_ns, ref.edges[i].t_ns) << "seed " << seed;
       EXPECT_EQ(got.edges[i].closed, ref.edges[i].closed) << "seed " << seed;
     }
     EXPECT_EQ(got.messages, ref.messages) << "seed " << seed;
