@@ -46,14 +46,18 @@ inline std::optional<DeviceNs> from_seconds(double s) {
   return static_cast<DeviceNs>(ns);
 }
 
+/// t + d, saturated at the int64 range.
+constexpr DeviceNs add_ns(DeviceNs t, DeviceNs d) {
+  DeviceNs r = 0;
+  if (__builtin_add_overflow(t, d, &r)) return d > 0 ? device_ns_max : device_ns_min;
+  return r;
+}
+
 /// t + s seconds, rounded to the nearest ns and saturated (non-finite s: saturated by sign,
 /// NaN: t). For mapping a difference the math computed back onto the device axis.
 inline DeviceNs add_seconds(DeviceNs t, double s) {
   if (std::isnan(s)) return t;
-  const std::optional<DeviceNs> d = from_seconds(std::isinf(s) ? (s > 0 ? 1e300 : -1e300) : s);
-  DeviceNs r = 0;
-  if (__builtin_add_overflow(t, *d, &r)) return *d > 0 ? device_ns_max : device_ns_min;
-  return r;
+  return add_ns(t, *from_seconds(std::isinf(s) ? (s > 0 ? 1e300 : -1e300) : s));
 }
 
 /// SampleTimeFine ticks (100 µs, already unwrapped past 2^32) as ns, exactly; saturated

@@ -131,8 +131,8 @@ void InputStage::on_outer_frame(const xbus::Frame& f) {
     const std::optional<std::uint32_t> last = decoder_->last_sample_time_fine();
     if (last) {
       const std::uint32_t forward = *stf - *last;  // mod 2^32, like the decoder's unwrap
-      t = forward < 0x80000000u ? *last_t + from_sample_time_fine(forward)
-                                : *last_t - from_sample_time_fine(*last - *stf);
+      t = forward < 0x80000000u ? add_ns(*last_t, from_sample_time_fine(forward))
+                                : add_ns(*last_t, -from_sample_time_fine(*last - *stf));
     }
   }
   while (!pending_.empty() && pending_.front().t_ns <= t) {

@@ -54,6 +54,10 @@ TEST(DeviceTime, DifferencesKeepNanosecondsAtAnyTime) {
   EXPECT_EQ(add_seconds(far, std::numeric_limits<double>::infinity()), device_ns_max);
   EXPECT_EQ(add_seconds(far, -std::numeric_limits<double>::infinity()), device_ns_min);
   EXPECT_EQ(add_seconds(far, std::nan("")), far);
+  EXPECT_EQ(add_ns(far, 10 * ns_per_second), device_ns_max);  // exactly the end
+  EXPECT_EQ(add_ns(far, 11 * ns_per_second), device_ns_max);
+  EXPECT_EQ(add_ns(device_ns_min + 1, -2), device_ns_min);
+  EXPECT_EQ(add_ns(-5, 3), -2);
 }
 
 }  // namespace
