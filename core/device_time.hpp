@@ -57,7 +57,8 @@ constexpr DeviceNs add_ns(DeviceNs t, DeviceNs d) {
 /// NaN: t). For mapping a difference the math computed back onto the device axis.
 inline DeviceNs add_seconds(DeviceNs t, double s) {
   if (std::isnan(s)) return t;
-  return add_ns(t, *from_seconds(std::isinf(s) ? (s > 0 ? 1e300 : -1e300) : s));
+  if (std::isinf(s)) return s > 0 ? device_ns_max : device_ns_min;
+  return add_ns(t, *from_seconds(s));
 }
 
 /// SampleTimeFine ticks (100 µs, already unwrapped past 2^32) as ns, exactly; saturated
