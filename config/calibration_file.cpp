@@ -82,8 +82,8 @@ CalibrationLoad load_calibration(const std::string& directory, int magnets) {
     const std::optional<std::string> text = read_text_file(path);
     if (!text) throw ConfigError("", "cannot read", ErrorKind::unreadable);
     InstallationCalibration c = calibration_from_json(parse_json_with_comments(*text, path));
-    if (auto bad = c.validate(magnets)) {
-      out.problem = path + ": " + bad->text() + " (ignored)";
+    if (auto ok = c.validate(magnets); !ok) {
+      out.problem = path + ": " + ok.error().text() + " (ignored)";
       return out;
     }
     out.calibration = c;

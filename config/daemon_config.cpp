@@ -255,7 +255,7 @@ void validate_sections(const DaemonConfig& c) {
   };
   check("/device", c.device.validate());
   check("/publish", c.publish.validate());
-  check("/rm", to_expected(c.rm.validate()));
+  check("/rm", c.rm.validate());
 }
 
 }  // namespace

@@ -195,7 +195,7 @@ sim::SimOptions load_sim_options(const nlohmann::json& doc, const sim::SimOption
   top.read_object("vehicle", [&](ObjectReader& r) { read_vehicle(r, o.vehicle); });
   top.read_object("output", [&](ObjectReader& r) { read_output(r, o.output); });
   top.finish();
-  if (const auto e = sim::validate(o)) throw ConfigError("/" + e->path(), e->reason);
+  if (const auto ok = sim::validate(o); !ok) throw ConfigError(ok.error().pointer, ok.error().message);
   return o;
 }
 

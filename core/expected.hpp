@@ -31,7 +31,7 @@ namespace rimu {
 enum class ErrorKind {
   invalid,     ///< a value is not usable (its pointer names it)
   unreadable,  ///< a file cannot be opened or read
-  syntax,      ///< an input is not well-formed (JSON syntax)
+  syntax,      ///< an input is not well-formed (JSON syntax, a --set that is not KEY=VALUE)
   unavailable  ///< a device, host or port cannot be used now (it may come back)
 };
 

@@ -13,19 +13,19 @@ std::size_t bucket_capacity(const DeviceClockOptions& o) {
 }
 }  // namespace
 
-std::optional<FieldError> validate(const DeviceClockOptions& o) {
-  if (!(o.bucket_s > 0.0)) return FieldError{"bucket_s", "must be > 0", &o.bucket_s};
-  if (!(o.offset_window_s >= o.bucket_s)) return FieldError{"offset_window_s", "must be >= bucket_s", &o.offset_window_s};
+Expected<void> validate(const DeviceClockOptions& o) {
+  if (!(o.bucket_s > 0.0)) return Error::at(&o.bucket_s, "/bucket_s", "must be > 0");
+  if (!(o.offset_window_s >= o.bucket_s)) return Error::at(&o.offset_window_s, "/offset_window_s", "must be >= bucket_s");
   if (!(o.drift_window_s >= o.offset_window_s))
-    return FieldError{"drift_window_s", "must be >= offset_window_s", &o.drift_window_s};
+    return Error::at(&o.drift_window_s, "/drift_window_s", "must be >= offset_window_s");
   if (!(o.drift_min_span_s > 0.0) || o.drift_min_span_s > o.drift_window_s) {
-    return FieldError{"drift_min_span_s", "must be > 0 and <= drift_window_s", &o.drift_min_span_s};
+    return Error::at(&o.drift_min_span_s, "/drift_min_span_s", "must be > 0 and <= drift_window_s");
   }
   if (!(o.fixed_latency_s >= 0.0) || !std::isfinite(o.fixed_latency_s)) {
-    return FieldError{"fixed_latency_s", "must be a finite value >= 0", &o.fixed_latency_s};
+    return Error::at(&o.fixed_latency_s, "/fixed_latency_s", "must be a finite value >= 0");
   }
-  if (!(o.reset_threshold_s > 0.0)) return FieldError{"reset_threshold_s", "must be > 0", &o.reset_threshold_s};
-  return std::nullopt;
+  if (!(o.reset_threshold_s > 0.0)) return Error::at(&o.reset_threshold_s, "/reset_threshold_s", "must be > 0");
+  return {};
 }
 
 DeviceClockModel::DeviceClockModel(DeviceClockOptions options)

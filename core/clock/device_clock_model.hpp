@@ -3,7 +3,7 @@
 // from when the device's samples arrive on the host. Used to put host-timestamped reed
 // edges (GPIO line, serial modem line) on the device's time axis.
 #include "core/device_time.hpp"
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 #include "core/clock/lower_envelope.hpp"
 #include "core/fixed_ring.hpp"
 
@@ -39,7 +39,7 @@ struct DeviceClockOptions {
 
 /// Checks the options; nullopt when they are usable, else the field and what is wrong
 /// (offset_window_s: "must be >= bucket_s").
-std::optional<FieldError> validate(const DeviceClockOptions& options);
+Expected<void> validate(const DeviceClockOptions& options);
 
 /// Estimates host_time ≈ device_time + offset + drift · (device_time − reference).
 ///

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 
 namespace rimu {
 
@@ -50,7 +50,7 @@ struct InstallationCalibration {
     return magnet_revs > 0 || axial_scale_revs > 0 || coupling_revs > 0 || profile_revs > 0 || axial_acc_s > 0.0;
   }
   /// nullopt when usable with `expected_magnets` magnets; otherwise the field and what is wrong.
-  std::optional<FieldError> validate(int expected_magnets) const;
+  Expected<void> validate(int expected_magnets) const;
 };
 
 }  // namespace rimu

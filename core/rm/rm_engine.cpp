@@ -127,7 +127,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         spacing(two_pi / o.magnets),
         sink(&sink_) {
     st.axial_acc_state = o.axial_acc && axial_acc.site_known() ? AxialAccState::learning : AxialAccState::no_site;
-    if (saved && saved->any() && !saved->validate(o.magnets)) load(*saved);
+    if (saved && saved->any() && saved->validate(o.magnets)) load(*saved);
   }
 
   RmOptions o;
@@ -258,11 +258,11 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     return ev;
   }
   void event(const RmEvent& ev) {
-    RmEvent out = ev;  // its times on the device's axis
-    out.t = device_seconds(ev.t);
-    if (std::isfinite(ev.t0)) out.t0 = device_seconds(ev.t0);
-    if (std::isfinite(ev.t1)) out.t1 = device_seconds(ev.t1);
-    sink->on_event(out);
+    RmEvent on_axis = ev;  // its times on the device's axis
+    on_axis.t = device_seconds(ev.t);
+    if (std::isfinite(ev.t0)) on_axis.t0 = device_seconds(ev.t0);
+    if (std::isfinite(ev.t1)) on_axis.t1 = device_seconds(ev.t1);
+    sink->on_event(on_axis);
   }
   void event(double t, RmEventKind kind, RmCause cause = RmCause::none) { event(make_event(t, kind, cause)); }
 

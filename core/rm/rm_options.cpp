@@ -20,36 +20,35 @@ namespace {
 bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 }  // namespace
 
-std::optional<FieldError> RmOptions::validate() const {
+Expected<void> RmOptions::validate() const {
   // The keys of the config file have their ranges in its schema (config/daemon_config.cpp),
   // in the file's units, once; what is left here spans fields, or is a tuning constant the
   // file has no key for.
   if (points < 1 || magnets % points != 0)
-    return FieldError{"magnets", std::to_string(magnets) + " magnets cannot be split into " + std::to_string(points) +
-                                     " control points: must be a multiple of points",
-                      &magnets};
+    return Error::at(&magnets, "/magnets", std::to_string(magnets) + " magnets cannot be split into " + std::to_string(points) +
+                                     " control points: must be a multiple of points");
   if (!finite_in(axial_bias_min_s, 0.0, axial_bias_window_s))
-    return FieldError{"axial_bias_min_s", "must be 0..axial_bias_window_s", &axial_bias_min_s};
+    return Error::at(&axial_bias_min_s, "/axial_bias_min_s", "must be 0..axial_bias_window_s");
   if (max_sample_rate_hz * max_rev_period_s > 5.0e5)
-    return FieldError{"max_rev_period_s", "max_sample_rate_hz × max_rev_period_s must be ≤ 500000 samples", &max_rev_period_s};
+    return Error::at(&max_rev_period_s, "/max_rev_period_s", "max_sample_rate_hz × max_rev_period_s must be ≤ 500000 samples");
   // Tuning constants without a key (only code sets them).
-  if (!finite_in(vibration_sigmas, 1.0, 1000.0)) return FieldError{"vibration_sigmas", "must be 1..1000", &vibration_sigmas};
-  if (!finite_in(still_rate_rad_s, 1e-5, 1.0)) return FieldError{"still_rate_rad_s", "must be 1e-5..1 rad/s", &still_rate_rad_s};
-  if (!finite_in(still_force_m_s2, 1e-4, 10.0)) return FieldError{"still_force_m_s2", "must be 1e-4..10 m/s²", &still_force_m_s2};
-  if (!finite_in(rough_ratio, 1.5, 1e6)) return FieldError{"rough_ratio", "must be 1.5..1e6", &rough_ratio};
-  if (!finite_in(axial_zupt_max_rad_s, 0.0, 1.0)) return FieldError{"axial_zupt_max_rad_s", "must be 0..1 rad/s", &axial_zupt_max_rad_s};
+  if (!finite_in(vibration_sigmas, 1.0, 1000.0)) return Error::at(&vibration_sigmas, "/vibration_sigmas", "must be 1..1000");
+  if (!finite_in(still_rate_rad_s, 1e-5, 1.0)) return Error::at(&still_rate_rad_s, "/still_rate_rad_s", "must be 1e-5..1 rad/s");
+  if (!finite_in(still_force_m_s2, 1e-4, 10.0)) return Error::at(&still_force_m_s2, "/still_force_m_s2", "must be 1e-4..10 m/s²");
+  if (!finite_in(rough_ratio, 1.5, 1e6)) return Error::at(&rough_ratio, "/rough_ratio", "must be 1.5..1e6");
+  if (!finite_in(axial_zupt_max_rad_s, 0.0, 1.0)) return Error::at(&axial_zupt_max_rad_s, "/axial_zupt_max_rad_s", "must be 0..1 rad/s");
   if (!finite_in(axial_acc_max_change, 0.0, 10.0))
-    return FieldError{"axial_acc_max_change", "must be 0..10 m/s²", &axial_acc_max_change};
+    return Error::at(&axial_acc_max_change, "/axial_acc_max_change", "must be 0..10 m/s²");
   if (!finite_in(axial_acc_max_drift, 0.0, 10.0))
-    return FieldError{"axial_acc_max_drift", "must be 0..10 m/s²", &axial_acc_max_drift};
+    return Error::at(&axial_acc_max_drift, "/axial_acc_max_drift", "must be 0..10 m/s²");
   if (!finite_in(vertical_tolerance_deg, 0.0, 45.0))
-    return FieldError{"vertical_tolerance_deg", "must be 0..45", &vertical_tolerance_deg};
-  if (!finite_in(min_width_ratio, 0.0, 0.9)) return FieldError{"min_width_ratio", "must be 0..0.9", &min_width_ratio};
+    return Error::at(&vertical_tolerance_deg, "/vertical_tolerance_deg", "must be 0..45");
+  if (!finite_in(min_width_ratio, 0.0, 0.9)) return Error::at(&min_width_ratio, "/min_width_ratio", "must be 0..0.9");
   if (!finite_in(motion_threshold_rad_s, 1e-4, 10.0))
-    return FieldError{"motion_threshold_rad_s", "must be 1e-4..10 rad/s", &motion_threshold_rad_s};
-  if (!finite_in(stop_s, 0.0, 3600.0)) return FieldError{"stop_s", "must be 0..3600 s", &stop_s};
-  if (!finite_in(gap_factor, 1.5, 1000.0)) return FieldError{"gap_factor", "must be 1.5..1000", &gap_factor};
-  return std::nullopt;
+    return Error::at(&motion_threshold_rad_s, "/motion_threshold_rad_s", "must be 1e-4..10 rad/s");
+  if (!finite_in(stop_s, 0.0, 3600.0)) return Error::at(&stop_s, "/stop_s", "must be 0..3600 s");
+  if (!finite_in(gap_factor, 1.5, 1000.0)) return Error::at(&gap_factor, "/gap_factor", "must be 1.5..1000");
+  return {};
 }
 
 std::size_t RmOptions::buffer_capacity() const {

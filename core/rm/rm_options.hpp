@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 #include "core/output.hpp"
 
 namespace rimu {
@@ -117,7 +117,7 @@ struct RmOptions {
   /// size, axial_bias_min_s within the window) and the tuning constants without a config
   /// key are in range; otherwise the member at fault (config/ finds its key in the file)
   /// and what is wrong. A key's own range is the config schema's.
-  std::optional<FieldError> validate() const;
+  Expected<void> validate() const;
 
   /// Samples the engine's ring buffer holds: one slowest revolution at the highest rate.
   std::size_t buffer_capacity() const;

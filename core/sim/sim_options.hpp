@@ -3,7 +3,7 @@
 // switch, vehicle and output. Values are in the units their names say (the config file's
 // units, docs/simulator.md); the models convert to SI once when they are built.
 // config/sim_config reads and writes these from/to JSON under the same key names.
-#include "core/field_error.hpp"
+#include "core/expected.hpp"
 
 #include <array>
 #include <cstdint>
@@ -221,7 +221,7 @@ struct SimOptions {
 /// reader as well). nullopt when the options are usable, else the field at fault — its path
 /// below SimOptions, which is its key's in rimu-sim's config file ("reed/half_width_deg") —
 /// and what is wrong.
-std::optional<FieldError> validate(const SimOptions& options);
+Expected<void> validate(const SimOptions& options);
 
 /// Realised magnet angles [rad]: k·2π/M + error_k.
 std::vector<double> magnet_angles_rad(const ReedOptions& reed);

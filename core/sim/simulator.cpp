@@ -19,7 +19,7 @@ constexpr std::size_t max_history = 1'000'000;
 namespace {
 
 const SimOptions& checked(const SimOptions& options) {
-  if (const auto e = validate(options)) throw std::invalid_argument("/" + e->text());
+  if (const auto ok = validate(options); !ok) throw std::invalid_argument(ok.error().text());
   return options;
 }
 

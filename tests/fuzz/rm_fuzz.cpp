@@ -303,8 +303,8 @@ Options read_options(Reader& r) {
   o.coupling_lock_revs = 2;
   o.bias_revs = 2;
   o.standstill_revs = 1.0;
-  if (const auto bad = o.validate()) {
-    std::fprintf(stderr, "rm_fuzz: options invalid: %s\n", bad->text().c_str());
+  if (const auto ok = o.validate(); !ok) {
+    std::fprintf(stderr, "rm_fuzz: options invalid: %s\n", ok.error().text().c_str());
     std::abort();
   }
   return x;
@@ -577,7 +577,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   bool use_saved = false;
   if (opt.saved) {
     saved = read_saved(r, opt.o.magnets);
-    use_saved = saved.any() && !saved.validate(opt.o.magnets);
+    use_saved = saved.any() && saved.validate(opt.o.magnets).has_value();
   }
   Checker chk;
   RmEngine eng(opt.o, chk, use_saved ? &saved : nullptr);
@@ -604,8 +604,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const InstallationCalibration inst = eng.installation();
   if (inst.any()) {
-    if (const auto bad = inst.validate(opt.o.magnets)) {
-      std::fprintf(stderr, "rm_fuzz: installation(): %s\n", bad->text().c_str());
+    if (const auto ok = inst.validate(opt.o.magnets); !ok) {
+      std::fprintf(stderr, "rm_fuzz: installation(): %s\n", ok.error().text().c_str());
       if (chk.plausible_input) fail("installation() does not validate");
     }
   }

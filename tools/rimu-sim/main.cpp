@@ -46,7 +46,7 @@ int run(const rimu::sim::CommandLine& cl) {
     options = config::load_sim_options(doc);
     if (cl.randomize) {
       options = sim::randomize_imperfections(options, *cl.randomize);
-      if (const auto e = sim::validate(options)) throw config::ConfigError("/" + e->path(), e->reason);
+      if (const auto ok = sim::validate(options); !ok) throw config::ConfigError(ok.error().pointer, ok.error().message);
     }
     if (!cl.sets.empty()) {
       nlohmann::json effective = config::sim_options_to_json(options);

@@ -151,12 +151,13 @@ TEST(DeviceClockModel, StartsOverWhenTheDeviceClockRestarts) {
 
 TEST(DeviceClockModel, ValidateNamesTheField) {
   DeviceClockOptions o;
-  EXPECT_FALSE(validate(o));
+  EXPECT_TRUE(validate(o));
   o.offset_window_s = 0.1;
-  EXPECT_EQ(validate(o)->field, "offset_window_s");
+  EXPECT_EQ(validate(o).error().pointer, "/offset_window_s");
+  EXPECT_EQ(validate(o).error().member, &o.offset_window_s);
   o = {};
   o.bucket_s = 0.0;
-  EXPECT_EQ(validate(o)->field, "bucket_s");
+  EXPECT_EQ(validate(o).error().pointer, "/bucket_s");
 }
 
 }  // namespace

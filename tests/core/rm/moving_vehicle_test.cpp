@@ -334,17 +334,17 @@ TEST(InstallationCalibration, ValidateNamesTheField) {
   for (int k = 0; k < 4; ++k) c.magnet_angles[static_cast<std::size_t>(k)] = k * std::numbers::pi / 2;
   c.coupling_revs = 10;
   c.gyr_coupling = {0.004, 0.0};
-  EXPECT_FALSE(c.validate(4));
-  EXPECT_NE(c.validate(8)->text().find("magnets"), std::string::npos);
+  EXPECT_TRUE(c.validate(4));
+  EXPECT_NE(c.validate(8).error().text().find("magnets"), std::string::npos);
   c.magnet_angles[2] += 0.5;
-  EXPECT_NE(c.validate(4)->text().find("magnet_angles/2"), std::string::npos);
+  EXPECT_NE(c.validate(4).error().text().find("magnet_angles/2"), std::string::npos);
   c.magnet_angles[2] -= 0.5;
   c.gyr_coupling = {NAN, 0.0};
-  EXPECT_NE(c.validate(4)->text().find("gyr_coupling"), std::string::npos);
+  EXPECT_NE(c.validate(4).error().text().find("gyr_coupling"), std::string::npos);
   c.gyr_coupling = {0.0, 0.0};
   c.axial_scale_revs = 8;
   c.axial_scale = 0.2;
-  EXPECT_NE(c.validate(4)->text().find("axial_scale"), std::string::npos);
+  EXPECT_NE(c.validate(4).error().text().find("axial_scale"), std::string::npos);
 }
 
 RmOptions increment() {
@@ -371,7 +371,7 @@ TEST(RmEngine, SavedConstantsApplyFromTheStart) {
   EXPECT_EQ(saved.axial_scale_revs, 8);
   EXPECT_GT(saved.coupling_revs, 4);
   EXPECT_NEAR(saved.axial_scale, 0.001, 1e-7);
-  ASSERT_FALSE(saved.validate(4));
+  ASSERT_TRUE(saved.validate(4));
   // The next start: the constants hold before any revolution is complete.
   Collect none;
   RmEngine next(increment(), none, &saved);

@@ -9,10 +9,10 @@ namespace rimu {
 namespace {
 
 TEST(RmOptions, DefaultsAreValid) {
-  EXPECT_FALSE(RmOptions{}.validate().has_value());
+  EXPECT_TRUE(RmOptions{}.validate().has_value());
   RmOptions o;
   o.latitude_deg = 50.45;
-  EXPECT_FALSE(o.validate().has_value());
+  EXPECT_TRUE(o.validate().has_value());
   EXPECT_GE(o.buffer_capacity(), 10000u);
 }
 
@@ -50,20 +50,20 @@ TEST(RmOptions, EveryBadValueIsRejectedNamingItsKey) {
   for (const Bad& b : bad) {
     RmOptions o;
     b.set(o);
-    const auto err = o.validate();
-    ASSERT_TRUE(err.has_value()) << b.key;
-    EXPECT_EQ(err->field, b.key) << err->text();
-    EXPECT_EQ(err->text().rfind(std::string(b.key) + ": ", 0), 0u) << err->text();
+    const auto ok = o.validate();
+    ASSERT_FALSE(ok.has_value()) << b.key;
+    EXPECT_EQ(ok.error().pointer, "/" + std::string(b.key)) << ok.error().text();
+    EXPECT_EQ(ok.error().text().rfind("/" + std::string(b.key) + ": ", 0), 0u) << ok.error().text();
   }
   RmOptions six;
   six.magnets = 6;
   six.points = 2;
-  EXPECT_FALSE(six.validate().has_value());
+  EXPECT_TRUE(six.validate().has_value());
   RmOptions three;
   three.points = 3;
-  EXPECT_EQ(three.validate()->text(),
-            "magnets: 4 magnets cannot be split into 3 control points: must be a multiple of points");
-  EXPECT_EQ(three.validate()->member, &three.magnets);
+  EXPECT_EQ(three.validate().error().text(),
+            "/magnets: 4 magnets cannot be split into 3 control points: must be a multiple of points");
+  EXPECT_EQ(three.validate().error().member, &three.magnets);
 }
 
 }  // namespace

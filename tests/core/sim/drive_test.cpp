@@ -275,7 +275,10 @@ TEST(Drive, SimulatorTruthCarriesStandingAndSpeed) {
 }
 
 TEST(Drive, ValidationNamesThePointer) {
-  auto error = [](const SimOptions& o) { return "/" + validate(o).value_or(FieldError{}).path(); };
+  auto error = [](const SimOptions& o) {
+    const Expected<void> ok = validate(o);
+    return ok ? std::string("/") : ok.error().pointer;
+  };
   SimOptions o;
   o.vehicle.standstill_s = -1.0;
   EXPECT_EQ(error(o), "/vehicle/standstill_s");
@@ -298,7 +301,7 @@ TEST(Drive, ValidationNamesThePointer) {
   o.vehicle.vibration = std::nan("");
   EXPECT_EQ(error(o), "/vehicle/vibration");
   o.vehicle.vibration = 1.0;
-  EXPECT_FALSE(validate(o).has_value());
+  EXPECT_TRUE(validate(o).has_value());
 }
 
 }  // namespace

@@ -221,7 +221,7 @@ TEST(Imperfections, RandomizedValuesStayWithinTheirBounds) {
   for (int seed = 0; seed < draws; ++seed) {
     base.reed.magnets = seed % 3 == 0 ? 16 : 4;
     const SimOptions o = randomize_imperfections(base, static_cast<std::uint64_t>(seed));
-    ASSERT_FALSE(validate(o).has_value()) << "seed " << seed << ": " << validate(o)->text();
+    ASSERT_TRUE(validate(o).has_value()) << "seed " << seed << ": " << validate(o).error().text();
     const GyroOptions& g = o.sensor.gyro;
     const AccOptions& a = o.sensor.acc;
     for (int i = 0; i < 3; ++i) {

@@ -246,20 +246,20 @@ TEST(SimSampling, ValidationNamesTheKey) {
   SimOptions o = test::quiet_options(2.0);
   o.sensor.sampling = Sampling::mean;
   o.sensor.internal_rate_hz = 400.0;
-  ASSERT_TRUE(validate(o));
-  EXPECT_EQ(validate(o)->path(), "sensor/internal_rate_hz");
+  ASSERT_FALSE(validate(o));
+  EXPECT_EQ(validate(o).error().pointer, "/sensor/internal_rate_hz");
   o.sensor.internal_rate_hz = 850.0;
-  ASSERT_TRUE(validate(o));
-  EXPECT_EQ(validate(o)->path(), "sensor/internal_rate_hz");
+  ASSERT_FALSE(validate(o));
+  EXPECT_EQ(validate(o).error().pointer, "/sensor/internal_rate_hz");
   o.sensor.internal_rate_hz = 1000.0;
-  EXPECT_FALSE(validate(o));
+  EXPECT_TRUE(validate(o));
   o.sensor.hr_delay_s = 0.01;  // one whole interval at 100 Hz
-  ASSERT_TRUE(validate(o));
-  EXPECT_EQ(validate(o)->path(), "sensor/hr_delay_s");
+  ASSERT_FALSE(validate(o));
+  EXPECT_EQ(validate(o).error().pointer, "/sensor/hr_delay_s");
   o.sensor.sampling = Sampling::point;
   o.sensor.hr_delay_s = 0.0;
   o.sensor.internal_rate_hz = 850.0;  // not used by point sampling
-  EXPECT_FALSE(validate(o));
+  EXPECT_TRUE(validate(o));
 }
 
 }  // namespace

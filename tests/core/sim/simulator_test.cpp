@@ -177,7 +177,7 @@ TEST(Simulator, NoiseTruthIsTheWhiteNoiseIntegralInTheBodyFrame) {
 
 TEST(Simulator, DefaultRunShape) {
   SimOptions o;
-  EXPECT_FALSE(validate(o).has_value());
+  EXPECT_TRUE(validate(o).has_value());
   EXPECT_EQ(sample_count(o), 33000u);
   o.duration_s = 60.0;
   const test::Run r = test::run(o);
