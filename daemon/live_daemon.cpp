@@ -104,13 +104,12 @@ struct LiveDaemon::Impl {
 // ---- start and stop ---------------------------------------------------------------------
 
 int LiveDaemon::Impl::run() {
-  publish::PublishSettings settings;
-  try {
-    settings = publish::PublishSettings::from_options(cfg.publish);
-  } catch (const std::invalid_argument& e) {
-    spdlog::error("{}: {}", path, e.what());
+  const Expected<publish::PublishSettings> published = publish::PublishSettings::from_options(cfg.publish);
+  if (!published) {
+    spdlog::error("{}: {}", path, published.error().text());
     return EX_CONFIG;
   }
+  const publish::PublishSettings& settings = *published;
   reply_format = std::make_unique<JsonReplyFormat>([this] { return pipeline ? pipeline->status_text() : std::string(); });
   try {
     publisher = std::make_unique<publish::Publisher>(io, settings, *reply_format);
@@ -189,8 +188,13 @@ int LiveDaemon::Impl::start_metrics(const publish::PublishSettings& settings) {
   if (cfg.publish.metrics.empty()) return EX_OK;
   metrics::MetricsServerOptions o;
   o.allow = settings.allow;
+  const Expected<asio::ip::tcp::endpoint> listen = metrics::metrics_endpoint(cfg.publish.metrics);
+  if (!listen) {
+    spdlog::error("{}: {}", path, listen.error().text());
+    return EX_CONFIG;
+  }
+  o.listen = *listen;
   try {
-    o.listen = metrics::metrics_endpoint(cfg.publish.metrics);
     // The status text is made on the I/O thread (as for a `status` request), the page here.
     metrics = std::make_unique<metrics::MetricsServer>(main_io, std::move(o), [this](auto done) {
       asio::post(io, [this, done = std::move(done)]() mutable {
@@ -198,9 +202,6 @@ int LiveDaemon::Impl::start_metrics(const publish::PublishSettings& settings) {
         asio::post(main_io, [done = std::move(done), status = std::move(status)]() mutable { done(std::move(status)); });
       });
     });
-  } catch (const std::invalid_argument& e) {
-    spdlog::error("{}: {}", path, e.what());
-    return EX_CONFIG;
   } catch (const std::system_error& e) {
     spdlog::error("{} — check publish.metrics", e.what());
     return EX_OSERR;
@@ -309,16 +310,24 @@ void LiveDaemon::Impl::watch_signals() {
 void LiveDaemon::Impl::reload() {
   notifier.reloading();
   spdlog::info("SIGHUP: re-reading {}", path);
-  ReloadPlan plan;
-  try {
-    plan = plan_reload(cfg, config::load_daemon_config_file(path));
-  } catch (const std::exception& e) {
-    const std::string why = e.what();
+  const auto failed = [this](const std::string& why) {
     spdlog::error("reload failed, keeping the running config: {}", why);
     asio::post(io, [this, why] { pipeline->daemon_event("reload_failed", why); });
     notifier.ready(summary.describe());
+  };
+  config::DaemonConfig next;
+  try {
+    next = config::load_daemon_config_file(path);
+  } catch (const std::exception& e) {
+    failed(e.what());
     return;
   }
+  const Expected<ReloadPlan> planned = plan_reload(cfg, next);
+  if (!planned) {
+    failed(planned.error().text());
+    return;
+  }
+  const ReloadPlan& plan = *planned;
   // Everything is validated: apply the live settings on the I/O thread.
   const std::string applied = join_pointers(plan.applied);
   const std::string restart = plan.restart_needed.empty() ? std::string() : join_pointers(plan.restart_needed);

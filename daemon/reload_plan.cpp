@@ -30,7 +30,7 @@ void add_unique(std::vector<std::string>& v, const std::string& s) {
 
 }  // namespace
 
-ReloadPlan plan_reload(const config::DaemonConfig& running, const config::DaemonConfig& next) {
+Expected<ReloadPlan> plan_reload(const config::DaemonConfig& running, const config::DaemonConfig& next) {
   ReloadPlan plan;
   for (const std::string& p : config::restart_required_changes(running, next)) add_unique(plan.restart_needed, setting_of(p));
   const nlohmann::json diff = nlohmann::json::diff(config::daemon_config_to_json(running), config::daemon_config_to_json(next));
@@ -51,7 +51,9 @@ ReloadPlan plan_reload(const config::DaemonConfig& running, const config::Daemon
   p.host_request_rate_per_s = next.publish.host_request_rate_per_s;
   plan.log_level_changed = running.log.level != next.log.level;
   plan.next_running.log.level = next.log.level;
-  plan.publish = publish::PublishSettings::from_options(p);  // may throw: nothing applied
+  Expected<publish::PublishSettings> settings = publish::PublishSettings::from_options(p);
+  if (!settings) return settings.error();  // nothing applied
+  plan.publish = std::move(*settings);
   return plan;
 }
 

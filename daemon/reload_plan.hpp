@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "config/daemon_config.hpp"
+#include "core/expected.hpp"
 #include "daemon/publish/publish_settings.hpp"
 
 namespace rimu {
@@ -24,8 +25,9 @@ struct ReloadPlan {
   bool log_level_changed = false;
 };
 
-/// Throws std::invalid_argument ("<pointer>: <what>") when a live setting is unusable.
-ReloadPlan plan_reload(const config::DaemonConfig& running, const config::DaemonConfig& next);
+/// The Error of PublishSettings::from_options (text() "<pointer>: <what>") when a live
+/// setting is unusable.
+Expected<ReloadPlan> plan_reload(const config::DaemonConfig& running, const config::DaemonConfig& next);
 
 /// "a, b, c" (or "none").
 std::string join_pointers(const std::vector<std::string>& pointers);

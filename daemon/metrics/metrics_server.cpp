@@ -10,7 +10,6 @@
 #include <time.h>
 
 #include <array>
-#include <stdexcept>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -42,13 +41,10 @@ bool head_complete(std::string_view s) {
 
 }  // namespace
 
-tcp::endpoint metrics_endpoint(std::string_view text) {
-  try {
-    const asio::ip::udp::endpoint ep = publish::resolve_udp_endpoint(text);  // same syntax and resolution
-    return {ep.address(), ep.port()};
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("/publish/metrics: ") + e.what());
-  }
+Expected<tcp::endpoint> metrics_endpoint(std::string_view text) {
+  const Expected<asio::ip::udp::endpoint> ep = publish::resolve_udp_endpoint(text);  // same syntax and resolution
+  if (!ep) return Error{ep.error().kind, "/publish/metrics", ep.error().text()};
+  return tcp::endpoint{ep->address(), ep->port()};
 }
 
 struct MetricsServer::State : std::enable_shared_from_this<State> {

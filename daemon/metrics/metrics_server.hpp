@@ -25,6 +25,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/expected.hpp"
 #include "daemon/metrics/metrics_text.hpp"
 #include "daemon/publish/allow_list.hpp"
 
@@ -41,8 +42,9 @@ struct MetricsServerOptions {
 };
 
 /// The TCP endpoint of publish.metrics ("127.0.0.1:9464", "[::1]:9464", a host name: its
-/// first address). Throws std::invalid_argument "/publish/metrics: …".
-boost::asio::ip::tcp::endpoint metrics_endpoint(std::string_view text);
+/// first address). Else the Error with pointer "/publish/metrics" (kind as
+/// publish::resolve_udp_endpoint's).
+Expected<boost::asio::ip::tcp::endpoint> metrics_endpoint(std::string_view text);
 
 class MetricsServer {
  public:

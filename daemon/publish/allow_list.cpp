@@ -1,14 +1,12 @@
 #include "daemon/publish/allow_list.hpp"
 
-#include <stdexcept>
-
 namespace rimu::publish {
 
-AllowList AllowList::parse(const std::vector<std::string>& entries) {
+Expected<AllowList> AllowList::parse(const std::vector<std::string>& entries) {
   AllowList list;
   for (std::size_t i = 0; i < entries.size(); ++i) {
     Expected<net::Cidr> c = net::Cidr::read(entries[i]);
-    if (!c) throw std::invalid_argument("/publish/allow/" + std::to_string(i) + ": " + c.error().message);
+    if (!c) return Error{ErrorKind::invalid, "/publish/allow/" + std::to_string(i), c.error().message};
     list.prefixes_.push_back(*c);
   }
   return list;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/expected.hpp"
 #include "drivers/net/cidr.hpp"
 
 namespace rimu::publish {
@@ -15,8 +16,9 @@ namespace rimu::publish {
 class AllowList {
  public:
   AllowList() = default;
-  /// Parses every entry; throws std::invalid_argument naming the entry's index and text.
-  static AllowList parse(const std::vector<std::string>& entries);
+  /// Parses every entry; else the first bad one's Error (kind invalid, pointer
+  /// "/publish/allow/N", the message naming its text).
+  static Expected<AllowList> parse(const std::vector<std::string>& entries);
 
   bool allows(const boost::asio::ip::address& a) const;
   std::size_t size() const { return prefixes_.size(); }

@@ -2,15 +2,13 @@
 
 #include <boost/asio/io_context.hpp>
 
-#include <stdexcept>
-
 namespace rimu::publish {
 
 namespace asio = boost::asio;
 using asio::ip::udp;
 
-udp::endpoint resolve_udp_endpoint(std::string_view text) {
-  if (const Expected<void> ok = net::check_host_port(text); !ok) throw std::invalid_argument(ok.error().message);
+Expected<udp::endpoint> resolve_udp_endpoint(std::string_view text) {
+  if (const Expected<void> ok = net::check_host_port(text); !ok) return Error{ErrorKind::invalid, "", ok.error().message};
   const Expected<net::HostPort> hp = net::read_host_port(text);  // checked above
   boost::system::error_code ec;
   const asio::ip::address addr = asio::ip::make_address(hp->host, ec);
@@ -19,8 +17,10 @@ udp::endpoint resolve_udp_endpoint(std::string_view text) {
   udp::resolver resolver(io);
   const auto results = resolver.resolve(hp->host, std::to_string(hp->port), ec);
   if (ec || results.empty()) {
-    throw std::invalid_argument("\"" + std::string(text) + "\": cannot resolve " + hp->host +
-                                (ec ? ": " + ec.message() : std::string()));
+    std::string why = "\"";  // appended, not +: GCC 12 warns (-Wrestrict) falsely on the + chain
+    why.append(text).append("\": cannot resolve ").append(hp->host);
+    if (ec) why.append(": ").append(ec.message());
+    return Error{ErrorKind::unavailable, "", why};
   }
   return results.begin()->endpoint();
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/expected.hpp"
 #include "drivers/net/host_port.hpp"
 
 // The syntax alone is drivers/net's (net::read_host_port, net::check_host_port: what the
@@ -14,10 +15,11 @@
 namespace rimu::publish {
 
 /// The UDP endpoint of an address literal ("127.0.0.1:47830", "[::1]:47830"), or of the
-/// first address a host name resolves to. Throws std::invalid_argument saying what is
-/// wrong (the text is quoted in the message): net::check_host_port's message when the
-/// text is wrong as such, "cannot resolve …" when only the world says no.
-boost::asio::ip::udp::endpoint resolve_udp_endpoint(std::string_view text);
+/// first address a host name resolves to. Else an Error without a pointer saying what is
+/// wrong (the text is quoted in the message): kind invalid with net::check_host_port's
+/// message when the text is wrong as such, kind unavailable "cannot resolve …" when only
+/// the world says no.
+Expected<boost::asio::ip::udp::endpoint> resolve_udp_endpoint(std::string_view text);
 
 /// "127.0.0.1:47830", "[::1]:47830".
 std::string to_string(const boost::asio::ip::udp::endpoint& ep);

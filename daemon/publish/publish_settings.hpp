@@ -26,9 +26,10 @@ struct PublishSettings {
   double host_request_rate_per_s = 20.0;
   unsigned multicast_ttl = 1;
 
-  /// Throws std::invalid_argument "<json pointer>: <what is wrong>" for a bad control
-  /// address, allow-list entry, destination or stream name.
-  static PublishSettings from_options(const config::PublishOptions& options);
+  /// Else the Error of a bad control address, allow-list entry, destination or stream
+  /// name, its pointer "/publish/…" (text(): "<json pointer>: <what is wrong>"; kind
+  /// unavailable for a host name that does not resolve).
+  static Expected<PublishSettings> from_options(const config::PublishOptions& options);
 };
 
 }  // namespace rimu::publish

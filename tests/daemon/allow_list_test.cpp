@@ -10,7 +10,7 @@ namespace {
 using boost::asio::ip::make_address;
 
 TEST(AllowList, DefaultLoopback) {
-  const AllowList a = AllowList::parse({"127.0.0.0/8", "::1/128"});
+  const AllowList a = *AllowList::parse({"127.0.0.0/8", "::1/128"});
   EXPECT_TRUE(a.allows(make_address("127.0.0.1")));
   EXPECT_TRUE(a.allows(make_address("127.255.1.2")));
   EXPECT_TRUE(a.allows(make_address("::1")));
@@ -22,7 +22,7 @@ TEST(AllowList, DefaultLoopback) {
 }
 
 TEST(AllowList, PrefixLengths) {
-  const AllowList a = AllowList::parse({"192.168.1.0/24", "10.1.2.3", "fd00::/8", "172.16.0.0/12"});
+  const AllowList a = *AllowList::parse({"192.168.1.0/24", "10.1.2.3", "fd00::/8", "172.16.0.0/12"});
   EXPECT_TRUE(a.allows(make_address("192.168.1.255")));
   EXPECT_FALSE(a.allows(make_address("192.168.2.0")));
   EXPECT_TRUE(a.allows(make_address("10.1.2.3")));
@@ -34,10 +34,10 @@ TEST(AllowList, PrefixLengths) {
 }
 
 TEST(AllowList, EverythingAndNothing) {
-  const AllowList all = AllowList::parse({"0.0.0.0/0", "::/0"});
+  const AllowList all = *AllowList::parse({"0.0.0.0/0", "::/0"});
   EXPECT_TRUE(all.allows(make_address("8.8.8.8")));
   EXPECT_TRUE(all.allows(make_address("2001:db8::1")));
-  const AllowList none = AllowList::parse({});
+  const AllowList none = *AllowList::parse({});
   EXPECT_FALSE(none.allows(make_address("127.0.0.1")));
 }
 
@@ -51,12 +51,11 @@ TEST(AllowList, HostBitsAreIgnored) {
 
 TEST(AllowList, BadEntriesNameTheirIndex) {
   for (const char* bad : {"localhost", "127.0.0.1/33", "::1/129", "10.0.0.0/", "10.0.0.0/x", "", "1.2.3.4/8/8"}) {
-    try {
-      AllowList::parse({"127.0.0.0/8", bad});
-      ADD_FAILURE() << "accepted " << bad;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_EQ(std::string(e.what()).rfind("/publish/allow/1: ", 0), 0u) << e.what();
-    }
+    const Expected<AllowList> r = AllowList::parse({"127.0.0.0/8", bad});
+    ASSERT_FALSE(r) << "accepted " << bad;
+    EXPECT_EQ(r.error().kind, ErrorKind::invalid);
+    EXPECT_EQ(r.error().pointer, "/publish/allow/1");
+    EXPECT_EQ(r.error().text().rfind("/publish/allow/1: ", 0), 0u) << r.error().text();
   }
 }
 

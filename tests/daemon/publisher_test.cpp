@@ -22,7 +22,7 @@ TEST(Publisher, ABurstIsReadInBoundedBatchesAndAllOfItAnswered) {
   asio::io_context io;
   PublishSettings s;
   s.control = udp::endpoint(asio::ip::make_address("127.0.0.1"), 0);
-  s.allow = AllowList::parse({"127.0.0.0/8"});
+  s.allow = *AllowList::parse({"127.0.0.0/8"});
   s.host_request_rate_per_s = 1000;  // the burst is within one host's budget
   JsonReplyFormat format{[] { return std::string("{}"); }};
   Publisher publisher(io, s, format);

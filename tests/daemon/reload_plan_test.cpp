@@ -15,7 +15,7 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
 
 TEST(ReloadPlan, NothingChanged) {
   const config::DaemonConfig c;
-  const ReloadPlan p = plan_reload(c, c);
+  const ReloadPlan p = *plan_reload(c, c);
   EXPECT_TRUE(p.applied.empty());
   EXPECT_TRUE(p.restart_needed.empty());
   EXPECT_FALSE(p.log_level_changed);
@@ -34,7 +34,9 @@ TEST(ReloadPlan, LiveSettingsApplyOthersNeedARestart) {
   next.rm.mode = RmMode::paper;
   next.device.link.tcp.port = 1234;
   next.publish.control = "127.0.0.1:1";
-  const ReloadPlan p = plan_reload(running, next);
+  const Expected<ReloadPlan> planned = plan_reload(running, next);
+  ASSERT_TRUE(planned) << planned.error().text();
+  const ReloadPlan& p = *planned;
   for (const char* s : {"/publish/destinations", "/publish/allow", "/publish/status_period_s",
                         "/publish/max_subscribers", "/publish/max_leases_per_host",
                         "/publish/host_request_rate_per_s", "/log/level"})
@@ -53,7 +55,7 @@ TEST(ReloadPlan, LiveSettingsApplyOthersNeedARestart) {
   EXPECT_EQ(p.publish.max_leases_per_host, 2u);
   EXPECT_EQ(p.publish.host_request_rate_per_s, 50.0);
   // Compared against the new running config, the restart-only changes are still reported.
-  const ReloadPlan again = plan_reload(p.next_running, next);
+  const ReloadPlan again = *plan_reload(p.next_running, next);
   EXPECT_TRUE(again.applied.empty()) << join_pointers(again.applied);
   EXPECT_TRUE(contains(again.restart_needed, "/rm/mode"));
 }
@@ -62,15 +64,16 @@ TEST(ReloadPlan, ABadLiveValueAppliesNothing) {
   const config::DaemonConfig running;
   config::DaemonConfig next;
   next.publish.allow = {"127.0.0.0/8", "not-a-prefix"};
-  EXPECT_THROW(plan_reload(running, next), std::invalid_argument);
+  const Expected<ReloadPlan> allow = plan_reload(running, next);
+  ASSERT_FALSE(allow);
+  EXPECT_EQ(allow.error().kind, ErrorKind::invalid);
+  EXPECT_EQ(allow.error().pointer, "/publish/allow/1");
   next.publish.allow = running.publish.allow;
   next.publish.destinations = {"no-port-here"};
-  try {
-    plan_reload(running, next);
-    ADD_FAILURE();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("/publish/destinations/0: ", 0), 0u) << e.what();
-  }
+  const Expected<ReloadPlan> dest = plan_reload(running, next);
+  ASSERT_FALSE(dest);
+  EXPECT_EQ(dest.error().pointer, "/publish/destinations/0");
+  EXPECT_EQ(dest.error().text(), "/publish/destinations/0: \"no-port-here\": expected HOST:PORT");
 }
 
 TEST(ReloadPlan, JoinPointers) {

@@ -25,7 +25,7 @@ struct Fixture {
   std::string status_text = std::string(900, 's');
   JsonReplyFormat format{[this] { return status_text; }};
   SubscriptionTable table{8};
-  RequestHandler handler{format, table, AllowList::parse({"127.0.0.0/8", "fd00::/8"}), 1000, 1000};
+  RequestHandler handler{format, table, *AllowList::parse({"127.0.0.0/8", "fd00::/8"}), 1000, 1000};
   Clock::time_point now = slot_start;
   udp::endpoint from{make_address("127.0.0.1"), 5000};
 
@@ -281,7 +281,7 @@ TEST(RequestHandler, AtMostMaxLeasesPerHost) {
 
 TEST(RequestHandler, EachHostHasItsOwnRequestBudget) {
   Fixture f;
-  f.handler.reconfigure(AllowList::parse({"127.0.0.0/8"}), 1000, 5);  // 5 a second, burst 5
+  f.handler.reconfigure(*AllowList::parse({"127.0.0.0/8"}), 1000, 5);  // 5 a second, burst 5
   f.from = udp::endpoint(make_address("127.0.0.3"), 5000);
   int replies = 0;
   for (int i = 0; i < 50; ++i) {
@@ -303,7 +303,7 @@ TEST(RequestHandler, EachHostHasItsOwnRequestBudget) {
 
 TEST(RequestHandler, OverTheBudgetAValidRenewalStillRenewsSilently) {
   Fixture f;
-  f.handler.reconfigure(AllowList::parse({"127.0.0.0/8"}), 1000, 2);
+  f.handler.reconfigure(*AllowList::parse({"127.0.0.0/8"}), 1000, 2);
   const udp::endpoint honest(make_address("127.0.0.9"), 5000);
   f.from = honest;
   ASSERT_EQ(f.send_proven(R"({"cmd":"subscribe","lease_s":10})")["type"], "ack");
@@ -327,7 +327,7 @@ TEST(RequestHandler, OverTheBudgetAValidRenewalStillRenewsSilently) {
 
 TEST(RequestHandler, AFloodFromForgedSourcesGetsFewRepliesAndNoStreams) {
   Fixture f;
-  f.handler.reconfigure(AllowList::parse({"127.0.0.0/8"}), 20, 20);
+  f.handler.reconfigure(*AllowList::parse({"127.0.0.0/8"}), 20, 20);
   std::size_t replies = 0, bytes = 0, sent = 0;
   std::uint32_t x = 12345;
   for (int i = 0; i < 20000; ++i) {  // 20 000 datagrams in 1 s, each from a new address
@@ -347,7 +347,7 @@ TEST(RequestHandler, AFloodFromForgedSourcesGetsFewRepliesAndNoStreams) {
 
 TEST(RequestHandler, ErrorsAreRateLimited) {
   Fixture f;
-  f.handler.reconfigure(AllowList::parse({"127.0.0.0/8"}), 4, 1000);  // per source 1/s
+  f.handler.reconfigure(*AllowList::parse({"127.0.0.0/8"}), 4, 1000);  // per source 1/s
   int replies = 0;
   for (int i = 0; i < 50; ++i) replies += f.send(R"({"cmd":"nope!"})").empty() ? 0 : 1;
   EXPECT_EQ(replies, 1);
@@ -361,9 +361,9 @@ TEST(RequestHandler, ErrorsAreRateLimited) {
 TEST(RequestHandler, ReconfigureChangesTheAllowListAndKeepsTheCookies) {
   Fixture f;
   const std::string req = f.proven(R"({"cmd":"subscribe"})");
-  f.handler.reconfigure(AllowList::parse({"10.0.0.0/8"}), 20);
+  f.handler.reconfigure(*AllowList::parse({"10.0.0.0/8"}), 20);
   EXPECT_EQ(f.send(R"({"cmd":"version"})"), "");
-  f.handler.reconfigure(AllowList::parse({"127.0.0.1"}), 20);
+  f.handler.reconfigure(*AllowList::parse({"127.0.0.1"}), 20);
   EXPECT_NE(f.send(R"({"cmd":"version"})"), "");
   EXPECT_EQ(f.send_json(req)["type"], "ack");
 }

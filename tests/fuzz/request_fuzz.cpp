@@ -108,7 +108,7 @@ const std::array<udp::endpoint, sources.size()>& source_endpoints() {
 }
 
 const AllowList& default_allow() {
-  static const AllowList allow = AllowList::parse({"127.0.0.0/8", "::1/128"});
+  static const AllowList allow = *AllowList::parse({"127.0.0.0/8", "::1/128"});
   return allow;
 }
 

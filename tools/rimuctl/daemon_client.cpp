@@ -10,18 +10,9 @@
 
 #include <fmt/format.h>
 
-#include "daemon/publish/host_port.hpp"
-
 namespace rimu::ctl {
 
-namespace {
-boost::asio::ip::udp::endpoint target_of(const std::string& address) {
-  return publish::resolve_udp_endpoint(address);
-}
-}  // namespace
-
-DaemonClient::DaemonClient(const std::string& address) : address_(address) {
-  const boost::asio::ip::udp::endpoint ep = target_of(address);
+DaemonClient::DaemonClient(const std::string& address, const boost::asio::ip::udp::endpoint& ep) : address_(address) {
   fd_ = ::socket(ep.address().is_v6() ? AF_INET6 : AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw std::system_error(errno, std::generic_category(), "socket");
   // A large receive buffer: a watch that falls behind for a moment (a busy machine, a slow

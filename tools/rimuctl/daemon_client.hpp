@@ -4,6 +4,8 @@
 // Protocol 2: subscribe, unsubscribe and status carry the cookie of rimud's last
 // `challenge` ("" before the first); a challenge is answered by sending the request again
 // with its cookie (docs/consumers.md "Subscribing").
+#include <boost/asio/ip/udp.hpp>
+
 #include <chrono>
 #include <optional>
 #include <string>
@@ -16,9 +18,10 @@ inline constexpr const char* default_daemon = "127.0.0.1:47830";
 
 class DaemonClient {
  public:
-  /// `address` is HOST:PORT ("[::1]:47830" for IPv6). Throws std::invalid_argument for a
-  /// bad address, std::system_error when no socket can be opened.
-  explicit DaemonClient(const std::string& address);
+  /// `address` is HOST:PORT ("[::1]:47830" for IPv6), as given (for messages); `target` its
+  /// endpoint (publish::resolve_udp_endpoint). Throws std::system_error when no socket can
+  /// be opened.
+  DaemonClient(const std::string& address, const boost::asio::ip::udp::endpoint& target);
   ~DaemonClient();
   DaemonClient(const DaemonClient&) = delete;
   DaemonClient& operator=(const DaemonClient&) = delete;

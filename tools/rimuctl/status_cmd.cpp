@@ -5,6 +5,7 @@
 #include <string>
 
 #include "daemon/exit_status.hpp"
+#include "daemon/publish/host_port.hpp"
 #include "tools/rimuctl/commands.hpp"
 #include "tools/rimuctl/daemon_client.hpp"
 
@@ -15,8 +16,13 @@ constexpr auto status_timeout = std::chrono::milliseconds(2000);
 
 /// Asks `daemon` for one status and prints it.
 int run_status(const std::string& daemon) {
+  const Expected<boost::asio::ip::udp::endpoint> target = publish::resolve_udp_endpoint(daemon);
+  if (!target) {
+    std::fprintf(stderr, "rimuctl status: --daemon %s\n", target.error().text().c_str());
+    return EX_USAGE;
+  }
   try {
-    DaemonClient client(daemon);
+    DaemonClient client(daemon, *target);
     const auto reply = client.request(R"({"cmd":"status"})", status_timeout);
     if (!reply) {
       std::fprintf(stderr, "rimuctl status: %s\n", no_reply_message(client, status_timeout).c_str());
@@ -28,9 +34,6 @@ int run_status(const std::string& daemon) {
     }
     std::printf("%s\n", reply->dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return std::fflush(stdout) == 0 ? EX_OK : EXIT_FAILURE;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "rimuctl status: --daemon %s\n", e.what());
-    return EX_USAGE;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rimuctl status: %s\n", e.what());
     return EXIT_FAILURE;

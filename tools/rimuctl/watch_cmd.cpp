@@ -19,6 +19,7 @@
 
 #include "config/stream_names.hpp"
 #include "daemon/exit_status.hpp"
+#include "daemon/publish/host_port.hpp"
 #include "tools/cli/number_option.hpp"
 #include "tools/rimuctl/commands.hpp"
 #include "tools/rimuctl/daemon_client.hpp"
@@ -61,8 +62,13 @@ struct WatchOptions {
 /// Subscribes and prints until interrupted or o.count messages.
 int run_watch(const WatchOptions& o) {
   const std::string subscribe = nlohmann::json{{"cmd", "subscribe"}, {"streams", o.streams}, {"lease_s", lease_s}}.dump();
+  const Expected<boost::asio::ip::udp::endpoint> target = publish::resolve_udp_endpoint(o.daemon);
+  if (!target) {
+    std::fprintf(stderr, "rimuctl watch: --daemon %s\n", target.error().text().c_str());
+    return EX_USAGE;
+  }
   try {
-    DaemonClient client(o.daemon);
+    DaemonClient client(o.daemon, *target);
     const auto ack = client.request(subscribe, reply_timeout);
     if (!ack) {
       std::fprintf(stderr, "rimuctl watch: %s\n", no_reply_message(client, reply_timeout).c_str());
@@ -112,9 +118,6 @@ int run_watch(const WatchOptions& o) {
     view.finish();
     client.request(R"({"cmd":"unsubscribe"})", 300ms);
     return EX_OK;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "rimuctl watch: --daemon %s\n", e.what());
-    return EX_USAGE;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rimuctl watch: %s\n", e.what());
     return EXIT_FAILURE;

@@ -43,7 +43,7 @@ TEST(MetricsConfig, AChangeNeedsARestart) {
   const config::DaemonConfig running;
   config::DaemonConfig next;
   next.publish.metrics = "127.0.0.1:9464";
-  const ReloadPlan p = plan_reload(running, next);
+  const ReloadPlan p = *plan_reload(running, next);
   EXPECT_NE(std::find(p.restart_needed.begin(), p.restart_needed.end(), "/publish/metrics"), p.restart_needed.end());
   EXPECT_EQ(std::find(p.applied.begin(), p.applied.end(), "/publish/metrics"), p.applied.end());
   EXPECT_EQ(p.next_running.publish.metrics, "");

@@ -33,7 +33,7 @@ class ServerFixture {
  public:
   explicit ServerFixture(MetricsServerOptions o = {}, std::vector<std::string> allow = {"127.0.0.0/8"}) {
     o.listen = asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0);
-    o.allow = publish::AllowList::parse(allow);
+    o.allow = *publish::AllowList::parse(allow);
     StatusFacts f;
     f.frames.frames = 1234;
     f.link.device_id = "037003F8";
@@ -174,7 +174,7 @@ TEST(MetricsServer, SourcesOutsideTheAllowListGetNothing) {
   EXPECT_EQ(s.counters().refused_sources, 1u);
   // A reload that allows loopback lets the next connection in.
   s.on_io([&] {
-    s.server().set_allow(publish::AllowList::parse({"127.0.0.1"}));
+    s.server().set_allow(*publish::AllowList::parse({"127.0.0.1"}));
     return 0;
   });
   EXPECT_EQ(ms_exchange(s.port(), "GET /metrics HTTP/1.1\r\n\r\n").rfind("HTTP/1.1 200 ", 0), 0u);
@@ -247,15 +247,14 @@ TEST(MetricsServer, BindFailureNamesTheAddress) {
 }
 
 TEST(MetricsEndpoint, ParsesTheConfigsSyntax) {
-  EXPECT_EQ(metrics_endpoint("127.0.0.1:9464"), asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), 9464));
-  EXPECT_EQ(metrics_endpoint("[::1]:9464"), asio::ip::tcp::endpoint(asio::ip::make_address("::1"), 9464));
+  EXPECT_EQ(*metrics_endpoint("127.0.0.1:9464"), asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), 9464));
+  EXPECT_EQ(*metrics_endpoint("[::1]:9464"), asio::ip::tcp::endpoint(asio::ip::make_address("::1"), 9464));
   for (const char* bad : {"nowhere", "127.0.0.1:0", "300.1.1.1:9464", "[x]:1"}) {
-    try {
-      (void)metrics_endpoint(bad);
-      ADD_FAILURE() << bad;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_EQ(std::string(e.what()).rfind("/publish/metrics: ", 0), 0u) << e.what();
-    }
+    const auto r = metrics_endpoint(bad);
+    ASSERT_FALSE(r) << bad;
+    EXPECT_EQ(r.error().kind, ErrorKind::invalid) << bad;
+    EXPECT_EQ(r.error().pointer, "/publish/metrics");
+    EXPECT_EQ(r.error().text().rfind("/publish/metrics: \"" + std::string(bad) + "\": ", 0), 0u) << r.error().text();
   }
 }
 
