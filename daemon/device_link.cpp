@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <stdexcept>
 
 #include "drivers/transport/transport_options.hpp"
 
@@ -39,6 +38,19 @@ std::unique_ptr<transport::Opener> make_link_opener(asio::io_context& io, const 
 
 // ---- DeviceLink ----------------------------------------------------------------------
 
+Expected<std::unique_ptr<DeviceLink>> DeviceLink::open(asio::io_context& io, const config::DaemonConfig& config,
+                                                       pipeline::Pipeline& pipeline,
+                                                       std::function<void(const std::string&)> on_give_up) {
+  // The config loader ran the same check (DeviceOptions::validate): this only guards a
+  // DaemonConfig built in code.
+  if (const Expected<void> ok = config.device.validate(); !ok) {
+    Error e = ok.error();
+    e.pointer = config::config_pointer(config, e, "/device");
+    return e;
+  }
+  return std::unique_ptr<DeviceLink>(new DeviceLink(io, config, pipeline, std::move(on_give_up)));
+}
+
 DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config, pipeline::Pipeline& pipeline,
                        std::function<void(const std::string&)> on_give_up)
     : io_(io),
@@ -59,12 +71,8 @@ DeviceLink::DeviceLink(asio::io_context& io, const config::DaemonConfig& config,
   reconnector_ = std::make_unique<transport::Reconnector>(
       io_, make_link_opener(io_, config_.device.link, serial_opener_), reconnect_options(config_.device), std::move(cb));
   const config::DeviceOptions& d = config_.device;
-  // The config loader ran the same check (DeviceOptions::validate): this only guards a
-  // DaemonConfig built in code.
-  if (const Expected<void> ok = d.validate(); !ok)
-    throw std::invalid_argument(config::config_pointer(config_, ok.error(), "/device") + ": " + ok.error().message);
   // What the file does not hold is derived here: the output from the rates (validated
-  // above), the line rate and the baud switch from the link (LineRate).
+  // by open()), the line rate and the baud switch from the link (LineRate).
   session_options_ = d.session;
   if (d.session.configure) session_options_.output = session::output_settings(d.output_rate_hz, d.high_rate, d.high_rate_hz, d.inertial);
   session_options_.line_baud = line_rate_.line_baud();

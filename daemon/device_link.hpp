@@ -14,6 +14,7 @@
 #include <string>
 
 #include "config/daemon_config.hpp"
+#include "core/expected.hpp"
 #include "daemon/line_rate.hpp"
 #include "daemon/pipeline/pipeline.hpp"
 #include "drivers/reed/gpio_reed_source.hpp"
@@ -27,9 +28,11 @@ namespace rimu {
 class DeviceLink {
  public:
   /// `on_give_up(reason)` runs on the I/O thread when bounded retries are exhausted.
-  /// Throws std::invalid_argument ("/device/…: …") for unusable device options.
-  DeviceLink(boost::asio::io_context& io, const config::DaemonConfig& config, pipeline::Pipeline& pipeline,
-             std::function<void(const std::string&)> on_give_up);
+  /// The Error of unusable device options (pointer "/device/…", the key in the file's
+  /// terms); a malformed RFCOMM address still throws std::invalid_argument (drivers/transport).
+  static Expected<std::unique_ptr<DeviceLink>> open(boost::asio::io_context& io, const config::DaemonConfig& config,
+                                                    pipeline::Pipeline& pipeline,
+                                                    std::function<void(const std::string&)> on_give_up);
   ~DeviceLink();
   DeviceLink(const DeviceLink&) = delete;
   DeviceLink& operator=(const DeviceLink&) = delete;
@@ -47,6 +50,9 @@ class DeviceLink {
   std::string description() const;
 
  private:
+  /// `config.device` valid (open() checks it).
+  DeviceLink(boost::asio::io_context& io, const config::DaemonConfig& config, pipeline::Pipeline& pipeline,
+             std::function<void(const std::string&)> on_give_up);
   void on_up(transport::Transport& t);
   void on_data(std::span<const std::byte> data);
   void on_down(const std::string& reason);

@@ -143,15 +143,20 @@ int LiveDaemon::Impl::run() {
   pipeline = std::make_unique<pipeline::Pipeline>(po, *publisher, stats, summary, recorder.get(), saved ? &*saved : nullptr,
                                                   &calibration_saver);
   try {
-    link = std::make_unique<DeviceLink>(io, cfg, *pipeline, [this](const std::string& reason) {
+    Expected<std::unique_ptr<DeviceLink>> opened = DeviceLink::open(io, cfg, *pipeline, [this](const std::string& reason) {
       asio::post(main_io, [this, reason] {
         spdlog::error("device unavailable, device.retries ({}) exhausted: {}", cfg.device.backoff.max_retries.value_or(0), reason);
         exit_code = EX_UNAVAILABLE;
         begin_stop();
       });
     });
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();  // DeviceOptions::validate names the key itself
+    if (!opened) {
+      spdlog::error("{}: {}", path, opened.error().text());  // the pointer names the key
+      return EX_CONFIG;
+    }
+    link = std::move(*opened);
+  } catch (const std::invalid_argument& e) {  // a malformed RFCOMM address (drivers/transport)
+    const std::string what = e.what();
     spdlog::error("{}: {}{}", path, what.rfind("/device", 0) == 0 ? "" : "/device: ", what);
     return EX_CONFIG;
   }
