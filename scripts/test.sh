@@ -5,8 +5,9 @@
 #                UndefinedBehaviorSanitizer, every test — `systemd` included, which boots
 #                the packaged units in systemd-nspawn (~30 s, beside the other tests; it
 #                skips without systemd-nspawn, i.e. the Debian package systemd-container).
-#                ctest runs 3 tests at a time on 2 cores (the dev test preset): the live
-#                tests spend most of their time waiting on real-time streams; the
+#                ctest runs 3 tests at a time on 2 cores (the dev test preset: the live
+#                tests spend much of their time waiting on real-time streams; measured, it
+#                saved little: 613 s for 858 tests against 633 s for 837 at -j2); the
 #                end-to-end tests start first (COST in tests/CMakeLists.txt)
 #   3. tsan      the `tsan` presets: ThreadSanitizer build of the target tsan_subset only
 #                (daemon_test, service_test, tsan_live_test: every live test, with the real
@@ -21,9 +22,11 @@
 #                under ASan + UBSan (ctest fuzz_seeds.*: tests/fuzz/seed_replay_main.cpp), and
 #                4 s of fuzzing a target is a smoke, not a search, that cost CI ~120 s of
 #                clang build; searching is scripts/fuzz.sh SECONDS (the `fuzz` preset).
-# Budget: the whole run under 20 minutes on 2 cores. Measured on a clean clone (2 cores, no
-# other load), stop 25: deps 1 s, dev 1043 s (unity build ~410 s, ctest of 837 tests 633 s),
-# tsan 240 s (build and 167 tests), fuzz 137 s (now off by default).
+# Budget: the whole run under 20 minutes on 2 cores. Measured on a clean clone (2 cores):
+# stop 25, no other load: deps 1 s, dev 1043 s (unity build ~410 s, ctest of 837 tests
+# 633 s), tsan 240 s (167 tests), fuzz 137 s; session 13 (3ad5725, the fuzz stage off, a
+# profiler running beside the build's first minutes): 1225 s in all — deps 0 s, dev 979 s
+# (build ~366 s, ctest of 858 tests 613 s), tsan 246 s (169 tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
