@@ -29,7 +29,7 @@ class DeviceLink {
  public:
   /// `on_give_up(reason)` runs on the I/O thread when bounded retries are exhausted.
   /// The Error of unusable device options (pointer "/device/…", the key in the file's
-  /// terms); a malformed RFCOMM address still throws std::invalid_argument (drivers/transport).
+  /// terms).
   static Expected<std::unique_ptr<DeviceLink>> open(boost::asio::io_context& io, const config::DaemonConfig& config,
                                                     pipeline::Pipeline& pipeline,
                                                     std::function<void(const std::string&)> on_give_up);

@@ -142,24 +142,18 @@ int LiveDaemon::Impl::run() {
   po.rm = cfg.rm;
   pipeline = std::make_unique<pipeline::Pipeline>(po, *publisher, stats, summary, recorder.get(), saved ? &*saved : nullptr,
                                                   &calibration_saver);
-  try {
-    Expected<std::unique_ptr<DeviceLink>> opened = DeviceLink::open(io, cfg, *pipeline, [this](const std::string& reason) {
-      asio::post(main_io, [this, reason] {
-        spdlog::error("device unavailable, device.retries ({}) exhausted: {}", cfg.device.backoff.max_retries.value_or(0), reason);
-        exit_code = EX_UNAVAILABLE;
-        begin_stop();
-      });
+  Expected<std::unique_ptr<DeviceLink>> opened = DeviceLink::open(io, cfg, *pipeline, [this](const std::string& reason) {
+    asio::post(main_io, [this, reason] {
+      spdlog::error("device unavailable, device.retries ({}) exhausted: {}", cfg.device.backoff.max_retries.value_or(0), reason);
+      exit_code = EX_UNAVAILABLE;
+      begin_stop();
     });
-    if (!opened) {
-      spdlog::error("{}: {}", path, opened.error().text());  // the pointer names the key
-      return EX_CONFIG;
-    }
-    link = std::move(*opened);
-  } catch (const std::invalid_argument& e) {  // a malformed RFCOMM address (drivers/transport)
-    const std::string what = e.what();
-    spdlog::error("{}: {}{}", path, what.rfind("/device", 0) == 0 ? "" : "/device: ", what);
+  });
+  if (!opened) {
+    spdlog::error("{}: {}", path, opened.error().text());  // the pointer names the key
     return EX_CONFIG;
   }
+  link = std::move(*opened);
   pipeline->describe_link(link->description());
   // imu_raw costs a formatted message a sample: handed on only while wanted.
   publisher->on_wanted_changed([this](publish::StreamSet w) { pipeline->set_raw_wanted(w.has(publish::Stream::imu_raw)); });
@@ -219,12 +213,12 @@ int LiveDaemon::Impl::start_metrics(const publish::PublishSettings& settings) {
 void LiveDaemon::Impl::start_hotplug() {
   if (!cfg.device.usb_hotplug || cfg.device.link.kind != transport::TransportKind::serial) return;
   hotplug::HotplugOptions o;
-  try {
-    o.ids = {hotplug::parse_usb_id(cfg.device.usb_id)};
-  } catch (const std::invalid_argument& e) {
-    spdlog::warn("/device/usb_id: {} — USB hotplug off", e.what());
+  const Expected<hotplug::UsbId> watched = hotplug::parse_usb_id(cfg.device.usb_id);
+  if (!watched) {
+    spdlog::warn("/device/usb_id: {} — USB hotplug off", watched.error().message);
     return;
   }
+  o.ids = {*watched};
   hotplug::HotplugCallbacks cb;
   cb.on_arrival = [this](const hotplug::UsbId& id) {
     spdlog::info("USB device {} arrived: reconnecting now", hotplug::to_string(id));

@@ -1,7 +1,7 @@
 #include "drivers/hotplug/usb_id.hpp"
 
 #include <cstdio>
-#include <stdexcept>
+#include <string>
 
 namespace rimu::hotplug {
 namespace {
@@ -23,17 +23,17 @@ long parse_hex16(std::string_view s) {
 
 }  // namespace
 
-UsbId parse_usb_id(std::string_view text) {
+Expected<UsbId> parse_usb_id(std::string_view text) {
   const auto bad = [&](const std::string& why) {
-    return std::invalid_argument("bad USB id \"" + std::string(text) + "\": " + why +
-                                 " (expected VID:PID in hex, like 2639:0300)");
+    return Error{ErrorKind::invalid, "",
+                 "bad USB id \"" + std::string(text) + "\": " + why + " (expected VID:PID in hex, like 2639:0300)"};
   };
   const auto colon = text.find(':');
-  if (colon == std::string_view::npos) throw bad("no ':'");
+  if (colon == std::string_view::npos) return bad("no ':'");
   const long vid = parse_hex16(text.substr(0, colon));
   const long pid = parse_hex16(text.substr(colon + 1));
-  if (vid < 0) throw bad("vendor part is not 1-4 hex digits");
-  if (pid < 0) throw bad("product part is not 1-4 hex digits");
+  if (vid < 0) return bad("vendor part is not 1-4 hex digits");
+  if (pid < 0) return bad("product part is not 1-4 hex digits");
   return UsbId{static_cast<std::uint16_t>(vid), static_cast<std::uint16_t>(pid)};
 }
 

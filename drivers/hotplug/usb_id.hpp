@@ -1,5 +1,7 @@
 #pragma once
 // A USB vendor:product id as written in lsusb and udev rules ("2639:0300").
+#include "core/expected.hpp"
+
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -16,9 +18,10 @@ struct UsbId {
 /// The Xsens MTi-1 development kit (FTDI bridge with Xsens' id).
 inline constexpr UsbId xsens_mti_devkit{0x2639, 0x0300};
 
-/// Parses "VVVV:PPPP" (1–4 hex digits each, either case). Throws std::invalid_argument
-/// naming the problem ("bad USB id \"2639-0300\": expected VID:PID in hex, like 2639:0300").
-UsbId parse_usb_id(std::string_view text);
+/// Parses "VVVV:PPPP" (1–4 hex digits each, either case); else an Error (kind invalid, no
+/// pointer: the caller knows where the text came from) naming the problem ("bad USB id
+/// \"2639-0300\": no ':' (expected VID:PID in hex, like 2639:0300)").
+Expected<UsbId> parse_usb_id(std::string_view text);
 
 /// "2639:0300" (lower-case, four digits each).
 std::string to_string(const UsbId& id);

@@ -1,6 +1,6 @@
 #include "drivers/transport/bluetooth_address.hpp"
 
-#include <stdexcept>
+#include <string>
 
 namespace rimu::transport {
 namespace {
@@ -14,13 +14,14 @@ int hex_value(char c) {
 
 }  // namespace
 
-BdAddr parse_bdaddr(std::string_view text) {
+Expected<BdAddr> parse_bdaddr(std::string_view text) {
   const auto bad = [&](const std::string& why) {
-    return std::invalid_argument("bad Bluetooth address \"" + std::string(text) + "\": " + why +
-                                 " (expected six hex pairs like 00:11:22:33:44:55)");
+    return Error{ErrorKind::invalid, "",
+                 "bad Bluetooth address \"" + std::string(text) + "\": " + why +
+                     " (expected six hex pairs like 00:11:22:33:44:55)"};
   };
   if (text.size() != 17) {
-    throw bad("length " + std::to_string(text.size()) + ", not 17");
+    return bad("length " + std::to_string(text.size()) + ", not 17");
   }
   BdAddr address;
   for (std::size_t i = 0; i < 6; ++i) {
@@ -28,10 +29,12 @@ BdAddr parse_bdaddr(std::string_view text) {
     const int hi = hex_value(text[at]);
     const int lo = hex_value(text[at + 1]);
     if (hi < 0 || lo < 0) {
-      throw bad("'" + std::string(text.substr(at, 2)) + "' is not a hex byte");
+      std::string why(1, '\'');  // appended, not "'" + …: GCC 12 warns a false -Wrestrict there
+      why.append(text.substr(at, 2)).append("' is not a hex byte");
+      return bad(why);
     }
     if (i < 5 && text[at + 2] != ':') {
-      throw bad("separator '" + std::string(1, text[at + 2]) + "' is not ':'");
+      return bad("separator '" + std::string(1, text[at + 2]) + "' is not ':'");
     }
     // The first pair in the text is the most significant byte, stored last.
     address.b[5 - i] = static_cast<std::uint8_t>(hi * 16 + lo);

@@ -1,6 +1,8 @@
 #pragma once
 // Bluetooth device addresses and the RFCOMM socket address, defined here so that rimu
 // needs no libbluetooth: the kernel ABI is small and stable.
+#include "core/expected.hpp"
+
 #include <sys/socket.h>
 
 #include <array>
@@ -22,9 +24,10 @@ struct BdAddr {
   friend bool operator==(const BdAddr&, const BdAddr&) = default;
 };
 
-/// Parses "XX:XX:XX:XX:XX:XX" (hex, either case, ':' separators, nothing else).
-/// Throws std::invalid_argument with a message naming the problem.
-BdAddr parse_bdaddr(std::string_view text);
+/// Parses "XX:XX:XX:XX:XX:XX" (hex, either case, ':' separators, nothing else); else an
+/// Error (kind invalid, no pointer: the caller knows where the text came from) naming the
+/// problem: "bad Bluetooth address \"00:11\": length 5, not 17 (expected six hex pairs …)".
+Expected<BdAddr> parse_bdaddr(std::string_view text);
 
 /// "00:11:22:33:44:55" (upper-case hex, most significant byte first).
 std::string to_string(const BdAddr& address);

@@ -6,7 +6,6 @@
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
 
-#include <stdexcept>
 #include <utility>
 
 namespace rimu::transport {
@@ -15,11 +14,8 @@ namespace asio = boost::asio;
 using asio::generic::stream_protocol;
 
 Expected<void> validate(const RfcommOptions& o) {
-  try {
-    (void)parse_bdaddr(o.address);
-  } catch (const std::invalid_argument& e) {
-    return Error::at(&o.address, "/address", e.what());
-  }
+  if (const Expected<BdAddr> a = parse_bdaddr(o.address); !a)
+    return Error::at(&o.address, "/address", a.error().message);
   if (o.channel < 1 || o.channel > 30) return Error::at(&o.channel, "/channel", "must be 1-30");
   if (o.connect_timeout.count() <= 0) return Error::at(&o.connect_timeout, "/connect_timeout", "must be > 0");
   return {};
@@ -73,6 +69,11 @@ void RfcommOpener::cancel() {
 void RfcommOpener::async_open(OpenHandler handler) {
   auto attempt = std::make_shared<Attempt>(io_, std::move(handler));
   attempt_ = attempt;
+  if (!address_) {  // options that did not pass validate(): every open fails, saying why
+    const Error e{ErrorKind::invalid, "/address", address_.error().message};
+    asio::post(io_, [attempt, e] { attempt->finish(e); });
+    return;
+  }
   const std::string target = describe(options_).substr(7);
   const std::string desc = describe(options_);
   boost::system::error_code ec;
@@ -91,7 +92,7 @@ void RfcommOpener::async_open(OpenHandler handler) {
     }
   });
   attempt->socket.async_connect(
-      rfcomm_endpoint(address_, options_.channel), [attempt, target, desc](boost::system::error_code cec) {
+      rfcomm_endpoint(*address_, options_.channel), [attempt, target, desc](boost::system::error_code cec) {
         if (attempt->done) return;
         if (cec) {
           if (attempt->timed_out) cec = asio::error::timed_out;

@@ -39,7 +39,8 @@ using RfcommTransport = StreamTransport<boost::asio::generic::stream_protocol::s
 /// kernel support, or the address family filtered) it fails with a reason saying so.
 class RfcommOpener : public Opener {
  public:
-  /// Throws std::invalid_argument for a malformed address.
+  /// `options` should pass validate(): with a malformed address every open fails with
+  /// that Error (kind invalid, pointer "/address").
   RfcommOpener(boost::asio::io_context& io, RfcommOptions options);
   ~RfcommOpener() override;
   void async_open(OpenHandler handler) override;
@@ -51,7 +52,7 @@ class RfcommOpener : public Opener {
   struct Attempt;
   boost::asio::io_context& io_;
   RfcommOptions options_;
-  BdAddr address_;
+  Expected<BdAddr> address_;  ///< options_.address parsed once
   std::shared_ptr<Attempt> attempt_;
 };
 

@@ -27,7 +27,7 @@ struct TransportOptions {
 /// member below the kind ("/serial/baud") and what is wrong.
 Expected<void> validate(const TransportOptions& options);
 
-/// The Opener for the chosen kind (throws std::invalid_argument for a bad RFCOMM address).
+/// The Opener for the chosen kind (`options` should pass validate(): see each Opener).
 std::unique_ptr<Opener> make_opener(boost::asio::io_context& io, const TransportOptions& options);
 
 }  // namespace rimu::transport

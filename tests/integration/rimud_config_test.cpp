@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/free_port.hpp"
 #include "tests/support/run_process.hpp"
 
 namespace rimu::test {
@@ -185,6 +186,26 @@ TEST(RimudCli, CheckConfigRejectsWhatAStartRejects) {
     const ProcessResult check = run_process(bin("rimud"), {"--check-config", path});
     EXPECT_NE(check.err.find(c.reason), std::string::npos) << c.patch << "\n" << check.err;
   }
+}
+
+// device.usb_id is used by the USB hotplug alone: a malformed one is not fatal (the link
+// works without hotplug), a start warns naming the key and runs on. Here the serial device
+// is absent and one attempt allowed, so the start ends by itself (69) after the warning.
+TEST(RimudCli, AMalformedUsbIdTurnsUsbHotplugOffWithAWarning) {
+  TempDir d;
+  const nlohmann::json doc = {
+      {"device",
+       {{"transport", "serial"}, {"serial", {{"path", d.file("no-such-tty")}}}, {"usb_hotplug", true},
+        {"usb_id", "2639-0300"}, {"retries", 1}, {"backoff_initial_s", 0.01}, {"backoff_max_s", 0.01}}},
+      {"publish", {{"control", "127.0.0.1:" + std::to_string(free_udp_port())}}}};
+  write(d.file("usb.json"), doc.dump());
+  const ProcessResult r = run_process(bin("rimud"), {"--config", d.file("usb.json")});
+  EXPECT_EQ(r.exit_code, 69) << r.err;
+  EXPECT_NE(r.err.find("warning /device/usb_id: bad USB id \"2639-0300\": no ':' (expected VID:PID in hex, like "
+                       "2639:0300) — USB hotplug off\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("cannot open " + d.file("no-such-tty")), std::string::npos) << r.err;
 }
 
 /// Every leaf of the effective config, as JSON pointers.

@@ -12,29 +12,36 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
-#include <stdexcept>
+#include <string>
 #include <thread>
+#include <utility>
 
 namespace rimu::hotplug {
 namespace {
 
 TEST(UsbId, ParsesVidPid) {
-  EXPECT_EQ(parse_usb_id("2639:0300"), (UsbId{0x2639, 0x0300}));
-  EXPECT_EQ(parse_usb_id("2639:0300"), xsens_mti_devkit);
-  EXPECT_EQ(parse_usb_id("403:6001"), (UsbId{0x0403, 0x6001}));
-  EXPECT_EQ(parse_usb_id("ABCD:ef01"), (UsbId{0xABCD, 0xEF01}));
+  EXPECT_EQ(*parse_usb_id("2639:0300"), (UsbId{0x2639, 0x0300}));
+  EXPECT_EQ(*parse_usb_id("2639:0300"), xsens_mti_devkit);
+  EXPECT_EQ(*parse_usb_id("403:6001"), (UsbId{0x0403, 0x6001}));
+  EXPECT_EQ(*parse_usb_id("ABCD:ef01"), (UsbId{0xABCD, 0xEF01}));
   EXPECT_EQ(to_string(UsbId{0x2639, 0x0300}), "2639:0300");
   EXPECT_EQ(to_string(UsbId{0x403, 0x6001}), "0403:6001");
 }
 
-TEST(UsbId, RejectsMalformedIds) {
-  for (const char* bad : {"26390300", "2639-0300", "2639:", ":0300", "12345:0300", "2639:03000", "xyz:0300", ""}) {
-    EXPECT_THROW((void)parse_usb_id(bad), std::invalid_argument) << bad;
-  }
-  try {
-    (void)parse_usb_id("2639-0300");
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "bad USB id \"2639-0300\": no ':' (expected VID:PID in hex, like 2639:0300)");
+TEST(UsbId, RejectsMalformedIdsNamingTheProblem) {
+  const std::string no_colon = "no ':'";
+  const std::string vendor = "vendor part is not 1-4 hex digits";
+  const std::string product = "product part is not 1-4 hex digits";
+  const std::pair<const char*, std::string> cases[] = {
+      {"26390300", no_colon}, {"2639-0300", no_colon}, {"2639:", product},  {":0300", vendor},
+      {"12345:0300", vendor}, {"2639:03000", product}, {"xyz:0300", vendor}, {"", no_colon}};
+  for (const auto& [bad, why] : cases) {
+    const Expected<UsbId> r = parse_usb_id(bad);
+    ASSERT_FALSE(r) << bad;
+    EXPECT_EQ(r.error().kind, ErrorKind::invalid) << bad;
+    EXPECT_EQ(r.error().pointer, "") << bad;  // the caller names where the text came from
+    EXPECT_EQ(r.error().text(),
+              "bad USB id \"" + std::string(bad) + "\": " + why + " (expected VID:PID in hex, like 2639:0300)");
   }
 }
 

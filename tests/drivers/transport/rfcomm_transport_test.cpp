@@ -10,39 +10,47 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <initializer_list>
 #include <optional>
-#include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace rimu::transport {
 namespace {
 
 TEST(BdAddr, TextIsMostSignificantByteFirstStorageIsReversed) {
-  const BdAddr a = parse_bdaddr("00:11:22:33:44:55");
-  EXPECT_EQ(a.b, (std::array<std::uint8_t, 6>{0x55, 0x44, 0x33, 0x22, 0x11, 0x00}));
-  EXPECT_EQ(to_string(a), "00:11:22:33:44:55");
-  const BdAddr b = parse_bdaddr("a4:cf:12:9B:0e:Ff");
-  EXPECT_EQ(b.b, (std::array<std::uint8_t, 6>{0xFF, 0x0E, 0x9B, 0x12, 0xCF, 0xA4}));
-  EXPECT_EQ(to_string(b), "A4:CF:12:9B:0E:FF");
+  const Expected<BdAddr> a = parse_bdaddr("00:11:22:33:44:55");
+  ASSERT_TRUE(a) << a.error().text();
+  EXPECT_EQ(a->b, (std::array<std::uint8_t, 6>{0x55, 0x44, 0x33, 0x22, 0x11, 0x00}));
+  EXPECT_EQ(to_string(*a), "00:11:22:33:44:55");
+  const Expected<BdAddr> b = parse_bdaddr("a4:cf:12:9B:0e:Ff");
+  ASSERT_TRUE(b) << b.error().text();
+  EXPECT_EQ(b->b, (std::array<std::uint8_t, 6>{0xFF, 0x0E, 0x9B, 0x12, 0xCF, 0xA4}));
+  EXPECT_EQ(to_string(*b), "A4:CF:12:9B:0E:FF");
 }
 
 TEST(BdAddr, MalformedTextIsRejectedWithTheProblemNamed) {
-  const auto message = [](const char* text) {
-    try {
-      (void)parse_bdaddr(text);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
+  const auto rejection = [](const char* text) -> Error {
+    const Expected<BdAddr> r = parse_bdaddr(text);
+    if (r) return Error{ErrorKind::unavailable, "", "accepted"};  // a kind no rejection has
+    return r.error();
   };
-  EXPECT_NE(message("00:11:22:33:44").find("length 14, not 17"), std::string::npos);
-  EXPECT_NE(message("00:11:22:33:44:5G").find("'5G' is not a hex byte"), std::string::npos);
-  EXPECT_NE(message("00-11-22-33-44-55").find("separator '-' is not ':'"), std::string::npos);
-  EXPECT_NE(message("00:11:22:33:44:55 ").find("length 18"), std::string::npos);
-  EXPECT_NE(message("").find("expected six hex pairs like 00:11:22:33:44:55"), std::string::npos);
+  const std::string hint = " (expected six hex pairs like 00:11:22:33:44:55)";
+  for (const auto& [text, why] : std::initializer_list<std::pair<const char*, const char*>>{
+           {"00:11:22:33:44", "length 14, not 17"},
+           {"00:11:22:33:44:5G", "'5G' is not a hex byte"},
+           {"00-11-22-33-44-55", "separator '-' is not ':'"},
+           {"00:11:22:33:44:55 ", "length 18, not 17"},
+           {"", "length 0, not 17"}}) {
+    const Error e = rejection(text);
+    EXPECT_EQ(e.kind, ErrorKind::invalid) << text;
+    EXPECT_EQ(e.pointer, "") << text;  // the caller names where the text came from
+    EXPECT_EQ(e.text(), "bad Bluetooth address \"" + std::string(text) + "\": " + why + hint);
+  }
 }
 
 TEST(SockaddrRc, MatchesTheKernelLayoutByteForByte) {
-  const SockaddrRc sa = make_sockaddr_rc(parse_bdaddr("00:11:22:33:44:55"), 7);
+  const SockaddrRc sa = make_sockaddr_rc(*parse_bdaddr("00:11:22:33:44:55"), 7);
   std::array<unsigned char, sizeof(SockaddrRc)> bytes{};
   std::memcpy(bytes.data(), &sa, sizeof sa);
   ASSERT_EQ(bytes.size(), 10u);
@@ -53,7 +61,7 @@ TEST(SockaddrRc, MatchesTheKernelLayoutByteForByte) {
             (std::array<unsigned char, 6>{0x55, 0x44, 0x33, 0x22, 0x11, 0x00}));
   EXPECT_EQ(bytes[8], 7);
 
-  const auto endpoint = rfcomm_endpoint(parse_bdaddr("00:11:22:33:44:55"), 7);
+  const auto endpoint = rfcomm_endpoint(*parse_bdaddr("00:11:22:33:44:55"), 7);
   EXPECT_EQ(endpoint.size(), sizeof(SockaddrRc));
   EXPECT_EQ(endpoint.protocol().family(), af_bluetooth);
   EXPECT_EQ(endpoint.protocol().protocol(), btproto_rfcomm);
@@ -68,9 +76,34 @@ TEST(RfcommOptions, ValidateAndDescribe) {
   EXPECT_EQ(validate(o).error().text(), "/channel: must be 1-30");
   o = {};
   o.address = "nonsense";
-  EXPECT_EQ(validate(o).error().text().rfind("/address: bad Bluetooth address \"nonsense\"", 0), 0u) << validate(o).error().text();
+  const Expected<void> bad = validate(o);
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().kind, ErrorKind::invalid);
+  EXPECT_EQ(bad.error().member, &o.address);  // what a config loader finds the key by
+  EXPECT_EQ(bad.error().text(), "/address: " + parse_bdaddr(o.address).error().message);  // one rule
+  EXPECT_EQ(bad.error().text().rfind("/address: bad Bluetooth address \"nonsense\": length 8, not 17", 0), 0u)
+      << bad.error().text();
+}
+
+// Options that skipped validate(): no throw, every open fails with the address's Error.
+TEST(RfcommOpener, AMalformedAddressFailsEachOpenAsInvalid) {
   boost::asio::io_context io;
-  EXPECT_THROW(RfcommOpener(io, o), std::invalid_argument);
+  RfcommOptions o;
+  o.address = "00-11-22-33-44-55";
+  RfcommOpener opener(io, o);
+  EXPECT_EQ(opener.description(), "rfcomm:00-11-22-33-44-55@1");
+  for (int round = 0; round < 2; ++round) {
+    std::optional<Error> failure;
+    opener.async_open([&](OpenResult r) {
+      ASSERT_FALSE(r);
+      failure = r.error();
+    });
+    EXPECT_FALSE(failure) << "the handler runs on the io_context, never inline";
+    ASSERT_TRUE(test::run_until(io, [&] { return failure.has_value(); }));
+    EXPECT_EQ(failure->kind, ErrorKind::invalid);
+    EXPECT_EQ(failure->text(), "/address: bad Bluetooth address \"00-11-22-33-44-55\": separator '-' is not ':'"
+                               " (expected six hex pairs like 00:11:22:33:44:55)");
+  }
 }
 
 TEST(RfcommTransport, WithoutBluetoothTheOpenFailsWithAClearReason) {
