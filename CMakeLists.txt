@@ -32,6 +32,10 @@ endif()
 if(RIMU_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Programs linked -no-pie: ASan's instrumented globals give a PIE rimud ~1.4 M relative
+  # relocations, which took half of its 0.2 s start; the tests start rimud, rimu-sim and
+  # rimuctl some thousand times. (The code stays -fPIE; only the link is fixed-address.)
+  add_link_options($<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>)
 endif()
 if(RIMU_SANITIZE_THREAD)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
