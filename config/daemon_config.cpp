@@ -8,6 +8,7 @@
 #include "config/json_reader.hpp"
 #include "config/schema.hpp"
 #include "core/units.hpp"
+#include "drivers/hotplug/usb_id.hpp"
 #include "drivers/net/cidr.hpp"
 #include "drivers/net/host_port.hpp"
 
@@ -283,6 +284,8 @@ Expected<void> DeviceOptions::validate() const {
   }
   if (auto ok = session::validate(session); !ok) return ok.error().within("session");
   if (auto ok = transport::validate(backoff); !ok) return ok.error().within("backoff");
+  // Malformed, it is an error even with usb_hotplug off: a start would warn and watch nothing.
+  if (const auto id = hotplug::parse_usb_id(usb_id); !id) return Error::at(&usb_id, "/usb_id", id.error().message);
   return {};
 }
 

@@ -215,7 +215,7 @@ void LiveDaemon::Impl::start_hotplug() {
   hotplug::HotplugOptions o;
   const Expected<hotplug::UsbId> watched = hotplug::parse_usb_id(cfg.device.usb_id);
   if (!watched) {
-    spdlog::warn("/device/usb_id: {} — USB hotplug off", watched.error().message);
+    spdlog::warn("/device/usb_id: {} — USB hotplug off", watched.error().message);  // validate() rejects it first
     return;
   }
   o.ids = {*watched};

@@ -29,15 +29,25 @@
 # challenges_suppressed, control_yields, subscribers). The echo floor is flooded too (it
 # reads every datagram and serves only 127.0.1.0/24): the p99 budget under the flood is
 # the flooded echo's, which bears the same load on the machine.
+# The echo floor runs in the scheduling class rimud's I/O thread gets: SCHED_FIFO at rimud's
+# effective realtime.priority (10 by default) when this machine grants it (root, or an
+# RLIMIT_RTPRIO), else the normal class like rimud. A real-time thread's wake-ups cost more
+# than a normal one's (measured here, 1 kHz, one subscriber: +0.6-0.9 % of a core for the
+# echo and rimud alike), which is the kernel's price for the class, not rimu's code; a floor
+# in another class than rimud's would charge it to rimud. Each row says its consumer's class
+# (`sched`: fifo:PRIORITY if any of its threads runs SCHED_FIFO, else other).
+# --echo-sched other: the echo in the normal class whatever rimud gets (the floor as it was
+# before rimud's I/O thread was real-time).
 # Prints one JSON object. CPU% is robust on a loaded machine; latency much less so.
 #
 #   scripts/bench-live.sh [--duration S] [--runs N] [--cases continuous,increment,echo]
-#                         [--subscribers 1,10] [--flood RATE] [--no-build] [--keep DIR]
+#                         [--subscribers 1,10] [--flood RATE] [--echo-sched same|other]
+#                         [--no-build] [--keep DIR]
 # RIMU_BUILD_DIR: a Release tree to use (default build/release, configured and built here).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-duration=30 runs=3 cases=continuous,increment,echo subs=1,10 build=1 keep="" flood=0
+duration=30 runs=3 cases=continuous,increment,echo subs=1,10 build=1 keep="" flood=0 echo_sched=same
 while [ $# -gt 0 ]; do
   case $1 in
     --duration) duration=$2; shift 2 ;;
@@ -45,9 +55,10 @@ while [ $# -gt 0 ]; do
     --cases) cases=$2; shift 2 ;;
     --subscribers) subs=$2; shift 2 ;;
     --flood) flood=$2; shift 2 ;;
+    --echo-sched) echo_sched=$2; shift 2 ;;
     --no-build) build=0; shift ;;
     --keep) keep=$2; shift 2 ;;
-    -h|--help) sed -n '2,35p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,45p' "$0"; exit 0 ;;
     *) echo "bench-live.sh: unknown option $1 (see --help)" >&2; exit 64 ;;
   esac
 done
@@ -63,6 +74,7 @@ probe=$bin/live_probe echo_bin=$bin/live_echo flood_bin=$bin/live_flood
 [ -x "$echo_bin" ] || echo_bin=$(find "$dir" -name live_echo -type f -perm -u+x | head -1)
 [ -x "$flood_bin" ] || flood_bin=$(find "$dir" -name live_flood -type f -perm -u+x | head -1)
 py=/usr/bin/python3
+case $echo_sched in same|other) ;; *) echo "bench-live.sh: --echo-sched is same or other, not '$echo_sched'" >&2; exit 64 ;; esac
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/rimu-bench-live.XXXXXX")
 sim_pid="" con_pid="" probe_pid="" flood_pid=""
@@ -94,6 +106,29 @@ cpu_ticks() {  # PID: utime + stime, clock ticks
 vm_kb() {  # PID FIELD
   awk -v f="$2:" '$1 == f {print $2}' /proc/"$1"/status
 }
+sched_of() {  # PID: fifo:PRIORITY if any of its threads runs SCHED_FIFO (stat fields 40, 41), else other
+  $py - "$1" <<'PY'
+import glob, sys
+best = 'other'
+for f in glob.glob(f'/proc/{sys.argv[1]}/task/*/stat'):
+    try:
+        rest = open(f).read().rsplit(')', 1)[1].split()
+    except OSError:
+        continue
+    prio, policy = int(rest[37]), int(rest[38])  # fields 40 and 41, counted after pid and comm
+    if policy == 1:
+        best = f'fifo:{prio}'
+print(best)
+PY
+}
+# echo_wrap: how the echo starts (chrt at rimud's effective realtime.priority, when granted)
+echo_wrap=()
+if [ "$echo_sched" = same ]; then
+  printf '{"site":{"latitude_deg":50.45}}' > "$tmp/effective.json"
+  rt_prio=$("$bin/rimud" --check-config "$tmp/effective.json" 2>/dev/null |
+            $py -c 'import json, sys; print(json.load(sys.stdin).get("realtime", {}).get("priority", 0))' || echo 0)
+  if [ "${rt_prio:-0}" -gt 0 ] && chrt -f "$rt_prio" true 2>/dev/null; then echo_wrap=(chrt -f "$rt_prio"); fi
+fi
 free_port() {
   $py -c 'import socket; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
 }
@@ -138,7 +173,7 @@ run_one() {
   sim_pid=$!
   for _ in $(seq 50); do [ -e "$d/mti" ] && break; sleep 0.1; done
   if [ "$kind" = echo ]; then
-    "$echo_bin" --device "$d/mti" --baud 921600 --control "127.0.0.1:$port" --allow 127.0.1.0 2> "$d/consumer.log" &
+    "${echo_wrap[@]}" "$echo_bin" --device "$d/mti" --baud 921600 --control "127.0.0.1:$port" --allow 127.0.1.0 2> "$d/consumer.log" &
     con_pid=$!
     sleep 0.3
   else
@@ -170,7 +205,8 @@ JSON
   else
     sleep "$warm"
   fi
-  local c0 k0 t0 c1 k1 t1 rss hwm pc0 pc1
+  local c0 k0 t0 c1 k1 t1 rss hwm pc0 pc1 sched
+  sched=$(sched_of "$con_pid")
   c0=$(cpu_ns "$con_pid"); k0=$(cpu_ticks "$con_pid"); pc0=$(cpu_ns "$probe_pid"); t0=$(date +%s%N)
   sleep "$duration"
   c1=$(cpu_ns "$con_pid"); k1=$(cpu_ticks "$con_pid"); pc1=$(cpu_ns "$probe_pid"); t1=$(date +%s%N)
@@ -184,7 +220,7 @@ JSON
   local mode=$kind; [ "$kind" = echo ] && mode=raw
   $py bench/live_analyze.py "$d/write.log" "$d/probe.txt" "$mode" 0.003 > "$d/latency.json"
   $py - "$kind" "$n" "$c0" "$c1" "$k0" "$k1" "$t0" "$t1" "$rss" "$hwm" "$pc0" "$pc1" \
-      "$d/probe.json" "$d/latency.json" "$fl" "$d/flood.json.done" "$d/counters.json" >> "$tmp/results.jsonl" <<'PY'
+      "$d/probe.json" "$d/latency.json" "$fl" "$d/flood.json.done" "$d/counters.json" "$sched" >> "$tmp/results.jsonl" <<'PY'
 import json, os, sys
 kind, n = sys.argv[1], int(sys.argv[2])
 fl, flood, ctr = int(sys.argv[15]), json.load(open(sys.argv[16])), json.load(open(sys.argv[17]))
@@ -195,7 +231,7 @@ tck = os.sysconf('SC_CLK_TCK')
 r = dict(case=kind, subscribers=n, cpu_pct=round(100 * (c1 - c0) / 1e9 / wall, 2),
          cpu_pct_stat=round(100 * (k1 - k0) / tck / wall, 2), rss_mb=round(rss / 1024, 1), hwm_mb=round(hwm / 1024, 1),
          probe_cpu_pct=round(100 * (pc1 - pc0) / 1e9 / wall, 2),
-         messages=probe['messages'], recorded=probe['recorded'], gaps=probe['gaps'], flood=fl)
+         messages=probe['messages'], recorded=probe['recorded'], gaps=probe['gaps'], flood=fl, sched=sys.argv[18])
 if 'max_silence_ms' in probe and kind != 'echo':
     r['max_silence_ms'] = probe['max_silence_ms']
 r.update({k: lat[k] for k in ('p50_us', 'p99_us', 'max_us', 'matched', 'unmatched') if k in lat})
@@ -239,7 +275,7 @@ for r in rows:
         seen.append((r['case'], r['subscribers'], r['flood']))
 for case, n, fl in seen:
     rs = [r for r in rows if r['case'] == case and r['subscribers'] == n and r['flood'] == fl]
-    m = {'case': case, 'subscribers': n, 'flood': fl}
+    m = {'case': case, 'subscribers': n, 'flood': fl, 'sched': '/'.join(sorted({r['sched'] for r in rs}))}
     for k in keys:
         v = [r[k] for r in rs if k in r]
         if v:
@@ -251,11 +287,11 @@ for case, n, fl in seen:
 print(json.dumps(out, indent=1))
 # The table: quiet and flooded side by side (p99 budget: the echo's p99, under the same flood, + 200 us).
 echo = {(c['subscribers'], c['flood']): c for c in out['cases'] if c['case'] == 'echo'}
-print('case        subs flood   CPU%  RSS MB  p50 us  p99 us  max us  gaps  max silence ms  p99 - echo p99', file=sys.stderr)
+print('case        subs flood sched      CPU%  RSS MB  p50 us  p99 us  max us  gaps  max silence ms  p99 - echo p99', file=sys.stderr)
 for c in out['cases']:
     e = echo.get((c['subscribers'], c['flood']))
     d = c.get('p99_us', 0) - e['p99_us'] if e and 'p99_us' in e and 'p99_us' in c else float('nan')
-    print(f"{c['case']:<11} {c['subscribers']:>4} {c['flood']:>5} {c.get('cpu_pct', 0):>6} {c.get('rss_mb', 0):>7} "
+    print(f"{c['case']:<11} {c['subscribers']:>4} {c['flood']:>5} {c['sched']:<8} {c.get('cpu_pct', 0):>6} {c.get('rss_mb', 0):>7} "
           f"{c.get('p50_us', 0):>7} {c.get('p99_us', 0):>7} {c.get('max_us', 0):>7} {c.get('gaps_max', 0):>5} "
           f"{c.get('max_silence_ms_max', float('nan')):>15} {d:>15}", file=sys.stderr)
 PY

@@ -154,6 +154,9 @@ TEST(RimudCli, CheckConfigRejectsWhatAStartRejects) {
       {R"({"publish":{"control":""}})", "/publish/control", "must be HOST:PORT"},
       {R"({"publish":{"control":"::1:47830"}})", "/publish/control", "needs brackets"},
       {R"({"publish":{"control":"[nowhere]:47830"}})", "/publish/control", "not an IP address"},
+      // Checked even with usb_hotplug off (a start used to warn and watch nothing).
+      {R"({"device":{"usb_id":"2639-0300"}})", "/device/usb_id", "no ':' (expected VID:PID in hex, like 2639:0300)"},
+      {R"({"device":{"usb_id":"2639:03000"}})", "/device/usb_id", "product part is not 1-4 hex digits"},
       {R"({"publish":{"allow":["10.0.0.0/33"]}})", "/publish/allow/0", "prefix length must be 0-32"},
       {R"({"publish":{"allow":["::/129"]}})", "/publish/allow/0", "prefix length must be 0-128"},
       {R"({"publish":{"destination_streams":["gps"]}})", "/publish/destination_streams/0", "expected one of"},
@@ -186,26 +189,6 @@ TEST(RimudCli, CheckConfigRejectsWhatAStartRejects) {
     const ProcessResult check = run_process(bin("rimud"), {"--check-config", path});
     EXPECT_NE(check.err.find(c.reason), std::string::npos) << c.patch << "\n" << check.err;
   }
-}
-
-// device.usb_id is used by the USB hotplug alone: a malformed one is not fatal (the link
-// works without hotplug), a start warns naming the key and runs on. Here the serial device
-// is absent and one attempt allowed, so the start ends by itself (69) after the warning.
-TEST(RimudCli, AMalformedUsbIdTurnsUsbHotplugOffWithAWarning) {
-  TempDir d;
-  const nlohmann::json doc = {
-      {"device",
-       {{"transport", "serial"}, {"serial", {{"path", d.file("no-such-tty")}}}, {"usb_hotplug", true},
-        {"usb_id", "2639-0300"}, {"retries", 1}, {"backoff_initial_s", 0.01}, {"backoff_max_s", 0.01}}},
-      {"publish", {{"control", "127.0.0.1:" + std::to_string(free_udp_port())}}}};
-  write(d.file("usb.json"), doc.dump());
-  const ProcessResult r = run_process(bin("rimud"), {"--config", d.file("usb.json")});
-  EXPECT_EQ(r.exit_code, 69) << r.err;
-  EXPECT_NE(r.err.find("warning /device/usb_id: bad USB id \"2639-0300\": no ':' (expected VID:PID in hex, like "
-                       "2639:0300) — USB hotplug off\n"),
-            std::string::npos)
-      << r.err;
-  EXPECT_NE(r.err.find("cannot open " + d.file("no-such-tty")), std::string::npos) << r.err;
 }
 
 /// Every leaf of the effective config, as JSON pointers.
