@@ -8,7 +8,8 @@
 #                                          tests/fuzz/seed_replay_main.cpp) once on each; what
 #                                          ctest's fuzz_seeds.TARGET runs
 # Targets (tests/fuzz/NAME_fuzz.cpp):
-#   xbus     the Xbus codec; seeds: the frames of shared/testdata/xbus/peer-vectors.txt
+#   xbus     the Xbus codec; seeds: the first 8 KB of each tests/golden/*.xbus stream and the
+#            frames of shared/testdata/xbus/peer-vectors.txt
 #   config   JSON text into the rimud and rimu-sim config loaders; seeds: config/examples/*.json
 #            and tests/fuzz/seeds/config/
 #   request  datagrams into the control socket's request handler; seeds: the protocol's
@@ -76,9 +77,14 @@ fi
 to_bytes() { printf '%b' "$(sed -E 's/[[:space:]]+$//; s/([0-9A-Fa-f]{2}) ?/\\x\1/g' <<<"$1")"; }
 
 seed_xbus() {
-  local seeds="$1" vectors="$shared/testdata/xbus/peer-vectors.txt"
+  local seeds="$1" vectors="$shared/testdata/xbus/peer-vectors.txt" f
+  # The golden streams (tests/golden/*.xbus: rimu-sim's and the peer's bytes), the first 8 KB
+  # of each: the corpus is never empty, with or without ../shared.
+  for f in tests/golden/*.xbus; do
+    { printf '\x00\x10'; head -c 8190 "$f"; } >"$seeds/golden_$(basename "$f" .xbus)"
+  done
   if [ ! -f "$vectors" ]; then
-    echo "fuzz.sh: $vectors not found; xbus starts from an empty corpus" >&2
+    echo "fuzz.sh: $vectors not found; xbus seeds: the golden streams only" >&2
     return
   fi
   local n=0 all="" line hexbytes

@@ -26,7 +26,10 @@
 # stop 25, no other load: deps 1 s, dev 1043 s (unity build ~410 s, ctest of 837 tests
 # 633 s), tsan 240 s (167 tests), fuzz 137 s; session 13 (3ad5725, the fuzz stage off, a
 # profiler running beside the build's first minutes): 1225 s in all — deps 0 s, dev 979 s
-# (build ~366 s, ctest of 858 tests 613 s), tsan 246 s (169 tests).
+# (build ~366 s, ctest of 858 tests 613 s), tsan 246 s (169 tests); session 14 (c6ab978:
+# the simulator -O2 without ASan, programs linked -no-pie; CMakeLists.txt, core/sim), the
+# machine otherwise idle: 993 s in all — deps 1 s, dev 751 s (build ~340 s, ctest of 859
+# tests 410 s), tsan 241 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
