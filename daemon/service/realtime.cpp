@@ -11,17 +11,6 @@
 
 namespace rimu::service {
 
-Expected<void> validate(const RealtimeOptions& o) {
-  if (o.fifo_priority < 0 || o.fifo_priority > 99)
-    return Error::at(&o.fifo_priority, "/fifo_priority", "must be 0 (off) or 1-99");
-  for (std::size_t i = 0; i < o.cpus.size(); ++i) {
-    const int& cpu = o.cpus[i];
-    if (cpu < 0 || cpu >= CPU_SETSIZE)
-      return Error::at(&cpu, "/cpus/" + std::to_string(i), std::to_string(cpu) + " is not a CPU number");
-  }
-  return {};
-}
-
 std::string fifo_error_text(int priority, int error, unsigned long rtprio_limit) {
   std::string text = "SCHED_FIFO priority " + std::to_string(priority) + ": " + std::strerror(error);
   if (error == EPERM && rtprio_limit >= static_cast<unsigned long>(priority)) {

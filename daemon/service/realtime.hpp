@@ -19,8 +19,6 @@ struct RealtimeOptions {
   bool lock_memory = false;
 };
 
-/// Nothing when usable, else the Error naming the member at fault ("/path") and what is wrong.
-Expected<void> validate(const RealtimeOptions& options);
 
 /// Each function returns "" on success, else a sentence saying what failed and what is
 /// needed (e.g. "SCHED_FIFO priority 50: Operation not permitted — needs CAP_SYS_NICE or

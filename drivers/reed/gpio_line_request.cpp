@@ -29,16 +29,6 @@ std::optional<GpioBias> parse_gpio_bias(std::string_view text) {
   return std::nullopt;
 }
 
-Expected<void> validate(const GpioOptions& o) {
-  if (o.chip.empty()) return Error::at(&o.chip, "/chip", "must not be empty");
-  if (o.consumer.empty() || o.consumer.size() >= GPIO_MAX_NAME_SIZE) {
-    return Error::at(&o.consumer, "/consumer", "must be 1-" + std::to_string(GPIO_MAX_NAME_SIZE - 1) + " characters");
-  }
-  if (o.debounce_us > 1'000'000) return Error::at(&o.debounce_us, "/debounce_us", "at most 1000000 (1 s)");
-  if (o.event_buffer_size > 1024) return Error::at(&o.event_buffer_size, "/event_buffer_size", "at most 1024");
-  return {};
-}
-
 std::string chip_path(const GpioOptions& o) {
   if (o.chip.find('/') == std::string::npos) return "/dev/" + o.chip;
   return o.chip;

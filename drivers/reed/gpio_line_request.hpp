@@ -41,8 +41,6 @@ struct GpioOptions {
   std::string consumer = "rimud";
 };
 
-/// Nothing when usable, else the Error naming the member at fault ("/path") and what is wrong.
-Expected<void> validate(const GpioOptions& options);
 
 /// The chip path ("gpiochip0" → "/dev/gpiochip0").
 std::string chip_path(const GpioOptions& options);

@@ -36,9 +36,4 @@ int modem_line_bit(ModemLine line) {
   return 0;
 }
 
-Expected<void> validate(const ModemOptions& o) {
-  if (o.path.empty()) return Error::at(&o.path, "/path", "must not be empty");
-  return {};
-}
-
 }  // namespace rimu::reed

@@ -27,7 +27,5 @@ struct ModemOptions {
   bool invert = false;
 };
 
-/// Nothing when usable, else the Error naming the member at fault ("/path") and what is wrong.
-Expected<void> validate(const ModemOptions& options);
 
 }  // namespace rimu::reed

@@ -16,9 +16,7 @@ using asio::generic::stream_protocol;
 Expected<void> validate(const RfcommOptions& o) {
   if (const Expected<BdAddr> a = parse_bdaddr(o.address); !a)
     return Error::at(&o.address, "/address", a.error().message);
-  if (o.channel < 1 || o.channel > 30) return Error::at(&o.channel, "/channel", "must be 1-30");
-  if (o.connect_timeout.count() <= 0) return Error::at(&o.connect_timeout, "/connect_timeout", "must be > 0");
-  return {};
+  return {};  // channel and connect_timeout: their ranges are the config schema's
 }
 
 std::string describe(const RfcommOptions& o) {

@@ -24,7 +24,8 @@ struct RfcommOptions {
   std::chrono::milliseconds connect_timeout{10000};  ///< paging a device can take seconds
 };
 
-/// Nothing when usable, else the Error naming the member at fault ("/path") and what is wrong.
+/// The address's form (parse_bdaddr), else the Error naming /address. The ranges of channel and
+/// connect_timeout are the config schema's (config/daemon_config.cpp).
 Expected<void> validate(const RfcommOptions& options);
 
 /// "rfcomm:00:11:22:33:44:55@1".

@@ -14,13 +14,6 @@ namespace rimu::transport {
 namespace asio = boost::asio;
 using asio::ip::tcp;
 
-Expected<void> validate(const TcpOptions& o) {
-  if (o.host.empty()) return Error::at(&o.host, "/host", "must not be empty");
-  if (o.port == 0) return Error::at(&o.port, "/port", "must be 1-65535");
-  if (o.connect_timeout.count() <= 0) return Error::at(&o.connect_timeout, "/connect_timeout", "must be > 0");
-  return {};
-}
-
 std::string describe(const TcpOptions& o) {
   const bool v6 = o.host.find(':') != std::string::npos;
   return "tcp:" + (v6 ? "[" + o.host + "]" : o.host) + ":" + std::to_string(o.port);

@@ -24,8 +24,6 @@ struct TcpOptions {
   bool keepalive = true;  ///< SO_KEEPALIVE, so a vanished bridge is noticed eventually
 };
 
-/// Nothing when usable, else the Error naming the member at fault ("/path") and what is wrong.
-Expected<void> validate(const TcpOptions& options);
 
 /// "tcp:127.0.0.1:4001".
 std::string describe(const TcpOptions& options);

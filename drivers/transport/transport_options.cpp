@@ -23,7 +23,7 @@ Expected<void> validate(const TransportOptions& o) {
   switch (o.kind) {
     case TransportKind::serial: ok = validate(o.serial); break;
     case TransportKind::rfcomm: ok = validate(o.rfcomm); break;
-    case TransportKind::tcp: ok = validate(o.tcp); break;
+    case TransportKind::tcp: break;  // host, port, connect_timeout: ranges of one field, the schema's
   }
   if (!ok) return ok.error().within(to_string(o.kind));
   return {};

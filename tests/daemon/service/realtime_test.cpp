@@ -122,20 +122,11 @@ TEST(Realtime, AffinityToAnAllowedCpuWorksAndAnAbsentOneIsExplained) {
   ASSERT_EQ(::pthread_setaffinity_np(::pthread_self(), sizeof original, &original), 0);
 }
 
-TEST(Realtime, ApplyReportsEachSettingAndValidateNamesFields) {
+TEST(Realtime, ApplyReportsEachSetting) {
   RealtimeOptions none;
   const RealtimeReport nothing = apply_realtime(none);
   EXPECT_TRUE(nothing.ok());
   EXPECT_TRUE(nothing.applied.empty());
-  RealtimeOptions bad;
-  bad.fifo_priority = 120;
-  EXPECT_EQ(validate(bad).error().text(), "/fifo_priority: must be 0 (off) or 1-99");
-  EXPECT_EQ(validate(bad).error().kind, ErrorKind::invalid);
-  EXPECT_EQ(validate(bad).error().member, &bad.fifo_priority);
-  bad = {};
-  bad.cpus = {0, -1};
-  EXPECT_EQ(validate(bad).error().text(), "/cpus/1: -1 is not a CPU number");
-  EXPECT_EQ(validate(bad).error().member, &bad.cpus[1]);  // the element at fault
   const std::string report = in_unprivileged_child({CAP_SYS_NICE}, RLIMIT_RTPRIO, [] {
     RealtimeOptions o;
     o.fifo_priority = 10;

@@ -79,15 +79,10 @@ TEST(GpioLineRequest, ActiveLowBiasAndRealtimeClockFlags) {
   EXPECT_FALSE(parse_gpio_bias("up").has_value());
 }
 
-TEST(GpioLineRequest, ValidateAndChipPath) {
+TEST(GpioLineRequest, ChipPath) {
   GpioOptions o;
-  EXPECT_TRUE(validate(o));
   o.chip = "gpiochip2";
   EXPECT_EQ(chip_path(o), "/dev/gpiochip2");
-  o.consumer = std::string(40, 'x');
-  EXPECT_EQ(validate(o).error().text().rfind("/consumer: must be 1-", 0), 0u) << validate(o).error().text();
-  EXPECT_EQ(validate(o).error().kind, ErrorKind::invalid);
-  EXPECT_EQ(validate(o).error().member, &o.consumer);
 }
 
 TEST(GpioLineRequest, MissingChipGivesAClearError) {

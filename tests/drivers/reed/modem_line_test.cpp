@@ -40,17 +40,6 @@ TEST(ModemLine, ParsesNamesAndMapsToTiocmBits) {
   EXPECT_EQ(modem_line_bit(ModemLine::ri), TIOCM_RI);
 }
 
-TEST(ModemLine, ValidateNamesThePath) {
-  ModemOptions o;
-  EXPECT_TRUE(validate(o));
-  o.path.clear();
-  const Expected<void> bad = validate(o);
-  ASSERT_FALSE(bad);
-  EXPECT_EQ(bad.error().text(), "/path: must not be empty");
-  EXPECT_EQ(bad.error().kind, ErrorKind::invalid);
-  EXPECT_EQ(bad.error().member, &o.path);
-}
-
 TEST(ModemEdgeDetector, EdgesFromLevelChangesWithCounter) {
   ModemEdgeDetector d(false, 0u, false);
   auto e = d.on_wake(true, 100, 1u);

@@ -72,9 +72,6 @@ TEST(RfcommOptions, ValidateAndDescribe) {
   RfcommOptions o;
   EXPECT_TRUE(validate(o));
   EXPECT_EQ(describe(o), "rfcomm:00:11:22:33:44:55@1");
-  o.channel = 31;
-  EXPECT_EQ(validate(o).error().text(), "/channel: must be 1-30");
-  o = {};
   o.address = "nonsense";
   const Expected<void> bad = validate(o);
   ASSERT_FALSE(bad);

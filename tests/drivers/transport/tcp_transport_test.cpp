@@ -125,16 +125,11 @@ TEST(TcpTransport, WritesReachTheServer) {
   EXPECT_EQ(got, request);
 }
 
-TEST(TcpOptions, ValidateAndDescribe) {
+TEST(TcpOptions, Describe) {
   TcpOptions o;
-  EXPECT_TRUE(validate(o));
   EXPECT_EQ(describe(o), "tcp:127.0.0.1:4001");
   o.host = "::1";
   EXPECT_EQ(describe(o), "tcp:[::1]:4001");
-  o.port = 0;
-  EXPECT_EQ(validate(o).error().text(), "/port: must be 1-65535");
-  EXPECT_EQ(validate(o).error().kind, ErrorKind::invalid);
-  EXPECT_EQ(validate(o).error().member, &o.port);
 }
 
 }  // namespace

@@ -23,8 +23,10 @@ TEST(TransportOptions, KindsParseAndValidatePrefixesTheSection) {
   EXPECT_EQ(validate(o).error().member, &o.serial.baud);
   o.kind = TransportKind::tcp;  // the serial section is not checked when not used
   EXPECT_TRUE(validate(o));
-  o.tcp.host.clear();
-  EXPECT_EQ(validate(o).error().text(), "/tcp/host: must not be empty");
+  o.kind = TransportKind::rfcomm;  // the rules the schema cannot hold: the address's form
+  o.rfcomm.address = "00:11";
+  EXPECT_EQ(validate(o).error().text().rfind("/rfcomm/address: bad Bluetooth address \"00:11\"", 0), 0u)
+      << validate(o).error().text();
 }
 
 TEST(TransportOptions, MakeOpenerDescribesTheChosenLink) {
