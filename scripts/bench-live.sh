@@ -58,7 +58,7 @@ while [ $# -gt 0 ]; do
     --echo-sched) echo_sched=$2; shift 2 ;;
     --no-build) build=0; shift ;;
     --keep) keep=$2; shift 2 ;;
-    -h|--help) sed -n '2,45p' "$0"; exit 0 ;;
+    -h|--help) awk 'NR > 1 && !/^#/ {exit} NR > 1' "$0"; exit 0 ;;  # the header comment, whole
     *) echo "bench-live.sh: unknown option $1 (see --help)" >&2; exit 64 ;;
   esac
 done

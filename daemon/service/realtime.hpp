@@ -1,8 +1,6 @@
 #pragma once
 // Optional real-time settings of the daemon: SCHED_FIFO priority and CPU affinity for
 // the calling thread, and mlockall for the process, with errors that say what to grant.
-#include "core/expected.hpp"
-
 #include <optional>
 #include <string>
 #include <vector>

@@ -1,8 +1,6 @@
 #pragma once
 // The GPIO character device (uAPI v2) side of the GPIO reed source: which line to ask for
 // and how, as a pure request builder, and the thin ioctl layer that asks the kernel.
-#include "core/expected.hpp"
-
 #include <linux/gpio.h>
 
 #include <cstdint>

@@ -1,7 +1,5 @@
 #pragma once
 // Which modem status line of a serial port carries the reed switch.
-#include "core/expected.hpp"
-
 #include <optional>
 #include <string>
 #include <string_view>

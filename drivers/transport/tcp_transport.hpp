@@ -1,6 +1,5 @@
 #pragma once
 // A TCP client link: a bridge on Wi-Fi, ser2net in front of a serial port, rimu-sim --tcp.
-#include "core/expected.hpp"
 #include "drivers/transport/opener.hpp"
 #include "drivers/transport/stream_transport.hpp"
 
