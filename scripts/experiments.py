@@ -531,6 +531,11 @@ NAV_DURATION_S = 520  # sim-drive*.json: 30 s locked, 2 s spin-up, 150 s standin
 # Targets (issue 18): rimu's horizontal position drift ≤ 2× the white-noise floor's at 60 s
 # and 120 s; heading error at 120 s ≤ 3× the floor's (RMS over windows and seeds).
 NAV_POS_MAX, NAV_HEADING_MAX = 2.0, 3.0
+# The aided yardstick (`rimuctl eval --nav --aided`): a GNSS/INS filter from the first moving
+# sample, outages from 120 s of aided driving on, every NAV_WINDOW_S (4 per drive). Targets
+# (issue 18, what the GNSS/INS judge asks): rimu ≤ the raw sensor at 60 s, ≤ 0.7× it at 120 s.
+NAV_AIDED_FOR_S = 120
+NAV_AIDED_MAX_60, NAV_AIDED_MAX_120 = 1.0, 0.7
 
 
 def mount_matrix(tilt_deg, azimuth_deg):
@@ -591,8 +596,12 @@ def nav_one(runner, mounting, seed):
     res = {}
 
     def ev(jsonl, tr):
-        return json.loads(run([runner.exe("rimuctl"), "eval", "--nav", "--truth", tr, "--jsonl", jsonl,
-                               "--window", str(NAV_WINDOW_S), "--json"]))
+        """The free-inertial yardstick's figures, the aided one's under "aided"."""
+        cmd = [runner.exe("rimuctl"), "eval", "--nav", "--truth", tr, "--jsonl", jsonl, "--window", str(NAV_WINDOW_S),
+               "--json"]
+        r = json.loads(run(cmd))
+        r["aided"] = json.loads(run(cmd + ["--aided", "--aided-for", str(NAV_AIDED_FOR_S)]))
+        return r
 
     for mode in NAV_MODES:
         cfg = os.path.join(runner.work, f"rm-nav-{mode}-{mounting}.json")
@@ -612,6 +621,59 @@ def nav_one(runner, mounting, seed):
     for f in (stream, truth, raw_stream, raw_truth, raw_jl):
         os.remove(f)
     return res
+
+
+def aided_lines(pooled):
+    """The aided yardstick's table and targets (`rimuctl eval --nav --aided`)."""
+    lines = []
+    P = lines.append
+    P("### Through a GNSS/INS filter: outages (`rimuctl eval --nav --aided`)")
+    P("")
+    P("What the navigation-grade issue's judge does: a loosely coupled GNSS/INS filter (core/eval/gnss_ins: a "
+      "21-state error-state EKF like KF-GINS — position, velocity, attitude, gyro and accelerometer bias and scale "
+      "factor, each sensor error a Gauss–Markov process, T = 1 h; the MTi-1's white noise, turn-on σ 0.2 °/s and "
+      "5 mg, instability 10 °/h and 0.1 mg, scale factors 1000 ppm) starts from the truth's state at the vehicle's "
+      f"first moving sample and takes the truth's position plus 2 cm (5 cm up) of white noise every second. After "
+      f"{NAV_AIDED_FOR_S} s of aided driving, and every {NAV_WINDOW_S} s after that (4 outages per drive), a copy "
+      "goes on free-inertial with the sensor errors it estimated; its horizontal position and heading error after "
+      "60 s and 120 s. Same drives, seeds and inputs as above; the same GNSS fixes for every input of a drive. "
+      f"Target (issue 18): rimu ≤ the raw sensor at 60 s and ≤ {NAV_AIDED_MAX_120:g}× it at 120 s (RMS over the "
+      "outages and seeds).")
+    P("")
+    P("| axis | input | outages | pos 60 s mean / rms / max [m] | pos 120 s mean / rms / max [m] | heading 60 s / 120 s "
+      "rms [°] | pos rms ×raw 60 s, 120 s | pos rms ×(floor + axial instability) 60 s, 120 s |")
+    P("|---|---|---|---|---|---|---|---|")
+    rows = [("truth increments", "continuous", "truth"), ("white-noise floor", "continuous", "floor"),
+            ("floor + axial bias instability", "continuous", "floor_axial"),
+            ("raw sensor (`platform.rate_dps` 0)", "raw", "run"), ("rimu `continuous`", "continuous", "run"),
+            ("rimu `increment`", "increment", "run")]
+    verdicts = []
+    for m in NAV_MOUNTINGS:
+        raw = {h: pooled(m, "raw", "run", h, "pos_h_m", True) for h in ("60", "120")}
+        fa = {h: pooled(m, "continuous", "floor_axial", h, "pos_h_m", True) for h in ("60", "120")}
+        for label, ev, row in rows:
+            p = {h: pooled(m, ev, row, h, "pos_h_m", True) for h in ("60", "120")}
+            hd = {h: pooled(m, ev, row, h, "heading_deg", True) for h in ("60", "120")}
+            if not p["60"] or not p["120"]:
+                continue
+            r = [p[h]["rms"] / raw[h]["rms"] for h in ("60", "120")]
+            a = [p[h]["rms"] / fa[h]["rms"] for h in ("60", "120")]
+            P(f"| {m} | {label} | {p['60']['n']} | "
+              + " | ".join(f"{p[h]['mean']:.2f} / {p[h]['rms']:.2f} / {p[h]['max']:.2f}" for h in ("60", "120"))
+              + f" | {hd['60']['rms']:.3f} / {hd['120']['rms']:.3f} | {r[0]:.2f}, {r[1]:.2f} | {a[0]:.2f}, {a[1]:.2f} |")
+            if ev in NAV_MODES and row == "run":
+                verdicts.append((m, ev, r[0], r[1]))
+    P("")
+    P("| axis | mode | pos 60 s ×raw (≤ 1) | pos 120 s ×raw (≤ 0.7) | met |")
+    P("|---|---|---|---|---|")
+    for m, mode, r60, r120 in verdicts:
+        ok = r60 <= NAV_AIDED_MAX_60 and r120 <= NAV_AIDED_MAX_120
+        P(f"| {m} | `{mode}` | {r60:.2f} | {r120:.2f} | {'yes' if ok else '**no**'} |")
+    met = sum(1 for v in verdicts if v[2] <= NAV_AIDED_MAX_60 and v[3] <= NAV_AIDED_MAX_120)
+    P("")
+    P(f"{met} of {len(verdicts)} mode × axis rows meet the aided targets.")
+    P("")
+    return lines
 
 
 def pool(stats):
@@ -642,13 +704,15 @@ def nav_section(bindir, seeds, jobs):
     # Rows: (label, which eval, which row of it).
     inputs = [("truth increments (check)", "continuous", "truth"),
               ("white-noise floor", "continuous", "floor"),
+              ("floor + axial bias instability", "continuous", "floor_axial"),
               ("raw sensor (`platform.rate_dps` 0)", "raw", "run"),
               ("rimu `continuous`", "continuous", "run"),
               ("rimu `increment`", "increment", "run"),
               ("truth over `increment`'s intervals", "increment", "truth_run_intervals")]
 
-    def pooled(m, ev, row, h, q):
-        return pool([results[(m, s)][ev]["rows"][row][h][q] for s in seeds])
+    def pooled(m, ev, row, h, q, aided=False):
+        return pool([(results[(m, s)][ev]["aided"] if aided else results[(m, s)][ev])["rows"][row][h][q]
+                     for s in seeds])
 
     lines = []
     P = lines.append
@@ -673,7 +737,10 @@ def nav_section(bindir, seeds, jobs):
       "removed; rimu = `rimud --replay` (P = 4, site latitude, the axis azimuth at the start for the horizontal "
       "axes) in each mode, `rm:false` outputs included; 'truth over `increment`'s intervals' = the truth's exact "
       "increments summed over the `increment` outputs' intervals (what a perfect sensor sending at those "
-      "instants gives: the loss of 0.6 s increments themselves).")
+      "instants gives: the loss of 0.6 s increments themselves); 'floor + axial bias instability' = the floor's "
+      "draws plus the gyro's Gauss–Markov bias on the platform axis as the simulator drew it (the truth's `nb`, "
+      "B's z): the one sensor error a rotation about that axis does not modulate, and which no standstill can "
+      "follow while the vehicle drives; with the white noise, the floor a single-axis rotation can reach.")
     P("")
     P("| axis | input | windows | pos 60 s mean / rms / max [m] | pos 120 s mean / rms / max [m] | vel 60 s / 120 s rms [m/s] "
       "| heading 60 s rms [°] | heading 120 s rms / max [°] | pos rms / floor 60 s, 120 s | heading rms / floor 120 s |")
@@ -683,6 +750,8 @@ def nav_section(bindir, seeds, jobs):
     for m in NAV_MOUNTINGS:
         fl = {h: (pooled(m, "continuous", "floor", h, "pos_h_m"), pooled(m, "continuous", "floor", h, "heading_deg"))
               for h in ("60", "120")}
+        fa = {h: (pooled(m, "continuous", "floor_axial", h, "pos_h_m"),
+                  pooled(m, "continuous", "floor_axial", h, "heading_deg")) for h in ("60", "120")}
         for label, ev, row in inputs:
             p60, p120 = pooled(m, ev, row, "60", "pos_h_m"), pooled(m, ev, row, "120", "pos_h_m")
             v60, v120 = pooled(m, ev, row, "60", "vel_h_m_s"), pooled(m, ev, row, "120", "vel_h_m_s")
@@ -700,20 +769,24 @@ def nav_section(bindir, seeds, jobs):
             if ev == "raw":
                 raw_r = (r60, r120, rh)
             if ev in NAV_MODES and row == "run":
-                verdicts.append((m, ev, r60, r120, rh, raw_r))
+                axial = (p60["rms"] / fa["60"][0]["rms"], p120["rms"] / fa["120"][0]["rms"],
+                         h120["rms"] / fa["120"][1]["rms"])
+                verdicts.append((m, ev, r60, r120, rh, raw_r, axial))
     P("")
     P("### Targets of the navigation yardstick (issue 18)")
     P("")
     P(f"rimu's horizontal position error ≤ {NAV_POS_MAX:g}× the white-noise floor's at 60 s and at 120 s, heading "
       f"error at 120 s ≤ {NAV_HEADING_MAX:g}× the floor's (RMS over windows and seeds); the raw sensor's ratios "
-      "beside them.")
+      "beside them, and rimu's against the floor with the axial bias instability (what a single-axis rotation "
+      "can reach).")
     P("")
-    P("| axis | mode | pos 60 s ×floor | pos 120 s ×floor | heading 120 s ×floor | raw: pos 60 s, 120 s, heading ×floor | met |")
-    P("|---|---|---|---|---|---|---|")
-    for m, mode, r60, r120, rh, raw in verdicts:
+    P("| axis | mode | pos 60 s ×floor | pos 120 s ×floor | heading 120 s ×floor | raw: pos 60 s, 120 s, heading ×floor "
+      "| ×(floor + axial instability): pos 60 s, 120 s, heading | met |")
+    P("|---|---|---|---|---|---|---|---|")
+    for m, mode, r60, r120, rh, raw, axial in verdicts:
         ok = r60 <= NAV_POS_MAX and r120 <= NAV_POS_MAX and rh <= NAV_HEADING_MAX
         P(f"| {m} | `{mode}` | {r60:.2f} | {r120:.2f} | {rh:.2f} | {raw[0]:.1f}, {raw[1]:.1f}, {raw[2]:.1f} | "
-          f"{'yes' if ok else '**no**'} |")
+          f"{axial[0]:.2f}, {axial[1]:.2f}, {axial[2]:.2f} | {'yes' if ok else '**no**'} |")
     P("")
     # The reading, from the figures above (so that a rerun keeps it true).
     def worst(ev, row, h, q, stat):
@@ -734,6 +807,7 @@ def nav_section(bindir, seeds, jobs):
       "two-sample mechanisation cannot see), the least any `increment` output can do here. "
       f"{met} of {len(verdicts)} mode × axis rows meet the issue's targets.")
     P("")
+    lines += aided_lines(pooled)
     P(NAV_END)
     return lines
 
@@ -773,9 +847,22 @@ class SweepRunner(MotionRunner):
         self.t_eval = t_eval
         self.standstill = standstill
 
+    def moving_s(self):
+        """How long a driving draw drives."""
+        return AFTER_MOTION_S + self.t_eval + MOTION_MARGIN_S
+
     def nav_120(self):
         """Whether the drives are long enough for the yardstick's 120 s figures."""
-        return AFTER_MOTION_S + self.t_eval + MOTION_MARGIN_S >= 125.0
+        return self.moving_s() >= 125.0
+
+    def aided_for(self):
+        """The aided stretch before the first outage: NAV_AIDED_FOR_S, shorter on short drives
+        (a 60 s outage must fit)."""
+        return max(0.0, min(float(NAV_AIDED_FOR_S), self.moving_s() - 62.0))
+
+    def aided_120(self):
+        """Whether a 120 s outage fits after the aided stretch."""
+        return self.moving_s() - self.aided_for() >= 121.0
 
     def duration(self, d):
         if d["profile"] == "none":
@@ -840,8 +927,6 @@ def sweep_one(runner, d):
     os.remove(jl)
     s_stream, s_truth = runner.simulate_draw(d, static=True)
     z_static = raw_error(runner, s_stream, s_truth, ev["from"], ev["to"])[2] * (runner.t_eval / (ev["to"] - ev["from"]))
-    for f in (s_stream, s_truth):
-        os.remove(f)
     ax = ev["axes"]
     floor = ev["floor"]["eps_deg"]
     fig = {"xy_excess": max(abs(ax[a]["eps_excess_deg"]) / floor for a in "xy"),
@@ -853,19 +938,31 @@ def sweep_one(runner, d):
            "rm_quality": st.get("rm_quality"), "rm_quality_reason": st.get("rm_quality_reason")}
     if moving:
         njl = runner.replay_draw(d, stream, "continuous")
-        nav = json.loads(run([runner.exe("rimuctl"), "eval", "--nav", "--truth", truth, "--jsonl", njl,
-                              "--window", str(NAV_WINDOW_S), "--json"]))
+        nav_cmd = ["eval", "--nav", "--window", str(NAV_WINDOW_S), "--json"]
+        nav = json.loads(run([runner.exe("rimuctl"), *nav_cmd, "--truth", truth, "--jsonl", njl]))
+        aided_cmd = nav_cmd + ["--aided", "--aided-for", f"{runner.aided_for():g}"]
+        aided = json.loads(run([runner.exe("rimuctl"), *aided_cmd, "--truth", truth, "--jsonl", njl]))
         os.remove(njl)
-        rows = nav["rows"]
+        # The raw sensor through the same filter: the static twin (same sensor, same drive).
+        raw_jl = os.path.join(runner.work, f"sw-{d['draw']}.raw.jsonl")
+        raw_imu_jsonl(runner, s_stream, s_truth, raw_jl)
+        aided_raw = json.loads(run([runner.exe("rimuctl"), *aided_cmd, "--truth", s_truth, "--jsonl", raw_jl]))
+        os.remove(raw_jl)
 
-        def ratio(h, q):
+        def ratio(ev, h, q, floor="floor", over=None):
             try:
-                return rows["run"][h][q]["rms"] / rows["floor"][h][q]["rms"]
+                den = (over or ev)["rows"]["run" if over else floor][h][q]["rms"]
+                return ev["rows"]["run"][h][q]["rms"] / den
             except (KeyError, TypeError, ZeroDivisionError):
                 return float("nan")
-        fig["nav_pos60"], fig["nav_pos120"], fig["nav_heading120"] = (ratio("60", "pos_h_m"), ratio("120", "pos_h_m"),
-                                                                       ratio("120", "heading_deg"))
-    for f in (stream, truth):
+        fig["nav_pos60"], fig["nav_pos120"], fig["nav_heading120"] = (
+            ratio(nav, "60", "pos_h_m"), ratio(nav, "120", "pos_h_m"), ratio(nav, "120", "heading_deg"))
+        fig["nav_axial_pos60"], fig["nav_axial_pos120"], fig["nav_axial_heading120"] = (
+            ratio(nav, "60", "pos_h_m", "floor_axial"), ratio(nav, "120", "pos_h_m", "floor_axial"),
+            ratio(nav, "120", "heading_deg", "floor_axial"))
+        fig["aided_pos60"], fig["aided_pos120"] = (ratio(aided, "60", "pos_h_m", over=aided_raw),
+                                                   ratio(aided, "120", "pos_h_m", over=aided_raw))
+    for f in (stream, truth, s_stream, s_truth):
         os.remove(f)
     # Verdicts: (target, figure, limit, met); only the targets that apply to this draw.
     v = []
@@ -887,6 +984,9 @@ def sweep_one(runner, d):
             v.append(("nav_pos120", fig["nav_pos120"], NAV_POS_MAX, fig["nav_pos120"] <= NAV_POS_MAX))
             v.append(("nav_heading120", fig["nav_heading120"], NAV_HEADING_MAX,
                       fig["nav_heading120"] <= NAV_HEADING_MAX))
+        v.append(("aided_pos60", fig["aided_pos60"], NAV_AIDED_MAX_60, fig["aided_pos60"] <= NAV_AIDED_MAX_60))
+        if runner.aided_120():
+            v.append(("aided_pos120", fig["aided_pos120"], NAV_AIDED_MAX_120, fig["aided_pos120"] <= NAV_AIDED_MAX_120))
     imp = {"gyro": {k: cfg["sensor"]["gyro"][k] for k in ("turn_on_bias_dps", "scale_error_ppm", "non_orthogonality_mrad",
                                                            "case_misalignment_mrad", "scale_asymmetry_ppm",
                                                            "g_sensitivity_dps_per_g", "warmup_bias_dps")},
@@ -904,6 +1004,8 @@ SWEEP_TARGETS = [
     ("nav_pos60", "nav horizontal position 60 s ×floor (≤ 2×, `continuous`; issue 18)"),
     ("nav_pos120", "nav horizontal position 120 s ×floor (≤ 2×)"),
     ("nav_heading120", "nav heading 120 s ×floor (≤ 3×)"),
+    ("aided_pos60", "GNSS/INS outage: horizontal position 60 s ×raw sensor (≤ 1×, `--aided`; issue 18)"),
+    ("aided_pos120", "GNSS/INS outage: horizontal position 120 s ×raw sensor (≤ 0.7×)"),
 ]
 
 
@@ -942,24 +1044,31 @@ def sweep_section(bindir, n, seed, jobs, t_eval, standstill):
       "`device.inertial: increments`). rimud `increment` (P = 4, site latitude, axis azimuth) gives the Eq. (3) "
       f"figures (`rimuctl eval --at {t_eval:g}`, standing from {SWEEP_WINDOW_FROM:g} s, moving "
       f"{AFTER_MOTION_S:g} s after the first motion, standstill {standstill} s); rimud `continuous` the navigation "
-      f"yardstick's (`rimuctl eval --nav --window {NAV_WINDOW_S}`, driving draws). Z ×static: against the same draw "
-      "with the platform never turning.")
+      f"yardstick's (`rimuctl eval --nav --window {NAV_WINDOW_S}`, driving draws; ×(floor + axial instability): "
+      "against the white noise plus the draw's own gyro bias instability on the platform axis) and the aided one's "
+      f"(`--aided --aided-for {SweepRunner(bindir, None, t_eval, standstill).aided_for():g}`: outages of a GNSS/INS "
+      "filter, against the raw sensor of the static twin through the same filter). Z ×static: against the same draw "
+      "with the platform never turning (the static twin).")
     P("")
     P("| draw | motion | axis | rate | sampling | randomize / seed | X/Y ×floor | acc [mg] | Z ×static | axial acc [mg] "
-      "| nav pos 60 / 120 ×floor | nav heading 120 ×floor | missed | rm_quality |")
-    P("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+      "| nav pos 60 / 120 ×floor | nav heading 120 ×floor | nav pos 60 / 120, heading ×(floor + axial instability) "
+      "| aided pos 60 / 120 ×raw | missed | rm_quality |")
+    P("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         f = r["figures"]
         if "error" in r:
             P(f"| {r['draw']} | {r['profile']} | {r['mounting']} | {r['rate']} | {r['sampling']} | "
-              f"{r['randomize']} / {r['seed']} | **failed**: {r['error'][:120]} |" + " |" * 8)
+              f"{r['randomize']} / {r['seed']} | **failed**: {r['error'][:120]} |" + " |" * 10)
             continue
         missed = [x["target"] for x in r["verdicts"] if not x["met"]]
         nav = (f"{fmt(f.get('nav_pos60'), 2)} / {fmt(f.get('nav_pos120'), 2)}" if "nav_pos60" in f else "–")
+        nav_axial = (f"{fmt(f.get('nav_axial_pos60'), 2)} / {fmt(f.get('nav_axial_pos120'), 2)}, "
+                     f"{fmt(f.get('nav_axial_heading120'), 2)}" if "nav_axial_pos60" in f else "–")
+        aided = (f"{fmt(f.get('aided_pos60'), 2)} / {fmt(f.get('aided_pos120'), 2)}" if "aided_pos60" in f else "–")
         P(f"| {r['draw']} | {r['profile']} | {r['mounting']} | {r['rate']} | {r['sampling']} | {r['randomize']} / {r['seed']} "
           f"| {fmt(f['xy_excess'], 2)} | {fmt(f['acc_inplane_worst_mg'], 3)} | {fmt(f['z_ratio'], 3)} | "
           f"{fmt(f['axial_acc_mg'], 3)} | {nav} | {fmt(f.get('nav_heading120'), 2) if 'nav_heading120' in f else '–'} | "
-          f"{', '.join(missed) if missed else 'none'} | {f.get('rm_quality') or '–'} |")
+          f"{nav_axial} | {aided} | {', '.join(missed) if missed else 'none'} | {f.get('rm_quality') or '–'} |")
     P("")
     P("### Per target")
     P("")
@@ -987,7 +1096,7 @@ def sweep_section(bindir, n, seed, jobs, t_eval, standstill):
     return lines, data
 
 
-def sweep_complete(data, nav_120=True):
+def sweep_complete(data, nav_120=True, aided_120=True):
     """What is missing from a sweep's results (empty: every draw ran and every figure is finite)."""
     problems = []
     for r in data["draws"]:
@@ -995,7 +1104,8 @@ def sweep_complete(data, nav_120=True):
             problems.append(f"draw {r['draw']}: {r['error']}")
             continue
         need = ["xy", "acc", "z"] + (["axial_acc"] if r["mounting"] == "vertical" else []) + \
-               (["nav_pos60"] + (["nav_pos120", "nav_heading120"] if nav_120 else []) if r["profile"] != "none" else [])
+               (["nav_pos60", "aided_pos60"] + (["nav_pos120", "nav_heading120"] if nav_120 else []) +
+                (["aided_pos120"] if aided_120 else []) if r["profile"] != "none" else [])
         have = {x["target"]: x["figure"] for x in r["verdicts"]}
         for t in need:
             if t not in have or not finite(have[t]):
@@ -1071,7 +1181,8 @@ def main():
         if args.write_docs:
             write_section(args.out, lines, SWEEP_BEGIN, SWEEP_END)
         print("\n".join(lines))
-        problems = sweep_complete(data, SweepRunner(args.bin, None, args.sweep_t, args.sweep_standstill).nav_120())
+        sr = SweepRunner(args.bin, None, args.sweep_t, args.sweep_standstill)
+        problems = sweep_complete(data, sr.nav_120(), sr.aided_120())
         for p_ in problems:
             print(f"experiments.py: incomplete: {p_}", file=sys.stderr)
         if problems:

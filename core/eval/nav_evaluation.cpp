@@ -5,8 +5,35 @@
 #include <random>
 
 #include "core/earth_model.hpp"
+#include "core/units.hpp"
 
 namespace rimu::eval {
+namespace {
+
+/// Standard normal draws from a fixed-seed mt19937_64, Box–Muller written out
+/// (std::normal_distribution differs between standard libraries).
+class NormalDraws {
+ public:
+  explicit NormalDraws(std::uint64_t seed) : gen_(seed) {}
+  double operator()() {
+    if (have_) {
+      have_ = false;
+      return spare_;
+    }
+    const double r = std::sqrt(-2.0 * std::log(uniform())), phi = two_pi * uniform();
+    spare_ = r * std::sin(phi);
+    have_ = true;
+    return r * std::cos(phi);
+  }
+
+ private:
+  double uniform() { return (static_cast<double>(gen_() >> 11) + 0.5) * 0x1.0p-53; }
+  std::mt19937_64 gen_;
+  bool have_ = false;
+  double spare_ = 0.0;
+};
+
+}  // namespace
 
 std::size_t NavTruth::sample_at_or_after(double at) const {
   return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), at) - t.begin());
@@ -73,21 +100,7 @@ std::vector<NavIncrement> truth_increments_over(const NavTruth& truth, const std
 
 std::vector<NavIncrement> add_white_noise(const std::vector<NavIncrement>& inc, const Eigen::Vector3d& gyro_density,
                                           const Eigen::Vector3d& acc_density, std::uint64_t seed) {
-  std::mt19937_64 gen(seed);
-  // Box–Muller written out (std::normal_distribution differs between standard libraries).
-  auto uniform = [&] { return (static_cast<double>(gen() >> 11) + 0.5) * 0x1.0p-53; };
-  bool have = false;
-  double spare = 0.0;
-  auto normal = [&] {
-    if (have) {
-      have = false;
-      return spare;
-    }
-    const double r = std::sqrt(-2.0 * std::log(uniform())), phi = two_pi * uniform();
-    spare = r * std::sin(phi);
-    have = true;
-    return r * std::cos(phi);
-  };
+  NormalDraws normal(seed);
   std::vector<NavIncrement> out = inc;
   for (NavIncrement& k : out) {
     const double s = std::sqrt(std::max(0.0, k.dt));
@@ -95,6 +108,13 @@ std::vector<NavIncrement> add_white_noise(const std::vector<NavIncrement>& inc, 
     for (int i = 0; i < 3; ++i) k.dv[i] += acc_density[i] * s * normal();
   }
   return out;
+}
+
+std::vector<NavIncrement> add_axial_instability(std::vector<NavIncrement> inc, const NavTruth& truth) {
+  const std::vector<Eigen::Vector3d>& nb = truth.gyro_instability;
+  if (nb.size() != truth.t.size() || inc.size() + 1 != truth.t.size()) return inc;
+  for (std::size_t k = 0; k < inc.size(); ++k) inc[k].dth.z() += nb[k + 1].z() - nb[k].z();
+  return inc;
 }
 
 Eigen::Matrix<double, 5, 1> nav_error_components(const NavState& nav, const NavState& truth) {
@@ -111,45 +131,122 @@ NavError to_error(const Eigen::Matrix<double, 5, 1>& e) {
   return {std::hypot(e[0], e[1]), std::hypot(e[2], e[3]), std::abs(e[4])};
 }
 
+/// One window's errors at its horizons, interpolated linearly between the outputs around each.
+class HorizonScorer {
+ public:
+  HorizonScorer(double start, const std::vector<double>& horizons) : horizons_(horizons), t_prev_(start) {
+    w_.start = start;
+    w_.at.assign(horizons.size(), std::nullopt);
+    longest_ = *std::max_element(horizons.begin(), horizons.end());
+  }
+  /// The navigation's state after the output at t; true once the longest horizon is passed.
+  bool add(double t, const NavState& nav, const NavTruth& truth) {
+    const Eigen::Matrix<double, 5, 1> e = nav_error_components(nav, truth.state_at(t));
+    for (std::size_t h = 0; h < horizons_.size(); ++h) {
+      const double at = w_.start + horizons_[h];
+      if (!w_.at[h] && t >= at) {
+        const double u = t > t_prev_ ? (at - t_prev_) / (t - t_prev_) : 1.0;
+        w_.at[h] = to_error(e_prev_ + std::clamp(u, 0.0, 1.0) * (e - e_prev_));
+      }
+    }
+    t_prev_ = t;
+    e_prev_ = e;
+    return t >= w_.start + longest_;
+  }
+  const NavWindow& window() const { return w_; }
+
+ private:
+  std::vector<double> horizons_;
+  NavWindow w_;
+  double longest_ = 0.0, t_prev_ = 0.0;
+  Eigen::Matrix<double, 5, 1> e_prev_ = Eigen::Matrix<double, 5, 1>::Zero();
+};
+
+/// The first increment (of dt > 0) whose interval starts at or after `want` (within 1 µs).
+std::vector<NavIncrement>::const_iterator first_from(const std::vector<NavIncrement>& inc, double want) {
+  auto it = std::lower_bound(inc.begin(), inc.end(), want,
+                             [](const NavIncrement& k, double x) { return k.t - k.dt < x - 1e-6; });
+  while (it != inc.end() && !(it->dt > 0.0)) ++it;
+  return it;
+}
+
 }  // namespace
 
 std::vector<NavWindow> evaluate_nav(const std::vector<NavIncrement>& inc, const NavTruth& truth,
                                     const std::vector<double>& starts, const std::vector<double>& horizons) {
   std::vector<NavWindow> out;
   if (truth.empty() || horizons.empty()) return out;
-  const double longest = *std::max_element(horizons.begin(), horizons.end());
   for (double want : starts) {
-    // The first increment whose interval starts at or after `want`.
-    auto it = std::lower_bound(inc.begin(), inc.end(), want, [](const NavIncrement& k, double x) {
-      return k.t - k.dt < x - 1e-6;
-    });
-    while (it != inc.end() && !(it->dt > 0.0)) ++it;
+    auto it = first_from(inc, want);
     if (it == inc.end()) continue;
-    NavWindow w;
-    w.start = it->t - it->dt;
-    w.at.assign(horizons.size(), std::nullopt);
-    if (w.start < truth.t.front() || w.start > truth.t.back()) continue;
-    Strapdown nav(truth.state_at(w.start), truth.earth);
-    double t_prev = w.start;
-    Eigen::Matrix<double, 5, 1> e_prev = Eigen::Matrix<double, 5, 1>::Zero();
+    const double start = it->t - it->dt;
+    if (start < truth.t.front() || start > truth.t.back()) continue;
+    HorizonScorer score(start, horizons);
+    Strapdown nav(truth.state_at(start), truth.earth);
     for (; it != inc.end(); ++it) {
       if (!(it->dt > 0.0)) continue;
       if (it->t > truth.t.back()) break;
       nav.update(it->dth, it->dv, it->dt);
-      const Eigen::Matrix<double, 5, 1> e = nav_error_components(nav.state(), truth.state_at(it->t));
-      for (std::size_t h = 0; h < horizons.size(); ++h) {
-        const double at = w.start + horizons[h];
-        if (!w.at[h] && it->t >= at) {
-          const double u = it->t > t_prev ? (at - t_prev) / (it->t - t_prev) : 1.0;
-          w.at[h] = to_error(e_prev + std::clamp(u, 0.0, 1.0) * (e - e_prev));
-        }
-      }
-      t_prev = it->t;
-      e_prev = e;
-      if (it->t >= w.start + longest) break;
+      if (score.add(it->t, nav.state(), truth)) break;
     }
-    out.push_back(w);
+    out.push_back(score.window());
   }
+  return out;
+}
+
+std::vector<NavWindow> evaluate_outages(const std::vector<NavIncrement>& inc, const NavTruth& truth, double start,
+                                        std::vector<double> outages, const std::vector<double>& horizons,
+                                        const AidingOptions& aiding) {
+  std::vector<NavWindow> out;
+  if (truth.empty() || horizons.empty() || !(aiding.gnss_period_s > 0.0)) return out;
+  auto it = first_from(inc, start);
+  if (it == inc.end()) return out;
+  const double t0 = it->t - it->dt;
+  if (t0 < truth.t.front() || t0 > truth.t.back()) return out;
+  std::sort(outages.begin(), outages.end());
+  NormalDraws normal(aiding.seed);
+  GnssInsFilter filter(truth.state_at(t0), truth.earth, aiding.tuning);
+  struct Coasting {
+    GnssInsFilter filter;
+    HorizonScorer score;
+  };
+  std::vector<Coasting> coasting;
+  std::size_t next_outage = 0;
+  double next_fix = t0 + aiding.gnss_period_s;
+  for (; it != inc.end(); ++it) {
+    if (!(it->dt > 0.0)) continue;
+    if (it->t > truth.t.back()) break;
+    for (Coasting& c : coasting) c.filter.coast(it->dth, it->dv, it->dt);
+    std::erase_if(coasting, [&](Coasting& c) {
+      if (!c.score.add(it->t, c.filter.state(), truth)) return false;
+      out.push_back(c.score.window());
+      return true;
+    });
+    if (next_outage == outages.size()) {
+      if (coasting.empty()) break;
+      continue;
+    }
+    filter.predict(it->dth, it->dv, it->dt);
+    if (it->t >= next_fix - 1e-9) {
+      // The truth's position at the filter's own time, with the GNSS's white noise.
+      Eigen::Vector3d p = truth.state_at(it->t).pos;
+      const double lat = p.x(), h = p.z();
+      const double e = aiding.tuning.gnss_horizontal * normal(), nn = aiding.tuning.gnss_horizontal * normal();
+      p.x() += nn / (earth::meridian_radius(lat) + h);
+      p.y() += e / ((earth::normal_radius(lat) + h) * std::cos(lat));
+      p.z() += aiding.tuning.gnss_vertical * normal();
+      filter.update_position(p);
+      while (next_fix <= it->t + 1e-9) next_fix += aiding.gnss_period_s;
+    }
+    // Outages that begin here: from now on a copy coasts on the errors it estimated.
+    while (next_outage < outages.size() && it->t >= outages[next_outage] - 1e-9) {
+      ++next_outage;
+      coasting.push_back({filter, HorizonScorer(it->t, horizons)});
+    }
+  }
+  // Windows whose horizons the data does not reach: reported with what they reached.
+  for (const Coasting& c : coasting) out.push_back(c.score.window());
+  std::sort(out.begin(), out.end(), [](const NavWindow& a, const NavWindow& b) { return a.start < b.start; });
   return out;
 }
 

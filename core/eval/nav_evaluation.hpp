@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/eval/gnss_ins.hpp"
 #include "core/eval/strapdown.hpp"
 
 namespace rimu::eval {
@@ -31,6 +32,9 @@ struct NavTruth {
   /// The exact increments over (t_{i−1}, t_i] when the truth states them (rimu-sim's "dth",
   /// "dv"; entry 0 unused): then used instead of the trapezoid of w and f.
   std::vector<Eigen::Vector3d> dth, dv;
+  /// The running sum [rad] of the gyros' Gauss–Markov bias in B when the truth states it
+  /// (rimu-sim's "nb"): its z part is the bias instability on the platform axis.
+  std::vector<Eigen::Vector3d> gyro_instability;
   NavEarth earth;
   std::optional<double> first_moving;  ///< the first sample that does not stand
 
@@ -55,6 +59,12 @@ std::vector<NavIncrement> truth_increments_over(const NavTruth& truth, const std
 /// and m/s²/√Hz), drawn from a fixed-seed generator (mt19937_64, Box–Muller).
 std::vector<NavIncrement> add_white_noise(const std::vector<NavIncrement>& inc, const Eigen::Vector3d& gyro_density,
                                           const Eigen::Vector3d& acc_density, std::uint64_t seed);
+
+/// The truth's sample-to-sample increments `inc` (truth_increments, perhaps with noise added)
+/// plus the gyros' bias instability on the platform axis, B's z (the steps of the truth's
+/// gyro_instability z): what no rotation about that axis modulates. With the white noise, the
+/// floor a single-axis rotation can reach. Unchanged when the truth does not state it.
+std::vector<NavIncrement> add_axial_instability(std::vector<NavIncrement> inc, const NavTruth& truth);
 
 /// The errors at one horizon: nav − truth.
 struct NavError {
@@ -81,6 +91,25 @@ Eigen::Matrix<double, 5, 1> nav_error_components(const NavState& nav, const NavS
 /// around it. Increments are used as they come (gaps are integrated over, not filled).
 std::vector<NavWindow> evaluate_nav(const std::vector<NavIncrement>& inc, const NavTruth& truth,
                                     const std::vector<double>& starts, const std::vector<double>& horizons);
+
+/// The aided yardstick's GNSS: positions every `gnss_period_s` with the tuning's σ, white
+/// noise from a fixed seed (the same fixes for every input of one truth).
+struct AidingOptions {
+  GnssInsTuning tuning;
+  double gnss_period_s = 1.0;
+  std::uint64_t seed = 1;
+};
+
+/// The aided yardstick (rimuctl eval --nav --aided): one GNSS/INS filter (core/eval/gnss_ins)
+/// started from the truth's state at the first increment whose interval starts at or after
+/// `start`, aided with the truth's position plus the GNSS's noise at the first increment end
+/// at or after each GNSS epoch (start + k·period). At the first increment end at or after each
+/// of `outages` a copy of the filter goes on free-inertial with the sensor errors it had
+/// estimated; each copy is one window, started at that instant and scored at its horizons as
+/// evaluate_nav's. The same filter stays aided for later outages.
+std::vector<NavWindow> evaluate_outages(const std::vector<NavIncrement>& inc, const NavTruth& truth, double start,
+                                        std::vector<double> outages, const std::vector<double>& horizons,
+                                        const AidingOptions& aiding);
 
 /// Mean, RMS and maximum of one quantity over windows.
 struct NavStat {

@@ -53,6 +53,10 @@ class Strapdown {
   /// Integrates one increment over dt (> 0; an increment with dt ≤ 0 is ignored).
   void update(const Eigen::Vector3d& dth, const Eigen::Vector3d& dv, double dt);
   const NavState& state() const { return s_; }
+  /// Replaces the state (an aided filter's correction); the previous increments stay for the
+  /// next step's coning and sculling terms.
+  void set_state(const NavState& s) { s_ = s; }
+  const NavEarth& earth() const { return earth_; }
 
  private:
   NavState step(const NavState& s0, const Eigen::Vector3d& pos_mid, const Eigen::Vector3d& vel_mid,

@@ -83,6 +83,60 @@ TEST_F(EvalNav, HumanTable) {
     EXPECT_NE(ev.out.find(s), std::string::npos) << s << "\n" << ev.out;
 }
 
+TEST_F(EvalNav, TheAxialInstabilityFloorIsAboveTheWhiteNoise) {
+  // rimu-sim's truth states the gyros' Gauss–Markov bias ("nb"): the row with the one on the
+  // platform axis (vertical here: it turns the heading) added to the floor's white noise.
+  const ProcessResult ev =
+      run_process(bin("rimuctl"), {"eval", "--nav", "--truth", truth_, "--jsonl", run_, "--window", "30", "--json"});
+  ASSERT_EQ(ev.exit_code, 0) << ev.err;
+  const nlohmann::json j = nlohmann::json::parse(ev.out);
+  const nlohmann::json& fa = j["rows"]["floor_axial"]["120"];
+  const nlohmann::json& fl = j["rows"]["floor"]["120"];
+  ASSERT_EQ(fa["windows"], fl["windows"]);
+  // Measured: heading 0.36° against 0.12° RMS after 120 s; the same white noise otherwise.
+  EXPECT_GT(fa["heading_deg"]["rms"].get<double>(), 2.0 * fl["heading_deg"]["rms"].get<double>());
+  EXPECT_GT(j["run_over_floor_axial"]["120"]["heading"].get<double>(), 0.0);
+  EXPECT_LT(j["run_over_floor_axial"]["120"]["heading"].get<double>(), j["run_over_floor"]["120"]["heading"].get<double>());
+}
+
+TEST_F(EvalNav, AidedOutages) {
+  // 20 s of aided driving, then outages every 30 s: two fit 60 s before the data ends, none 120 s.
+  const ProcessResult ev = run_process(bin("rimuctl"), {"eval", "--nav", "--aided", "--aided-for", "20", "--truth",
+                                                        truth_, "--jsonl", run_, "--window", "30", "--json"});
+  ASSERT_EQ(ev.exit_code, 0) << ev.err;
+  const nlohmann::json j = nlohmann::json::parse(ev.out);
+  const double first = j["vehicle_first_moving"].get<double>();
+  EXPECT_DOUBLE_EQ(j["aided"]["filter_start"].get<double>(), first);
+  EXPECT_EQ(j["aided"]["gnss_period_s"], 1.0);
+  ASSERT_EQ(j["window_starts"].size(), 2u);
+  EXPECT_NEAR(j["window_starts"][0].get<double>(), first + 20.0, 0.011);
+  for (const char* row : {"run", "truth", "truth_run_intervals", "floor", "floor_axial"}) {
+    EXPECT_GE(j["rows"][row]["60"]["windows"].get<int>(), 2) << row;
+    EXPECT_EQ(j["rows"][row]["120"]["windows"].get<int>(), 0) << row;
+  }
+  // The truth's exact increments through the filter: what it could not tell from its noise
+  // model after only 20 s of aiding, metres (measured 8.6 m); the floor and the run above it.
+  const double truth60 = j["rows"]["truth"]["60"]["pos_h_m"]["rms"].get<double>();
+  EXPECT_LT(truth60, 20.0);
+  EXPECT_GT(j["rows"]["floor"]["60"]["pos_h_m"]["rms"].get<double>(), truth60);
+  EXPECT_GT(j["rows"]["run"]["60"]["pos_h_m"]["rms"].get<double>(), truth60);
+  // The human table names the filter.
+  const ProcessResult table = run_process(bin("rimuctl"), {"eval", "--nav", "--aided", "--aided-for", "20", "--truth",
+                                                           truth_, "--jsonl", run_});
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("GNSS/INS filter"), std::string::npos) << table.out;
+  // Too long an aided stretch for the data: says so.
+  const ProcessResult too_long = run_process(bin("rimuctl"), {"eval", "--nav", "--aided", "--aided-for", "200",
+                                                              "--truth", truth_, "--jsonl", run_});
+  EXPECT_EQ(too_long.exit_code, 1);
+  EXPECT_NE(too_long.err.find("aided"), std::string::npos) << too_long.err;
+  // --aided needs --nav, --aided-for needs --aided.
+  EXPECT_EQ(run_process(bin("rimuctl"), {"eval", "--aided", "--truth", truth_, "--jsonl", run_}).exit_code, 64);
+  EXPECT_EQ(run_process(bin("rimuctl"), {"eval", "--nav", "--aided-for", "20", "--truth", truth_, "--jsonl", run_})
+                .exit_code,
+            64);
+}
+
 TEST_F(EvalNav, UnusableInputsSayWhy) {
   // --nav needs --truth; --window needs --nav.
   EXPECT_EQ(run_process(bin("rimuctl"), {"eval", "--nav", "--jsonl", run_}).exit_code, 64);

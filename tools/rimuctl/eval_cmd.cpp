@@ -48,6 +48,8 @@ struct EvalOptions {
   std::optional<double> from, after_motion;
   std::optional<double> gyro_noise, acc_noise;
   bool nav = false;  ///< the navigation yardstick instead (eval_nav.hpp)
+  bool aided = false;
+  double aided_for = 120.0;
   double window = 30.0;
   int floor_draws = 3;
 };
@@ -211,6 +213,8 @@ int run_eval(const EvalOptions& o) {
     n.floor_draws = o.floor_draws;
     n.gyro_noise = o.gyro_noise;
     n.acc_noise = o.acc_noise;
+    n.aided = o.aided;
+    n.aided_for = o.aided_for;
     return run_eval_nav(n);
   }
   std::string err;
@@ -417,6 +421,15 @@ void add_nav(CLI::App& sub, EvalOptions& o) {
       ->type_name("N")
       ->check(CLI::Range(1, 100))
       ->needs(nav);
+  auto* aided = sub.add_flag("--aided", o.aided,
+                             "with --nav: through a GNSS/INS filter instead (21-state EKF, GNSS positions every\n"
+                             "second from the truth, 2 cm): outages every --window s from --aided-for s after\n"
+                             "the first window's place, each scored after 60 s and 120 s")
+                    ->needs(nav);
+  cli::add_number(sub, "--aided-for", o.aided_for, cli::non_negative,
+                  "with --aided: seconds of aided driving before the first outage (default 120)")
+      ->type_name("S")
+      ->needs(aided);
 }
 
 void add_inputs(CLI::App& sub, EvalOptions& o) {

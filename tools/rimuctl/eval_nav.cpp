@@ -92,11 +92,12 @@ bool load_truth(const std::string& path, LoadedTruth& out, std::string& err) {
     out.nav.state.push_back(s);
     out.nav.w.push_back(w);
     out.nav.f.push_back(f);
-    Eigen::Vector3d dth, dv;
+    Eigen::Vector3d dth, dv, nb;
     if (vec3(j, "dth", dth) && vec3(j, "dv", dv)) {
       out.nav.dth.push_back(dth);
       out.nav.dv.push_back(dv);
     }
+    if (vec3(j, "nb", nb)) out.nav.gyro_instability.push_back(nb);
     if (const auto st = j.find("standing"); st != j.end() && st->is_boolean() && !st->get<bool>() &&
                                             !out.nav.first_moving)
       out.nav.first_moving = time;
@@ -191,11 +192,18 @@ int run_eval_nav(const NavEvalOptions& o) {
   }
   first = std::max(first, tr.t.front());
   const double last = std::min(tr.t.back(), run.inc.back().t);
-  std::vector<double> starts = eval::nav_window_starts(tr, first, o.window, horizons[1], last);
-  if (starts.empty()) starts = eval::nav_window_starts(tr, first, o.window, horizons[0], last);
+  // Free-inertial: windows from `first`; aided: the filter starts at `first`, outages later.
+  const double first_window = o.aided ? first + o.aided_for : first;
+  std::vector<double> starts = eval::nav_window_starts(tr, first_window, o.window, horizons[1], last);
+  if (starts.empty()) starts = eval::nav_window_starts(tr, first_window, o.window, horizons[0], last);
   if (starts.empty()) {
-    std::fprintf(stderr, "rimuctl eval --nav: the run and the truth cover %.1f s from t=%.3f: shorter than %.0f s\n",
-                 std::max(0.0, last - first), first, horizons[0]);
+    if (o.aided)
+      std::fprintf(stderr, "rimuctl eval --nav --aided: the run and the truth cover %.1f s from t=%.3f: shorter than "
+                           "%.0f s aided and a %.0f s outage\n",
+                   std::max(0.0, last - first), first, o.aided_for, horizons[0]);
+    else
+      std::fprintf(stderr, "rimuctl eval --nav: the run and the truth cover %.1f s from t=%.3f: shorter than %.0f s\n",
+                   std::max(0.0, last - first), first, horizons[0]);
     return EXIT_FAILURE;
   }
   const std::vector<double> hz(std::begin(horizons), std::end(horizons));
@@ -204,23 +212,40 @@ int run_eval_nav(const NavEvalOptions& o) {
   const Eigen::Vector3d na = o.acc_noise ? Eigen::Vector3d::Constant(*o.acc_noise)
                                          : truth.acc_noise.value_or(Eigen::Vector3d::Constant(120.0 * micro_g));
 
+  // The aided filter's sensor model: the floor's white noise; the same GNSS fixes for every row.
+  eval::AidingOptions aiding;
+  aiding.tuning.gyro_noise = ng;
+  aiding.tuning.acc_noise = na;
+  aiding.seed = truth.seed * 1000u + 7u;
+  auto windows = [&](const std::vector<eval::NavIncrement>& inc) {
+    return o.aided ? eval::evaluate_outages(inc, tr, first, starts, hz, aiding) : eval::evaluate_nav(inc, tr, starts, hz);
+  };
   const std::vector<eval::NavIncrement> truth_inc = eval::truth_increments(tr);
-  std::vector<eval::NavWindow> floor_windows;
+  const bool has_instability = tr.gyro_instability.size() == tr.t.size();
+  std::vector<eval::NavWindow> floor_windows, axial_windows;
   for (int d = 0; d < o.floor_draws; ++d) {
     // Fixed seeds, different for every simulation seed: the draws of one truth are always the same.
     const std::uint64_t seed = truth.seed * 1000u + 17u + static_cast<std::uint64_t>(d);
-    const auto w = eval::evaluate_nav(eval::add_white_noise(truth_inc, ng, na, seed), tr, starts, hz);
+    const std::vector<eval::NavIncrement> noisy = eval::add_white_noise(truth_inc, ng, na, seed);
+    const auto w = windows(noisy);
     floor_windows.insert(floor_windows.end(), w.begin(), w.end());
+    if (!has_instability) continue;
+    const auto a = windows(eval::add_axial_instability(noisy, tr));
+    axial_windows.insert(axial_windows.end(), a.begin(), a.end());
   }
-  const std::vector<Row> rows = {
+  std::vector<Row> rows = {
       {"run", "run (" + (run.mode.empty() ? std::string("?") : run.mode) + ")",
-       eval::summarise_nav(eval::evaluate_nav(run.inc, tr, starts, hz), n_horizons)},
-      {"truth", "truth increments", eval::summarise_nav(eval::evaluate_nav(truth_inc, tr, starts, hz), n_horizons)},
+       eval::summarise_nav(windows(run.inc), n_horizons)},
+      {"truth", "truth increments", eval::summarise_nav(windows(truth_inc), n_horizons)},
       {"truth_run_intervals", "truth over the run's intervals",
-       eval::summarise_nav(eval::evaluate_nav(eval::truth_increments_over(tr, run.inc), tr, starts, hz), n_horizons)},
+       eval::summarise_nav(windows(eval::truth_increments_over(tr, run.inc)), n_horizons)},
       {"floor", "white-noise floor (" + std::to_string(o.floor_draws) + " draws)",
        eval::summarise_nav(floor_windows, n_horizons)},
   };
+  // The floor of a single-axis rotation: the white noise and the gyro's bias instability on
+  // the axis, which the rotation does not modulate (when the truth states it: rimu-sim's "nb").
+  if (has_instability)
+    rows.push_back({"floor_axial", "floor + axial bias instability", eval::summarise_nav(axial_windows, n_horizons)});
 
   if (o.json) {
     nlohmann::json j = {{"nav", true},
@@ -235,23 +260,47 @@ int run_eval_nav(const NavEvalOptions& o) {
                         {"gyro_noise_rad_s_rthz", {ng.x(), ng.y(), ng.z()}},
                         {"acc_noise_m_s2_rthz", {na.x(), na.y(), na.z()}}};
     if (tr.first_moving) j["vehicle_first_moving"] = *tr.first_moving;
+    if (o.aided) {
+      const eval::GnssInsTuning& k = aiding.tuning;
+      j["aided"] = {{"filter_start", first},
+                    {"aided_for_s", o.aided_for},
+                    {"gnss_period_s", aiding.gnss_period_s},
+                    {"gnss_sigma_m", {k.gnss_horizontal, k.gnss_vertical}},
+                    {"gyro_bias_sigma_dps", k.gyro_bias_initial * rad_to_deg},
+                    {"gyro_bias_instability_dph", k.gyro_bias_instability * rad_s_to_deg_h},
+                    {"acc_bias_sigma_mg", k.acc_bias_initial * m_s2_to_mg},
+                    {"acc_bias_instability_mg", k.acc_bias_instability * m_s2_to_mg},
+                    {"scale_sigma_ppm", k.scale_initial * 1e6},
+                    {"scale_instability_ppm", k.scale_instability * 1e6},
+                    {"corr_time_s", k.corr_time_s}};
+    }
     for (const Row& r : rows) j["rows"][r.key] = row_json(r.summary);
     // The run against the floor: the ratio of the RMS over windows.
     const eval::NavSummary& run_s = rows[0].summary;
-    const eval::NavSummary& floor_s = rows[3].summary;
-    for (std::size_t h = 0; h < n_horizons; ++h) {
-      if (run_s.pos_h[h].n == 0 || floor_s.pos_h[h].n == 0) continue;
-      j["run_over_floor"][std::to_string(static_cast<int>(horizons[h]))] = {
-          {"pos_h", run_s.pos_h[h].rms / floor_s.pos_h[h].rms},
-          {"vel_h", run_s.vel_h[h].rms / floor_s.vel_h[h].rms},
-          {"heading", run_s.heading[h].rms / floor_s.heading[h].rms}};
-    }
+    auto ratios = [&](const char* key, const eval::NavSummary& floor_s) {
+      for (std::size_t h = 0; h < n_horizons; ++h) {
+        if (run_s.pos_h[h].n == 0 || floor_s.pos_h[h].n == 0) continue;
+        j[key][std::to_string(static_cast<int>(horizons[h]))] = {
+            {"pos_h", run_s.pos_h[h].rms / floor_s.pos_h[h].rms},
+            {"vel_h", run_s.vel_h[h].rms / floor_s.vel_h[h].rms},
+            {"heading", run_s.heading[h].rms / floor_s.heading[h].rms}};
+      }
+    };
+    ratios("run_over_floor", rows[3].summary);
+    if (has_instability) ratios("run_over_floor_axial", rows[4].summary);
     std::printf("%s\n", j.dump().c_str());
     return EX_OK;
   }
-  std::printf("navigation yardstick: free-inertial strapdown (WGS-84, Earth and transport rate, normal gravity)\n"
-              "from the truth's state, %zu window%s every %g s from t=%.3f; run: %zu imu outputs (%zu pass-through)\n",
-              starts.size(), starts.size() == 1 ? "" : "s", o.window, starts.front(), run.inc.size(), run.passthrough);
+  if (o.aided)
+    std::printf("aided navigation yardstick: a GNSS/INS filter (21 states) from the truth's state at t=%.3f, GNSS\n"
+                "positions every %g s (σ %g m, %g m up), %zu outage%s every %g s from t=%.3f, free-inertial on the\n"
+                "sensor errors it estimated; run: %zu imu outputs (%zu pass-through)\n",
+                first, aiding.gnss_period_s, aiding.tuning.gnss_horizontal, aiding.tuning.gnss_vertical, starts.size(),
+                starts.size() == 1 ? "" : "s", o.window, starts.front(), run.inc.size(), run.passthrough);
+  else
+    std::printf("navigation yardstick: free-inertial strapdown (WGS-84, Earth and transport rate, normal gravity)\n"
+                "from the truth's state, %zu window%s every %g s from t=%.3f; run: %zu imu outputs (%zu pass-through)\n",
+                starts.size(), starts.size() == 1 ? "" : "s", o.window, starts.front(), run.inc.size(), run.passthrough);
   for (std::size_t h = 0; h < n_horizons; ++h) {
     std::printf("\nafter %.0f s              windows  horizontal position [m]      horizontal velocity [m/s]  "
                 "heading [deg]\n", horizons[h]);
