@@ -962,6 +962,11 @@ def sweep_one(runner, d):
             ratio(nav, "120", "heading_deg", "floor_axial"))
         fig["aided_pos60"], fig["aided_pos120"] = (ratio(aided, "60", "pos_h_m", over=aided_raw),
                                                    ratio(aided, "120", "pos_h_m", over=aided_raw))
+        # What the raw sensor and rimu each leave beside the axis's own instability (sweep.json).
+        fig["aided_axial_pos60"], fig["aided_axial_pos120"] = (ratio(aided, "60", "pos_h_m", "floor_axial"),
+                                                               ratio(aided, "120", "pos_h_m", "floor_axial"))
+        fig["aided_raw_axial_pos60"], fig["aided_raw_axial_pos120"] = (
+            ratio(aided_raw, "60", "pos_h_m", "floor_axial"), ratio(aided_raw, "120", "pos_h_m", "floor_axial"))
     for f in (stream, truth, s_stream, s_truth):
         os.remove(f)
     # Verdicts: (target, figure, limit, met); only the targets that apply to this draw.

@@ -14,9 +14,12 @@
 //   δv̇ = [f^L×]·φ + C·δf − [(2ω_ie + ω_el)×]·δv + C·w_a
 //   φ̇  = −[ω_iL×]·φ − C·δω − C·w_g
 //   each sensor error: first-order Gauss–Markov, ẋ = −x/T + w, q = 2σ²/T.
-// (The terms of δω_iL in δr, δv and gravity's in δr are left out: below 1e-3 of the others
-// over a two-minute outage.) Measurement: the GNSS position, z = r̂ − r_GNSS in ENU metres,
-// the antenna at the IMU.
+// (Left out: the Earth and transport rate's dependence on δr and δv, and gravity's on the
+// height, δg = −2g/R·δh; both are tiny over a two-minute outage: 2g/R ≈ 3e-6 s⁻².)
+// Measurement: the GNSS position, z = r̂ − r_GNSS in ENU metres, the antenna at the IMU.
+// Propagation: Φ ≈ I + F·Δt + (F·Δt)²/2 over ≥ 10 ms of gathered increments, Q by the
+// trapezoid; the update in Joseph form; after each update the error state goes into the
+// nominal state and the sensor-error estimates (an error-state reset, P unchanged).
 #include <Eigen/Core>
 
 #include "core/eval/strapdown.hpp"
