@@ -47,7 +47,8 @@ TEST(GnssIns, AidedDrivingCalibratesTheSensorErrors) {
   // After ~200 s of driving with turns every error above is seen: the level gyros' through
   // the tilt they cause, the vertical gyro's through the heading (which accelerating shows),
   // the accelerometers' through velocity (level ones separated from tilt by the turns).
-  // Measured: gyro bias off by ≤ 1.2e-3 °/s, accelerometer bias by ≤ 0.05 mg.
+  // Measured: gyro bias off by ≤ 2e-4 °/s; accelerometer bias by ≤ 0.007 mg, the vertical one
+  // 0.12 mg (with f_z ≈ g its bias and scale factor are nearly one number).
   const Eigen::Vector3d bg_err = (filter.gyro_bias() - gyro_bias) * rad_to_deg;
   const Eigen::Vector3d ba_err = (filter.acc_bias() - acc_bias) / (1e-3 * standard_gravity);
   for (int i = 0; i < 3; ++i) {
@@ -56,7 +57,7 @@ TEST(GnssIns, AidedDrivingCalibratesTheSensorErrors) {
   }
   // The vertical gyro's scale through the turns (measured 0.44e-3 of the 0.8e-3).
   EXPECT_LT(std::abs(filter.gyro_scale().z() - gyro_scale.z()), 0.6 * gyro_scale.z());
-  // The filter keeps the truth: position within the GNSS's centimetres, heading within 0.05°.
+  // The filter keeps the truth (exact fixes here): measured 0.1 mm and 0.002° at the end.
   const Eigen::Matrix<double, 5, 1> e = nav_error_components(filter.state(), truth.state_at(inc.back().t));
   EXPECT_LT(std::hypot(e[0], e[1]), 0.1);
   EXPECT_LT(std::abs(e[4]) * rad_to_deg, 0.05);
@@ -80,7 +81,7 @@ TEST(GnssIns, AnOutageDriftsLessThanTheSameErrorsFreeInertial) {
   const auto free = evaluate_nav(biased, truth, {aided[0].start}, horizons);
   ASSERT_TRUE(free[0].at[1]);
   // Free-inertial the 0.1 °/s level bias and mg biases give hundreds of metres in 60 s; the
-  // calibrated filter a few metres at most. Measured: 570 m against 1.4 m.
+  // calibrated filter a few metres at most. Measured: 626 m against 5.4 m.
   EXPECT_GT(free[0].at[1]->pos_h, 100.0);
   EXPECT_LT(aided[0].at[1]->pos_h, 0.02 * free[0].at[1]->pos_h);
   // On the truth's exact increments what drifts is what the filter could not tell from the
