@@ -29,7 +29,8 @@
 # (build ~366 s, ctest of 858 tests 613 s), tsan 246 s (169 tests); session 14 (c6ab978:
 # the simulator -O2 without ASan, programs linked -no-pie; CMakeLists.txt, core/sim), the
 # machine otherwise idle: 993 s in all — deps 1 s, dev 751 s (build ~340 s, ctest of 859
-# tests 410 s), tsan 241 s.
+# tests 410 s), tsan 241 s; session 15 (2a83a76, the aided yardstick's tests added): 1038 s
+# — deps 1 s, dev 792 s (ctest of 863 tests 445 s), tsan 245 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
