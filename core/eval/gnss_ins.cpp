@@ -112,10 +112,7 @@ void GnssInsFilter::update_position(const Eigen::Vector3d& gnss_pos) {
   p_ = 0.5 * (p_ + p_.transpose());
 
   // Reset: the estimate less its error, the sensor errors plus theirs.
-  const double lat = s.pos.x(), h = s.pos.z();
-  s.pos.x() -= x(ir + 1) / (earth::meridian_radius(lat) + h);
-  s.pos.y() -= x(ir) / ((earth::normal_radius(lat) + h) * std::cos(lat));
-  s.pos.z() -= x(ir + 2);
+  s.pos -= earth::position_rate(s.pos, x.segment<3>(ir));  // ENU metres to (φ, λ, h)
   s.vel -= x.segment<3>(iv);
   s.att = (rotation_vector_quaternion(x.segment<3>(ia)) * s.att).normalized();  // C = (I + [φ×])·Ĉ
   nav_.set_state(s);

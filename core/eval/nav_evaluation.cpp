@@ -229,13 +229,12 @@ std::vector<NavWindow> evaluate_outages(const std::vector<NavIncrement>& inc, co
     filter.predict(it->dth, it->dv, it->dt);
     if (it->t >= next_fix - 1e-9) {
       // The truth's position at the filter's own time, with the GNSS's white noise.
-      Eigen::Vector3d p = truth.state_at(it->t).pos;
-      const double lat = p.x(), h = p.z();
-      const double e = aiding.tuning.gnss_horizontal * normal(), nn = aiding.tuning.gnss_horizontal * normal();
-      p.x() += nn / (earth::meridian_radius(lat) + h);
-      p.y() += e / ((earth::normal_radius(lat) + h) * std::cos(lat));
-      p.z() += aiding.tuning.gnss_vertical * normal();
-      filter.update_position(p);
+      const Eigen::Vector3d p = truth.state_at(it->t).pos;
+      Eigen::Vector3d noise_enu;  // drawn east, north, up
+      noise_enu.x() = aiding.tuning.gnss_horizontal * normal();
+      noise_enu.y() = aiding.tuning.gnss_horizontal * normal();
+      noise_enu.z() = aiding.tuning.gnss_vertical * normal();
+      filter.update_position(p + earth::position_rate(p, noise_enu));  // ENU metres to (φ, λ, h)
       while (next_fix <= it->t + 1e-9) next_fix += aiding.gnss_period_s;
     }
     // Outages that begin here: from now on a copy coasts on the errors it estimated.

@@ -112,7 +112,7 @@ TEST(GnssIns, OutagesPastTheDataAreReportedWithWhatTheyReached) {
   EXPECT_LT(w[0].start, w[1].start);
   EXPECT_TRUE(w[0].at[1]);
   EXPECT_FALSE(w[1].at[1]);
-  // Nothing before the filter's start, nothing without GNSS epochs.
+  // Nothing without GNSS epochs, nothing when the filter would start after the data.
   AidingOptions never;
   never.gnss_period_s = 0.0;
   EXPECT_TRUE(evaluate_outages(inc, truth, start, {start + 100.0}, {30.0}, never).empty());
