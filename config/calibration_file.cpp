@@ -1,5 +1,6 @@
 #include "config/calibration_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -58,8 +59,17 @@ InstallationCalibration calibration_from_json(const nlohmann::json& doc) {
   r.read_numbers("gyr_coupling", g, 2, 2, NumberRange::closed(-0.1, 0.1));
   if (g.size() == 2) c.gyr_coupling = Eigen::Vector2d(g[0], g[1]);
   r.read_integer("coupling_revs", c.coupling_revs, 0, 1 << 30);
-  // Absent in files written before the profile was kept: not learned.
-  r.read_numbers("rate_profile", c.rate_profile, NumberRange::closed(-0.5, 0.5));
+  // Absent in files written before the profile was kept: not learned. Files written before
+  // session 17 hold harmonics 1..3 (6 terms); the higher ones are then 0.
+  std::vector<double> profile;
+  r.read_numbers("rate_profile", profile, InstallationCalibration::old_profile_terms,
+                 InstallationCalibration::profile_terms, NumberRange::closed(-0.5, 0.5));
+  if (!profile.empty() && profile.size() != InstallationCalibration::old_profile_terms &&
+      profile.size() != InstallationCalibration::profile_terms)
+    throw ConfigError("/rate_profile", "expected " + std::to_string(InstallationCalibration::profile_terms) +
+                                           " terms [a1, b1, …, a8, b8] (or 6, harmonics 1..3), got " +
+                                           std::to_string(profile.size()));
+  std::copy(profile.begin(), profile.end(), c.rate_profile.begin());
   r.read_integer("profile_revs", c.profile_revs, 0, 1 << 30);
   // Absent in files written before the axial accelerometer was estimated: not learned.
   r.read_number("axial_acc_mps2", c.axial_acc, NumberRange::closed(-0.5, 0.5));

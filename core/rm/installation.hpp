@@ -30,10 +30,11 @@ struct InstallationCalibration {
   /// revolutions (0: not learned).
   Eigen::Vector2d gyr_coupling = Eigen::Vector2d::Zero();
   int coupling_revs = 0;
-  /// The platform's rate profile r(θ) = 1 + Σ_k (a_k cos kθ + b_k sin kθ), k = 1..3, as
-  /// [a1, b1, a2, b2, a3, b3] (RippleProfile), from `profile_revs` standing revolutions
-  /// (0: not learned).
-  static constexpr std::size_t profile_terms = 6;
+  /// The platform's rate profile r(θ) = 1 + Σ_k (a_k cos kθ + b_k sin kθ), k = 1..8, as
+  /// [a1, b1, …, a8, b8] (RippleProfile), from `profile_revs` standing revolutions
+  /// (0: not learned). Files written before session 17 hold k = 1..3 (6 terms): the rest 0.
+  static constexpr std::size_t profile_terms = 16;
+  static constexpr std::size_t old_profile_terms = 6;
   /// The largest Σ|a_k| + |b_k| accepted: a rate that changes by half within a turn is no
   /// rotator (RippleProfile::max_ripple).
   static constexpr double max_profile_sum = 0.5;

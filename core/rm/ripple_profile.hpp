@@ -15,14 +15,18 @@ namespace rimu {
 /// each segment: a degree of road pitch turns g·1° into the in-plane specific force and the
 /// vehicle's yaw rate into the other in-plane gyro. The motor, though, holds the platform's
 /// rate *relative to the body*: a mean rate per segment times a ripple that repeats with θ,
-///   dθ/dt = Ω_seg·r(θ),  r(θ) = 1 + Σ_k (a_k cos kθ + b_k sin kθ)  (k = 1..3).
+///   dθ/dt = Ω_seg·r(θ),  r(θ) = 1 + Σ_k (a_k cos kθ + b_k sin kθ)  (k = 1..8).
 /// r is fitted to w/Ω (w the axial gyro rate, Ω the revolution's mean rate) over standing
-/// revolutions, where the gyro sees the platform alone. Then within a segment of known
+/// revolutions, where the gyro sees the platform alone. Eight harmonics, not fewer: a ripple
+/// with as many cycles per turn as there are magnets (a 4-pole motor, a gear; k = 4, 8 with
+/// four magnets) takes the same time over every segment, so the control points never see it
+/// and only this fit can; its θ error is a_k/k (0.5 % at k = 4: 0.07°, a wobble of the
+/// output frame at 4 cycles per turn and of the axial rate by a_k·Ω). Then within a segment of known
 /// angle Δ and duration T: G(θ) − G(θ0) = (t − t0)/T·(G(θ0 + Δ) − G(θ0)) with
 /// G(θ) = ∫₀^θ dθ'/r(θ') (a table), solved for θ.
 class RippleProfile {
  public:
-  static constexpr int kHarmonics = 3;
+  static constexpr int kHarmonics = 8;
   static constexpr int kParams = 2 * kHarmonics + 1;
   static constexpr int kTable = 512;
   using Coefficients = Eigen::Matrix<double, kParams, 1>;
@@ -57,6 +61,9 @@ class RippleProfile {
   /// The largest |r − 1| a profile may have (a motor whose rate changes by half within a
   /// turn is no rotator this models).
   static constexpr double max_ripple = 0.5;
+  /// A segment teaches the profile only while the revolution's rate holds to this fraction
+  /// between control points (the engine's gate: a speed change is no ripple).
+  static constexpr double steady_rate = 0.005;
 
  private:
   static constexpr int kMinRevs = 4;

@@ -157,6 +157,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   TurnDetector turn;
   OutputIntegrator out;
   RippleProfile ripple;
+  double profile_omega = 0.0;  ///< the revolution rate at the last segment the profile judged
   PhaseModel phase;          ///< θ from the axial gyro (standing, no profile learned yet)
   PlatformAngle platform;    ///< θ from the control points and the profile (`continuous`)
   Correction corr;
@@ -210,6 +211,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       trk.set_axial_scale(axial.scale());
     }
     if (c.coupling_revs > 0 && o.coupling == CouplingMethod::joint) coupling.load(c.gyr_coupling, c.coupling_revs);
+    static_assert(InstallationCalibration::profile_terms == RippleProfile::kParams - 1);
     if (c.profile_revs > 0 && o.ripple_phase) {
       RippleProfile::Coefficients k;
       k(0) = 1.0;
@@ -712,8 +714,14 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     // w/Ω with Ω the last revolution's mean rate by its control points (exact whatever the
     // ripple; the bias window's period is not: its windows need not be whole turns), once
     // the magnet angles are known (nominal ones put their error into θ).
+    // Only while the rotator holds its speed: over a speed change (and the revolution after
+    // it, whose rate still holds the change) w/Ω follows the time, not θ, and the profile's
+    // harmonics would take the ramp for ripple. Steady: the revolution's rate moved by at most
+    // RippleProfile::steady_rate since the previous segment (closure noise: < 0.1 %).
     const double omega = platform.revolution_rate();
-    const bool learn = motion && omega != 0.0 && ripple.learning() &&
+    const bool steady = profile_omega != 0.0 && std::abs(omega - profile_omega) <= RippleProfile::steady_rate * std::abs(omega);
+    profile_omega = omega;
+    const bool learn = motion && omega != 0.0 && steady && ripple.learning() &&
                        (!o.magnet_calibration || mag.revolutions() >= 1);
     for (std::size_t i = i0; i < i1; ++i) {
       const BufferedSample& s = buf[i];

@@ -36,6 +36,9 @@ InstallationCalibration learned() {
   c.coupling_revs = 32;
   c.g_sensitivity = Eigen::Vector2d(0.0012, -0.0007) / (rad_to_deg * standard_gravity);
   c.g_sensitivity_s = {310.0, 290.0};
+  for (std::size_t i = 0; i < InstallationCalibration::profile_terms; ++i)
+    c.rate_profile[i] = 0.001 * static_cast<double>(i + 1) * (i % 2 ? -1.0 : 1.0);
+  c.profile_revs = 12;
   return c;
 }
 
@@ -54,7 +57,22 @@ TEST(CalibrationFile, SavedConstantsReadBackTheSame) {
   EXPECT_NEAR(c.g_sensitivity.x() * rad_to_deg * standard_gravity, 0.0012, 1e-15);
   EXPECT_NEAR(c.g_sensitivity.y() * rad_to_deg * standard_gravity, -0.0007, 1e-15);
   EXPECT_EQ(c.g_sensitivity_s, Eigen::Vector2d(310.0, 290.0));
+  EXPECT_EQ(c.rate_profile, learned().rate_profile);  // all eight harmonics
+  EXPECT_EQ(c.profile_revs, 12);
   EXPECT_FALSE(std::filesystem::exists(d.path / (std::string(calibration_file_name) + ".tmp")));
+}
+
+TEST(CalibrationFile, AProfileOfThreeHarmonicsFromAnOlderFileLoadsWithTheRestZero) {
+  nlohmann::json j = calibration_to_json(learned());
+  j["rate_profile"] = {0.01, -0.02, 0.003, 0.0, 0.0, 0.001};
+  TempDir d;
+  d.write(j.dump());
+  const CalibrationLoad l = load_calibration(d.path, 4);
+  ASSERT_TRUE(l.calibration) << l.problem;
+  const auto& p = l.calibration->rate_profile;
+  EXPECT_EQ(p[1], -0.02);
+  EXPECT_EQ(p[5], 0.001);
+  for (std::size_t i = 6; i < InstallationCalibration::profile_terms; ++i) EXPECT_EQ(p[i], 0.0) << i;
 }
 
 TEST(CalibrationFile, AbsentIsNoProblem) {
@@ -83,6 +101,9 @@ TEST(CalibrationFile, CorruptOrForeignFilesAreReportedAndIgnored) {
       {patched({{"axial_scale", 0.5}}), "/axial_scale"},
       {patched({{"gyr_coupling", {1, "x"}}}), "/gyr_coupling"},
       {patched({{"extra", 1}}), "/extra"},
+      {patched({{"rate_profile", {0.01, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}}}), "/rate_profile"},  // 8 terms
+      {patched({{"rate_profile", {0.01, 0.0, 0.0}}}), "/rate_profile"},
+      {patched({{"rate_profile", {0.6, 0.0, 0.0, 0.0, 0.0, 0.0}}}), "/rate_profile"},
       {patched({{"gyro_g_sensitivity_dps_per_g", {0.2, 0.0}}}), "/gyro_g_sensitivity_dps_per_g"},
       {patched({{"gyro_g_sensitivity_s", {-1.0, 0.0}}}), "/gyro_g_sensitivity_s"},
       {patched({{"magnet_angles_deg", {0, 90, 180}}}), "/magnet_angles_deg"},

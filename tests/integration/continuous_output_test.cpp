@@ -148,10 +148,11 @@ TEST(Continuous, TheRateProfileIsKeptAndLoaded) {
   replay(d, {"--state", d.file("state")});
   const nlohmann::json cal = nlohmann::json::parse(read_file(d.file("state/calibration.json")));
   ASSERT_GE(cal["profile_revs"].get<int>(), 4);
-  ASSERT_EQ(cal["rate_profile"].size(), 6u);
-  // sim-drive.json's ripple: 2 % on the first harmonic (sin θ, phase 0).
+  ASSERT_EQ(cal["rate_profile"].size(), 16u);
+  // sim-drive.json's ripple: 2 % on the first harmonic (sin θ, phase 0), nothing above it.
   EXPECT_NEAR(cal["rate_profile"][0].get<double>(), 0.0, 1e-3);
   EXPECT_NEAR(cal["rate_profile"][1].get<double>(), 0.02, 1e-3);
+  for (std::size_t i = 2; i < 16; ++i) EXPECT_NEAR(cal["rate_profile"][i].get<double>(), 0.0, 1e-3) << i;
   // Loaded at the next start: the first status after rm_active already has the profile.
   const std::vector<nlohmann::json> again = replay(d, {"--state", d.file("state")});
   bool active = false, checked = false;
