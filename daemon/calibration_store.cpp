@@ -26,7 +26,8 @@ std::optional<InstallationCalibration> CalibrationStore::load(int magnets, std::
     const InstallationCalibration& c = *l.calibration;
     report = dir_ + "/" + config::calibration_file_name + ": installation constants applied (magnets from " +
              std::to_string(c.magnet_revs) + " revolutions, axial scale from " + std::to_string(c.axial_scale_revs) +
-             ", gyro coupling from " + std::to_string(c.coupling_revs) + ")";
+             ", gyro coupling from " + std::to_string(c.coupling_revs) + ", rate profile from " +
+             std::to_string(c.profile_revs) + ")";
   }
   return l.calibration;
 }

@@ -17,8 +17,13 @@ void PlatformAngle::invalidate() {
 }
 
 double PlatformAngle::g_rate(const RippleProfile& profile) const {
+  // The revolution's G-rate while the rotator holds its speed; the newest segment's alone
+  // while it changes (spin-up, a speed change: a revolution's mean would lag by half a turn).
+  const bool whole = steady_ || n_segs_ < magnets_;
+  const int newest = (next_seg_ + magnets_ - 1) % magnets_;
   double g = 0.0, t = 0.0;
   for (int i = 0; i < n_segs_; ++i) {
+    if (!whole && i != newest) continue;
     const Segment& s = segs_[static_cast<std::size_t>(i)];
     g += profile.g(s.alpha0 + s.delta) - profile.g(s.alpha0);
     t += s.duration;
@@ -45,6 +50,7 @@ double PlatformAngle::revolution_rate() const {
 void PlatformAngle::on_control_point(double t, double alpha, double delta, bool closed, double theta_before,
                                      const RippleProfile& profile) {
   const bool had = valid_ && std::isfinite(theta_before);
+  const double rate_before = revolution_rate();
   if (closed && anchored_ && t > t_) {
     segs_[static_cast<std::size_t>(next_seg_)] = Segment{prev_alpha_, delta, t - t_};
     next_seg_ = (next_seg_ + 1) % magnets_;
@@ -52,6 +58,9 @@ void PlatformAngle::on_control_point(double t, double alpha, double delta, bool 
   } else if (!closed) {
     n_segs_ = next_seg_ = 0;  // the rate starts again from the next closed segment
   }
+  const double rate_now = revolution_rate();
+  steady_ = rate_now != 0.0 && rate_before != 0.0 && std::abs(rate_now - rate_before) <= steady_rate * std::abs(rate_now);
+  steady_points_ = steady_ ? steady_points_ + 1 : 0;
   // The prediction's error at this control point, the wrap taken out (|e| ≪ π).
   double e = had ? std::remainder(theta_before - alpha, two_pi) : 0.0;
   if (had && closed && !skip_check_) {

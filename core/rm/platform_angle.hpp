@@ -20,8 +20,10 @@ class RippleProfile;
 /// α_k the known angle of the last control point (its magnet) at t_k, and Ω̂ the G-rate of
 /// the last revolution's closed segments, Σ(G(α₀ + Δ) − G(α₀)) / ΣT (without a learned
 /// profile G(θ) = θ: a constant rate). The vehicle's turns do not enter it. A revolution,
-/// not the last segment: a closure's timing noise σ then costs e ≈ 1.06σ instead of 1.7σ,
-/// and a rotator's speed changes are rare (they are what the check below is for).
+/// not the last segment: a closure's timing noise σ then costs e ≈ 1.06σ instead of 1.7σ.
+/// While the rotator changes speed (the revolution's rate moved by more than `steady_rate` at
+/// a control point: the spin-up, a speed change) the newest segment's G-rate alone, which
+/// lags half a segment behind instead of half a turn.
 ///
 /// At the next control point the prediction errs by e = θ̂(t_{k+1}) − α_{k+1} (the rate
 /// changed, the profile is imperfect, the closure's time is noisy). θ̂ does not jump
@@ -61,6 +63,15 @@ class PlatformAngle {
   /// (0 until a whole revolution of them).
   double revolution_rate() const;
 
+  /// The largest change of the revolution's rate at a control point, as a fraction, that
+  /// still counts as the rotator holding its speed (closure noise moves it < 0.1 %).
+  static constexpr double steady_rate = 0.005;
+  /// Whether the rotator held its speed at the last control point (false until two
+  /// revolution rates are known, and after an unclosed segment).
+  bool rate_steady() const { return steady_; }
+  /// Control points in a row at which it held its speed.
+  int steady_points() const { return steady_points_; }
+
   /// RMS of the prediction error e over the last revolutions [rad] (0 until measured).
   double misfit_rad() const;
   /// Control points checked (closed segments with a prediction before them).
@@ -85,6 +96,8 @@ class PlatformAngle {
   double g0_ = 0.0;     ///< G(α_k) with the profile at anchoring
   double rate_g_ = 0.0; ///< Ω̂ [G-rad/s]
   double e_ = 0.0, tau_ = 0.0;
+  bool steady_ = false;
+  int steady_points_ = 0;
   double last_e_ = 0.0;
   std::array<double, max_segments> e2_{};  ///< the last revolution's e² (a ring)
   std::size_t checks_ = 0;

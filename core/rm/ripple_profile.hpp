@@ -61,9 +61,6 @@ class RippleProfile {
   /// The largest |r − 1| a profile may have (a motor whose rate changes by half within a
   /// turn is no rotator this models).
   static constexpr double max_ripple = 0.5;
-  /// A segment teaches the profile only while the revolution's rate holds to this fraction
-  /// between control points (the engine's gate: a speed change is no ripple).
-  static constexpr double steady_rate = 0.005;
 
  private:
   static constexpr int kMinRevs = 4;

@@ -157,7 +157,6 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   TurnDetector turn;
   OutputIntegrator out;
   RippleProfile ripple;
-  double profile_omega = 0.0;  ///< the revolution rate at the last segment the profile judged
   PhaseModel phase;          ///< θ from the axial gyro (standing, no profile learned yet)
   PlatformAngle platform;    ///< θ from the control points and the profile (`continuous`)
   Correction corr;
@@ -692,11 +691,14 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   /// The platform model's check at each control point (PlatformAngle::misfit_rad): a model
   /// that no longer predicts the control points (the rotator changed speed faster than a
   /// revolution's mean follows, or the profile is not this platform's) degrades rm_quality;
-  /// standing, the profile is learned afresh.
+  /// standing, and with the rotator at a steady speed over the revolution the check covers,
+  /// the profile is learned afresh (a speed change, the spin-up's included, misfits every
+  /// profile: it says nothing of this one's).
   void check_platform_model(double t) {
     const double limit = platform_misfit ? 0.5 * o.platform_misfit_rad : o.platform_misfit_rad;  // hysteresis
     const bool misfit = platform.checks() >= static_cast<std::size_t>(o.magnets) && platform.misfit_rad() > limit;
-    if (misfit && !profile_relearning && vd.state() == VehicleState::standing) {
+    if (misfit && !profile_relearning && vd.state() == VehicleState::standing &&
+        platform.steady_points() >= o.magnets) {
       ripple.relearn();
       profile_relearning = true;
     }
@@ -716,12 +718,10 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     // the magnet angles are known (nominal ones put their error into θ).
     // Only while the rotator holds its speed: over a speed change (and the revolution after
     // it, whose rate still holds the change) w/Ω follows the time, not θ, and the profile's
-    // harmonics would take the ramp for ripple. Steady: the revolution's rate moved by at most
-    // RippleProfile::steady_rate since the previous segment (closure noise: < 0.1 %).
+    // harmonics would take the ramp for ripple (PlatformAngle::rate_steady: at the segment's
+    // control point the revolution's rate moved by at most 0.5 %).
     const double omega = platform.revolution_rate();
-    const bool steady = profile_omega != 0.0 && std::abs(omega - profile_omega) <= RippleProfile::steady_rate * std::abs(omega);
-    profile_omega = omega;
-    const bool learn = motion && omega != 0.0 && steady && ripple.learning() &&
+    const bool learn = motion && omega != 0.0 && platform.rate_steady() && ripple.learning() &&
                        (!o.magnet_calibration || mag.revolutions() >= 1);
     for (std::size_t i = i0; i < i1; ++i) {
       const BufferedSample& s = buf[i];
@@ -967,6 +967,10 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if ((st.state == RmState::spinup || st.state == RmState::stalled) && corr.valid && s.usable &&
         bias.window_complete()) {
       out.activate(buf, corr, t, st.rev, *this);
+      // The platform model is judged from here: the spin-up's (or the restart's) own
+      // prediction errors are the ramp's, not the model's.
+      platform.restart_check();
+      platform_misfit = false;
       set_state(RmState::rotating, t, RmEventKind::rm_active);
     } else if (st.state == RmState::stalled) {
       set_state(RmState::spinup, t, RmEventKind::rotation_resumed);

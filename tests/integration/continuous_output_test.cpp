@@ -156,6 +156,13 @@ TEST(Continuous, TheRateProfileIsKeptAndLoaded) {
   // Loaded at the next start: the first status after rm_active already has the profile.
   const std::vector<nlohmann::json> again = replay(d, {"--state", d.file("state")});
   bool active = false, checked = false;
+  // The spin-up's own prediction errors (the rotator accelerating) are no misfit of the
+  // saved profile: no false `platform_misfit`, and the profile is kept, not relearned.
+  for (const nlohmann::json& ev : of_type(again, "event"))
+    EXPECT_NE(ev.value("reason", ""), "platform_misfit") << ev.dump();
+  const std::vector<nlohmann::json> statuses = of_type(again, "status");
+  ASSERT_FALSE(statuses.empty());
+  EXPECT_GE(statuses.back()["installation"].value("profile_revs", 0), cal["profile_revs"].get<int>());
   for (const nlohmann::json& m : again) {
     if (m.value("type", "") == "event" && m["event"] == "rm_active") active = true;
     if (active && m.value("type", "") == "status") {

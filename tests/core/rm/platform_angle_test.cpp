@@ -184,6 +184,30 @@ TEST(PlatformAngle, FollowsTheProfileBetweenControlPointsWithoutTheGyro) {
   EXPECT_LT(r.misfit.back(), 2e-5);
 }
 
+TEST(PlatformAngle, ARippleOfAsManyCyclesAsMagnetsIsLearnedThoughNoControlPointSeesIt) {
+  // A 4-pole motor or a gear: harmonics 4 and 8 with four magnets take the same time over
+  // every segment.
+  Rotator rot;
+  rot.c(7) = 0.004;    // a4
+  rot.c(8) = -0.003;   // b4
+  rot.c(15) = 0.0015;  // a8
+  const RippleProfile p = learned_from(rot, 10);
+  ASSERT_TRUE(p.valid());
+  for (int i = 1; i < RippleProfile::kParams; ++i) EXPECT_NEAR(p.coefficients()(i), rot.c(i), 2e-4) << i;
+  const Rotation r = rotate(rot, p, 20);
+  EXPECT_LT(r.worst_theta, 3e-5);
+  EXPECT_LT(r.misfit.back(), 2e-5);
+  // Without those harmonics θ̂ wobbles by ≈ |(a4, b4)|/4 = 1.25 mrad, and the control points'
+  // check hardly can: it sees only their products with the other harmonics in G = ∫dθ/r.
+  RippleProfile::Coefficients low = rot.c;
+  low(7) = low(8) = low(15) = 0.0;
+  RippleProfile q;
+  ASSERT_TRUE(q.load(low, 64));
+  const Rotation rq = rotate(rot, q, 20);
+  EXPECT_GT(rq.worst_theta, 1.0e-3);
+  EXPECT_LT(rq.misfit.back(), 0.05 * rq.worst_theta);
+}
+
 TEST(PlatformAngle, WithoutAProfileTheRippleRemainsButTheHeadingDoesNotDrift) {
   Rotator rot;
   const RippleProfile none;
