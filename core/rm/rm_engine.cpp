@@ -199,6 +199,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   double zupt_standing_s = 0.0;       // standing time this standstill measured
   double zupt_stop_start_bias = 0.0;  // the axial bias when it began
   bool platform_misfit = false;  // the platform model misfits (check_platform_model)
+  bool profile_switched = false;  // the profile in use changed at the last control point
   bool profile_relearning = false;  // … and the profile is being learned afresh
 
   // ---------------------------------------------------------------- load / save
@@ -675,6 +676,9 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
 
   /// A new rate profile: saved with the installation; the first one is an event.
   void on_profile(double t, bool first) {
+    // A first profile or a relearned one replaces the model in use; a refinement (one more
+    // revolution) hardly moves it.
+    profile_switched = first || profile_relearning;
     if (profile_relearning || first) {
       profile_relearning = false;
       platform.restart_check();  // a new profile is judged on its own control points
@@ -718,8 +722,9 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     // the magnet angles are known (nominal ones put their error into θ).
     // Only while the rotator holds its speed: over a speed change (and the revolution after
     // it, whose rate still holds the change) w/Ω follows the time, not θ, and the profile's
-    // harmonics would take the ramp for ripple (PlatformAngle::rate_steady: at the segment's
-    // control point the revolution's rate moved by at most 0.5 %).
+    // harmonics would take the ramp for ripple (PlatformAngle::rate_steady: at the control
+    // point that opened the segment the revolution's rate moved by at most 0.5 %; a change
+    // that starts inside this segment is caught from the next one).
     const double omega = platform.revolution_rate();
     const bool learn = motion && omega != 0.0 && platform.rate_steady() && ripple.learning() &&
                        (!o.magnet_calibration || mag.revolutions() >= 1);
@@ -844,6 +849,11 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   }
 
   void process_segment(const Segment& s) {
+    // The segment after a new profile holds the switch's own fade (PlatformAngle: the old
+    // model's error at the control point, taken out over half a segment): a one-off, not a
+    // measure of the outputs to come, whose variance it would inflate for several segments.
+    const bool after_profile_switch = profile_switched;
+    profile_switched = false;
     HarmonicSums hs;
     if (s.usable) segment_vehicle(s, hs);
     // While the vehicle moves the outputs take θ from the platform's own rate (ripple model).
@@ -851,7 +861,8 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (o.ripple_phase && ripple.valid() && vd.state() == VehicleState::moving) seg.ripple = &ripple;
     // What this segment's `continuous` outputs erred by (their variances; before the phase
     // and the correction move on).
-    if (o.mode == RmMode::continuous && s.usable && st.state == RmState::rotating && output_turn_valid()) {
+    if (o.mode == RmMode::continuous && s.usable && st.state == RmState::rotating && output_turn_valid() &&
+        !after_profile_switch) {
       // Against the segment's own phase: the gyro's while standing, the profile's with the
       // segment's known turn while moving (the gyro holds the vehicle's turns).
       PhaseSegment ref = seg;
