@@ -267,5 +267,38 @@ TEST(PlatformAngle, RevolutionRateIsTheMeanOverAWholeTurn) {
   EXPECT_NEAR(pa.revolution_rate(), two_pi / (T[0] + T[1] + T[2] + T[3]), 1e-12);
 }
 
+TEST(PlatformAngle, ASpeedChangeIsNotSteadyAndTheNewestSegmentGivesTheRate) {
+  RippleProfile none;
+  PlatformAngle pa(4);
+  const double spacing = two_pi / 4;
+  // A rippled platform (segments 0.55–0.65 s) at a steady speed for 3 revolutions, then 20 %
+  // slower from segment 12 on.
+  const double T[4] = {0.55, 0.62, 0.65, 0.58};
+  double t = 0.0;
+  int k = 0;
+  auto step = [&](double slow) {
+    pa.on_control_point(t, std::fmod(k * spacing, two_pi), spacing, k > 0, NAN, none);
+    t += T[k % 4] * slow;
+    ++k;
+  };
+  while (k <= 12) step(1.0);
+  EXPECT_TRUE(pa.rate_steady()) << "the ripple changes the segments, not the revolution";
+  EXPECT_GE(pa.steady_points(), 4);
+  step(1.25);  // the control point that closes the first slow segment
+  step(1.25);
+  EXPECT_FALSE(pa.rate_steady());
+  EXPECT_EQ(pa.steady_points(), 0);
+  // θ̂ advances with the newest segment's rate (slow), not the revolution's mean (mixed):
+  // half a segment on, θ̂ has moved by half that segment's turn.
+  const double t_cp = t - T[(k - 1) % 4] * 1.25;
+  const double half = 0.5 * T[(k - 1) % 4] * 1.25;
+  EXPECT_NEAR(pa.at(t_cp + half, none).theta - std::fmod((k - 1) * spacing, two_pi),
+              0.5 * spacing * T[(k - 1) % 4] / T[(k - 2) % 4], 1e-9);
+  // A whole revolution of slow segments later the revolution's rate holds again.
+  for (int i = 0; i < 5; ++i) step(1.25);
+  EXPECT_TRUE(pa.rate_steady());
+  EXPECT_NEAR(pa.revolution_rate(), two_pi / (1.25 * (T[0] + T[1] + T[2] + T[3])), 1e-12);
+}
+
 }  // namespace
 }  // namespace rimu
