@@ -876,6 +876,10 @@ class SweepRunner(MotionRunner):
             return SWEEP_WINDOW_FROM + self.t_eval + MOTION_MARGIN_S
         return LOCKED_S + RAMP_S + self.standstill + AFTER_MOTION_S + self.t_eval + MOTION_MARGIN_S
 
+    def sim_sets(self, d, static):
+        """Further rimu-sim `--set`s of a draw (none; PlatformRateRunner: the platform's rate)."""
+        return []
+
     def simulate_draw(self, d, static=False):
         tag = f"sw-{d['draw']}" + ("-static" if static else "")
         out = os.path.join(self.work, tag + ".bin")
@@ -890,6 +894,7 @@ class SweepRunner(MotionRunner):
                "--set", f"sensor.sampling={sampling}", "--set", f"sensor.internal_rate_hz={internal}",
                "--set", f"vehicle.profile={d['profile']}", "--set", f"vehicle.mounting={d['mounting']}",
                "--set", f"vehicle.standstill_s={self.standstill}", "--out", out, "--truth", truth]
+        cmd += self.sim_sets(d, static)
         if d["sampling"] == "increments" and not static:
             cmd += ["--set", 'output.items=["PacketCounter","SampleTimeFine","Acceleration","RateOfTurn",'
                              '"DeltaQ","DeltaV","StatusWord"]']
@@ -1019,6 +1024,74 @@ SWEEP_TARGETS = [
     ("aided_pos60", "GNSS/INS outage: horizontal position 60 s ×raw sensor (≤ 1×, `--aided`; issue 18)"),
     ("aided_pos120", "GNSS/INS outage: horizontal position 120 s ×raw sensor (≤ 0.7×)"),
 ]
+
+
+# The platform's rate (not a sweep dimension: every sweep draw turns at 150 °/s): one
+# randomized sensor and installation on the `drive` profile, each axis, at other rates and
+# turning the other way.
+RATES_BEGIN = "<!-- rates:begin (scripts/experiments.sh --rates --write-docs rewrites this section) -->"
+RATES_END = "<!-- rates:end -->"
+PLATFORM_RATES_DPS = [60.0, 150.0, 300.0, -150.0]
+RATES_DRAW = {"profile": "drive", "rate": 100, "sampling": "mean", "randomize": 12345, "seed": 7}
+
+
+class PlatformRateRunner(SweepRunner):
+    def __init__(self, bindir, work, t_eval, standstill, rates):
+        super().__init__(bindir, work, t_eval, standstill)
+        self.rates = rates  # draw index → platform.rate_dps
+
+    def sim_sets(self, d, static):
+        return [] if static else ["--set", f"platform.rate_dps={self.rates[d['draw']]:g}"]
+
+
+def rates_section(bindir, jobs, t_eval, standstill):
+    """The sweep's figures and verdicts of one draw at each platform rate and axis: Markdown lines, data."""
+    import time
+    t_start = time.monotonic()
+    work = tempfile.mkdtemp(prefix="rimu-rates-")
+    cases = [(r, m) for r in PLATFORM_RATES_DPS for m in MOUNTINGS]
+    runner = PlatformRateRunner(bindir, work, t_eval, standstill, {i: r for i, (r, _) in enumerate(cases)})
+    draws = [{**RATES_DRAW, "draw": i, "mounting": m} for i, (_, m) in enumerate(cases)]
+    results = {}
+    with cf.ThreadPoolExecutor(max_workers=max(1, min(2, jobs))) as pool_:
+        futs = {pool_.submit(sweep_one, runner, d): d["draw"] for d in draws}
+        for k, fut in enumerate(cf.as_completed(futs)):
+            i = futs[fut]
+            try:
+                results[i] = fut.result()
+            except Exception as e:
+                results[i] = {**draws[i], "error": str(e)[:500], "figures": {}, "verdicts": []}
+            print(f"[rates {k + 1}/{len(cases)}] {cases[i][0]:g} °/s {cases[i][1]}", file=sys.stderr)
+    import shutil
+    shutil.rmtree(work, ignore_errors=True)
+    lines = []
+    P = lines.append
+    P(RATES_BEGIN)
+    P("## The platform's rate")
+    P("")
+    P(f"Produced by `scripts/experiments.sh --rates` ({(time.monotonic() - t_start) / 60:.1f} min). Every sweep draw "
+      "turns at 150 °/s; here one draw (`rimu-sim --randomize "
+      f"{RATES_DRAW['randomize']} --seed {RATES_DRAW['seed']}`, the `{RATES_DRAW['profile']}` profile, "
+      f"{RATES_DRAW['rate']} Hz `{RATES_DRAW['sampling']}`, standstill {standstill} s) turns at other rates and the "
+      "other way (`platform.rate_dps`), scored as the sweep scores its draws (same targets).")
+    P("")
+    P("| platform rate [°/s] | axis | X/Y ×floor | acc [mg] | Z ×static | axial acc [mg] | nav pos 60 / 120 ×floor "
+      "| nav heading 120 ×floor | aided pos 60 / 120 ×raw | missed | rm_quality |")
+    P("|---|---|---|---|---|---|---|---|---|---|---|")
+    for i, (rate, m) in enumerate(cases):
+        r = results[i]
+        if "error" in r:
+            P(f"| {rate:g} | {m} | **failed**: {r['error'][:120]} |" + " |" * 8)
+            continue
+        f = r["figures"]
+        missed = [x["target"] for x in r["verdicts"] if not x["met"]]
+        P(f"| {rate:g} | {m} | {fmt(f['xy_excess'], 2)} | {fmt(f['acc_inplane_worst_mg'], 3)} | {fmt(f['z_ratio'], 3)} "
+          f"| {fmt(f['axial_acc_mg'], 3)} | {fmt(f.get('nav_pos60'), 2)} / {fmt(f.get('nav_pos120'), 2)} "
+          f"| {fmt(f.get('nav_heading120'), 2)} | {fmt(f.get('aided_pos60'), 2)} / {fmt(f.get('aided_pos120'), 2)} "
+          f"| {', '.join(missed) if missed else 'none'} | {f.get('rm_quality') or '–'} |")
+    P("")
+    P(RATES_END)
+    return lines, {"cases": [{"platform_rate_dps": c[0], **results[i]} for i, c in enumerate(cases)]}
 
 
 def sweep_section(bindir, n, seed, jobs, t_eval, standstill):
@@ -1175,7 +1248,10 @@ def main():
     ap.add_argument("--sweep-t", type=float, default=T, help="with --sweep: the Eq. (3) window [s] (default 300)")
     ap.add_argument("--sweep-standstill", type=int, default=SWEEP_STANDSTILL_S,
                     help="with --sweep: the standstill before driving [s] (default 150)")
-    ap.add_argument("--write-docs", action="store_true", help="with --sweep: also rewrite its section of --out")
+    ap.add_argument("--rates", action="store_true",
+                    help="one randomized draw at platform rates 60, 150, 300 and -150 deg/s on each axis (~5 min): "
+                         "writes build/experiments/rates.json (--write-docs: also its section of --out)")
+    ap.add_argument("--write-docs", action="store_true", help="with --sweep or --rates: also rewrite its section of --out")
     ap.add_argument("--assert-targets", action="store_true",
                     help="with --sweep: exit 1 when a draw misses a target (also RIMU_SWEEP_ASSERT=1); "
                          "without it the exit status says only whether every draw ran and every figure is there")
@@ -1202,6 +1278,17 @@ def main():
         if (args.assert_targets or os.environ.get("RIMU_SWEEP_ASSERT") == "1") and data["all_met"] != args.sweep:
             print(f"experiments.py: {args.sweep - data['all_met']} draws miss a target", file=sys.stderr)
             sys.exit(1)
+        return
+    if args.rates:
+        lines, data = rates_section(args.bin, args.jobs, args.sweep_t, args.sweep_standstill)
+        os.makedirs(args.sweep_out, exist_ok=True)
+        with open(os.path.join(args.sweep_out, "rates.json"), "w") as f:
+            json.dump(data, f, indent=1)
+        if args.write_docs:
+            write_section(args.out, lines, RATES_BEGIN, RATES_END)
+        print("\n".join(lines))
+        if any("error" in c for c in data["cases"]):
+            sys.exit(2)
         return
     if args.motion:
         lines = motion_section(args.bin, seeds, args.jobs)

@@ -16,6 +16,8 @@
 #                          motion, axis, rate and sampling against every target; writes
 #                          build/experiments/sweep.md and .json (--write-docs: also its section
 #                          of docs/results.md). N = 40 takes ~7 min with 2 processes.
+#   scripts/experiments.sh --rates [--write-docs]  one randomized draw at platform rates 60, 150,
+#                          300 and -150 °/s on each axis (the sweep turns at 150 °/s only)
 # At most 2 processes run at once (--jobs 1 for one).
 set -euo pipefail
 cd "$(dirname "$0")/.."
