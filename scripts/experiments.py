@@ -1035,6 +1035,24 @@ PLATFORM_RATES_DPS = [60.0, 150.0, 300.0, -150.0]
 RATES_DRAW = {"profile": "drive", "rate": 100, "sampling": "mean", "randomize": 12345, "seed": 7}
 
 
+def run_draws(runner, draws, jobs, label, t_start):
+    """sweep_one for every draw, at most 2 at a time: {draw: its result}. A draw that fails is a
+    row that says so, not a lost sweep. `label(i)`: the progress line's text ({k}: the count)."""
+    import time
+    results = {}
+    with cf.ThreadPoolExecutor(max_workers=max(1, min(2, jobs))) as pool_:
+        futs = {pool_.submit(sweep_one, runner, d): d["draw"] for d in draws}
+        for k, fut in enumerate(cf.as_completed(futs)):
+            i = futs[fut]
+            try:
+                results[i] = fut.result()
+            except Exception as e:
+                results[i] = {**next(d for d in draws if d["draw"] == i), "error": str(e)[:500], "figures": {},
+                              "verdicts": []}
+            print(label(i).format(k=k + 1) + f" ({time.monotonic() - t_start:.0f} s)", file=sys.stderr)
+    return results
+
+
 class PlatformRateRunner(SweepRunner):
     def __init__(self, bindir, work, t_eval, standstill, rates):
         super().__init__(bindir, work, t_eval, standstill)
@@ -1052,16 +1070,8 @@ def rates_section(bindir, jobs, t_eval, standstill):
     cases = [(r, m) for r in PLATFORM_RATES_DPS for m in MOUNTINGS]
     runner = PlatformRateRunner(bindir, work, t_eval, standstill, {i: r for i, (r, _) in enumerate(cases)})
     draws = [{**RATES_DRAW, "draw": i, "mounting": m} for i, (_, m) in enumerate(cases)]
-    results = {}
-    with cf.ThreadPoolExecutor(max_workers=max(1, min(2, jobs))) as pool_:
-        futs = {pool_.submit(sweep_one, runner, d): d["draw"] for d in draws}
-        for k, fut in enumerate(cf.as_completed(futs)):
-            i = futs[fut]
-            try:
-                results[i] = fut.result()
-            except Exception as e:
-                results[i] = {**draws[i], "error": str(e)[:500], "figures": {}, "verdicts": []}
-            print(f"[rates {k + 1}/{len(cases)}] {cases[i][0]:g} °/s {cases[i][1]}", file=sys.stderr)
+    results = run_draws(runner, draws, jobs,
+                        lambda i: f"[rates {{k}}/{len(cases)}] {cases[i][0]:g} °/s {cases[i][1]}", t_start)
     import shutil
     shutil.rmtree(work, ignore_errors=True)
     lines = []
@@ -1101,16 +1111,7 @@ def sweep_section(bindir, n, seed, jobs, t_eval, standstill):
     work = tempfile.mkdtemp(prefix="rimu-sweep-")
     runner = SweepRunner(bindir, work, t_eval, standstill)
     draws = [sweep_draw_params(seed, i) for i in range(n)]
-    results = {}
-    with cf.ThreadPoolExecutor(max_workers=max(1, min(2, jobs))) as pool_:
-        futs = {pool_.submit(sweep_one, runner, d): d["draw"] for d in draws}
-        for k, fut in enumerate(cf.as_completed(futs)):
-            i = futs[fut]
-            try:
-                results[i] = fut.result()
-            except Exception as e:  # a draw that fails is a row that says so, not a lost sweep
-                results[i] = {**draws[i], "error": str(e)[:500], "figures": {}, "verdicts": []}
-            print(f"[sweep {k + 1}/{n}] draw {i} ({time.monotonic() - t_start:.0f} s)", file=sys.stderr)
+    results = run_draws(runner, draws, jobs, lambda i: f"[sweep {{k}}/{n}] draw {i}", t_start)
     elapsed = time.monotonic() - t_start
     import shutil
     shutil.rmtree(work, ignore_errors=True)

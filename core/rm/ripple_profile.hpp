@@ -17,13 +17,15 @@ namespace rimu {
 /// rate *relative to the body*: a mean rate per segment times a ripple that repeats with θ,
 ///   dθ/dt = Ω_seg·r(θ),  r(θ) = 1 + Σ_k (a_k cos kθ + b_k sin kθ)  (k = 1..8).
 /// r is fitted to w/Ω (w the axial gyro rate, Ω the revolution's mean rate) over standing
-/// revolutions, where the gyro sees the platform alone. Eight harmonics, not fewer: a ripple
-/// with as many cycles per turn as there are magnets (a 4-pole motor, a gear; k = 4, 8 with
-/// four magnets) takes the same time over every segment, so the control points never see it
-/// and only this fit can; its θ error is a_k/k (0.5 % at k = 4: 0.07°, a wobble of the
-/// output frame at 4 cycles per turn and of the axial rate by a_k·Ω). Then within a segment of known
+/// revolutions, where the gyro sees the platform alone. Then within a segment of known
 /// angle Δ and duration T: G(θ) − G(θ0) = (t − t0)/T·(G(θ0 + Δ) − G(θ0)) with
 /// G(θ) = ∫₀^θ dθ'/r(θ') (a table), solved for θ.
+///
+/// Eight harmonics, not fewer: a ripple with as many cycles per turn as there are magnets
+/// (a 4-pole motor, a gear; k = 4, 8 with four magnets) takes the same time over every
+/// segment, so the control points never see it and only this fit can. Left out, its θ error
+/// is a_k/k (0.5 % at k = 4: 0.07°), a wobble of the output frame at k cycles per turn and
+/// of the axial rate by a_k·Ω.
 class RippleProfile {
  public:
   static constexpr int kHarmonics = 8;
