@@ -18,7 +18,9 @@ void PlatformAngle::invalidate() {
 
 double PlatformAngle::g_rate(const RippleProfile& profile) const {
   // The revolution's G-rate while the rotator holds its speed; the newest segment's alone
-  // while it changes (spin-up, a speed change: a revolution's mean would lag by half a turn).
+  // while it changes (spin-up, a speed change: a revolution's mean would lag by half a turn)
+  // or until that is known (the first whole revolution after spin-up or a broken segment:
+  // the spin-up's own segments would otherwise be in it).
   const bool whole = steady_ || n_segs_ < magnets_;
   const int newest = (next_seg_ + magnets_ - 1) % magnets_;
   double g = 0.0, t = 0.0;
