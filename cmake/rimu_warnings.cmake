@@ -30,11 +30,17 @@ function(rimu_add_library name dir)
   endif()
 endfunction()
 
-# rimu_add_gtest(NAME DIR DEPS... [COST N]): one test program from every .cpp in DIR (tests
-# and their helpers). COST: ctest starts tests of a higher cost first (-j2 on a clean tree has
-# no timings yet), so that the long ones do not end the run alone.
+# rimu_add_gtest(NAME DIR DEPS... [COST N] [OPTIMISED]): one test program from every .cpp in
+# DIR (tests and their helpers). COST: ctest starts tests of a higher cost first (-j2 on a
+# clean tree has no timings yet), so that the long ones do not end the run alone. OPTIMISED:
+# the test program's own code gets RIMU_CORE_FLAGS too (the dev preset: -O1, the sanitizers
+# on) — for the tests of core/ whose own loops are Eigen arithmetic (a synthetic rotation, an
+# RK4 of the vehicle, the simulator driven in-process): at -O0 under ASan they ran 4-6x
+# slower (rm_test 46 → 11 s, sim_test 51 → 8 s, eval_test 27 → 18 s of CPU) for ~50 s more
+# compiling. The inline Eigen functions the core/ libraries do not inline are then -O1 in the
+# test's objects too, where the linker may take them from.
 function(rimu_add_gtest name dir)
-  cmake_parse_arguments(G "" "COST" "" ${ARGN})
+  cmake_parse_arguments(G "OPTIMISED" "COST" "" ${ARGN})
   if(NOT G_COST)
     set(G_COST 0)
   endif()
@@ -47,5 +53,9 @@ function(rimu_add_gtest name dir)
   target_compile_definitions(${name} PRIVATE
     RIMU_SHARED_DIR="${RIMU_SHARED_DIR}" RIMU_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
     RIMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(G_OPTIMISED AND RIMU_CORE_FLAGS)
+    separate_arguments(_core_flags UNIX_COMMAND "${RIMU_CORE_FLAGS}")
+    target_compile_options(${name} PRIVATE ${_core_flags})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST ${G_COST})
 endfunction()

@@ -6,11 +6,13 @@ include(GoogleTest)
 # test program.
 rimu_add_library(rimu_test_support ${CMAKE_CURRENT_SOURCE_DIR}/support Threads::Threads)
 target_compile_definitions(rimu_test_support PRIVATE RIMU_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+# OPTIMISED (cmake/rimu_warnings.cmake): the tests of core/ whose own code is Eigen arithmetic
+# (rm, sim, eval) -O1 in the dev preset, as the libraries they test.
 rimu_add_gtest(core_test ${CMAKE_CURRENT_SOURCE_DIR}/core rimu_core rimu_test_support)
-rimu_add_gtest(rm_test ${CMAKE_CURRENT_SOURCE_DIR}/core/rm rimu_rm rimu_sim rimu_test_support)
-rimu_add_gtest(eval_test ${CMAKE_CURRENT_SOURCE_DIR}/core/eval rimu_eval rimu_sim rimu_test_support)
+rimu_add_gtest(rm_test ${CMAKE_CURRENT_SOURCE_DIR}/core/rm rimu_rm rimu_sim rimu_test_support OPTIMISED)
+rimu_add_gtest(eval_test ${CMAKE_CURRENT_SOURCE_DIR}/core/eval rimu_eval rimu_sim rimu_test_support OPTIMISED)
 rimu_add_gtest(clock_test ${CMAKE_CURRENT_SOURCE_DIR}/core/clock rimu_clock rimu_test_support)
-rimu_add_gtest(sim_test ${CMAKE_CURRENT_SOURCE_DIR}/core/sim rimu_sim rimu_xbus rimu_test_support)
+rimu_add_gtest(sim_test ${CMAKE_CURRENT_SOURCE_DIR}/core/sim rimu_sim rimu_xbus rimu_test_support OPTIMISED)
 rimu_add_gtest(xbus_test ${CMAKE_CURRENT_SOURCE_DIR}/drivers/xbus rimu_xbus nlohmann_json::nlohmann_json rimu_test_support)
 rimu_add_gtest(transport_test ${CMAKE_CURRENT_SOURCE_DIR}/drivers/transport rimu_transport rimu_hotplug rimu_test_support)
 rimu_add_gtest(reed_test ${CMAKE_CURRENT_SOURCE_DIR}/drivers/reed rimu_reed rimu_test_support)

@@ -85,7 +85,8 @@ void check_consistency(const VehicleOptions& o, double start, double end, double
 }
 
 TEST(Drive, IntegratingTheTruthReproducesAttitudeAndVelocity) {
-  // 1 kHz RK4 against the model: half a minute of each (the dev build runs it unoptimised).
+  // 1 kHz RK4 against the model: half a minute of each (the dev build runs it at -O1 under
+  // the sanitizers: OPTIMISED in tests/CMakeLists.txt).
   check_consistency(driving(DriveProfile::drive), 5.0, 40.0, 1e-7, 1e-6);
   check_consistency(driving(DriveProfile::rough), 5.0, 35.0, 1e-5, 1e-5);
   VehicleOptions lateral = driving(DriveProfile::gentle);
