@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -21,6 +23,7 @@
 
 #include "core/units.hpp"
 #include "tests/support/run_process.hpp"
+#include "tests/support/shared_files.hpp"
 
 namespace rimu::test {
 namespace {
@@ -38,18 +41,15 @@ struct Sample {
   bool standing;
 };
 
-/// One simulated driving run, shared by the tests (deterministic: fixed seed and route).
+/// One simulated driving run, shared by the tests (deterministic: fixed seed and route): made
+/// once per build (shared_files) — the stream, its truth and the truth's samples as read
+/// here, kept as raw bytes — and read by each test's process.
 class EvalMotion : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir();
-    const std::string cfg = dir_->file("drive.json");
-    {
-      // 30 s locked, 2 s spin-up, 20 s standstill: the vehicle drives from t0 + 52 s:
-      // accelerate, turn, brake to a stop at a light and stand, drive off in a turn, cruise,
-      // then brake to a stop and stand to the end.
-      std::ofstream f(cfg);
-      f << R"({"duration_s": 150, "sensor": {"rate_hz": 100},
+  // 30 s locked, 2 s spin-up, 20 s standstill: the vehicle drives from t0 + 52 s: accelerate,
+  // turn, brake to a stop at a light and stand, drive off in a turn, cruise, then brake to a
+  // stop and stand to the end.
+  static constexpr const char* drive_json = R"({"duration_s": 150, "sensor": {"rate_hz": 100},
               "platform": {"locked_s": 30, "ramp_s": 2, "rate_dps": 150, "mount_tilt_deg": 0.25},
               "vehicle": {"profile": "drive", "mounting": "lateral", "standstill_s": 20,
                 "segments": [
@@ -58,11 +58,16 @@ class EvalMotion : public ::testing::Test {
                   {"duration_s": 25, "accel_mps2": -3, "yaw_rate_dps": 0, "stop": true},
                   {"duration_s": 15, "accel_mps2": 1.5, "yaw_rate_dps": -8},
                   {"duration_s": 10, "accel_mps2": 0, "yaw_rate_dps": 0}]}})";
-    }
-    const std::string truth = dir_->file("drive.truth.jsonl");
-    const ProcessResult sim = run_process(
-        bin("rimu-sim"), {"--config", cfg, "--seed", "7", "--out", dir_->file("drive.bin"), "--truth", truth});
-    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+
+  /// rimu-sim into `d`, then its truth's samples into d/samples.bin.
+  static std::string make_drive(const std::filesystem::path& d) {
+    const std::string cfg = (d / "drive.json").string();
+    std::ofstream(cfg) << drive_json;
+    const std::string truth = (d / "drive.truth.jsonl").string();
+    const ProcessResult sim =
+        run_process(bin("rimu-sim"), {"--config", cfg, "--seed", "7", "--out", (d / "drive.bin").string(), "--truth", truth});
+    if (sim.exit_code != 0) return "rimu-sim: " + sim.err;
+    std::vector<Sample> v;
     std::ifstream in(truth);
     std::string line;
     while (std::getline(in, line)) {
@@ -79,16 +84,34 @@ class EvalMotion : public ::testing::Test {
         s.dv[k] = j["dv"][k].get<double>();
       }
       s.standing = j["standing"].get<bool>();
-      samples_->push_back(s);
+      v.push_back(s);
     }
+    std::ofstream out(d / "samples.bin", std::ios::binary);
+    out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(Sample)));
+    return out ? "" : "cannot write samples.bin";
+  }
+
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    const SharedFiles drive =
+        shared_files("eval-motion", {drive_json, "--seed 7", "samples " + std::to_string(sizeof(Sample))}, make_drive);
+    ASSERT_TRUE(drive.error.empty()) << drive.error;
+    shared_ = new std::filesystem::path(drive.dir);
+    const std::string bytes = read_file((drive.dir / "samples.bin").string());
+    ASSERT_EQ(bytes.size() % sizeof(Sample), 0u);
+    samples_->resize(bytes.size() / sizeof(Sample));
+    std::memcpy(samples_->data(), bytes.data(), bytes.size());
   }
   static void TearDownTestSuite() {
     delete dir_;
     dir_ = nullptr;
+    delete shared_;
+    shared_ = nullptr;
   }
 
   static const std::vector<Sample>& samples() { return *samples_; }
-  static std::string truth() { return dir_->file("drive.truth.jsonl"); }
+  static std::string truth() { return (*shared_ / "drive.truth.jsonl").string(); }
+  /// A file of this test's own.
   static std::string file(const std::string& name) { return dir_->file(name); }
 
   static double first_moving() {
@@ -178,6 +201,7 @@ class EvalMotion : public ::testing::Test {
   }
 
   static inline TempDir* dir_ = nullptr;
+  static inline std::filesystem::path* shared_ = nullptr;
   static inline std::vector<Sample>* samples_ = new std::vector<Sample>();
 };
 

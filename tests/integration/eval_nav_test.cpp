@@ -5,39 +5,55 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "tests/support/run_process.hpp"
+#include "tests/support/shared_files.hpp"
 
 namespace rimu::test {
 namespace {
 
+/// The drive and its replay, made once per build (shared_files) and read by each test's process.
 class EvalNav : public ::testing::Test {
  protected:
+  // 20 s locked, 2 s spin-up, 20 s standing, then 125 s of the `drive` profile at 100 Hz:
+  // one window of 120 s from the first moving sample.
+  static std::vector<std::string> sim_args() {
+    return {"--config", std::string(RIMU_SOURCE_DIR) + "/config/examples/sim-drive.json", "--set", "duration_s=167",
+            "--set", "platform.locked_s=20", "--set", "vehicle.standstill_s=20", "--seed", "2"};
+  }
+  static constexpr const char* rimud_json = R"({"rm":{"mode":"continuous"},"site":{"latitude_deg":50.45}})";
+
+  static std::string make_run(const std::filesystem::path& d) {
+    const std::string stream = (d / "drive.bin").string();
+    std::vector<std::string> args = sim_args();
+    args.insert(args.end(), {"--out", stream, "--truth", (d / "drive.truth.jsonl").string()});
+    const ProcessResult sim = run_process(bin("rimu-sim"), args);
+    if (sim.exit_code != 0) return "rimu-sim: " + sim.err;
+    const std::string cfg = (d / "rimud.json").string();
+    std::ofstream(cfg) << rimud_json;
+    const ProcessResult rep =
+        run_process(bin("rimud"), {"--config", cfg, "--replay", stream, "--jsonl", (d / "drive.continuous.jsonl").string()});
+    return rep.exit_code == 0 ? "" : "rimud --replay: " + rep.err;
+  }
+
   static void SetUpTestSuite() {
     dir_ = new TempDir();
-    // 20 s locked, 2 s spin-up, 20 s standing, then 125 s of the `drive` profile at 100 Hz:
-    // one window of 120 s from the first moving sample.
-    const std::string stream = dir_->file("drive.bin");
-    truth_ = dir_->file("drive.truth.jsonl");
-    const ProcessResult sim = run_process(
-        bin("rimu-sim"), {"--config", std::string(RIMU_SOURCE_DIR) + "/config/examples/sim-drive.json", "--set",
-                          "duration_s=167", "--set", "platform.locked_s=20", "--set", "vehicle.standstill_s=20",
-                          "--seed", "2", "--out", stream, "--truth", truth_});
-    ASSERT_EQ(sim.exit_code, 0) << sim.err;
-    const std::string cfg = dir_->file("rimud.json");
-    std::ofstream(cfg) << R"({"rm":{"mode":"continuous"},"site":{"latitude_deg":50.45}})";
-    run_ = dir_->file("drive.continuous.jsonl");
-    const ProcessResult rep = run_process(bin("rimud"), {"--config", cfg, "--replay", stream, "--jsonl", run_});
-    ASSERT_EQ(rep.exit_code, 0) << rep.err;
+    std::vector<std::string> key = sim_args();
+    key.push_back(rimud_json);
+    const SharedFiles run = shared_files("eval-nav", key, make_run);
+    ASSERT_TRUE(run.error.empty()) << run.error;
+    truth_ = (run.dir / "drive.truth.jsonl").string();
+    run_ = (run.dir / "drive.continuous.jsonl").string();
   }
   static void TearDownTestSuite() {
     delete dir_;
     dir_ = nullptr;
   }
-  static TempDir* dir_;
+  static TempDir* dir_;  ///< this test's own files
   static std::string truth_, run_;
 };
 TempDir* EvalNav::dir_ = nullptr;

@@ -25,7 +25,7 @@ std::vector<NavIncrement> with_errors(std::vector<NavIncrement> inc) {
 }
 
 const NavTruth& drive() {
-  static const NavTruth truth = simulated_drive(50.45, sim::Mounting::vertical, 220.0);
+  static const NavTruth truth = shared_simulated_drive(50.45, sim::Mounting::vertical, 220.0);
   return truth;
 }
 
