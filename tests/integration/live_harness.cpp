@@ -11,9 +11,12 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "tests/support/shared_files.hpp"
 
 namespace rimu::test {
 
@@ -51,22 +54,23 @@ void write_all(const std::string& path, const std::string& text) {
 const std::string& sim_stream(const std::vector<std::string>& sets) {
   static std::mutex mu;
   static std::map<std::vector<std::string>, std::string> cache;
-  static TempDir dir;
   std::lock_guard<std::mutex> lock(mu);
   auto it = cache.find(sets);
   if (it != cache.end()) return it->second;
-  std::string name = std::to_string(cache.size());  // not "s" + …: g++ 12 -O3 warns falsely (-Wrestrict)
-  const std::string out = dir.file("s" + name + ".bin");
-  std::vector<std::string> args;
-  for (const std::string& s : sets) {
-    args.push_back("--set");
-    args.push_back(s);
-  }
-  args.push_back("--out");
-  args.push_back(out);
-  const ProcessResult r = run_process(bin("rimu-sim"), args);
-  if (r.exit_code != 0) throw std::runtime_error("rimu-sim failed: " + r.err);
-  return cache.emplace(sets, read_all(out)).first->second;
+  // Made once per build tree for every test process (shared_files).
+  const SharedFiles made = shared_files("live-stream", sets, [&](const std::filesystem::path& d) {
+    std::vector<std::string> args;
+    for (const std::string& s : sets) {
+      args.push_back("--set");
+      args.push_back(s);
+    }
+    args.push_back("--out");
+    args.push_back((d / "s.bin").string());
+    const ProcessResult r = run_process(bin("rimu-sim"), args);
+    return r.exit_code == 0 ? std::string() : "rimu-sim failed: " + r.err;
+  });
+  if (!made.error.empty()) throw std::runtime_error(made.error);
+  return cache.emplace(sets, read_all((made.dir / "s.bin").string())).first->second;
 }
 
 const std::string& test_stream() { return sim_stream({"duration_s=40", "platform.locked_s=5"}); }

@@ -44,7 +44,8 @@ constexpr double paced(double bytes_per_s) {
 #endif
 }
 
-/// The bytes of a rimu-sim stream (`rimu-sim --set … --out`), cached per argument list.
+/// The bytes of a rimu-sim stream (`rimu-sim --set … --out`), cached per argument list (made
+/// once per build tree for every test process: tests/support/shared_files.hpp).
 const std::string& sim_stream(const std::vector<std::string>& sets);
 
 /// The default test stream: 40 s, 5 s locked then turning (4000 samples, ~217 kB).
