@@ -18,10 +18,18 @@ TEST(SimDecode, DefaultStreamDecodesCleanly) {
       run_process(bin("rimu-sim"), {"--out", dir.file("s.bin"), "--truth", dir.file("t.jsonl")});
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
 
-  // What the truth says was sent.
+  // What the truth says was sent. Every line is JSON; the 30 000 sample lines are only
+  // counted, so they are checked (accept) but not built into values (the test's own
+  // parsing of the truth was most of its time under the dev preset's -O0 + ASan).
   std::size_t samples = 0, closures = 0;
   double rate = 0, duration = 0;
-  for (const nlohmann::json& j : json_lines(read_file(dir.file("t.jsonl")))) {
+  for (const std::string& line : nonempty_lines(read_file(dir.file("t.jsonl")))) {
+    if (line.rfind(R"({"type":"sample",)", 0) == 0) {
+      ASSERT_TRUE(nlohmann::json::accept(line)) << line;
+      ++samples;
+      continue;
+    }
+    const nlohmann::json j = nlohmann::json::parse(line);
     const std::string type = j.value("type", "");
     if (type == "header") {
       rate = j["config"]["sensor"]["rate_hz"].get<double>();
