@@ -122,8 +122,8 @@ nlohmann::json harmless_base() {
 }
 
 /// `rimud --check-config F` and `rimud --config F` (a start) on the same file: both exit 78
-/// with the same one-line message, naming `pointer`.
-void expect_both_reject(const std::string& path, const std::string& pointer, const std::string& what) {
+/// with the same one-line message, naming `pointer`. Returns the check's result.
+ProcessResult expect_both_reject(const std::string& path, const std::string& pointer, const std::string& what) {
   const ProcessResult check = run_process(bin("rimud"), {"--check-config", path});
   const ProcessResult start = run_process(bin("rimud"), {"--config", path});
   EXPECT_EQ(check.exit_code, 78) << what << "\n" << check.err;
@@ -131,6 +131,7 @@ void expect_both_reject(const std::string& path, const std::string& pointer, con
   EXPECT_NE(check.err.find(pointer + ": "), std::string::npos) << what << "\n" << check.err;
   EXPECT_EQ(check.err, start.err) << what;
   EXPECT_EQ(check.err.find('\n'), check.err.size() - 1) << "one line, please: " << check.err;
+  return check;
 }
 
 struct StartCheck {
@@ -185,8 +186,7 @@ TEST(RimudCli, CheckConfigRejectsWhatAStartRejects) {
     doc.merge_patch(nlohmann::json::parse(c.patch));
     const std::string path = d.file("start" + std::to_string(i++) + ".json");
     write(path, doc.dump());
-    expect_both_reject(path, c.pointer, c.patch);
-    const ProcessResult check = run_process(bin("rimud"), {"--check-config", path});
+    const ProcessResult check = expect_both_reject(path, c.pointer, c.patch);
     EXPECT_NE(check.err.find(c.reason), std::string::npos) << c.patch << "\n" << check.err;
   }
 }
