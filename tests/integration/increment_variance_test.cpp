@@ -97,9 +97,15 @@ TEST(IncrementVariances, MovingVehicleEveryMode) {
   // Two drives (seeds 1, 2), their ratios averaged: one 300 s drive's ratio of 500 outputs
   // whose errors share the bias drift scatters by ~0.1 (seed 1's increment dth z: 0.77,
   // seeds 2 and 3: 1.09, 1.01), which the [0.8, 1.25] band cannot hold.
+  // The drives end at 486 s instead of sim-drive.json's 520 s: the window is 300 s from the
+  // first motion at 182 s, to 482 s, and the simulation and rimud are causal, so every output
+  // in it is the same (the variance blocks and the in-plane error measured identical, bit for
+  // bit, in every mode and for both seeds); what came after the window was simulated,
+  // replayed and read for nothing.
   TempDir d;
   for (const char* seed : {"1", "2"})
-    simulate_sensor(d, std::string("drive") + seed, {"--config", sim_examples + "sim-drive.json"}, seed);
+    simulate_sensor(d, std::string("drive") + seed,
+                    {"--config", sim_examples + "sim-drive.json", "--set", "duration_s=486"}, seed);
   const auto pooled = [&](const std::string& mode, const std::string& site_extra) {
     nlohmann::json p;
     for (const char* seed : {"1", "2"}) {
