@@ -15,14 +15,15 @@ namespace {
 
 const std::string examples = std::string(RIMU_SOURCE_DIR) + "/config/examples/";
 
-/// A short drive: 30 s locked, 2 s spin-up, `standstill` s standing, then ≥ 130 s of driving.
+/// A short drive: 30 s locked, 2 s spin-up, `standstill` s standing, then `driving` s (≥ 130 s
+/// of the route).
 std::string simulate(const TempDir& d, const std::string& name, const std::string& profile,
                      const std::string& mounting, double standstill, int seed = 3,
-                     const std::vector<std::string>& extra = {}) {
+                     const std::vector<std::string>& extra = {}, double driving = 140.0) {
   const std::string stream = d.file(name + ".bin");
   std::vector<std::string> args = {"--config", examples + "sim-drive.json", "--set", "vehicle.profile=" + profile, "--set",
                                    "vehicle.mounting=" + mounting, "--set", "vehicle.standstill_s=" + std::to_string(standstill),
-                                   "--set", "duration_s=" + std::to_string(32.0 + standstill + 140.0), "--seed",
+                                   "--set", "duration_s=" + std::to_string(32.0 + standstill + driving), "--seed",
                                    std::to_string(seed), "--out", stream, "--truth", d.file(name + ".truth")};
   args.insert(args.end(), extra.begin(), extra.end());
   const ProcessResult sim = run_process(bin("rimu-sim"), args);
@@ -210,7 +211,10 @@ TEST_P(NoEstimateMakesTheOutputWorse, OnThisProfile) {
       const std::string truth = name + "-" + std::to_string(seed);
       const std::string run = truth + tag;
       if (tag.empty()) {
-        simulate(d, truth, r.profile, r.mounting, 40.0, seed);
+        // 132 s of driving: the scored window ends 130 s after the standstill (evaluate()),
+        // and what comes after it changes no output in it (causal simulation and replay;
+        // with 140 s, drive/vertical's scores measured bit for bit the same).
+        simulate(d, truth, r.profile, r.mounting, 40.0, seed, {}, 132.0);
       } else {
         std::filesystem::copy_file(d.file(truth + ".bin"), d.file(run + ".bin"));
       }
