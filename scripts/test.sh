@@ -32,7 +32,10 @@
 # tests 410 s), tsan 241 s; session 15 (2a83a76, the aided yardstick's tests added): 1038 s
 # — deps 1 s, dev 792 s (ctest of 863 tests 445 s), tsan 245 s; session 16 (b882ad0, the
 # g-sensitivity's tests added): 1104 s — deps 0 s, dev 839 s (ctest of 873 tests 472 s),
-# tsan 265 s.
+# tsan 265 s; session 17 (842e238, the core test programs -O1 and the suites' drives made
+# once per build tree): rc 0 in 1693 s with a second test run beside it for most of the dev
+# stage (not a timing) — deps 2 s, dev 1426 s, tsan 265 s; the dev ctest alone afterwards in
+# the same tree (its shared drives already made, so a lower bound): 369 s for 877 tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
