@@ -32,6 +32,8 @@ nlohmann::json calibration_to_json(const InstallationCalibration& c) {
   j["profile_revs"] = c.profile_revs;
   j["axial_acc_mps2"] = c.axial_acc;
   j["axial_acc_s"] = c.axial_acc_s;
+  j["in_plane_scale"] = c.in_plane_scale;
+  j["in_plane_scale_s"] = c.in_plane_scale_s;
   const double dps_per_g = rad_to_deg * standard_gravity;
   j["gyro_g_sensitivity_dps_per_g"] = {c.g_sensitivity.x() * dps_per_g, c.g_sensitivity.y() * dps_per_g};
   j["gyro_g_sensitivity_s"] = {c.g_sensitivity_s.x(), c.g_sensitivity_s.y()};
@@ -74,6 +76,9 @@ InstallationCalibration calibration_from_json(const nlohmann::json& doc) {
   // Absent in files written before the axial accelerometer was estimated: not learned.
   r.read_number("axial_acc_mps2", c.axial_acc, NumberRange::closed(-0.5, 0.5));
   r.read_number("axial_acc_s", c.axial_acc_s, NumberRange::closed(0, 1e9));
+  // Absent in files written before the in-plane scale was estimated (session 18): not learned.
+  r.read_number("in_plane_scale", c.in_plane_scale, NumberRange::closed(-0.01, 0.01));
+  r.read_number("in_plane_scale_s", c.in_plane_scale_s, NumberRange::closed(0, 1e9));
   // Absent in files written before the g-sensitivity was estimated: not learned.
   std::vector<double> gs, gs_s;
   r.read_numbers("gyro_g_sensitivity_dps_per_g", gs, 2, 2, NumberRange::closed(-0.05, 0.05));

@@ -139,6 +139,8 @@ void describe_rm(V& v, Rm& rm) {  // RmOptions, the `rm` section
   v.flag("axial_zupt", rm.axial_zupt);
   v.flag("axial_acc", rm.axial_acc);  // the axial accelerometer against normal gravity (site)
   v.number("axial_acc_max_tilt_deg", rm.axial_acc_max_tilt_deg, NumberRange::closed(0, 80));
+  v.flag("in_plane_scale", rm.in_plane_scale);  // the in-plane accelerometers' common scale (site, horizontal axis)
+  v.number("in_plane_scale_max_elevation_deg", rm.in_plane_scale_max_elevation_deg, NumberRange::closed(0, 10));
   v.flag("g_sensitivity", rm.g_sensitivity);  // the in-plane gyros' unmodulated g-sensitivity (site)
   v.flag("ripple_phase", rm.ripple_phase);
   v.number("axial_zupt_window_s", rm.axial_zupt_window_s, NumberRange::closed(1, 3600));

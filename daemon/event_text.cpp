@@ -63,6 +63,9 @@ std::string event_detail(const RmEvent& ev) {
       return fmt::format("axial accelerometer error {:+.3f} mg against normal gravity, from {:.1f} s standing",
                          ev.value / standard_gravity * 1e3, ev.seconds);
     case RmEventKind::magnets_calibrated: return fmt::format("magnet angles from {} revolution(s)", ev.revs);
+    case RmEventKind::in_plane_scale_estimated:
+      return fmt::format("in-plane accelerometers' common scale error {:+.0f} ppm against normal gravity, from {:.1f} s standing",
+                         ev.value * 1e6, ev.seconds);
     case RmEventKind::g_sensitivity_estimated:
       return fmt::format("gyro g-sensitivity {:+.5f}, {:+.5f} deg/s/g (along gravity, across it) at a standstill, from {:.1f} s standing",
                          ev.value * rad_to_deg * standard_gravity, ev.value2 * rad_to_deg * standard_gravity, ev.seconds);
@@ -113,6 +116,10 @@ nlohmann::json event_fields(const RmEvent& ev) {
       break;
     case RmEventKind::g_sensitivity_estimated:
       if (std::isfinite(ev.value) && std::isfinite(ev.value2)) j["g_sensitivity"] = {ev.value, ev.value2};
+      put("standing_s", ev.seconds);
+      break;
+    case RmEventKind::in_plane_scale_estimated:
+      put("in_plane_scale", ev.value);
       put("standing_s", ev.seconds);
       break;
     case RmEventKind::magnets_calibrated: j["revs"] = ev.revs; break;

@@ -71,7 +71,8 @@ nlohmann::json status_message(const StatusFacts& f) {
   }
   if (st.axial_bias_valid) bias["axial_bias"] = st.axial_bias;
   if (st.axial_scale_valid) bias["axial_scale"] = st.axial_scale;
-  if (st.axial_acc_state == AxialAccState::estimated) bias["axial_acc"] = st.axial_acc;
+  if (st.axial_acc_state == GravityFitState::estimated) bias["axial_acc"] = st.axial_acc;
+  if (st.in_plane_scale_state == GravityFitState::estimated) bias["in_plane_scale"] = st.in_plane_scale;
   j["bias"] = std::move(bias);
   nlohmann::json magnets = nlohmann::json::array();
   for (int k = 0; k < st.magnets && k < RmStatus::max_magnets; ++k) {
@@ -94,7 +95,10 @@ nlohmann::json status_message(const StatusFacts& f) {
   if (st.waiting_for && *st.waiting_for) inst["waiting_for"] = st.waiting_for;
   // The axial accelerometer against normal gravity: no_site | unobservable | learning | estimated.
   inst["axial_acc"] = to_string(st.axial_acc_state);
-  if (st.axial_acc_state == AxialAccState::estimated) inst["axial_acc_standing_s"] = st.axial_acc_s;
+  if (st.axial_acc_state == GravityFitState::estimated) inst["axial_acc_standing_s"] = st.axial_acc_s;
+  // The in-plane accelerometers' common scale against normal gravity (a horizontal axis).
+  inst["in_plane_scale"] = to_string(st.in_plane_scale_state);
+  if (st.in_plane_scale_state == GravityFitState::estimated) inst["in_plane_scale_standing_s"] = st.in_plane_scale_s;
   // The in-plane gyros' g-sensitivity that the rotation leaves (a horizontal axis):
   // off | no_site | modulated | no_azimuth | learning | estimated; (s, a) in °/s/g, a null when
   // not measured.
@@ -105,9 +109,10 @@ nlohmann::json status_message(const StatusFacts& f) {
     inst["g_sensitivity_standing_s"] = st.g_sensitivity_s;
   }
   // Standstill readings refused as motion the detector missed (absent while none were).
-  if (st.refused_axial_gyro + st.refused_axial_acc + st.refused_g_sensitivity > 0)
+  if (st.refused_axial_gyro + st.refused_axial_acc + st.refused_in_plane_scale + st.refused_g_sensitivity > 0)
     inst["standstill_refused"] = {{"axial_gyro", st.refused_axial_gyro},
                                   {"axial_acc", st.refused_axial_acc},
+                                  {"in_plane_scale", st.refused_in_plane_scale},
                                   {"g_sensitivity", st.refused_g_sensitivity}};
   j["installation"] = std::move(inst);
 

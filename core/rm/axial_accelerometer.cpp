@@ -7,16 +7,6 @@
 
 namespace rimu {
 
-const char* to_string(AxialAccState s) {
-  switch (s) {
-    case AxialAccState::no_site: return "no_site";
-    case AxialAccState::unobservable: return "unobservable";
-    case AxialAccState::learning: return "learning";
-    case AxialAccState::estimated: return "estimated";
-  }
-  return "no_site";
-}
-
 AxialAccelerometer::AxialAccelerometer(const RmOptions& o)
     : o_(o),
       gamma_(o.latitude_deg ? earth::normal_gravity(*o.latitude_deg * deg_to_rad, o.height_m) : 0.0),
@@ -30,21 +20,11 @@ void AxialAccelerometer::add(const Eigen::Vector3d& f, double duration) {
   observable_ = axial2 > 0.0 && std::sqrt(axial2) >= gamma_ * min_cos_;
   if (!observable_) return;
   const double expected = std::copysign(std::sqrt(axial2), f.z());
-  sum_.add((f.z() - expected) * duration, duration, o_.axial_zupt_window_s);
+  fit_.add(f.z() - expected, duration, o_.axial_zupt_window_s);
 }
 
 std::optional<double> AxialAccelerometer::update(bool have_estimate) {
-  constexpr double min_standing_s = 5.0;
-  if (sum_.d < min_standing_s) return std::nullopt;
-  const double change = sum_.mean();
-  const double limit = have_estimate ? o_.axial_acc_max_drift : o_.axial_acc_max_change;
-  if (!std::isfinite(change) || std::abs(change) > limit) {
-    ++rejected_;
-    sum_.reset();
-    return std::nullopt;
-  }
-  sum_.rebase(change);  // as if the segments had been corrected with the new estimate
-  return change;
+  return fit_.take(have_estimate ? o_.axial_acc_max_drift : o_.axial_acc_max_change);
 }
 
 }  // namespace rimu

@@ -6,19 +6,10 @@
 
 #include <Eigen/Core>
 
-#include "core/rm/fading_sum.hpp"
+#include "core/rm/gravity_fit.hpp"
 #include "core/rm/rm_options.hpp"
 
 namespace rimu {
-
-/// What the axial accelerometer's estimate is waiting for, or that it holds (`status`).
-enum class AxialAccState {
-  no_site,       ///< site.latitude_deg not given: normal gravity unknown
-  unobservable,  ///< the axis is more than `axial_acc_max_tilt_deg` from the vertical
-  learning,      ///< standing, but fewer than 5 s of quiet standing so far
-  estimated,     ///< an estimate holds (from standing, or loaded from calibration.json)
-};
-const char* to_string(AxialAccState s);
 
 /**
  * @brief The axial accelerometer's error e = b + k·γ (bias + scale error × gravity; one
@@ -31,7 +22,9 @@ const char* to_string(AxialAccState s);
  * δ is δ·tan(tilt): at a vertical axis none, at 45° one to one, at a horizontal axis (f_z ≈ 0)
  * unbounded, so the estimate is taken only within `axial_acc_max_tilt_deg` of the vertical.
  * On a horizontal axis the error is observable only from standstills at different tilts
- * (docs/method-implementation.md "The axial accelerometer").
+ * (docs/method-implementation.md "The axial accelerometer"); there gravity tells the
+ * in-plane accelerometers' common scale instead (InPlaneScale). `unobservable`: the axis is
+ * more than `axial_acc_max_tilt_deg` from the vertical.
  *
  * The segments' residuals are summed over the newest `axial_zupt_window_s` of standing time
  * (older ones fade) and re-based after each update, as AxialZupt does for the gyro. Held while
@@ -49,23 +42,22 @@ class AxialAccelerometer {
   /// is an estimate (`have_estimate`), `axial_acc_max_drift` (what the bias moves between
   /// standstills) is not taken (motion the detector missed): the sums restart.
   std::optional<double> update(bool have_estimate = false);
-  void reset() { sum_.reset(); }
+  void reset() { fit_.reset(); }
 
   /// Normal gravity at the site [m/s²] (0 without a latitude).
   double gravity() const { return gamma_; }
   bool site_known() const { return gamma_ > 0.0; }
   /// The axis was last seen within the tilt limit (true until a segment says otherwise).
   bool observable() const { return observable_; }
-  double seconds() const { return sum_.d; }
-  int rejected() const { return rejected_; }
+  double seconds() const { return fit_.seconds(); }
+  int rejected() const { return fit_.rejected(); }
 
  private:
   const RmOptions& o_;
   double gamma_ = 0.0;
   double min_cos_ = 0.0;  ///< cos(max tilt)
-  FadingSum sum_;
+  GatedResidual fit_;
   bool observable_ = true;
-  int rejected_ = 0;
 };
 
 }  // namespace rimu

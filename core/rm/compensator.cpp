@@ -10,7 +10,8 @@ void Correction::apply(const BufferedSample& s, Eigen::Vector3d& acc, Eigen::Vec
     gyr.head<2>() -= gyr_correction(s.rate);
   }
   gyr.head<2>() -= gyr_g * acc.head<2>();  // the same instants' force (a mean's mean)
-  acc.head<2>() *= s.inplane_gain;  // a mean sample's sinc (BufferedSample)
+  // A mean sample's sinc (BufferedSample), and the common scale the rotation leaves (InPlaneScale).
+  acc.head<2>() *= s.inplane_gain / (1.0 + in_plane_scale);
   gyr.head<2>() *= s.inplane_gain;
   gyr.z() = (s.gyr.z() - axial_bias) / (1.0 + axial_scale);  // item 7
   acc.z() -= axial_acc;  // issue 19 item 4: against normal gravity at standstills

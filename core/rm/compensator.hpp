@@ -16,7 +16,8 @@ namespace rimu {
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 /// Everything applied to a raw sample before rotation: the in-plane bias and rate
-/// coupling (x/y), the axial calibration and the axial accelerometer's error and tilt (z).
+/// coupling (x/y) and their common scale, the axial calibration and the axial
+/// accelerometer's error and tilt (z).
 ///
 /// The body frame is the platform frame: its z axis is the rotation axis
 /// (docs/method-implementation.md, "Frames"). A sensor tilted on the platform sees the
@@ -34,6 +35,7 @@ struct Correction {
   double axial_bias = 0.0;   ///< [rad/s]
   double axial_scale = 0.0;  ///< relative
   double axial_acc = 0.0;    ///< [m/s²] the axial accelerometer's error (AxialAccelerometer)
+  double in_plane_scale = 0.0;  ///< the in-plane accelerometers' common scale error (InPlaneScale)
   /// The in-plane gyros' unmodulated g-sensitivity (GyroGSensitivity): gyro −= gyr_g·accel
   /// [rad/s per m/s²], the corrected in-plane force of the same sample.
   Eigen::Matrix2d gyr_g = Eigen::Matrix2d::Zero();

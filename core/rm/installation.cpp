@@ -32,6 +32,9 @@ Expected<void> InstallationCalibration::validate(int expected_magnets) const {
   if (!(axial_acc_s >= 0.0)) return Error::at(&axial_acc_s, "/axial_acc_s", "must be ≥ 0");
   if (axial_acc_s > 0.0 && !(std::isfinite(axial_acc) && std::abs(axial_acc) <= max_axial_acc))
     return Error::at(&axial_acc, "/axial_acc", "must be within ±0.5 m/s² (51 mg)");
+  if (!(in_plane_scale_s >= 0.0)) return Error::at(&in_plane_scale_s, "/in_plane_scale_s", "must be ≥ 0");
+  if (in_plane_scale_s > 0.0 && !(std::isfinite(in_plane_scale) && std::abs(in_plane_scale) <= max_in_plane_scale))
+    return Error::at(&in_plane_scale, "/in_plane_scale", "must be within ±0.01 (1 %)");
   if (!(g_sensitivity_s.minCoeff() >= 0.0) || !g_sensitivity_s.allFinite())
     return Error::at(&g_sensitivity_s, "/g_sensitivity_s", "must be ≥ 0");
   if (g_sensitivity_s.maxCoeff() > 0.0 &&

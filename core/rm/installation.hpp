@@ -46,6 +46,11 @@ struct InstallationCalibration {
   static constexpr double max_axial_acc = 0.5;  ///< [m/s²] larger is no MTi-1 (51 mg)
   double axial_acc = 0.0;
   double axial_acc_s = 0.0;
+  /// The in-plane accelerometers' common scale error s̄ (relative) (InPlaneScale), from
+  /// `in_plane_scale_s` seconds of quiet standing on a horizontal axis (0: not learned).
+  static constexpr double max_in_plane_scale = 0.01;  ///< larger is no MTi-1 (1 %)
+  double in_plane_scale = 0.0;
+  double in_plane_scale_s = 0.0;
   /// The in-plane gyros' unmodulated g-sensitivity (s, a) [rad/s per m/s²] (GyroGSensitivity),
   /// a sensor constant, with the standing seconds each term rests on (0: not learned).
   static constexpr double max_g_sensitivity = 8.9e-5;  ///< [rad/s per m/s²] 0.05 °/s/g
@@ -54,7 +59,7 @@ struct InstallationCalibration {
 
   bool any() const {
     return magnet_revs > 0 || axial_scale_revs > 0 || coupling_revs > 0 || profile_revs > 0 || axial_acc_s > 0.0 ||
-           g_sensitivity_s.maxCoeff() > 0.0;
+           in_plane_scale_s > 0.0 || g_sensitivity_s.maxCoeff() > 0.0;
   }
   /// nullopt when usable with `expected_magnets` magnets; otherwise the field and what is wrong.
   Expected<void> validate(int expected_magnets) const;

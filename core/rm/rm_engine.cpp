@@ -15,6 +15,7 @@
 #include "core/rm/increment_variance.hpp"
 #include "core/rm/coupling_learner.hpp"
 #include "core/rm/gyro_g_sensitivity.hpp"
+#include "core/rm/in_plane_scale.hpp"
 #include "core/rm/input_conditioner.hpp"
 #include "core/rm/magnet_calibration.hpp"
 #include "core/rm/output_integrator.hpp"
@@ -96,7 +97,7 @@ struct EngineState {
   int axial_bias_updates = 0;  ///< standstill updates of the axial bias (AxialZupt)
   // The axial accelerometer's error: what it waits for or holds, and the quiet standing
   // seconds behind the value applied (AxialAccelerometer; or the saved constants').
-  AxialAccState axial_acc_state = AxialAccState::no_site;
+  GravityFitState axial_acc_state = GravityFitState::no_site;
   double axial_acc_s = 0.0;
 };
 }  // namespace
@@ -117,6 +118,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         zupt(o),
         stillness(o.gyro_noise_density, o.magnets),
         axial_acc(o),
+        scale(o),
         gsens(o),
         vd(o),
         turn(o.motion_threshold_rad_s),
@@ -128,7 +130,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
                                  o.acc_bias_spread}),
         spacing(two_pi / o.magnets),
         sink(&sink_) {
-    st.axial_acc_state = o.axial_acc && axial_acc.site_known() ? AxialAccState::learning : AxialAccState::no_site;
+    st.axial_acc_state = o.axial_acc && axial_acc.site_known() ? GravityFitState::learning : GravityFitState::no_site;
     if (saved && saved->any() && saved->validate(o.magnets)) load(*saved);
   }
 
@@ -152,6 +154,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   /// standstill's axial rate); with `site.latitude_deg` and `site.axis_azimuth_deg` only.
   std::optional<AxisAzimuth> azimuth;
   AxialAccelerometer axial_acc;
+  InPlaneScale scale;      ///< the in-plane accelerometers' common scale (horizontal axis)
   GyroGSensitivity gsens;  ///< the in-plane gyros' unmodulated g-sensitivity (horizontal axis)
   VehicleDynamics vd;
   TurnDetector turn;
@@ -222,7 +225,11 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (c.axial_acc_s > 0.0 && o.axial_acc && axial_acc.site_known() && aware) {
       corr.axial_acc = c.axial_acc;
       st.axial_acc_s = c.axial_acc_s;
-      st.axial_acc_state = AxialAccState::estimated;
+      st.axial_acc_state = GravityFitState::estimated;
+    }
+    if (c.in_plane_scale_s > 0.0 && o.in_plane_scale && aware) {
+      scale.load(c.in_plane_scale, c.in_plane_scale_s);
+      corr.in_plane_scale = scale.scale();
     }
     if (c.g_sensitivity_s.maxCoeff() > 0.0 && o.g_sensitivity && aware) {
       gsens.load(c.g_sensitivity, c.g_sensitivity_s);
@@ -251,9 +258,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         c.rate_profile[i] = ripple.coefficients()(static_cast<Eigen::Index>(i + 1));
       c.profile_revs = ripple.revolutions();
     }
-    if (st.axial_acc_state == AxialAccState::estimated) {
+    if (st.axial_acc_state == GravityFitState::estimated) {
       c.axial_acc = corr.axial_acc;
       c.axial_acc_s = st.axial_acc_s;
+    }
+    if (scale.state() == GravityFitState::estimated) {
+      c.in_plane_scale = scale.scale();
+      c.in_plane_scale_s = scale.seconds();
     }
     if (gsens.state() == GSensitivityState::estimated) {
       c.g_sensitivity = gsens.estimate();
@@ -810,22 +821,37 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (!o.axial_acc || !aware || !axial_acc.site_known() || !m.has_means) return;
     axial_acc.add(m.acc_mean, duration);
     if (!axial_acc.observable()) {
-      if (st.axial_acc_state != AxialAccState::estimated) st.axial_acc_state = AxialAccState::unobservable;
+      if (st.axial_acc_state != GravityFitState::estimated) st.axial_acc_state = GravityFitState::unobservable;
       return;
     }
-    if (const auto change = axial_acc.update(st.axial_acc_state == AxialAccState::estimated)) {
+    if (const auto change = axial_acc.update(st.axial_acc_state == GravityFitState::estimated)) {
       corr.axial_acc += *change;
-      if (st.axial_acc_state != AxialAccState::estimated) {
+      if (st.axial_acc_state != GravityFitState::estimated) {
         RmEvent ev = make_event(t, RmEventKind::axial_acc_estimated);
         ev.value = corr.axial_acc;
         ev.seconds = axial_acc.seconds();
         event(ev);
       }
       st.axial_acc_s = axial_acc.seconds();
-      st.axial_acc_state = AxialAccState::estimated;
+      st.axial_acc_state = GravityFitState::estimated;
       axial_acc_ref = BiasReference{true, axial_acc.seconds(), t};
-    } else if (st.axial_acc_state != AxialAccState::estimated) {
-      st.axial_acc_state = AxialAccState::learning;
+    } else if (st.axial_acc_state != GravityFitState::estimated) {
+      st.axial_acc_state = GravityFitState::learning;
+    }
+  }
+
+  /// The in-plane accelerometers' common scale from a quiet standing segment (InPlaneScale;
+  /// its body-frame mean is already corrected by the estimate).
+  void in_plane_scale_standstill(const SegmentMotion& m, double duration, double t) {
+    if (!o.in_plane_scale || !aware || !m.has_means) return;
+    const bool before = scale.state() == GravityFitState::estimated;
+    if (!scale.add(m.acc_mean, duration)) return;
+    corr.in_plane_scale = scale.scale();
+    if (!before) {
+      RmEvent ev = make_event(t, RmEventKind::in_plane_scale_estimated);
+      ev.value = scale.scale();
+      ev.seconds = scale.seconds();
+      event(ev);
     }
   }
 
@@ -892,6 +918,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (vd.last_quiet() && vd.state() == VehicleState::standing) {
       if (azimuth && m.has_means) azimuth->set_vertical(m.acc_mean);
       axial_acc_standstill(m, s.duration(), s.t1());
+      in_plane_scale_standstill(m, s.duration(), s.t1());
       g_sensitivity_standstill(m, s.duration(), s.t1());
       const int before = ripple.revolutions();
       ripple.commit_segment(o.magnets);
@@ -1032,9 +1059,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     s.g_sensitivity_s = gsens.seconds();
     s.refused_axial_gyro = stillness.refused() + zupt.rejected();
     s.refused_axial_acc = axial_acc.rejected();
+    s.refused_in_plane_scale = scale.rejected();
     s.refused_g_sensitivity = gsens.rejected();
     s.axial_acc = corr.axial_acc;
     s.axial_acc_s = st.axial_acc_s;
+    s.in_plane_scale_state = o.in_plane_scale && aware ? scale.state() : GravityFitState::no_site;
+    s.in_plane_scale = scale.scale();
+    s.in_plane_scale_s = scale.seconds();
   }
 
   /// The installation's constants, learned or loaded.

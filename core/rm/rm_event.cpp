@@ -27,6 +27,7 @@ const char* to_string(RmEventKind kind) {
     case RmEventKind::rm_good: return "rm_good";
     case RmEventKind::profile_learned: return "profile_learned";
     case RmEventKind::g_sensitivity_estimated: return "g_sensitivity_estimated";
+    case RmEventKind::in_plane_scale_estimated: return "in_plane_scale_estimated";
   }
   return "?";
 }
@@ -35,7 +36,7 @@ bool teaches_installation(RmEventKind kind) {
   return kind == RmEventKind::coupling_learned || kind == RmEventKind::axial_calibrated ||
          kind == RmEventKind::magnets_calibrated || kind == RmEventKind::vehicle_moving ||
          kind == RmEventKind::profile_learned ||
-         kind == RmEventKind::g_sensitivity_estimated;
+         kind == RmEventKind::g_sensitivity_estimated || kind == RmEventKind::in_plane_scale_estimated;
 }
 
 const char* to_string(RmCause cause) {

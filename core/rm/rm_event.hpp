@@ -31,9 +31,10 @@ enum class RmEventKind : std::uint8_t {
   rm_good,
   profile_learned,           ///< the platform's rate profile (RippleProfile) built: revs
   g_sensitivity_estimated,   ///< value/value2 = the in-plane gyros' g-sensitivity s, a [rad/s per m/s²], seconds = standing time used
+  in_plane_scale_estimated,  ///< value = the in-plane accelerometers' common scale error (relative), seconds = standing time used
 };
 /// The last kind: move it when a kind is appended (range checks use it).
-inline constexpr RmEventKind kLastRmEventKind = RmEventKind::g_sensitivity_estimated;
+inline constexpr RmEventKind kLastRmEventKind = RmEventKind::in_plane_scale_estimated;
 const char* to_string(RmEventKind kind);
 /// After these the installation constants are worth saving (learned, or final at the
 /// first vehicle motion).

@@ -41,6 +41,12 @@ Expected<void> RmOptions::validate() const {
     return Error::at(&axial_acc_max_change, "/axial_acc_max_change", "must be 0..10 m/s²");
   if (!finite_in(axial_acc_max_drift, 0.0, 10.0))
     return Error::at(&axial_acc_max_drift, "/axial_acc_max_drift", "must be 0..10 m/s²");
+  if (!finite_in(in_plane_scale_max_elevation_deg, 0.0, 10.0))
+    return Error::at(&in_plane_scale_max_elevation_deg, "/in_plane_scale_max_elevation_deg", "must be 0..10°");
+  if (!finite_in(in_plane_scale_max_change, 0.0, 0.1))
+    return Error::at(&in_plane_scale_max_change, "/in_plane_scale_max_change", "must be 0..0.1");
+  if (!finite_in(in_plane_scale_max_drift, 0.0, 0.1))
+    return Error::at(&in_plane_scale_max_drift, "/in_plane_scale_max_drift", "must be 0..0.1");
   if (!finite_in(vertical_tolerance_deg, 0.0, 45.0))
     return Error::at(&vertical_tolerance_deg, "/vertical_tolerance_deg", "must be 0..45");
   if (!finite_in(min_width_ratio, 0.0, 0.9)) return Error::at(&min_width_ratio, "/min_width_ratio", "must be 0..0.9");

@@ -93,6 +93,14 @@ struct RmOptions {
   double axial_acc_max_tilt_deg = 45.0;  ///< the axis within this of the vertical: observable
   double axial_acc_max_change = 0.5;     ///< [m/s²] a larger first estimate is not taken (51 mg: motion)
   double axial_acc_max_drift = 0.02;     ///< [m/s²] once estimated, larger changes are not taken (2 mg: warm-up and drift are less)
+  /// The in-plane accelerometers' common scale error from standstills against normal gravity
+  /// on an axis near the horizontal (InPlaneScale; needs `latitude_deg`): `rm.in_plane_scale`.
+  bool in_plane_scale = true;
+  /// The axis within this of the horizontal: observable. The axial accelerometer's error e_z
+  /// leaves e_z·tan(elevation) along gravity (`rm.in_plane_scale_max_elevation_deg`).
+  double in_plane_scale_max_elevation_deg = 3.0;
+  double in_plane_scale_max_change = 0.005;  ///< a larger first estimate is not taken (0.5 %: 5 mg, motion)
+  double in_plane_scale_max_drift = 0.001;   ///< once estimated, larger changes are not taken (0.1 %: 1 mg)
   /// The in-plane gyros' g-sensitivity that the rotation does not modulate (a horizontal or
   /// tilted axis), from standstills against the Earth's rate (GyroGSensitivity; needs
   /// `latitude_deg`, and `axis_azimuth_deg` for its second term): `rm.g_sensitivity`.

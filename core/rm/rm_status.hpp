@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "core/rm/axial_accelerometer.hpp"
+#include "core/rm/in_plane_scale.hpp"
 #include "core/rm/gyro_g_sensitivity.hpp"
 #include "core/rm/rm_event.hpp"
 
@@ -86,9 +87,13 @@ struct RmStatus {
   double platform_misfit_rad = 0.0;  ///< RMS of the platform model's error at the control points (0: unknown)
   const char* waiting_for = "";  ///< what the installation constants' learning waits for ("": nothing)
   /// The axial accelerometer's error (AxialAccelerometer): what it waits for or holds.
-  AxialAccState axial_acc_state = AxialAccState::no_site;
+  GravityFitState axial_acc_state = GravityFitState::no_site;
   double axial_acc = 0.0;       ///< [m/s²] applied (b + k·γ)
   double axial_acc_s = 0.0;     ///< quiet standing seconds behind it
+  /// The in-plane accelerometers' common scale error (InPlaneScale): what it waits for or holds.
+  GravityFitState in_plane_scale_state = GravityFitState::no_site;
+  double in_plane_scale = 0.0;    ///< applied (relative: 1e-3 is 0.1 %)
+  double in_plane_scale_s = 0.0;  ///< quiet standing seconds behind it
   /// The in-plane gyros' unmodulated g-sensitivity (GyroGSensitivity).
   GSensitivityState g_sensitivity_state = GSensitivityState::no_site;
   Eigen::Vector2d g_sensitivity = Eigen::Vector2d::Zero();  ///< (s, a) applied [rad/s per m/s²]
@@ -96,9 +101,11 @@ struct RmStatus {
   double g_sensitivity_s = 0.0;  ///< quiet standing seconds behind it
   /// Standstill readings the estimates refused as motion the detector missed: the axial gyro
   /// (revolutions that disagreed with the one before, AxialStillness, and readings beyond
-  /// the filter's spread, AxialZupt), the axial accelerometer, the g-sensitivity.
+  /// the filter's spread, AxialZupt), the axial accelerometer, the in-plane scale, the
+  /// g-sensitivity.
   int refused_axial_gyro = 0;
   int refused_axial_acc = 0;
+  int refused_in_plane_scale = 0;
   int refused_g_sensitivity = 0;
   RmCounters counters;
 };

@@ -251,6 +251,9 @@ std::string metrics_text(const nlohmann::json& st, const PageExtras& x) {
                  num(bias, "axial_scale"));
   optional_gauge(p, "rimu_axial_acc_error_meters_per_second_squared",
                  "Axial accelerometer error (bias + scale x gravity) against normal gravity.", num(bias, "axial_acc"));
+  optional_gauge(p, "rimu_in_plane_scale_error_ratio",
+                 "In-plane accelerometers' common relative scale error against normal gravity (0.001 = 0.1 %).",
+                 num(bias, "in_plane_scale"));
 
   // ---- learned installation constants ------------------------------------------------------
   p.family("rimu_magnet_angle_radians", "gauge", "Learned angle of each magnet (magnet 0 = 0).");
@@ -271,12 +274,16 @@ std::string metrics_text(const nlohmann::json& st, const PageExtras& x) {
   optional_gauge(p, "rimu_profile_revolutions", "Standing revolutions behind the rate profile.",
                  num(inst, "profile_revs"));
   std::vector<std::string_view> acc_states;
-  for (const AxialAccState a :
-       {AxialAccState::no_site, AxialAccState::unobservable, AxialAccState::learning, AxialAccState::estimated})
+  for (const GravityFitState a :
+       {GravityFitState::no_site, GravityFitState::unobservable, GravityFitState::learning, GravityFitState::estimated})
     acc_states.emplace_back(to_string(a));
   const std::string acc_state = str(inst, "axial_acc");
   p.one_of("rimu_axial_acc_state", "The axial accelerometer's estimate against normal gravity (1 for the current state).",
-           "state", acc_states, acc_state.empty() ? std::string(to_string(AxialAccState::no_site)) : acc_state);
+           "state", acc_states, acc_state.empty() ? std::string(to_string(GravityFitState::no_site)) : acc_state);
+  const std::string scale_state = str(inst, "in_plane_scale");
+  p.one_of("rimu_in_plane_scale_state",
+           "The in-plane accelerometers' common scale estimate against normal gravity (1 for the current state).", "state",
+           acc_states, scale_state.empty() ? std::string(to_string(GravityFitState::no_site)) : scale_state);
   std::vector<std::string_view> gs_states;
   for (const GSensitivityState g : {GSensitivityState::off, GSensitivityState::no_site, GSensitivityState::modulated,
                                     GSensitivityState::no_azimuth, GSensitivityState::learning,

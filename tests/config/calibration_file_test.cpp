@@ -36,6 +36,8 @@ InstallationCalibration learned() {
   c.coupling_revs = 32;
   c.g_sensitivity = Eigen::Vector2d(0.0012, -0.0007) / (rad_to_deg * standard_gravity);
   c.g_sensitivity_s = {310.0, 290.0};
+  c.in_plane_scale = -6.4e-4;
+  c.in_plane_scale_s = 75.0;
   for (std::size_t i = 0; i < InstallationCalibration::profile_terms; ++i)
     c.rate_profile[i] = 0.001 * static_cast<double>(i + 1) * (i % 2 ? -1.0 : 1.0);
   c.profile_revs = 12;
@@ -57,6 +59,8 @@ TEST(CalibrationFile, SavedConstantsReadBackTheSame) {
   EXPECT_NEAR(c.g_sensitivity.x() * rad_to_deg * standard_gravity, 0.0012, 1e-15);
   EXPECT_NEAR(c.g_sensitivity.y() * rad_to_deg * standard_gravity, -0.0007, 1e-15);
   EXPECT_EQ(c.g_sensitivity_s, Eigen::Vector2d(310.0, 290.0));
+  EXPECT_NEAR(c.in_plane_scale, -6.4e-4, 1e-18);
+  EXPECT_EQ(c.in_plane_scale_s, 75.0);
   EXPECT_EQ(c.rate_profile, learned().rate_profile);  // all eight harmonics
   EXPECT_EQ(c.profile_revs, 12);
   EXPECT_FALSE(std::filesystem::exists(d.path / (std::string(calibration_file_name) + ".tmp")));
@@ -106,6 +110,8 @@ TEST(CalibrationFile, CorruptOrForeignFilesAreReportedAndIgnored) {
       {patched({{"rate_profile", {0.6, 0.0, 0.0, 0.0, 0.0, 0.0}}}), "/rate_profile"},
       {patched({{"gyro_g_sensitivity_dps_per_g", {0.2, 0.0}}}), "/gyro_g_sensitivity_dps_per_g"},
       {patched({{"gyro_g_sensitivity_s", {-1.0, 0.0}}}), "/gyro_g_sensitivity_s"},
+      {patched({{"in_plane_scale", 0.02}}), "/in_plane_scale"},
+      {patched({{"in_plane_scale_s", -5.0}}), "/in_plane_scale_s"},
       {patched({{"magnet_angles_deg", {0, 90, 180}}}), "/magnet_angles_deg"},
       {patched({{"magnet_angles_deg", {0, 130, 180, 270}}}), "magnet_angles/1"},
       {patched({{"magnets", 8}, {"magnet_angles_deg", {0, 45, 90, 135, 180, 225, 270, 315}}}),

@@ -58,6 +58,7 @@ TEST(ConfigPointer, EveryRmOptionsFailureNamesTheFilesKey) {
       {"/rm/coupling_revs", [](DaemonConfig& c) { c.rm.coupling_revs = 100001; }},
       {"/rm/axial_acc_max_tilt_deg", [](DaemonConfig& c) { c.rm.axial_acc_max_tilt_deg = 81.0; }},
       {"/rm/axial_acc_max_change", [](DaemonConfig& c) { c.rm.axial_acc_max_change = -1.0; }},
+      {"/rm/in_plane_scale_max_elevation_deg", [](DaemonConfig& c) { c.rm.in_plane_scale_max_elevation_deg = 11.0; }},
       {"/reed/magnets", [](DaemonConfig& c) { c.rm.magnets = 1; }},
       {"/site/height_m", [](DaemonConfig& c) { c.rm.height_m = 30000.0; }},
       {"/sensor/hr_delay_s", [](DaemonConfig& c) { c.rm.hr_delay_s = -0.01; }},

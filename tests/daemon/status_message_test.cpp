@@ -59,11 +59,21 @@ TEST(StatusMessage, TheInstallationsStandstillEstimates) {
   EXPECT_EQ(j["installation"]["g_sensitivity"], "no_site");
   EXPECT_FALSE(j["installation"].contains("g_sensitivity_dps_per_g"));
   EXPECT_FALSE(j["installation"].contains("standstill_refused")) << "none refused";
+  EXPECT_EQ(j["installation"]["in_plane_scale"], "no_site");
+  EXPECT_FALSE(j["installation"].contains("in_plane_scale_standing_s"));
+  EXPECT_FALSE(j["bias"].contains("in_plane_scale"));
   f.rm.g_sensitivity_state = GSensitivityState::estimated;
   f.rm.g_sensitivity = Eigen::Vector2d(0.001, 0.002) / (rad_to_deg * standard_gravity);
   f.rm.g_sensitivity_s = 42.0;
   f.rm.refused_axial_gyro = 2;
+  f.rm.in_plane_scale_state = GravityFitState::estimated;
+  f.rm.in_plane_scale = -6.4e-4;
+  f.rm.in_plane_scale_s = 75.0;
+  f.rm.refused_in_plane_scale = 1;
   j = status_message(f);
+  EXPECT_EQ(j["installation"]["in_plane_scale"], "estimated");
+  EXPECT_DOUBLE_EQ(j["installation"]["in_plane_scale_standing_s"].get<double>(), 75.0);
+  EXPECT_DOUBLE_EQ(j["bias"]["in_plane_scale"].get<double>(), -6.4e-4);
   const nlohmann::json& inst = j["installation"];
   EXPECT_EQ(inst["g_sensitivity"], "estimated");
   EXPECT_NEAR(inst["g_sensitivity_dps_per_g"][0].get<double>(), 0.001, 1e-12);
@@ -73,6 +83,7 @@ TEST(StatusMessage, TheInstallationsStandstillEstimates) {
   EXPECT_NEAR(status_message(f)["installation"]["g_sensitivity_dps_per_g"][1].get<double>(), 0.002, 1e-12);
   EXPECT_EQ(inst["standstill_refused"]["axial_gyro"], 2);
   EXPECT_EQ(inst["standstill_refused"]["g_sensitivity"], 0);
+  EXPECT_EQ(inst["standstill_refused"]["in_plane_scale"], 1);
 }
 
 TEST(StatusMessage, ServiceFactsAddHostTimeAndControlCounters) {

@@ -95,7 +95,7 @@ TEST(AxialAccelerometer, TheEngineCorrectsTheAxialOutputAtAStandstillAndHoldsIt)
   Collect c;
   RmEngine eng(o, c);
   s.run(eng, 80.0);
-  EXPECT_EQ(eng.status().axial_acc_state, AxialAccState::estimated);
+  EXPECT_EQ(eng.status().axial_acc_state, GravityFitState::estimated);
   EXPECT_NEAR(eng.status().axial_acc, 0.024, 1e-6);
   EXPECT_TRUE(c.has_event("axial_acc_estimated"));
   int late = 0;
@@ -111,7 +111,7 @@ TEST(AxialAccelerometer, TheEngineCorrectsTheAxialOutputAtAStandstillAndHoldsIt)
   EXPECT_GT(saved.axial_acc_s, 5.0);
   Collect none;
   RmEngine next(o, none, &saved);
-  EXPECT_EQ(next.status().axial_acc_state, AxialAccState::estimated);
+  EXPECT_EQ(next.status().axial_acc_state, GravityFitState::estimated);
   EXPECT_NEAR(next.status().axial_acc, 0.024, 1e-6);
 }
 

@@ -32,6 +32,7 @@ struct Synth {
   Eigen::Vector3d f_body{0.0, 0.0, 9.81};
   Eigen::Vector3d w_body{1e-5, -2e-5, 3e-5};
   Eigen::Vector2d acc_bias{0.02, -0.015};
+  Eigen::Vector2d acc_scale{0.0, 0.0};  ///< in-plane accelerometers' scale errors: acc x/y ×(1 + s)
   Eigen::Vector2d gyr_bias{0.003, -0.002};
   /// The sensor's tilt on the platform: gyro x/y += tilt · ω_platform, and the z axis leans
   /// −tilt into the plane: acc z −= tilt · f_S,xy (x/y's lean tilt·f_z is constant in S, a
@@ -85,7 +86,7 @@ struct Synth {
     ImuSample x;
     x.t_ns = device_ns(t);
     x.acc = to_sensor(f_body);
-    x.acc.head<2>() += acc_bias - w * w * lever;
+    x.acc.head<2>() = x.acc.head<2>().cwiseProduct(Eigen::Vector2d::Ones() + acc_scale) + acc_bias - w * w * lever;
     x.acc.z() += acc_z_bias - tilt.dot(to_sensor(f_body).head<2>());
     x.gyr = to_sensor(w_body);
     x.gyr.head<2>() += gyr_bias + tilt * w;

@@ -38,9 +38,12 @@ StatusFacts mt_full_facts() {
   r.axial_bias = 3e-5;
   r.axial_scale_valid = true;
   r.axial_scale = 0.001;
-  r.axial_acc_state = AxialAccState::estimated;
+  r.axial_acc_state = GravityFitState::estimated;
   r.axial_acc = 0.0235;
   r.axial_acc_s = 60.0;
+  r.in_plane_scale_state = GravityFitState::estimated;
+  r.in_plane_scale = -0.0005;
+  r.in_plane_scale_s = 30.0;
   r.g_sensitivity_state = GSensitivityState::estimated;
   r.g_sensitivity = Eigen::Vector2d(1e-6, -2e-6);
   r.g_sensitivity_a_known = true;
@@ -231,6 +234,9 @@ TEST(MetricsText, TheIssuesMetricsArePresent) {
   EXPECT_EQ(mt_value(p, "rimu_axial_acc_error_meters_per_second_squared"), "0.0235");
   EXPECT_EQ(mt_value(p, "rimu_axial_acc_state", R"(state="estimated")"), "1");
   EXPECT_EQ(mt_value(p, "rimu_axial_acc_state", R"(state="no_site")"), "0");
+  EXPECT_EQ(mt_value(p, "rimu_in_plane_scale_error_ratio"), "-0.0005");
+  EXPECT_EQ(mt_value(p, "rimu_in_plane_scale_state", R"(state="estimated")"), "1");
+  EXPECT_EQ(mt_value(p, "rimu_in_plane_scale_state", R"(state="unobservable")"), "0");
   EXPECT_EQ(mt_value(p, "rimu_g_sensitivity_state", R"(state="estimated")"), "1");
   EXPECT_EQ(mt_value(p, "rimu_g_sensitivity_state", R"(state="modulated")"), "0");
   EXPECT_EQ(mt_value(p, "rimu_magnet_angle_radians", R"(magnet="2")"), "3.14");
