@@ -133,8 +133,15 @@ SharedFiles shared_files(const std::string& name, const std::vector<std::string>
     r.error = "cannot lock " + (base / (entry + ".use")).string() + ": " + std::strerror(errno);
     return r;
   }
-  const int lock = lock_file(base / (entry + ".lock"), LOCK_EX);
-  if (lock < 0) {
+  // Released however this returns: a `make` that throws (a failed assertion's exception, a
+  // parse error) must not leave the other test processes waiting for it until this one exits.
+  struct ExclusiveLock {
+    int fd;
+    ~ExclusiveLock() {
+      if (fd >= 0) ::close(fd);
+    }
+  } lock{lock_file(base / (entry + ".lock"), LOCK_EX)};
+  if (lock.fd < 0) {
     r.error = "cannot lock " + (base / (entry + ".lock")).string() + ": " + std::strerror(errno);
     return r;
   }
@@ -142,7 +149,12 @@ SharedFiles shared_files(const std::string& name, const std::vector<std::string>
   if (!fs::exists(done, ec)) {
     fs::remove_all(r.dir, ec);
     fs::create_directories(r.dir, ec);
-    r.error = ec ? "cannot create " + r.dir.string() + ": " + ec.message() : make(r.dir);
+    try {
+      r.error = ec ? "cannot create " + r.dir.string() + ": " + ec.message() : make(r.dir);
+    } catch (...) {
+      fs::remove_all(r.dir, ec);  // a failed `make` leaves nothing behind
+      throw;
+    }
     if (r.error.empty()) {
       std::ofstream(done) << "made\n";
       remove_stale(base, name, stamp);
@@ -150,7 +162,6 @@ SharedFiles shared_files(const std::string& name, const std::vector<std::string>
       fs::remove_all(r.dir, ec);
     }
   }
-  ::close(lock);
   return r;
 }
 
