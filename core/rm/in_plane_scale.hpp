@@ -3,6 +3,7 @@
 // gravity on an axis near the horizontal (issue 19 item 4, "horizontal axis: say what is
 // observable, and do that").
 #include <Eigen/Core>
+#include <optional>
 
 #include "core/rm/gravity_fit.hpp"
 #include "core/rm/rm_options.hpp"
@@ -28,10 +29,28 @@ namespace rimu {
  * boresight about the axis (a rotation of the in-plane pair) keeps |f| and stays
  * (docs/method-implementation.md, "Not done / limits").
  *
+ * Only whole revolutions that agree with the one before count. Any acceleration
+ * lengthens |f| (a horizontal one by a²/2γ, along the axis or in the plane), so a slow motion
+ * that the detector takes for standing (a car cruising on a smooth road) would read as a
+ * positive scale: 380 ppm after 300 s of `gentle` driving on a lateral axis, measured. Such
+ * motion changes the specific force between revolutions to first order, a/γ, where white
+ * noise moves a revolution's mean by N·√(1/T₁ + 1/T₂): beyond 6 of those in any component
+ * the revolutions disagree, and only agreeing runs go on (their first two together), as
+ * AxialStillness does for the axial gyro. A whole revolution also cancels the scales'
+ * difference, which turns at 2θ. A steady acceleration (a smooth start from rest, before the
+ * detector sees motion) keeps successive revolutions alike, but not like the standstill's
+ * first agreeing pair, the reference: within one standstill the specific force cannot move,
+ * so a revolution that disagrees with it ends what this standstill contributes (until the
+ * vehicle has moved and stands again). A standstill counts only once it has lasted `hold_s`
+ * (10 s), and once estimated, a standstill whose own mean says the scale moved beyond
+ * `in_plane_scale_max_drift` is motion too: a false standstill at a steady acceleration has a
+ * reference of its own, but is short and reads |f| too long.
+ *
  * The residuals are summed over the newest `axial_zupt_window_s` of standing time
- * (GatedResidual). Held while the vehicle moves (the caller adds standing segments only);
- * a first estimate beyond `in_plane_scale_max_change`, or a later change beyond
- * `in_plane_scale_max_drift`, is motion the detector missed and is refused.
+ * (GatedResidual). Held while the vehicle moves (the caller adds quiet standing segments
+ * only and interrupts the revolution otherwise); a first estimate beyond
+ * `in_plane_scale_max_change`, or a later change beyond `in_plane_scale_max_drift`, is motion
+ * the detector missed and is refused.
  */
 class InPlaneScale {
  public:
@@ -40,6 +59,10 @@ class InPlaneScale {
   /// A quiet standing segment: its body-frame mean specific force, already corrected by the
   /// current estimate, and its duration [s]. True when the estimate changed.
   bool add(const Eigen::Vector3d& acc_mean, double duration);
+  /// A segment that cannot be used (not quiet): the revolution so far goes.
+  void interrupt();
+  /// The vehicle moves: the standstill's reference goes too (the next standstill has its own).
+  void end_standstill();
   /// A saved estimate (calibration.json) and the standing seconds behind it.
   void load(double scale, double seconds);
 
@@ -48,12 +71,40 @@ class InPlaneScale {
   double scale() const { return scale_; }
   /// The quiet standing seconds behind it.
   double seconds() const { return seconds_; }
-  int rejected() const { return fit_.rejected(); }
+  /// Readings refused as motion: revolutions that disagreed with the one before, and changes
+  /// beyond the limits.
+  int rejected() const { return fit_.rejected() + disagreed_; }
 
  private:
   const RmOptions& o_;
   double gamma_ = 0.0;
   double max_fz_ = 0.0;  ///< γ·sin(max elevation)
+  /// A revolution's ∫f dt as read (the estimate's correction undone) and its duration.
+  struct Revolution {
+    Eigen::Vector3d integral = Eigen::Vector3d::Zero();
+    double duration = 0.0;
+    int segments = 0;
+    Eigen::Vector3d mean() const { return integral / duration; }
+    void add(const Revolution& r) {
+      integral += r.integral;
+      duration += r.duration;
+      segments += r.segments;
+    }
+  };
+  /// A standstill's agreeing revolutions are held back until they span this long: a false
+  /// standstill in motion (a smooth acceleration the detector missed; 4.8 s in a `gentle`
+  /// drive, measured) is over before it counts.
+  static constexpr double hold_s = 10.0;
+  bool agree(const Revolution& a, const Revolution& b) const;
+  /// A confirmed revolution into the fit; true when the estimate changed.
+  bool take(const Revolution& r);
+  Revolution now_;
+  std::optional<Revolution> previous_;
+  bool previous_used_ = false;  ///< previous_ went into the fit already
+  std::optional<Revolution> reference_;  ///< this standstill's first agreeing revolution
+  bool closed_ = false;  ///< a revolution disagreed with the reference: nothing more from this standstill
+  Revolution pending_;   ///< agreeing revolutions held back (hold_s)
+  int disagreed_ = 0;
   GatedResidual fit_;
   GravityFitState state_;
   double scale_ = 0.0;

@@ -924,6 +924,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       ripple.commit_segment(o.magnets);
       if (ripple.revolutions() != before) on_profile(s.t1(), before == 0);
     } else {
+      if (vd.state() == VehicleState::standing) scale.interrupt(); else scale.end_standstill();
       ripple.drop_segment();
     }
   }

@@ -74,12 +74,12 @@ const Pinned table2_cases[] = {
     // noise, shrunk by the prior: ε X/Y −0.1453 0.0460 (the vertical case's noise draw) →
     // −0.0285 −0.0755, ~1× the floor beyond the realised noise where it was 0.
     // Session 18: the in-plane accelerometers' common scale estimated at the standstill
-    // (InPlaneScale) makes the standing |f_xy| what |f| = γ says: acc y −0.0307 → +0.0037 mg.
+    // (InPlaneScale) makes the standing |f_xy| what |f| = γ says: acc y −0.0307 → +0.0043 mg.
     // This sensor's scale errors are 0; the −23 ppm taken is mostly the lever arm's
     // centripetal force, which the rate's 2 % ripple at one cycle per turn leaves partly
     // unmodulated (a constant 0.056 mg in the body frame; without the lever arm: +5 ppm, the
     // 60 s window's noise).
-    {"horizontal", "increment", {-0.0285, -0.0755, 0.0337}, {-0.0171, 0.0037}, 1.036},
+    {"horizontal", "increment", {-0.0285, -0.0755, 0.0337}, {-0.0171, 0.0043}, 1.036},
     {"horizontal", "paper", {-0.4493, 1.6443, 55.6742}, {0.0844, -0.1104}},
 };
 

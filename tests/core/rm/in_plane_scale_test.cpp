@@ -91,43 +91,83 @@ TEST(InPlaneScale, SaysWhenItCannotTellAndRefusesMotion) {
     EXPECT_EQ(v.state(), GravityFitState::unobservable) << elevation_deg;
     EXPECT_EQ(v.scale(), 0.0);
   }
-  // Fewer than 5 s of standing: learning.
+  // A standstill shorter than 10 s (four revolutions of 2.4 s): learning.
   InPlaneScale m(o);
-  for (int k = 0; k < 8; ++k) EXPECT_FALSE(m.add(horizontal_force(gamma, 0.0, 0.0, 1e-3), 0.6));
+  for (int k = 0; k < 16; ++k) EXPECT_FALSE(m.add(horizontal_force(gamma, 0.0, 0.0, 1e-3), 0.6));
   EXPECT_EQ(m.state(), GravityFitState::learning);
-  // A first estimate beyond 0.5 % is motion the detector missed: refused, the sums restart.
-  // (18 segments: two refusals of 5.4 s each, nothing left in the sums.)
+  // A first estimate beyond 0.5 % is motion the detector missed: refused, and this
+  // standstill gives no more.
   InPlaneScale r(o);
-  for (int k = 0; k < 18; ++k) r.add(horizontal_force(gamma, 0.0, 0.0, 8e-3), 0.6);
+  for (int k = 0; k < 24; ++k) r.add(horizontal_force(gamma, 0.0, 0.0, 8e-3), 0.6);
   EXPECT_NE(r.state(), GravityFitState::estimated);
-  EXPECT_EQ(r.rejected(), 2);
+  EXPECT_EQ(r.rejected(), 1);
   EXPECT_EQ(r.scale(), 0.0);
-  // Once estimated, each segment moves the window's mean by its share of the standing
-  // time; a change beyond 0.1 % at once is refused (and the sums restart), a smaller one taken.
-  for (int k = 0; k < 20; ++k) {
-    Eigen::Vector3d f = horizontal_force(gamma, 0.0, 0.0, 5e-4);
-    f.head<2>() /= 1.0 + r.scale();
-    r.add(f, 0.6);
-  }
+  r.end_standstill();  // the vehicle moved
+  const auto feed = [&](double scale, int segments, double extra = 0.0) {
+    for (int k = 0; k < segments; ++k) {
+      Eigen::Vector3d f = horizontal_force(gamma, 0.0, 0.0, scale + (k == 0 ? extra : 0.0));
+      f.head<2>() /= 1.0 + r.scale();
+      r.add(f, 0.6);
+    }
+  };
+  feed(5e-4, 20);
   ASSERT_EQ(r.state(), GravityFitState::estimated);
   EXPECT_NEAR(r.scale(), 5e-4, 1e-9);
+  // A jolt inside a revolution: it disagrees with the standstill's reference, and this
+  // standstill gives nothing more.
   const int refused = r.rejected();
-  Eigen::Vector3d jolt = horizontal_force(gamma, 0.0, 0.0, 5e-4 + 0.05);  // 0.5 m/s² more: motion
-  jolt.head<2>() /= 1.0 + r.scale();
-  EXPECT_FALSE(r.add(jolt, 0.6));
+  feed(5e-4, 4, 0.05);  // 0.5 m/s² more in one segment
+  EXPECT_EQ(r.rejected(), refused + 1);
+  feed(9e-4, 40);
   EXPECT_EQ(r.rejected(), refused + 1);
   EXPECT_NEAR(r.scale(), 5e-4, 1e-9);
-  EXPECT_NEAR(r.seconds(), 12.0, 1e-9) << "the estimate's standing time is kept";
-  for (int k = 0; k < 20; ++k) {
-    Eigen::Vector3d f = horizontal_force(gamma, 0.0, 0.0, 9e-4);
-    f.head<2>() /= 1.0 + r.scale();
-    r.add(f, 0.6);
-  }
-  EXPECT_NEAR(r.scale(), 9e-4, 1e-8);
+  // The next standstill: a change within the noise of a revolution is followed at the
+  // window's pace (60 s of standing).
+  r.end_standstill();
+  feed(9e-4, 100);
+  EXPECT_GT(r.scale(), 8e-4);
+  EXPECT_LT(r.scale(), 9e-4 + 1e-9);
   // Bad input changes nothing.
   EXPECT_FALSE(r.add({NAN, 0.0, 0.0}, 0.6));
   EXPECT_FALSE(r.add(horizontal_force(gamma, 0.0, 0.0, 9e-4), -1.0));
-  EXPECT_NEAR(r.scale(), 9e-4, 1e-8);
+  EXPECT_LT(r.scale(), 9e-4 + 1e-9);
+}
+
+TEST(InPlaneScale, ASlowMotionThatPassesForStandingIsNotTaken) {
+  // A car cruising on a smooth road: the detector may call it standing, but its acceleration
+  // (0.1–0.3 m/s² along the road, lengthening |f|) changes from one revolution to the next.
+  const RmOptions o = scale_site();
+  const double gamma = gravity_at_site();
+  InPlaneScale s(o);
+  for (int k = 0; k < 200; ++k) {
+    const double a = 0.2 + 0.1 * std::sin(0.7 * k);  // along the road: in the plane, across gravity
+    const Eigen::Vector3d f(gamma, a, 0.0);
+    s.add(f, 0.6);
+  }
+  EXPECT_NE(s.state(), GravityFitState::estimated);
+  EXPECT_EQ(s.scale(), 0.0);
+  EXPECT_GT(s.rejected(), 10);
+  // A smooth start from rest before the detector sees it: steady 0.3 m/s² along the road
+  // keeps the revolutions alike, but not like the standstill's reference.
+  InPlaneScale start(o);
+  for (int k = 0; k < 20; ++k) start.add({gamma * (1.0 + 4e-4) / (1.0 + start.scale()), 0.0, 0.0}, 0.6);
+  ASSERT_EQ(start.state(), GravityFitState::estimated);
+  const double standing = start.scale();
+  EXPECT_NEAR(standing, 4e-4, 1e-9);
+  for (int k = 0; k < 40; ++k) start.add({gamma * (1.0 + 4e-4) / (1.0 + standing), 0.3, 0.0}, 0.6);
+  EXPECT_EQ(start.rejected(), 1);
+  EXPECT_EQ(start.scale(), standing);
+  // A false standstill in motion has a reference of its own: at a steady 0.65 m/s² (|f| is
+  // 2.2·10⁻³ too long) it is shorter than 10 s and never counts, or longer and refused as a
+  // scale that moved beyond 0.1 %.
+  const Eigen::Vector3d accelerating(gamma * (1.0 + 4e-4) / (1.0 + standing), 0.65, 0.0);
+  start.end_standstill();
+  for (int k = 0; k < 12; ++k) start.add(accelerating, 0.6);
+  EXPECT_EQ(start.rejected(), 1);
+  start.end_standstill();
+  for (int k = 0; k < 40; ++k) start.add(accelerating, 0.6);
+  EXPECT_EQ(start.rejected(), 2);
+  EXPECT_EQ(start.scale(), standing);
 }
 
 TEST(InPlaneScale, TheEngineScalesTheInPlaneOutputOnAHorizontalAxisAndKeepsIt) {
