@@ -7,18 +7,22 @@
 
 namespace rimu {
 
+double OutputIntegrator::passthrough_end(const SampleBuffer& buf, double t_end) const {
+  // Across a gap in the samples one output spans it, to the sample after it: a time jump
+  // of the input would otherwise make gap / passthrough_period_s outputs in one call (2
+  // million for 10⁶ s), and none at all where t_out_ + period rounds to t_out_ (t ≳ 10¹⁶).
+  const std::size_t next = buf.upper_index(t_out_);
+  const double t_next = next < buf.size() ? buf[next].t : t_end;
+  return std::min(t_end, std::max(t_out_ + o_.passthrough_period_s, t_next));
+}
+
 void OutputIntegrator::passthrough_until(const SampleBuffer& buf, const Correction& k, double t_end,
                                          std::uint64_t rev, Emit& e) {
   if (!started_) return;
   const double theta = theta_hold_;
   auto f = [&](std::size_t i) { return body_integrand(k, buf[i], theta); };
   while (t_end - t_out_ > 1e-12) {
-    // Across a gap in the samples one output spans it, to the sample after it: a time jump
-    // of the input would otherwise make gap / passthrough_period_s outputs in one call (2
-    // million for 10⁶ s), and none at all where t_out_ + period rounds to t_out_ (t ≳ 10¹⁶).
-    const std::size_t next = buf.upper_index(t_out_);
-    const double t_next = next < buf.size() ? buf[next].t : t_end;
-    const double u1 = std::min(t_end, std::max(t_out_ + o_.passthrough_period_s, t_next));
+    const double u1 = passthrough_end(buf, t_end);
     const Vector6d I = integrate(buf, t_out_, u1, f);
     // White noise: N²·dt (trapezoid weights h over samples of noise N²/h); θ is held.
     e.output(make_output(u1 - t_out_, I, 0.0, o_.mode, false, rev, -1), u1, IncrementExposure{u1 - t_out_, 0.0});

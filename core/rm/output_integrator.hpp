@@ -41,6 +41,13 @@ class OutputIntegrator {
   /// rm:false outputs over [t_out, t_end], each at most passthrough_period_s long, except
   /// that one output spans a gap in the samples (from t_out to the sample after it).
   void passthrough_until(const SampleBuffer& buf, const Correction& k, double t_end, std::uint64_t rev, Emit& e);
+  /// The same, with the platform still turning at its known angle `theta_at(t)` (the
+  /// replay's end after the last control point): each sample turned by its own angle, the
+  /// platform's turn over each output taken out of its axial increment. A held angle would
+  /// leave the in-plane signal turned by half the turn since the control point.
+  template <class ThetaAt>
+  void passthrough_turning(const SampleBuffer& buf, const Correction& k, double t_end, std::uint64_t rev,
+                           ThetaAt&& theta_at, Emit& e);
   /// `continuous`: the newest sample, corrected and rotated with the platform's angle `p`,
   /// its axial rate less the platform's (`rm`; else held at theta_hold); `sample_dt` the
   /// nominal sample interval (the sample's noise is that of 1/sample_dt).
@@ -70,6 +77,9 @@ class OutputIntegrator {
   bool started_ = false;
   double t_out_ = 0.0;
   double theta_hold_ = 0.0;
+  /// The end of the next pass-through output from t_out_: passthrough_period_s later, or
+  /// across a gap in the samples to the sample after it.
+  double passthrough_end(const SampleBuffer& buf, double t_end) const;
   Vector6d acc_int_ = Vector6d::Zero();
   double acc_known_ = 0.0;
   bool acc_any_ = false;
@@ -94,6 +104,20 @@ class OutputIntegrator {
                              double rate_delta, bool rate_noisy, bool interval) const;
   void finish_continuous(const ContinuousError& c, std::size_t n, const PhaseSegment& seg);
 };
+
+template <class ThetaAt>
+void OutputIntegrator::passthrough_turning(const SampleBuffer& buf, const Correction& k, double t_end,
+                                           std::uint64_t rev, ThetaAt&& theta_at, Emit& e) {
+  if (!started_) return;
+  auto f = [&](std::size_t i) { return body_integrand(k, buf[i], theta_at(buf[i].t)); };
+  while (t_end - t_out_ > 1e-12) {
+    const double u1 = passthrough_end(buf, t_end);
+    const Vector6d I = integrate(buf, t_out_, u1, f);
+    const double turn = theta_at(u1) - theta_at(t_out_);
+    e.output(make_output(u1 - t_out_, I, turn, o_.mode, false, rev, -1), u1, IncrementExposure{u1 - t_out_, turn});
+    t_out_ = u1;
+  }
+}
 
 template <class Used>
 void OutputIntegrator::measure_continuous(const SampleBuffer& buf, const Correction& k, const PhaseSegment& seg,

@@ -1091,7 +1091,15 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (!ic.have() || o.mode == RmMode::continuous) return;
     if (st.state == RmState::rotating) {
       if (o.mode == RmMode::increment && out.pending()) out.emit_increment(trk.last_t(), st.rev, *this);
-      out.set_theta_hold(wrap_2pi(output_turn_valid() ? output_turn(buf.back()).theta : out.theta_hold()));
+      if (output_turn_valid()) {
+        // After the last control point the platform still turns: the tail at its angle.
+        const auto theta_at = [this](double t) {
+          return use_platform_model() ? platform.at(t, ripple).theta : phase.extrapolate(buf.angle_at(t));
+        };
+        out.passthrough_turning(buf, corr, ic.last_t(), st.rev, theta_at, *this);
+        out.set_theta_hold(wrap_2pi(theta_at(ic.last_t())));
+        return;
+      }
     }
     out.passthrough_until(buf, corr, ic.last_t(), st.rev, *this);
   }

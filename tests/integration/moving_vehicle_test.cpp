@@ -142,6 +142,38 @@ TEST(MovingVehicle, TheGyrosGSensitivityIsEstimatedOnAHorizontalAxisAndKept) {
   EXPECT_TRUE(first_rotating_estimated);
 }
 
+// A lateral axis standing, in-plane accelerometers whose scale errors are 700 and 500 ppm: the
+// rotation leaves their mean, 600 ppm, along gravity (0.6 mg). The daemon estimates it against
+// normal gravity, removes it, saves it, and `rimuctl calibration show` tells it.
+TEST(MovingVehicle, TheInPlaneScaleIsEstimatedOnAHorizontalAxisAndKept) {
+  TempDir d;
+  const std::filesystem::path state = d.path() / "state";
+  std::filesystem::create_directory(state);
+  simulate(d, "ips", "none", "lateral", 150.0, 3, {"--set", "sensor.acc.scale_error_ppm=[700,500,0]"}, 130.0);
+  const std::string site = R"("site":{"latitude_deg":50.45,"axis_azimuth_deg":0})";
+  const auto lines = replay_run(d, "ips", "{" + site + "}", {"--state", state.string()});
+  EXPECT_TRUE(has_event(lines, "in_plane_scale_estimated"));
+  nlohmann::json last;
+  for (const auto& j : lines)
+    if (j.value("type", "") == "status") last = j;
+  ASSERT_TRUE(last.contains("installation"));
+  EXPECT_EQ(last["installation"].value("in_plane_scale", ""), "estimated") << last["installation"].dump();
+  ASSERT_TRUE(last["bias"].contains("in_plane_scale")) << last["bias"].dump();
+  EXPECT_NEAR(last["bias"]["in_plane_scale"].get<double>(), 600e-6, 60e-6);
+  const Score with = evaluate(d, "ips", "ips", 150.0);
+  std::filesystem::copy_file(d.file("ips.bin"), d.file("ips-off.bin"));
+  replay_run(d, "ips-off", "{" + site + R"(,"rm":{"in_plane_scale":false}})", {});
+  const Score without = evaluate(d, "ips-off", "ips", 150.0);
+  EXPECT_GT(without.acc, 0.35) << "mg (the rms of the two axes): 600 ppm of gravity, 0.6 mg, stays along it";
+  EXPECT_LT(with.acc, 0.05) << "mg (without: " << without.acc << ")";
+  std::printf("[ measure  ] in-plane acc error %.3f mg with the estimate, %.3f mg without\n", with.acc, without.acc);
+  const nlohmann::json saved = nlohmann::json::parse(std::ifstream(state / "calibration.json"));
+  EXPECT_GT(saved.value("in_plane_scale_s", 0.0), 50.0) << saved.dump();
+  EXPECT_NEAR(saved.value("in_plane_scale", 0.0), 600e-6, 60e-6);
+  const ProcessResult show = run_process(bin("rimuctl"), {"calibration", "show", "--state", state.string()});
+  EXPECT_NE(show.out.find("in-plane scale"), std::string::npos) << show.out;
+}
+
 TEST(MovingVehicle, StateDirectoryKeepsTheInstallation) {
   TempDir d;
   const std::filesystem::path state = d.path() / "state";

@@ -58,6 +58,12 @@ int show(const std::string& dir, const std::string& path, int magnets) {
     std::printf("  gyro g-sens.   %+.5f along gravity (%.0f s), %+.5f across it (%.0f s) deg/s/g\n",
                 c.g_sensitivity.x() * rad_to_deg * standard_gravity, c.g_sensitivity_s.x(),
                 c.g_sensitivity.y() * rad_to_deg * standard_gravity, c.g_sensitivity_s.y());
+  if (c.axial_acc_s > 0.0)
+    std::printf("  axial acc.     %+.3f mg against normal gravity (%.0f s standing)\n", c.axial_acc / standard_gravity * 1e3,
+                c.axial_acc_s);
+  if (c.in_plane_scale_s > 0.0)
+    std::printf("  in-plane scale %+.1f ppm against normal gravity (%.0f s standing)\n", c.in_plane_scale * 1e6,
+                c.in_plane_scale_s);
   std::printf("%s\n", config::calibration_to_json(c).dump(2).c_str());
   return EX_OK;
 }

@@ -78,6 +78,29 @@ TEST(RmEngine, IncrementHorizontalAxisIsExact) {
   EXPECT_EQ(st.counters.closures_missed, 0u);
 }
 
+// The run's end after the last control point (a replay's finish): the platform still turns,
+// so the tail goes out (rm:false) with each sample at its own extrapolated angle and the
+// platform's turn out of dth z; a held angle left it turned by half the tail's turn (14° for
+// a 0.19 s tail: 0.43 m/s of dv across gravity on a horizontal axis, found on rimuctl eval's
+// increment figures whose window reached the stream's end).
+TEST(RmEngine, TheTailAfterTheLastControlPointTurnsWithThePlatform) {
+  for (const double duration : {60.1, 60.3, 60.55}) {
+    Synth s;
+    s.f_body = {9.81, 0.0, 0.0};
+    Collect c;
+    RmEngine eng(opts(RmMode::increment), c);
+    s.run(eng, duration);
+    ASSERT_FALSE(c.out.empty());
+    const Output& tail = c.out.back();
+    EXPECT_FALSE(tail.rm);
+    EXPECT_GT(tail.dt, 0.05) << duration;
+    EXPECT_NEAR(tail.acc.x(), s.f_body.x(), 1e-6) << duration;
+    EXPECT_NEAR(tail.acc.y(), s.f_body.y(), 1e-6) << duration;
+    EXPECT_NEAR(tail.gyr.z(), 0.0, 1e-6) << "the platform's turn taken out";
+    expect_tiling(c.out, s.t_start, s.t_start + duration, RmMode::increment);
+  }
+}
+
 // status() is assembled when asked from the engine's parts: a snapshot that agrees with
 // what installation() reads from the same components, and that later input does not change.
 TEST(RmEngine, StatusIsASnapshotOfTheParts) {
