@@ -1503,7 +1503,12 @@ def main():
       "the datasheet's spread gains (the sweep below), and `rm.g_sensitivity: false` gives the figures of "
       "before exactly. The Z figures of both cases moved too (`increment` 100 Hz rms 0.089° → "
       "0.096°, seed 1 +0.017° → +0.036°): this table was last generated in session 11, and the axial bias's "
-      "standstill refresh changed in sessions 12–15 (the revolution check, the tracked azimuth).")
+      "standstill refresh changed in sessions 12–15 (the revolution check, the tracked azimuth). Since "
+      "session 18 the horizontal case's in-plane accelerometers' common scale is estimated at the standstill "
+      "(InPlaneScale, docs/method-implementation.md): this sensor's scale errors are 0, and what the estimate "
+      "takes (−23 ppm on seed 1) is mostly the lever arm's centripetal force, which the 2 % ripple at one cycle "
+      "per turn leaves partly unmodulated along gravity; the in-plane acceleration error went from rms 0.027 "
+      "to 0.009 mg at 100 Hz (0.028 → 0.011 mg at 40 Hz), Y ΔV rms from 2.25 to 2.18 m/s.")
     P("")
 
     # Tracking and faults (issue 3): a 1-hour run with 1 % axial scale error must never slip;
