@@ -520,6 +520,16 @@ def motion_section(bindir, seeds, jobs):
       "300 s window after it carries that as a level gyro's bias: about 0.9× the floor. On the sweep's "
       "sensors, drawn with the datasheet's spread, the estimate gains (docs/results.md \"The sweep\").")
     P("")
+    P("Their in-plane acceleration carries the in-plane accelerometers' common scale estimate since session "
+      "18. These sensors have no scale error (sim-drive*.json). After a 150 s standstill the lateral rows gain "
+      "(0.019 → 0.012, 0.020 → 0.011, 0.023 → 0.015 mg rms for gentle, drive, rough): the estimate takes what "
+      "else |f| = γ says is missing along gravity, as in Table 2's horizontal case. Where there is nothing to "
+      "take, its own noise shows (0.015 mg after 60 s of standing, 0.02 mg after a 40 s standstill): the "
+      "longitudinal rows rms +0.001 to +0.006 mg, the lateral 40 s rows −0.005 to +0.003 mg, worst 0.064 mg "
+      "(gentle lateral 40 s with saved constants, was 0.037), all within the 0.4 mg target. On the sweep's "
+      "sensors, drawn with the datasheet's scale spread, the axis along gravity gains 0.205 → 0.012 mg rms "
+      "(docs/results.md \"The sweep, read\").")
+    P("")
     P(MOTION_END)
     return lines
 
