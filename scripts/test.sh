@@ -35,7 +35,9 @@
 # tsan 265 s; session 17 (842e238, the core test programs -O1 and the suites' drives made
 # once per build tree): rc 0 in 1693 s with a second test run beside it for most of the dev
 # stage (not a timing) — deps 2 s, dev 1426 s, tsan 265 s; the dev ctest alone afterwards in
-# the same tree (its shared drives already made, so a lower bound): 369 s for 877 tests.
+# the same tree (its shared drives already made, so a lower bound): 369 s for 877 tests; CI
+# of stop 30 (8cc0863): 978 s; session 18 (f80f572, nothing else running): rc 0 in 983 s —
+# deps 1 s, dev 741 s (ctest of 885 tests 378 s), tsan 241 s (170 tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
