@@ -265,6 +265,9 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (scale.state() == GravityFitState::estimated) {
       c.in_plane_scale = scale.scale();
       c.in_plane_scale_s = scale.seconds();
+    } else if (!(o.in_plane_scale && aware)) {  // not in use here: what the file had stays in it
+      c.in_plane_scale = saved_.in_plane_scale;
+      c.in_plane_scale_s = saved_.in_plane_scale_s;
     }
     if (gsens.state() == GSensitivityState::estimated) {
       c.g_sensitivity = gsens.estimate();

@@ -226,6 +226,12 @@ TEST(InPlaneScale, TheEngineScalesTheInPlaneOutputOnAHorizontalAxisAndKeepsIt) {
   RmEngine next(o, none, &saved);
   EXPECT_EQ(next.status().in_plane_scale_state, GravityFitState::estimated);
   EXPECT_NEAR(next.status().in_plane_scale, st.in_plane_scale, 1e-12);
+  // Turned off (or `paper`), the saved estimate is not applied, but it is not lost either.
+  Collect kept;
+  RmEngine unused(off, kept, &saved);
+  EXPECT_EQ(unused.status().in_plane_scale_state, GravityFitState::no_site);
+  EXPECT_NEAR(unused.installation().in_plane_scale, saved.in_plane_scale, 1e-15);
+  EXPECT_EQ(unused.installation().in_plane_scale_s, saved.in_plane_scale_s);
 }
 
 }  // namespace
