@@ -2,14 +2,13 @@
 
 #include <cmath>
 
-#include "core/earth_model.hpp"
 #include "core/units.hpp"
 
 namespace rimu {
 
 AxialAccelerometer::AxialAccelerometer(const RmOptions& o)
     : o_(o),
-      gamma_(o.latitude_deg ? earth::normal_gravity(*o.latitude_deg * deg_to_rad, o.height_m) : 0.0),
+      gamma_(site_gravity(o)),
       min_cos_(std::cos(o.axial_acc_max_tilt_deg * deg_to_rad)) {}
 
 void AxialAccelerometer::add(const Eigen::Vector3d& f, double duration) {

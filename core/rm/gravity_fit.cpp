@@ -2,7 +2,14 @@
 
 #include <cmath>
 
+#include "core/earth_model.hpp"
+#include "core/units.hpp"
+
 namespace rimu {
+
+double site_gravity(const RmOptions& o) {
+  return o.latitude_deg ? earth::normal_gravity(*o.latitude_deg * deg_to_rad, o.height_m) : 0.0;
+}
 
 const char* to_string(GravityFitState s) {
   switch (s) {

@@ -4,8 +4,13 @@
 #include <optional>
 
 #include "core/rm/fading_sum.hpp"
+#include "core/rm/rm_options.hpp"
 
 namespace rimu {
+
+/// Normal gravity at the configured site (`site.latitude_deg`, `site.height_m`) [m/s²]; 0
+/// without a latitude (the fits against it then say `no_site`).
+double site_gravity(const RmOptions& o);
 
 /// What an estimate against normal gravity waits for, or that it holds (`status`).
 enum class GravityFitState {

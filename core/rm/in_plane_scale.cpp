@@ -2,14 +2,13 @@
 
 #include <cmath>
 
-#include "core/earth_model.hpp"
 #include "core/units.hpp"
 
 namespace rimu {
 
 InPlaneScale::InPlaneScale(const RmOptions& o)
     : o_(o),
-      gamma_(o.latitude_deg ? earth::normal_gravity(*o.latitude_deg * deg_to_rad, o.height_m) : 0.0),
+      gamma_(site_gravity(o)),
       max_fz_(gamma_ * std::sin(o.in_plane_scale_max_elevation_deg * deg_to_rad)),
       state_(gamma_ > 0.0 ? GravityFitState::learning : GravityFitState::no_site) {}
 
