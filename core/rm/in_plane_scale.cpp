@@ -10,6 +10,7 @@ InPlaneScale::InPlaneScale(const RmOptions& o)
     : o_(o),
       gamma_(site_gravity(o)),
       max_fz_(gamma_ * std::sin(o.in_plane_scale_max_elevation_deg * deg_to_rad)),
+      revs_(o.magnets, o.acc_noise_density),
       state_(gamma_ > 0.0 ? GravityFitState::learning : GravityFitState::no_site) {}
 
 bool InPlaneScale::add(const Eigen::Vector3d& f, double duration) {
@@ -22,55 +23,16 @@ bool InPlaneScale::add(const Eigen::Vector3d& f, double duration) {
   if (state_ == GravityFitState::unobservable) state_ = GravityFitState::learning;
   Eigen::Vector3d read = f;
   read.head<2>() *= 1.0 + scale_;  // as read: revolutions either side of an update compare
-  now_.integral += read * duration;
-  now_.duration += duration;
-  if (++now_.segments < o_.magnets) return false;
-  const Revolution done = now_;
-  now_ = Revolution{};
-  if (closed_) return false;
-  if (reference_ && !agree(*reference_, done)) {
-    ++disagreed_;
-    closed_ = true;
-    return false;
-  }
-  if (!previous_ || !agree(*previous_, done)) {
-    if (previous_) ++disagreed_;
-    previous_ = done;
-    previous_used_ = false;
-    return false;
-  }
-  if (!reference_) reference_ = *previous_;
-  if (!previous_used_) pending_.add(*previous_);
-  pending_.add(done);
-  previous_ = done;
-  previous_used_ = true;
-  // The standstill's first `hold_s` go in together, once it has lasted that long.
-  if (pending_.duration < hold_s) return false;
-  const Revolution block = pending_;
-  pending_ = Revolution{};
-  return take(block);
+  const auto block = revs_.add(read, duration);
+  return block && take(*block);
 }
 
-void InPlaneScale::interrupt() {
-  now_ = Revolution{};
-  previous_.reset();
-  previous_used_ = false;
-}
+void InPlaneScale::interrupt() { revs_.interrupt(); }
 
-void InPlaneScale::end_standstill() {
-  interrupt();
-  reference_.reset();
-  pending_ = Revolution{};
-  closed_ = false;
-}
+void InPlaneScale::end_standstill() { revs_.end_standstill(); }
 
-bool InPlaneScale::agree(const Revolution& a, const Revolution& b) const {
-  const double tolerance = 6.0 * o_.acc_noise_density * std::sqrt(1.0 / a.duration + 1.0 / b.duration);
-  return ((a.mean() - b.mean()).cwiseAbs().array() <= tolerance).all();
-}
-
-bool InPlaneScale::take(const Revolution& r) {
-  const Eigen::Vector3d f = r.mean();
+bool InPlaneScale::take(const StandingRevolutions::Block& b) {
+  const Eigen::Vector3d f = b.mean();
   // |f_xy| = (1 + s̄)·√(γ² − f_z²): the relative excess beyond the estimate is what it misses.
   const double expected = (1.0 + scale_) * std::sqrt(gamma_ * gamma_ - f.z() * f.z());
   const double residual = f.head<2>().norm() / expected - 1.0;
@@ -79,14 +41,14 @@ bool InPlaneScale::take(const Revolution& r) {
   // Once estimated, a block that says the scale moved beyond the drift is motion: this
   // standstill gives no more (the window's mean alone would dilute it into the estimate).
   if (have && !(std::abs(residual) <= limit)) {
-    ++disagreed_;
-    closed_ = true;
+    ++refused_;
+    revs_.close();
     return false;
   }
-  fit_.add(residual, r.duration, o_.axial_zupt_window_s);
+  fit_.add(residual, b.duration, o_.axial_zupt_window_s);
   const int refused = fit_.rejected();
   const auto change = fit_.take(limit);
-  if (fit_.rejected() != refused) closed_ = true;
+  if (fit_.rejected() != refused) revs_.close();
   if (!change) return false;
   // The revolutions were corrected by 1/(1 + s̄): the new factor multiplies the old.
   scale_ = (1.0 + scale_) * (1.0 + *change) - 1.0;

@@ -7,6 +7,7 @@
 
 #include "core/rm/gravity_fit.hpp"
 #include "core/rm/rm_options.hpp"
+#include "core/rm/standing_revolutions.hpp"
 
 namespace rimu {
 
@@ -29,22 +30,13 @@ namespace rimu {
  * boresight about the axis (a rotation of the in-plane pair) keeps |f| and stays
  * (docs/method-implementation.md, "Not done / limits").
  *
- * Only whole revolutions that agree with the one before count. Any acceleration
- * lengthens |f| (a horizontal one by a²/2γ, along the axis or in the plane), so a slow motion
- * that the detector takes for standing (a car cruising on a smooth road) would read as a
- * positive scale: 380 ppm after 300 s of `gentle` driving on a lateral axis, measured. Such
- * motion changes the specific force between revolutions to first order, a/γ, where white
- * noise moves a revolution's mean by N·√(1/T₁ + 1/T₂): beyond 6 of those in any component
- * the revolutions disagree, and only agreeing runs go on (their first two together), as
- * AxialStillness does for the axial gyro. A whole revolution also cancels the scales'
- * difference, which turns at 2θ. A steady acceleration (a smooth start from rest, before the
- * detector sees motion) keeps successive revolutions alike, but not like the standstill's
- * first agreeing pair, the reference: within one standstill the specific force cannot move,
- * so a revolution that disagrees with it ends what this standstill contributes (until the
- * vehicle has moved and stands again). A standstill counts only once it has lasted `hold_s`
- * (10 s), and once estimated, a standstill whose own mean says the scale moved beyond
- * `in_plane_scale_max_drift` is motion too: a false standstill at a steady acceleration has a
- * reference of its own, but is short and reads |f| too long.
+ * What counts as standing is StandingRevolutions': whole revolutions that agree, in blocks of
+ * 10 s. Any acceleration lengthens |f| (a horizontal one by a²/2γ, along the axis or in
+ * the plane), so a slow motion that the detector takes for standing would read as a positive
+ * scale (380 ppm after 300 s of `gentle` driving on a lateral axis, measured, before those
+ * rules). Once estimated, a block whose own mean says the scale moved beyond
+ * `in_plane_scale_max_drift` is motion too, and closes the standstill: a false standstill at
+ * a steady acceleration has a reference of its own, but reads |f| too long.
  *
  * The residuals are summed over the newest `axial_zupt_window_s` of standing time
  * (GatedResidual). Held while the vehicle moves (the caller adds quiet standing segments
@@ -73,38 +65,16 @@ class InPlaneScale {
   double seconds() const { return seconds_; }
   /// Readings refused as motion: revolutions that disagreed with the one before, and changes
   /// beyond the limits.
-  int rejected() const { return fit_.rejected() + disagreed_; }
+  int rejected() const { return fit_.rejected() + revs_.disagreed() + refused_; }
 
  private:
   const RmOptions& o_;
   double gamma_ = 0.0;
   double max_fz_ = 0.0;  ///< γ·sin(max elevation)
-  /// A revolution's ∫f dt as read (the estimate's correction undone) and its duration.
-  struct Revolution {
-    Eigen::Vector3d integral = Eigen::Vector3d::Zero();
-    double duration = 0.0;
-    int segments = 0;
-    Eigen::Vector3d mean() const { return integral / duration; }
-    void add(const Revolution& r) {
-      integral += r.integral;
-      duration += r.duration;
-      segments += r.segments;
-    }
-  };
-  /// A standstill's agreeing revolutions are held back until they span this long: a false
-  /// standstill in motion (a smooth acceleration the detector missed; 4.8 s in a `gentle`
-  /// drive, measured) is over before it counts.
-  static constexpr double hold_s = 10.0;
-  bool agree(const Revolution& a, const Revolution& b) const;
-  /// A confirmed revolution into the fit; true when the estimate changed.
-  bool take(const Revolution& r);
-  Revolution now_;
-  std::optional<Revolution> previous_;
-  bool previous_used_ = false;  ///< previous_ went into the fit already
-  std::optional<Revolution> reference_;  ///< this standstill's first agreeing revolution
-  bool closed_ = false;  ///< a revolution disagreed with the reference: nothing more from this standstill
-  Revolution pending_;   ///< agreeing revolutions held back (hold_s)
-  int disagreed_ = 0;
+  /// A confirmed block into the fit; true when the estimate changed.
+  bool take(const StandingRevolutions::Block& b);
+  StandingRevolutions revs_;
+  int refused_ = 0;  ///< blocks refused as motion
   GatedResidual fit_;
   GravityFitState state_;
   double scale_ = 0.0;

@@ -223,6 +223,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       ripple.load(k, c.profile_revs);  // false: refused, not in use
     }
     if (c.axial_acc_s > 0.0 && o.axial_acc && axial_acc.site_known() && aware) {
+      axial_acc.load(c.axial_acc);
       corr.axial_acc = c.axial_acc;
       st.axial_acc_s = c.axial_acc_s;
       st.axial_acc_state = GravityFitState::estimated;
@@ -822,13 +823,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   /// (AxialAccelerometer; its body-frame mean is already corrected by the estimate).
   void axial_acc_standstill(const SegmentMotion& m, double duration, double t) {
     if (!o.axial_acc || !aware || !axial_acc.site_known() || !m.has_means) return;
-    axial_acc.add(m.acc_mean, duration);
+    const auto change = axial_acc.add(m.acc_mean, duration, st.axial_acc_state == GravityFitState::estimated);
     if (!axial_acc.observable()) {
       if (st.axial_acc_state != GravityFitState::estimated) st.axial_acc_state = GravityFitState::unobservable;
       return;
     }
-    if (const auto change = axial_acc.update(st.axial_acc_state == GravityFitState::estimated)) {
-      corr.axial_acc += *change;
+    if (change) {
+      corr.axial_acc = axial_acc.value();
       if (st.axial_acc_state != GravityFitState::estimated) {
         RmEvent ev = make_event(t, RmEventKind::axial_acc_estimated);
         ev.value = corr.axial_acc;
@@ -927,7 +928,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       ripple.commit_segment(o.magnets);
       if (ripple.revolutions() != before) on_profile(s.t1(), before == 0);
     } else {
-      if (vd.state() == VehicleState::standing) scale.interrupt(); else scale.end_standstill();
+      if (vd.state() == VehicleState::standing) {
+        scale.interrupt();
+        axial_acc.interrupt();
+      } else {
+        scale.end_standstill();
+        axial_acc.end_standstill();
+      }
       ripple.drop_segment();
     }
   }
