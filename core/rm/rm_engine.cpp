@@ -830,6 +830,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     }
     if (change) {
       corr.axial_acc = axial_acc.value();
+      vd.rebase_force(Eigen::Vector3d::Ones(), Eigen::Vector3d(0.0, 0.0, -*change));
       if (st.axial_acc_state != GravityFitState::estimated) {
         RmEvent ev = make_event(t, RmEventKind::axial_acc_estimated);
         ev.value = corr.axial_acc;
@@ -850,6 +851,8 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     if (!o.in_plane_scale || !aware || !m.has_means) return;
     const bool before = scale.state() == GravityFitState::estimated;
     if (!scale.add(m.acc_mean, duration)) return;
+    const double k = (1.0 + corr.in_plane_scale) / (1.0 + scale.scale());
+    vd.rebase_force(Eigen::Vector3d(k, k, 1.0), Eigen::Vector3d::Zero());
     corr.in_plane_scale = scale.scale();
     if (!before) {
       RmEvent ev = make_event(t, RmEventKind::in_plane_scale_estimated);

@@ -76,6 +76,11 @@ void VehicleDynamics::magnets_changed() {
   ref_axial_n_.fill(0);
 }
 
+void VehicleDynamics::rebase_force(const Eigen::Vector3d& gain, const Eigen::Vector3d& offset) {
+  for (std::size_t k = 0; k < kSlots; ++k)
+    if (f_ref_n_[k] > 0) f_ref_[k] = f_ref_[k].cwiseProduct(gain) + offset;
+}
+
 bool VehicleDynamics::on_segment(const SegmentMotion& s) {
   if (s.n < 4) return false;
   const double rg = s.gyr_var / gyr_noise_var(), ra = s.acc_var / acc_noise_var();

@@ -62,6 +62,11 @@ class VehicleDynamics {
   /// magnets' angles (g·δ on a horizontal axis: 0.34° is 5.8 mg, beyond still_force_m_s2), so
   /// the standstill's references per slot start again. The state is kept.
   void magnets_changed();
+  /// The specific force's correction changed (an estimate against normal gravity: the
+  /// axial accelerometer, the in-plane scale): the standstill's force references become what
+  /// the new correction gives, f ← gain ⊙ f + offset. Left as they were, the estimate's own
+  /// step (4 mg for a first axial estimate) would read as motion beyond still_force_m_s2.
+  void rebase_force(const Eigen::Vector3d& gain, const Eigen::Vector3d& offset);
 
   VehicleState state() const { return state_; }
   /// Consecutive quiet segments up to the last one.

@@ -132,7 +132,7 @@ TEST(AxialAccelerometer, TheEngineCorrectsTheAxialOutputAtAStandstillAndHoldsIt)
   const double gamma = earth::normal_gravity(50.45 * deg_to_rad, 0.0);
   const double fz = std::sqrt(gamma * gamma - 0.05 * 0.05 - 0.03 * 0.03);
   s.f_body = {0.05, -0.03, fz};  // standing on a slight slope: |f| = γ
-  s.acc_z_bias = 0.024;
+  s.acc_z_bias = 0.04;  // 4 mg: the estimate's step is beyond the detector's still_force_m_s2
   RmOptions o;
   o.sampling = Sampling::point;  // Synth's samples are values at their time
   o.mode = RmMode::increment;
@@ -141,8 +141,10 @@ TEST(AxialAccelerometer, TheEngineCorrectsTheAxialOutputAtAStandstillAndHoldsIt)
   RmEngine eng(o, c);
   s.run(eng, 80.0);
   EXPECT_EQ(eng.status().axial_acc_state, GravityFitState::estimated);
-  EXPECT_NEAR(eng.status().axial_acc, 0.024, 1e-6);
+  EXPECT_NEAR(eng.status().axial_acc, 0.04, 1e-6);
   EXPECT_TRUE(c.has_event("axial_acc_estimated"));
+  EXPECT_TRUE(c.has_event("vehicle_standing"));
+  EXPECT_FALSE(c.has_event("vehicle_moving")) << "the estimate's own step is no motion";
   int late = 0;
   for (const Output& x : c.out) {
     if (!x.rm || to_seconds(x.t_ns) < s.t_start + 60.0) continue;
@@ -152,12 +154,12 @@ TEST(AxialAccelerometer, TheEngineCorrectsTheAxialOutputAtAStandstillAndHoldsIt)
   EXPECT_GT(late, 10);
   // Kept with the installation, and applied from the start of the next run.
   const InstallationCalibration saved = eng.installation();
-  EXPECT_NEAR(saved.axial_acc, 0.024, 1e-6);
+  EXPECT_NEAR(saved.axial_acc, 0.04, 1e-6);
   EXPECT_GT(saved.axial_acc_s, 5.0);
   Collect none;
   RmEngine next(o, none, &saved);
   EXPECT_EQ(next.status().axial_acc_state, GravityFitState::estimated);
-  EXPECT_NEAR(next.status().axial_acc, 0.024, 1e-6);
+  EXPECT_NEAR(next.status().axial_acc, 0.04, 1e-6);
 }
 
 }  // namespace

@@ -234,5 +234,26 @@ TEST(InPlaneScale, TheEngineScalesTheInPlaneOutputOnAHorizontalAxisAndKeepsIt) {
   EXPECT_EQ(unused.installation().in_plane_scale_s, saved.in_plane_scale_s);
 }
 
+TEST(InPlaneScale, TheEstimatesOwnStepIsNoMotion) {
+  // A scale of 0.4 %: the first estimate moves the corrected in-plane force by 39 mg, beyond
+  // the detector's still_force_m_s2 (30 mg), unless its standstill references move with it.
+  Synth s;
+  s.t_lock = 10.0;
+  const double gamma = earth::normal_gravity(50.45 * deg_to_rad, 0.0);
+  s.f_body = {gamma, 0.0, 0.0};
+  s.acc_scale = {4e-3, 4e-3};
+  RmOptions o;
+  o.sampling = Sampling::point;
+  o.mode = RmMode::increment;
+  o.latitude_deg = 50.45;
+  Collect c;
+  RmEngine eng(o, c);
+  s.run(eng, 60.0);
+  EXPECT_EQ(eng.status().in_plane_scale_state, GravityFitState::estimated);
+  EXPECT_NEAR(eng.status().in_plane_scale, 4e-3, 2e-5);
+  EXPECT_TRUE(c.has_event("vehicle_standing"));
+  EXPECT_FALSE(c.has_event("vehicle_moving"));
+}
+
 }  // namespace
 }  // namespace rimu::test
