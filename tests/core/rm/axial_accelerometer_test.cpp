@@ -133,10 +133,7 @@ TEST(AxialAccelerometer, TheEngineCorrectsTheAxialOutputAtAStandstillAndHoldsIt)
   const double fz = std::sqrt(gamma * gamma - 0.05 * 0.05 - 0.03 * 0.03);
   s.f_body = {0.05, -0.03, fz};  // standing on a slight slope: |f| = γ
   s.acc_z_bias = 0.04;  // 4 mg: the estimate's step is beyond the detector's still_force_m_s2
-  RmOptions o;
-  o.sampling = Sampling::point;  // Synth's samples are values at their time
-  o.mode = RmMode::increment;
-  o.latitude_deg = 50.45;
+  RmOptions o = synth_site_options();
   Collect c;
   RmEngine eng(o, c);
   s.run(eng, 80.0);

@@ -179,10 +179,7 @@ TEST(InPlaneScale, TheEngineScalesTheInPlaneOutputOnAHorizontalAxisAndKeepsIt) {
   s.f_body = {along * std::cos(direction), along * std::sin(direction), gamma * std::sin(elevation)};
   s.acc_scale = {9e-4, 3e-4};  // common 6e-4 (0.6 mg along gravity), difference modulated
   s.acc_z_bias = 0.01;         // 1 mg, unobservable here: e_z·tan(1°) = 0.017 mg stays
-  RmOptions o;
-  o.sampling = Sampling::point;  // Synth's samples are values at their time
-  o.mode = RmMode::increment;
-  o.latitude_deg = 50.45;
+  RmOptions o = synth_site_options();
   const auto run = [&](const RmOptions& opt, Collect& c, const InstallationCalibration* saved = nullptr) {
     RmEngine eng(opt, c, saved);
     s.run(eng, 90.0);
@@ -242,10 +239,7 @@ TEST(InPlaneScale, TheEstimatesOwnStepIsNoMotion) {
   const double gamma = earth::normal_gravity(50.45 * deg_to_rad, 0.0);
   s.f_body = {gamma, 0.0, 0.0};
   s.acc_scale = {4e-3, 4e-3};
-  RmOptions o;
-  o.sampling = Sampling::point;
-  o.mode = RmMode::increment;
-  o.latitude_deg = 50.45;
+  RmOptions o = synth_site_options();
   Collect c;
   RmEngine eng(o, c);
   s.run(eng, 60.0);

@@ -184,6 +184,17 @@ struct Synth {
   }
 };
 
+/// The engine's options for Synth's standing streams at a known site: `increment` outputs
+/// of point samples (Synth's samples are values at their time), the site's latitude for the
+/// fits against normal gravity.
+inline RmOptions synth_site_options() {
+  RmOptions o;
+  o.sampling = Sampling::point;
+  o.mode = RmMode::increment;
+  o.latitude_deg = 50.45;
+  return o;
+}
+
 /// Collects what the engine produces.
 struct Collect : RmSink {
   std::vector<Output> out;
