@@ -514,18 +514,10 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     // At 1.5 s into a 2 s spin-up ramp that is 0.025°, 9 ppm of an 8-revolution axial
     // scale (0.39° of ε_Z over 300 s). So the centre is where the gyro angle is midway
     // between the edges; at a constant rate it is the time midpoint (METHOD.md item 1).
-    // While the vehicle moves, though, the gyro's angle is not the platform's: the body's
-    // angular acceleration about the axis (a road's roll or pitch at 0.3–2 Hz, ≈ 0.5 rad/s²)
-    // moves the gyro midpoint by α·h²/(2ω²) as the ramp does, and the platform model then
-    // misfitted the control points by 0.03–0.05° on the `drive` and `rough` roads (0.001–0.004°
-    // standing). The motor holds its rate relative to the body, so moving the centre is the
-    // time midpoint; what that leaves is the platform's own ripple acceleration, ≤ 0.004°
-    // for the sweep's few % of ripple.
     const double a_close = buf.angle_at(c.t_close), a_open = buf.angle_at(c.t_open);
     ClosureObservation obs;
     obs.angle = 0.5 * (a_close + a_open);
-    obs.t = vd.state() == VehicleState::moving ? 0.5 * (c.t_close + c.t_open)
-                                               : buf.time_at_angle(obs.angle, c.t_close, c.t_open);
+    obs.t = buf.time_at_angle(obs.angle, c.t_close, c.t_open);
     obs.width = std::abs(a_open - a_close);
     const bool was_acquired = trk.acquired();
     const TrackDecision d = trk.on_closure(obs);

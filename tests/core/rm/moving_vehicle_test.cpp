@@ -311,28 +311,6 @@ TEST(AxialZupt, FollowsTheStandingRateAndFallsBackToItsOffsetWhileMoving) {
   EXPECT_EQ(z.rejected(), 0);
 }
 
-TEST(RmEngine, AControlPointIsTheTimeMidpointOfItsClosureWhileTheBodyTurnsAboutTheAxis) {
-  // A body that rolls about the platform axis (4 °/s at 1 Hz, 0.45 rad/s² at its peaks): the
-  // gyro's angle is then not the platform's, and a closure's gyro-angle midpoint moves by
-  // α·h²/(2ω²). The motor holds the rate relative to the body: the closure is symmetric in
-  // time, and the platform model fits the control points to within the white noise.
-  Synth s;
-  s.t_lock = 10.0;
-  s.closure_width = 8.0 * kDeg;
-  s.roll_amp = 4.0 * kDeg;
-  s.roll_hz = 1.0;
-  s.roll_from = s.t_start + 70.0;
-  RmOptions o;
-  o.sampling = Sampling::point;
-  o.mode = RmMode::continuous;
-  Collect c;
-  RmEngine eng(o, c);
-  s.run(eng, 110.0, nullptr, false);
-  ASSERT_EQ(eng.status().vehicle, VehicleState::moving);
-  EXPECT_TRUE(c.has_event("vehicle_moving"));
-  EXPECT_LT(eng.status().platform_misfit_rad, 0.002 * kDeg) << eng.status().platform_misfit_rad / kDeg << "°";
-}
-
 TEST(AxialZupt, RefusesATurnTheDetectorMissed) {
   RmOptions o;
   AxialZupt z(o);
