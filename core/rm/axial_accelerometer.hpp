@@ -55,7 +55,6 @@ class AxialAccelerometer {
   /// the segments' means are compared as read.
   void load(double value) { value_ = value; }
   double value() const { return value_; }
-  void reset() { fit_.reset(); }
 
   /// Normal gravity at the site [m/s²] (0 without a latitude).
   double gravity() const { return gamma_; }

@@ -3,7 +3,6 @@
 // gravity on an axis near the horizontal (issue 19 item 4, "horizontal axis: say what is
 // observable, and do that").
 #include <Eigen/Core>
-#include <optional>
 
 #include "core/rm/gravity_fit.hpp"
 #include "core/rm/rm_options.hpp"

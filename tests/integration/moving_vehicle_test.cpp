@@ -61,6 +61,21 @@ Score evaluate(const TempDir& d, const std::string& run, const std::string& trut
           std::abs(j["axes"]["z"]["eps_deg"].get<double>())};
 }
 
+/// The run's last `status` message (empty when there is none).
+nlohmann::json last_status(const std::vector<nlohmann::json>& lines) {
+  nlohmann::json last;
+  for (const auto& j : lines)
+    if (j.value("type", "") == "status") last = j;
+  return last;
+}
+
+/// A state directory for `rimud --state` inside the test's folder.
+std::filesystem::path state_dir(const TempDir& d) {
+  const std::filesystem::path state = d.path() / "state";
+  std::filesystem::create_directory(state);
+  return state;
+}
+
 bool has_event(const std::vector<nlohmann::json>& lines, const std::string& name) {
   for (const auto& j : lines)
     if (j.value("type", "") == "event" && j.value("event", "") == name) return true;
@@ -99,17 +114,14 @@ TEST(MovingVehicle, DetectorStatusAndQuality) {
 // from its first output.
 TEST(MovingVehicle, TheGyrosGSensitivityIsEstimatedOnAHorizontalAxisAndKept) {
   TempDir d;
-  const std::filesystem::path state = d.path() / "state";
-  std::filesystem::create_directory(state);
+  const std::filesystem::path state = state_dir(d);
   const std::vector<std::string> sensor = {"--set", "sensor.gyro.g_sensitivity_dps_per_g=[0.003,0.002,0,-0.002,0.002,0,0,0,0]",
                                            "--set", "sensor.gyro.noise_density_dps_rthz=0.002"};
   simulate(d, "gs", "none", "lateral", 150.0, 3, sensor);
   const std::string site = R"("site":{"latitude_deg":50.45,"axis_azimuth_deg":0},"sensor":{"gyro":{"noise_density_dps_rthz":0.002}})";
   const auto lines = replay_run(d, "gs", "{" + site + "}", {"--state", state.string()});
   EXPECT_TRUE(has_event(lines, "g_sensitivity_estimated"));
-  nlohmann::json last;
-  for (const auto& j : lines)
-    if (j.value("type", "") == "status") last = j;
+  nlohmann::json last = last_status(lines);
   ASSERT_TRUE(last.contains("installation"));
   const nlohmann::json& inst = last["installation"];
   EXPECT_EQ(inst.value("g_sensitivity", ""), "estimated") << inst.dump();
@@ -147,15 +159,12 @@ TEST(MovingVehicle, TheGyrosGSensitivityIsEstimatedOnAHorizontalAxisAndKept) {
 // normal gravity, removes it, saves it, and `rimuctl calibration show` tells it.
 TEST(MovingVehicle, TheInPlaneScaleIsEstimatedOnAHorizontalAxisAndKept) {
   TempDir d;
-  const std::filesystem::path state = d.path() / "state";
-  std::filesystem::create_directory(state);
+  const std::filesystem::path state = state_dir(d);
   simulate(d, "ips", "none", "lateral", 150.0, 3, {"--set", "sensor.acc.scale_error_ppm=[700,500,0]"}, 130.0);
   const std::string site = R"("site":{"latitude_deg":50.45,"axis_azimuth_deg":0})";
   const auto lines = replay_run(d, "ips", "{" + site + "}", {"--state", state.string()});
   EXPECT_TRUE(has_event(lines, "in_plane_scale_estimated"));
-  nlohmann::json last;
-  for (const auto& j : lines)
-    if (j.value("type", "") == "status") last = j;
+  nlohmann::json last = last_status(lines);
   ASSERT_TRUE(last.contains("installation"));
   EXPECT_EQ(last["installation"].value("in_plane_scale", ""), "estimated") << last["installation"].dump();
   ASSERT_TRUE(last["bias"].contains("in_plane_scale")) << last["bias"].dump();
@@ -176,8 +185,7 @@ TEST(MovingVehicle, TheInPlaneScaleIsEstimatedOnAHorizontalAxisAndKept) {
 
 TEST(MovingVehicle, StateDirectoryKeepsTheInstallation) {
   TempDir d;
-  const std::filesystem::path state = d.path() / "state";
-  std::filesystem::create_directory(state);
+  const std::filesystem::path state = state_dir(d);
   simulate(d, "first", "drive", "lateral", 40.0, 4);
   const auto first = replay_run(d, "first", "{}", {"--state", state.string()});
   ASSERT_TRUE(std::filesystem::exists(state / "calibration.json"));
