@@ -133,6 +133,13 @@ double RippleProfile::theta_of_g(double y) const {
 
 double RippleProfile::rate_factor(double theta) const { return valid_ ? basis(theta).dot(coef_) : 1.0; }
 
+double RippleProfile::centre_fraction(double magnet, double half_width) const {
+  if (!valid_ || half_width == 0.0) return 0.5;
+  const double lo = g(magnet - half_width), hi = g(magnet + half_width);
+  const double f = (g(magnet) - lo) / (hi - lo);
+  return std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : 0.5;
+}
+
 double RippleProfile::theta(const PhaseSegment& seg, double t, double g0, double g1) const {
   const double T = seg.duration();
   if (!(T > 0.0)) return seg.alpha0;

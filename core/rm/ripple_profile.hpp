@@ -51,6 +51,11 @@ class RippleProfile {
   double theta_of_g(double y) const;
   /// r(θ): the platform's rate at θ relative to its mean (in G: dθ/dG).
   double rate_factor(double theta) const;
+  /// Where in time a closure's centre lies: the fraction of its duration at which θ passes
+  /// `magnet`, for edges at magnet ∓ `half_width` (signed: negative while θ decreases).
+  /// At a constant rate 0.5; with the ripple (G(θ) = Ω·t along the closure)
+  /// (G(m) − G(m − h)) / (G(m + h) − G(m − h)), which is 0.5 + r'(m)·h/4 to first order.
+  double centre_fraction(double magnet, double half_width) const;
   const Coefficients& coefficients() const { return coef_; }
   /// A saved profile (an installation constant, InstallationCalibration): in use at once,
   /// and standing revolutions refine it only once more of them than `revs` are seen.

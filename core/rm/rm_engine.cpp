@@ -514,6 +514,8 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     // At 1.5 s into a 2 s spin-up ramp that is 0.025°, 9 ppm of an 8-revolution axial
     // scale (0.39° of ε_Z over 300 s). So the centre is where the gyro angle is midway
     // between the edges; at a constant rate it is the time midpoint (METHOD.md item 1).
+    // While the vehicle moves it is found along the rate profile once the magnet is known
+    // (closure_centre_time).
     const double a_close = buf.angle_at(c.t_close), a_open = buf.angle_at(c.t_open);
     ClosureObservation obs;
     obs.angle = 0.5 * (a_close + a_open);
@@ -521,6 +523,12 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     obs.width = std::abs(a_open - a_close);
     const bool was_acquired = trk.acquired();
     const TrackDecision d = trk.on_closure(obs);
+    if (d.kind != TrackDecision::Kind::waiting && d.kind != TrackDecision::Kind::spurious &&
+        d.kind != TrackDecision::Kind::lost)
+      if (const double t = closure_centre_time(c, obs, d.magnet, w0 > 0.0); t != obs.t) {
+        obs.t = t;
+        obs.angle = buf.angle_at(t);  // the gyro's angle there: the phase's anchor
+      }
     switch (d.kind) {
       case TrackDecision::Kind::waiting: return;
       case TrackDecision::Kind::spurious: ++st.counters.closures_spurious; return;
@@ -548,6 +556,21 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       case TrackDecision::Kind::accepted: break;
     }
     on_control_point(d, obs);
+  }
+
+  /// While the vehicle moves the gyro's angle is not the platform's: the body's angular
+  /// acceleration about the axis (a road's roll or pitch at 0.3–2 Hz, ≈ 0.5 rad/s²) moves
+  /// the gyro-angle midpoint by α·h²/(2ω²) as a ramp does, and the platform model misfitted
+  /// the control points by 0.03–0.05° on a rough road (0.001–0.004° standing). The motor
+  /// holds its rate relative to the body, so the centre is then found in time along the
+  /// learned rate profile: t_close + D·(G(m) − G(m − h))/(G(m + h) − G(m − h)) at the
+  /// magnet's angle m (≈ the time midpoint + Ω·r'(m)·D²/8). The plain time midpoint would
+  /// carry the platform's own ripple acceleration (up to 0.015° per magnet at a few % of
+  /// ripple and 5° half-widths), against magnet angles learned standing from the gyro.
+  double closure_centre_time(const Closure& c, const ClosureObservation& obs, int magnet, bool forward) const {
+    if (!o.ripple_phase || !ripple.valid() || vd.state() != VehicleState::moving) return obs.t;
+    const double h = 0.5 * obs.width * (forward ? 1.0 : -1.0);
+    return c.t_close + (c.t_open - c.t_close) * ripple.centre_fraction(mag.angle(magnet), h);
   }
 
   void restart_windows() {

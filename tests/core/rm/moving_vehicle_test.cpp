@@ -311,6 +311,34 @@ TEST(AxialZupt, FollowsTheStandingRateAndFallsBackToItsOffsetWhileMoving) {
   EXPECT_EQ(z.rejected(), 0);
 }
 
+TEST(RmEngine, AControlPointFollowsThePlatformsRateProfileWhileTheBodyTurnsAboutTheAxis) {
+  // A body that rolls about the platform axis (4 °/s at 1 Hz, 0.45 rad/s² at its peaks): the
+  // gyro's angle is then not the platform's, and a closure's gyro-angle midpoint moves by
+  // α·h²/(2ω²). The motor holds the rate relative to the body, but with 5 % of ripple the
+  // closure is not symmetric in time either: its time midpoint lies Ω·r'·D²/8 off the
+  // magnet (0.011° for 10° closures). Along the learned profile the centre is neither.
+  // Measured misfit: gyro midpoint 0.024°, time midpoint 0.011°, along the profile 0.0003°.
+  Synth s;
+  s.t_lock = 10.0;
+  s.closure_width = 10.0 * kDeg;
+  s.ripple = 0.05;
+  s.roll_amp = 4.0 * kDeg;
+  s.roll_hz = 1.0;
+  s.roll_from = s.t_start + 70.0;
+  RmOptions o;
+  o.sampling = Sampling::point;
+  o.mode = RmMode::continuous;
+  Collect c;
+  RmEngine eng(o, c);
+  s.run(eng, 110.0, nullptr, false);
+  ASSERT_EQ(eng.status().vehicle, VehicleState::moving);
+  EXPECT_TRUE(c.has_event("vehicle_moving"));
+  ASSERT_TRUE(eng.status().profile_valid);
+  const double misfit = eng.status().platform_misfit_rad;
+  EXPECT_GT(misfit, 0.0);
+  EXPECT_LT(misfit, 0.002 * kDeg) << misfit / kDeg << "°";
+}
+
 TEST(AxialZupt, RefusesATurnTheDetectorMissed) {
   RmOptions o;
   AxialZupt z(o);

@@ -82,6 +82,48 @@ TEST(RippleProfile, LearnsTheRateProfileAndInvertsG) {
   EXPECT_DOUBLE_EQ(none.rate_factor(1.234), 1.0);
 }
 
+TEST(RippleProfile, FindsAClosuresCentreInTimeAlongTheProfile) {
+  // A 10° closure on a platform with 5 % of ripple at 1/rev, turned both ways: the time at
+  // which θ passes the magnet, from the edges' times alone. Its time midpoint is off by
+  // Ω·r'·D²/8 (up to 0.011° of angle); along the profile it is not.
+  Rotator rot;
+  rot.c(1) = 0.03;
+  rot.c(2) = -0.04;
+  RippleProfile p;
+  ASSERT_TRUE(p.load(rot.c, 20));
+  const double h = 5.0 * deg_to_rad;
+  double worst_mid = 0.0;
+  for (const double sign : {1.0, -1.0}) {
+    for (double m = 0.1; m < two_pi; m += 0.5) {
+      Rotator r = rot;
+      r.omega = sign * 150.0 * deg_to_rad;
+      r.theta = m - sign * 2.0 * h;
+      double t_close = NAN, t_mid = NAN, t_open = NAN, prev = r.theta;
+      const double dt = 1e-5;
+      while (std::isnan(t_open)) {
+        r.step(dt);
+        // The crossing's time, interpolated within the step.
+        auto cross = [&](double& at, double a) {
+          if (std::isnan(at) && (prev - a) * (r.theta - a) <= 0.0) at = r.t - dt * (r.theta - a) / (r.theta - prev);
+        };
+        cross(t_close, m - sign * h);
+        cross(t_mid, m);
+        cross(t_open, m + sign * h);
+        prev = r.theta;
+      }
+      const double f = p.centre_fraction(m, sign * h);
+      const double t_est = t_close + f * (t_open - t_close);
+      const double w = std::abs(r.omega);
+      EXPECT_NEAR(t_est, t_mid, 1e-6) << "sign " << sign << " magnet " << m;  // 0.00015° of angle
+      worst_mid = std::max(worst_mid, std::abs(0.5 * (t_close + t_open) - t_mid) * w);
+    }
+  }
+  EXPECT_GT(worst_mid, 0.008 * deg_to_rad);  // what the plain time midpoint would have taken
+  // Without a profile, or without a width: the midpoint.
+  EXPECT_DOUBLE_EQ(RippleProfile{}.centre_fraction(1.0, h), 0.5);
+  EXPECT_DOUBLE_EQ(p.centre_fraction(1.0, 0.0), 0.5);
+}
+
 TEST(RippleProfile, LoadsSavedCoefficientsAndRefusesImpossibleOnes) {
   Rotator rot;
   RippleProfile p;

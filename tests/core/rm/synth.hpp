@@ -31,6 +31,11 @@ struct Synth {
   double stop_after = 1e30;  ///< platform stops (θ frozen) this long after it started
   Eigen::Vector3d f_body{0.0, 0.0, 9.81};
   Eigen::Vector3d w_body{1e-5, -2e-5, 3e-5};
+  /// From `roll_from` on the body turns to and fro about the platform axis (a road's roll or
+  /// pitch): + roll_amp·sin(2π·roll_hz·(t − roll_from)) [rad/s]. The motor holds the platform's
+  /// rate relative to the body, so θ is unchanged and the axial gyro reads it on top.
+  double roll_amp = 0.0, roll_hz = 1.0, roll_from = 1e30;
+  double roll(double t) const { return t < roll_from ? 0.0 : roll_amp * std::sin(2.0 * kPi * roll_hz * (t - roll_from)); }
   Eigen::Vector2d acc_bias{0.02, -0.015};
   Eigen::Vector2d acc_scale{0.0, 0.0};  ///< in-plane accelerometers' scale errors: acc x/y ×(1 + s)
   Eigen::Vector2d gyr_bias{0.003, -0.002};
@@ -90,7 +95,7 @@ struct Synth {
     x.acc.z() += acc_z_bias - tilt.dot(to_sensor(f_body).head<2>());
     x.gyr = to_sensor(w_body);
     x.gyr.head<2>() += gyr_bias + tilt * w;
-    x.gyr.z() = (1.0 + gyr_z_scale) * (w + w_body.z()) + gyr_z_bias;
+    x.gyr.z() = (1.0 + gyr_z_scale) * (w + w_body.z() + roll(t)) + gyr_z_bias;
     return x;
   }
 
