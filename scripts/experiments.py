@@ -530,6 +530,14 @@ def motion_section(bindir, seeds, jobs):
       "sensors, drawn with the datasheet's scale spread, the axis along gravity gains 0.205 → 0.012 mg rms "
       "(docs/results.md \"The sweep, read\").")
     P("")
+    P("Since session 20 a control point taken while the vehicle moves is its closure's centre in time along the"
+      " platform's rate profile, not the gyro-angle midpoint that the body's own roll or pitch about the axis "
+      "moves (docs/method-implementation.md \"Control points and tracking\"). The `rough` rows gained most: "
+      "vertical worst X/Y 0.52× → 0.41× and 0.50× → 0.30× (150 s, 40 s), lateral 150 s in-plane acceleration "
+      "rms 0.015 → 0.010 mg, worst 0.045 → 0.020 mg. The horizontal `rough` rows' X/Y moved both ways (worst "
+      "2.12× → 2.16×, 1.43× → 1.60× lateral 40 s with saved constants, 2.00× → 2.12× and 1.92× → 1.85× "
+      "longitudinal; rms by at most 0.04×), the other rows by at most 0.07× and 0.002 mg.")
+    P("")
     P(MOTION_END)
     return lines
 
@@ -960,6 +968,15 @@ def sweep_one(runner, d):
            "rm_quality": st.get("rm_quality"), "rm_quality_reason": st.get("rm_quality_reason")}
     if moving:
         njl = runner.replay_draw(d, stream, "continuous")
+        # Errors that follow the motion: the spread of 2 s block errors of the per-sample
+        # output while the vehicle moves, beyond the sensor's white noise and bias instability.
+        blk = json.loads(run([runner.exe("rimuctl"), "eval", "--jsonl", njl, "--truth", truth, "--at",
+                              str(runner.t_eval), "--after-motion", str(AFTER_MOTION_S), "--json"]))
+        mv = blk.get("blocks", {}).get("moving", {})
+        if mv.get("blocks"):
+            fig["blk_gyro_xy_dph"] = max(mv["gyro_std_dph"][:2])
+            fig["blk_gyro_z_dph"] = mv["gyro_std_dph"][2]
+            fig["blk_acc_xy_mg"] = max(mv["acc_std_mg"][:2])
         nav_cmd = ["eval", "--nav", "--window", str(NAV_WINDOW_S), "--json"]
         nav = json.loads(run([runner.exe("rimuctl"), *nav_cmd, "--truth", truth, "--jsonl", njl]))
         aided_cmd = nav_cmd + ["--aided", "--aided-for", f"{runner.aided_for():g}"]
@@ -1144,27 +1161,34 @@ def sweep_section(bindir, n, seed, jobs, t_eval, standstill):
       "against the white noise plus the draw's own gyro bias instability on the platform axis) and the aided one's "
       f"(`--aided --aided-for {SweepRunner(bindir, None, t_eval, standstill).aided_for():g}`: outages of a GNSS/INS "
       "filter, against the raw sensor of the static twin through the same filter). Z ×static: against the same draw "
-      "with the platform never turning (the static twin).")
+      "with the platform never turning (the static twin). 2 s spread: what Eq. (3)'s means cannot see, the errors "
+      "that follow the motion — the standard deviation over 2 s blocks of `continuous` output while the vehicle "
+      "moves (the Eq. (3) window) of each block's mean error, beyond the draw's own realised white noise and gyro "
+      "bias instability (`rimuctl eval --block 2`); gyro in-plane (the worse axis) / axial [°/h], in-plane "
+      "accelerometer (the worse axis) [mg]. The axial gyro's figure keeps the bias filter's own following of the "
+      "instability at the stops (13–15 °/h when standing).")
     P("")
     P("| draw | motion | axis | rate | sampling | randomize / seed | X/Y ×floor | acc [mg] | Z ×static | axial acc [mg] "
       "| nav pos 60 / 120 ×floor | nav heading 120 ×floor | nav pos 60 / 120, heading ×(floor + axial instability) "
-      "| aided pos 60 / 120 ×raw | missed | rm_quality |")
-    P("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+      "| aided pos 60 / 120 ×raw | 2 s spread: gyro X/Y / Z [°/h], acc X/Y [mg] | missed | rm_quality |")
+    P("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         f = r["figures"]
         if "error" in r:
             P(f"| {r['draw']} | {r['profile']} | {r['mounting']} | {r['rate']} | {r['sampling']} | "
-              f"{r['randomize']} / {r['seed']} | **failed**: {r['error'][:120]} |" + " |" * 10)
+              f"{r['randomize']} / {r['seed']} | **failed**: {r['error'][:120]} |" + " |" * 11)
             continue
         missed = [x["target"] for x in r["verdicts"] if not x["met"]]
         nav = (f"{fmt(f.get('nav_pos60'), 2)} / {fmt(f.get('nav_pos120'), 2)}" if "nav_pos60" in f else "–")
         nav_axial = (f"{fmt(f.get('nav_axial_pos60'), 2)} / {fmt(f.get('nav_axial_pos120'), 2)}, "
                      f"{fmt(f.get('nav_axial_heading120'), 2)}" if "nav_axial_pos60" in f else "–")
         aided = (f"{fmt(f.get('aided_pos60'), 2)} / {fmt(f.get('aided_pos120'), 2)}" if "aided_pos60" in f else "–")
+        spread = (f"{fmt(f['blk_gyro_xy_dph'], 1)} / {fmt(f['blk_gyro_z_dph'], 1)}, {fmt(f['blk_acc_xy_mg'], 3)}"
+                  if "blk_gyro_z_dph" in f else "–")
         P(f"| {r['draw']} | {r['profile']} | {r['mounting']} | {r['rate']} | {r['sampling']} | {r['randomize']} / {r['seed']} "
           f"| {fmt(f['xy_excess'], 2)} | {fmt(f['acc_inplane_worst_mg'], 3)} | {fmt(f['z_ratio'], 3)} | "
           f"{fmt(f['axial_acc_mg'], 3)} | {nav} | {fmt(f.get('nav_heading120'), 2) if 'nav_heading120' in f else '–'} | "
-          f"{nav_axial} | {aided} | {', '.join(missed) if missed else 'none'} | {f.get('rm_quality') or '–'} |")
+          f"{nav_axial} | {aided} | {spread} | {', '.join(missed) if missed else 'none'} | {f.get('rm_quality') or '–'} |")
     P("")
     P("### Per target")
     P("")

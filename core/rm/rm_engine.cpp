@@ -523,12 +523,12 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     obs.width = std::abs(a_open - a_close);
     const bool was_acquired = trk.acquired();
     const TrackDecision d = trk.on_closure(obs);
-    if (d.kind != TrackDecision::Kind::waiting && d.kind != TrackDecision::Kind::spurious &&
-        d.kind != TrackDecision::Kind::lost)
-      if (const double t = closure_centre_time(c, obs, d.magnet, w0 > 0.0); t != obs.t) {
-        obs.t = t;
-        obs.angle = buf.angle_at(t);  // the gyro's angle there: the phase's anchor
-      }
+    const bool placed = d.kind != TrackDecision::Kind::waiting && d.kind != TrackDecision::Kind::spurious &&
+                        d.kind != TrackDecision::Kind::lost;
+    if (const double t = placed ? closure_centre_time(c, obs, d.magnet, w0 > 0.0) : obs.t; t != obs.t) {
+      obs.t = t;
+      obs.angle = buf.angle_at(t);  // the gyro's angle there: the phase's anchor
+    }
     switch (d.kind) {
       case TrackDecision::Kind::waiting: return;
       case TrackDecision::Kind::spurious: ++st.counters.closures_spurious; return;

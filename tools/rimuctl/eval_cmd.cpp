@@ -21,11 +21,11 @@
 #include <utility>
 #include <vector>
 
+#include "core/eval/block_error.hpp"
 #include "core/eval/error_growth.hpp"
 #include "core/eval/run_evaluation.hpp"
 #include "core/eval/standstill_score.hpp"
 #include "core/eval/variance_check.hpp"
-#include "core/units.hpp"
 #include "core/units.hpp"
 #include "daemon/exit_status.hpp"
 #include "config/cli_app.hpp"
@@ -52,6 +52,7 @@ struct EvalOptions {
   double aided_for = 120.0;
   double window = 30.0;
   int floor_draws = 3;
+  double block = 2.0;  ///< the blocks of the errors that follow the motion [s]
 };
 
 Eigen::Vector3d vec3(const nlohmann::json& j) {
@@ -189,6 +190,14 @@ void add_variance_json(nlohmann::json& j, const char* key, const eval::VarianceC
             {"dv_var", vec_json3(c.dv_var)},   {"dv_mse", vec_json3(c.dv_mse)},   {"dv_ratio", ratio(c.dv_ratio())}};
 }
 
+nlohmann::json spread_json(const eval::BlockSpread& b) {
+  auto dph = [](const Eigen::Vector3d& v) { return vec_json3(v / deg_to_rad * 3600.0); };
+  auto mg = [](const Eigen::Vector3d& v) { return vec_json3(v * m_s2_to_mg); };
+  return {{"blocks", b.blocks},
+          {"gyro_mean_dph", dph(b.gyro_mean)}, {"gyro_std_dph", dph(b.gyro_std)},
+          {"acc_mean_mg", mg(b.acc_mean)},     {"acc_std_mg", mg(b.acc_std)}};
+}
+
 nlohmann::json score_json(const eval::StandstillScore& s) {
   return {{"span_s", s.span_s},
           {"truth_standing_s", s.truth_standing_s},
@@ -305,6 +314,10 @@ int run_eval(const EvalOptions& o) {
   if (truth.has_standing)
     truth_moving_in_window = eval::score_standstill(truth.vehicle, truth.vehicle, res.a, res.b).truth_moving_s;
 
+  // Errors that follow the motion: their spread over short blocks (Eq. (3) sees only means).
+  std::optional<eval::BlockErrors> blocks;
+  if (!o.is_static && !truth.w.empty()) blocks = eval::block_errors(run, truth, res.a, res.b, o.block);
+
   const char* names[3] = {"x", "y", "z"};
   if (o.json) {
     nlohmann::json j = {{"T", o.at}, {"from", res.a}, {"to", res.b}, {"outputs", res.outputs},
@@ -317,6 +330,12 @@ int run_eval(const EvalOptions& o) {
     if (res.z_ref) j["z_drift_ref"] = {res.z_ref->t0, res.z_ref->t1};
     if (!events.refreshes.empty()) j["axial_bias_updates"] = events.refreshes.size();
     if (det_run) j["detector"] = {{"run", score_json(*det_run)}, {"window", score_json(*det_win)}};
+    if (blocks)
+      j["blocks"] = {{"s", blocks->block_s},
+                     {"noise_removed", blocks->noise_removed},
+                     {"drift_removed", blocks->drift_removed},
+                     {"moving", spread_json(blocks->moving)},
+                     {"standing", spread_json(blocks->standing)}};
     // Mean published variance vs mean squared increment error: the window's compensated
     // outputs, and the run's pass-through (rm:false) ones.
     add_variance_json(j, "variance", eval::check_variances(run, src, res.a, res.b, eval::VarianceSelection::compensated));
@@ -375,6 +394,17 @@ int run_eval(const EvalOptions& o) {
                 eval::acc_inplane_worst_mg(res));
     std::printf("white-noise floor: eps %.4f deg, dV %.3f m/s, dS %.4f km\n", floor.eps / deg_to_rad,
                 floor.dv, floor.ds / 1000.0);
+    if (blocks) {
+      std::printf("errors over %.1f s blocks, spread (std) beyond the%s%s: gyro x y z [deg/h], acc x y z [mg]\n",
+                  blocks->block_s, blocks->noise_removed ? " realised white noise" : " (white noise kept)",
+                  blocks->drift_removed ? " and gyro bias instability" : "");
+      for (const auto& [label, b] : {std::pair{"moving", blocks->moving}, std::pair{"standing", blocks->standing}}) {
+        if (b.blocks == 0) continue;
+        const Eigen::Vector3d g = b.gyro_std / deg_to_rad * 3600.0, a = b.acc_std * m_s2_to_mg;
+        std::printf("%-9s %4zu blocks  %8.2f %8.2f %8.2f   %7.4f %7.4f %7.4f\n", label, b.blocks, g.x(), g.y(),
+                    g.z(), a.x(), a.y(), a.z());
+      }
+    }
     if (det_run) {
       std::printf("standstill detector    truth standing[s]  truth moving[s]  missed standstill[s] (n)  "
                   "false standstill[s] (n)  undecided[s]\n");
@@ -410,7 +440,7 @@ void add_nav(CLI::App& sub, EvalOptions& o) {
                            "error after 60 s and 120 s, pooled over windows, beside the same on the truth's\n"
                            "own increments and on the white-noise floor (needs --truth with pos/vel/att)");
   nav->needs(sub.get_option("--truth"));
-  for (const char* other : {"--static", "--baseline", "--plot", "--at"}) nav->excludes(sub.get_option(other));
+  for (const char* other : {"--static", "--baseline", "--plot", "--at", "--block"}) nav->excludes(sub.get_option(other));
   constexpr cli::NumberRange at_least_1s{1.0, std::numeric_limits<double>::infinity(), false, "a number >= 1"};
   cli::add_number(sub, "--window", o.window, at_least_1s,
                   "with --nav: a window starts every S seconds (default 30), from the truth's first\n"
@@ -460,6 +490,15 @@ void add_window(CLI::App& sub, EvalOptions& o) {
       ->needs(sub.get_option("--truth"));
 }
 
+void add_blocks(CLI::App& sub, EvalOptions& o) {
+  constexpr cli::NumberRange block_range{0.01, 1e6, false, "a number >= 0.01"};
+  cli::add_number(sub, "--block", o.block, block_range,
+                  "the errors that follow the motion: their spread over blocks of S seconds of\n"
+                  "contiguous outputs, moving and standing apart, beyond the truth's realised white\n"
+                  "noise and gyro bias instability (default 2)")
+      ->type_name("S");
+}
+
 void add_outputs(CLI::App& sub, EvalOptions& o) {
   sub.add_option("--plot", o.plot, "a PNG of the error growth (needs python3-matplotlib)")->type_name("OUT.png");
   sub.add_flag("--json", o.json, "the table as one JSON object");
@@ -485,6 +524,7 @@ Command add_eval(CLI::App& app) {
   add_inputs(*sub, *o);
   add_window(*sub, *o);
   add_outputs(*sub, *o);
+  add_blocks(*sub, *o);
   add_nav(*sub, *o);
   sub->callback([o] { check_truth_given(*o); });
   return {sub, [o] { return run_eval(*o); }};
