@@ -1166,7 +1166,7 @@ def sweep_section(bindir, n, seed, jobs, t_eval, standstill):
       "moves (the Eq. (3) window) of each block's mean error, beyond the draw's own realised white noise and gyro "
       "bias instability (`rimuctl eval --block 2`); gyro in-plane (the worse axis) / axial [°/h], in-plane "
       "accelerometer (the worse axis) [mg]. The axial gyro's figure keeps the bias filter's own following of the "
-      "instability at the stops (13–15 °/h when standing).")
+      "instability at the stops (8–14 °/h when standing).")
     P("")
     P("| draw | motion | axis | rate | sampling | randomize / seed | X/Y ×floor | acc [mg] | Z ×static | axial acc [mg] "
       "| nav pos 60 / 120 ×floor | nav heading 120 ×floor | nav pos 60 / 120, heading ×(floor + axial instability) "
@@ -1230,6 +1230,10 @@ def sweep_complete(data, nav_120=True, aided_120=True):
         for t in need:
             if t not in have or not finite(have[t]):
                 problems.append(f"draw {r['draw']}: {t} = {have.get(t)}")
+        if r["profile"] != "none":  # the errors that follow the motion (no target: a figure)
+            for k in ("blk_gyro_xy_dph", "blk_gyro_z_dph", "blk_acc_xy_mg"):
+                if not finite(r["figures"].get(k)):
+                    problems.append(f"draw {r['draw']}: {k} = {r['figures'].get(k)}")
     return problems
 
 
