@@ -404,6 +404,9 @@ int run_eval(const EvalOptions& o) {
         std::printf("%-9s %4zu blocks  %8.2f %8.2f %8.2f   %7.4f %7.4f %7.4f\n", label, b.blocks, g.x(), g.y(),
                     g.z(), a.x(), a.y(), a.z());
       }
+      if (blocks->moving.blocks + blocks->standing.blocks == 0)
+        std::printf("no block: %s\n", truth.has_standing ? "the window holds no contiguous compensated outputs that long"
+                                                          : "the truth has no \"standing\" in its samples");
     }
     if (det_run) {
       std::printf("standstill detector    truth standing[s]  truth moving[s]  missed standstill[s] (n)  "
