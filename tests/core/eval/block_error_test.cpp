@@ -11,16 +11,16 @@
 namespace rimu::eval {
 namespace {
 
-const Eigen::Vector3d kF(0.0, 0.0, 9.8);
-constexpr double kDt = 0.01;
+const Eigen::Vector3d kStandingF(0.0, 0.0, 9.8);
+constexpr double kOutputDt = 0.01;
 
 /// A body at rest for t < 20 s, then moving until 40 s (the truth's `standing`), ω = 0 and
-/// f = kF throughout; the truth sampled at the outputs' times.
+/// f = kStandingF throughout; the truth sampled at the outputs' times.
 Truth truth_40s() {
   Truth t;
   for (int i = 0; i <= 4000; ++i) {
-    t.w.add(i * kDt, Eigen::Vector3d::Zero());
-    t.f.add(i * kDt, kF);
+    t.w.add(i * kOutputDt, Eigen::Vector3d::Zero());
+    t.f.add(i * kOutputDt, kStandingF);
   }
   t.vehicle.set(0.0, Motion::standing);
   t.vehicle.set(20.0, Motion::moving);
@@ -28,19 +28,19 @@ Truth truth_40s() {
   return t;
 }
 
-/// 40 s of outputs every kDt: a constant error c plus, while moving, a square wave of ±e
+/// 40 s of outputs every kOutputDt: a constant error c plus, while moving, a square wave of ±e
 /// that turns every 2 s (an error that follows the motion and has no mean over 4 s).
 std::vector<RunOutput> run_40s(const Eigen::Vector3d& c, const Eigen::Vector3d& e) {
   std::vector<RunOutput> run;
   for (int k = 0; k < 4000; ++k) {
     RunOutput o;
-    o.t = (k + 1) * kDt;
-    o.dt = kDt;
-    const double mid = o.t - 0.5 * kDt;
+    o.t = (k + 1) * kOutputDt;
+    o.dt = kOutputDt;
+    const double mid = o.t - 0.5 * kOutputDt;
     const double sign = mid < 20.0 ? 0.0 : (static_cast<int>(std::floor(mid / 2.0)) % 2 == 0 ? 1.0 : -1.0);
     const Eigen::Vector3d err = c + sign * e;
-    o.dth = err * kDt;
-    o.dv = (kF + 10.0 * err) * kDt;
+    o.dth = err * kOutputDt;
+    o.dv = (kStandingF + 10.0 * err) * kOutputDt;
     o.rm = true;
     run.push_back(o);
   }
@@ -77,10 +77,10 @@ TEST(BlockErrors, TheRealisedWhiteNoiseIsTakenOut) {
   for (std::size_t k = 0; k < run.size(); ++k) {
     const double s = std::sin(0.37 * static_cast<double>(k)) * 1e-4;
     const Eigen::Vector3d n(s, -s, 0.5 * s);
-    run[k].dth += n * kDt;
-    run[k].dv += 3.0 * n * kDt;
-    nw += n * kDt;
-    nf += 3.0 * n * kDt;
+    run[k].dth += n * kOutputDt;
+    run[k].dv += 3.0 * n * kOutputDt;
+    nw += n * kOutputDt;
+    nf += 3.0 * n * kOutputDt;
     truth.nw.add_integrated(run[k].t, nw);
     truth.nf.add_integrated(run[k].t, nf);
   }
