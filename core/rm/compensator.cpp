@@ -20,6 +20,11 @@ void Correction::apply(const BufferedSample& s, Eigen::Vector3d& acc, Eigen::Vec
   // accelerometer reads f_z − c·f_S,xy. On a moving vehicle that is the horizontal
   // acceleration × tilt, modulated by the platform (0.3 mg rms per quarter turn at 0.25°).
   if (valid) acc.z() += gyr_c.dot(acc.head<2>());
+  // The same tilt for the axial gyro: it reads ω_z − c·ω_S,xy. Standing, ω_S,xy is the
+  // Earth's rate turning with the platform, which averages out; on a moving vehicle it is
+  // the body's roll, pitch (and on a horizontal axis yaw) rate, modulated by the platform:
+  // c·|ω_xy|, 0.04 °/s for 0.5° of tilt on a road rolling at 5 °/s.
+  if (valid) gyr.z() += gyr_c.dot(gyr.head<2>());
 }
 
 Output make_output(double dt, const Vector6d& integral, double axial_turn, RmMode mode,

@@ -339,6 +339,45 @@ TEST(RmEngine, AControlPointFollowsThePlatformsRateProfileWhileTheBodyTurnsAbout
   EXPECT_LT(misfit, 0.002 * kDeg) << misfit / kDeg << "°";
 }
 
+TEST(RmEngine, TheAxialGyroLosesTheTiltsShareOfTheBodysRateAcrossTheAxis) {
+  // A sensor tilted 0.5° on the platform: its z axis leans −c into the plane, and reads
+  // ω_z − c·ω_S,xy. Standing, ω_S,xy is the Earth's rate turning with the platform; on a road
+  // rolling 5 °/s across the axis at 0.7 Hz (beside the platform's 0.42 Hz) the share is
+  // 0.044 °/s, and no revolution averages it. The coupling c that the in-plane gyros give
+  // is the same tilt. Measured: the spread of 2 s blocks of the axial error 31.9 °/h
+  // uncorrected, 0.03 °/h with it.
+  Synth s;
+  s.t_lock = 10.0;
+  s.tilt = {0.0076, -0.0043};  // 0.5° towards azimuth −29.5°
+  s.sway_amp = 5.0 * kDeg;
+  s.sway_from = s.t_start + 70.0;
+  RmOptions o;
+  o.sampling = Sampling::point;
+  o.mode = RmMode::continuous;
+  Collect c;
+  RmEngine eng(o, c);
+  s.run(eng, 120.0, nullptr, false);
+  ASSERT_EQ(eng.status().vehicle, VehicleState::moving);
+  // The spread of the axial error over 2 s blocks from 10 s into the sway (the body's axial
+  // rate is w_body.z; the axial bias held while moving is a constant here, not the tilt's).
+  double block = 0.0, tau = 0.0, sum = 0.0, sum2 = 0.0;
+  int blocks = 0;
+  for (const Output& x : c.out) {
+    if (!x.rm || to_seconds(x.t_ns) < s.sway_from + 10.0) continue;
+    block += x.dth.z() - s.w_body.z() * x.dt;
+    tau += x.dt;
+    if (tau >= 2.0 - 1e-9) {
+      sum += block / tau;
+      sum2 += (block / tau) * (block / tau);
+      ++blocks;
+      block = tau = 0.0;
+    }
+  }
+  ASSERT_GE(blocks, 15);
+  const double mean = sum / blocks, spread = std::sqrt(std::max(0.0, sum2 / blocks - mean * mean));
+  EXPECT_LT(spread, 0.5 * kDeg / 3600.0) << spread / kDeg * 3600.0 << " °/h";
+}
+
 TEST(AxialZupt, RefusesATurnTheDetectorMissed) {
   RmOptions o;
   AxialZupt z(o);

@@ -36,12 +36,18 @@ struct Synth {
   /// rate relative to the body, so θ is unchanged and the axial gyro reads it on top.
   double roll_amp = 0.0, roll_hz = 1.0, roll_from = 1e30;
   double roll(double t) const { return t < roll_from ? 0.0 : roll_amp * std::sin(2.0 * kPi * roll_hz * (t - roll_from)); }
+  /// From `sway_from` on the body turns to and fro about its own x axis, across the platform
+  /// axis (a road's roll on a vertical axis): + sway_amp·sin(2π·sway_hz·(t − sway_from))
+  /// [rad/s] in the body's x rate. The specific force is left as it is: what this exercises
+  /// is the gyros.
+  double sway_amp = 0.0, sway_hz = 0.7, sway_from = 1e30;
+  double sway(double t) const { return t < sway_from ? 0.0 : sway_amp * std::sin(2.0 * kPi * sway_hz * (t - sway_from)); }
   Eigen::Vector2d acc_bias{0.02, -0.015};
   Eigen::Vector2d acc_scale{0.0, 0.0};  ///< in-plane accelerometers' scale errors: acc x/y ×(1 + s)
   Eigen::Vector2d gyr_bias{0.003, -0.002};
   /// The sensor's tilt on the platform: gyro x/y += tilt · ω_platform, and the z axis leans
-  /// −tilt into the plane: acc z −= tilt · f_S,xy (x/y's lean tilt·f_z is constant in S, a
-  /// bias: left out).
+  /// −tilt into the plane: acc z −= tilt · f_S,xy, gyro z −= tilt · ω_S,xy (x/y's lean
+  /// tilt·f_z is constant in S, a bias: left out).
   Eigen::Vector2d tilt{0.0, 0.0};
   Eigen::Vector2d lever{0.0, 0.0};     ///< acc x/y += −ω_platform² · lever
   double acc_z_bias = 0.05, gyr_z_bias = 0.002, gyr_z_scale = 0.0;
@@ -93,9 +99,10 @@ struct Synth {
     x.acc = to_sensor(f_body);
     x.acc.head<2>() = x.acc.head<2>().cwiseProduct(Eigen::Vector2d::Ones() + acc_scale) + acc_bias - w * w * lever;
     x.acc.z() += acc_z_bias - tilt.dot(to_sensor(f_body).head<2>());
-    x.gyr = to_sensor(w_body);
+    x.gyr = to_sensor(w_body + Eigen::Vector3d(sway(t), 0.0, 0.0));
+    const double lean = tilt.dot(x.gyr.head<2>());
     x.gyr.head<2>() += gyr_bias + tilt * w;
-    x.gyr.z() = (1.0 + gyr_z_scale) * (w + w_body.z() + roll(t)) + gyr_z_bias;
+    x.gyr.z() = (1.0 + gyr_z_scale) * (w + w_body.z() + roll(t)) + gyr_z_bias - lean;
     return x;
   }
 
