@@ -91,6 +91,7 @@ std::optional<BiasSolution> BiasEstimator::solve() const {
   if (method_ == BiasMethod::mean) {
     sol.acc_b3 = Eigen::Vector2d(h.m_ax(0), h.m_ay(0)) / h.n;  // Eq. 12
     sol.gyr_b3 = Eigen::Vector2d(h.m_gx(0), h.m_gy(0)) / h.n;
+    sol.acc_z_b3 = h.m_az(0) / h.n;
     // q is centred: its mean (γ) is 0.
   } else {
     // Item 5, each axis on its own: the 4-parameter fit for c, the 3-parameter
@@ -103,6 +104,7 @@ std::optional<BiasSolution> BiasEstimator::solve() const {
     sol.gyr_c_axis = Eigen::Vector2d(gx(3), gy(3));
     sol.acc_b3 = Eigen::Vector2d(intercept3(h.gram_a, h.m_ax.head<3>()), intercept3(h.gram_a, h.m_ay.head<3>()));
     sol.gyr_b3 = Eigen::Vector2d(intercept3(h.gram_g, h.m_gx.head<3>()), intercept3(h.gram_g, h.m_gy.head<3>()));
+    sol.acc_z_b3 = intercept3(h.gram_a, h.m_az.head<3>());
     sol.gamma_a = intercept3(h.gram_a, h.gram_a.block<3, 1>(0, 3));
     sol.gamma_g = intercept3(h.gram_g, h.gram_g.block<3, 1>(0, 3));
   }

@@ -25,6 +25,7 @@ struct BiasSolution {
   /// own c). With a once-per-revolution ripple q is nearly a cos/sin of θ, the 4-parameter
   /// c is ill-determined and its b noisy; b3 − c·γ with a well-determined c is not.
   Eigen::Vector2d acc_b3 = Eigen::Vector2d::Zero(), gyr_b3 = Eigen::Vector2d::Zero();
+  double acc_z_b3 = 0.0;  ///< the same intercept of the axial force (its share c·f_z is in acc_b3)
   double gamma_a = 0.0, gamma_g = 0.0;
   double ref_g = 0.0, ref_a = 0.0;  ///< the window means of w and w²
   double period = 0.0;              ///< duration of the window's revolution [s]

@@ -35,6 +35,7 @@ bool BiasTracker::add(const BiasSolution& sol, bool standing) {
   }
   gyr_b3_ += w * (sol.gyr_b3 - gyr_b3_);
   acc_b3_ += w * (sol.acc_b3 - acc_b3_);
+  acc_z_b3_ += w * (sol.acc_z_b3 - acc_z_b3_);
   gyr_u_ += w * (ug - gyr_u_);
   acc_u_ += w * (ua - acc_u_);
   ++n_;

@@ -31,13 +31,15 @@ class BiasTracker {
   double windows() const;
   Eigen::Vector2d gyr_b0(const Eigen::Vector2d& c) const { return gyr_b3_ - c * gyr_u_; }
   Eigen::Vector2d acc_b0(const Eigen::Vector2d& c) const { return acc_b3_ - c * acc_u_; }
+  /// The axial force averaged as acc_b3 is (its tilt share is in that bias).
+  double acc_axial() const { return acc_z_b3_; }
 
  private:
   double alpha_;  // per window (one per control point)
   int n_ = 0, n_moving_ = 0, n_standing_ = 0;
   bool standing_seen_ = false;
   Eigen::Vector2d gyr_b3_ = Eigen::Vector2d::Zero(), acc_b3_ = Eigen::Vector2d::Zero();
-  double gyr_u_ = 0.0, acc_u_ = 0.0;
+  double gyr_u_ = 0.0, acc_u_ = 0.0, acc_z_b3_ = 0.0;
 };
 
 }  // namespace rimu

@@ -7,6 +7,13 @@ void Correction::apply(const BufferedSample& s, Eigen::Vector3d& acc, Eigen::Vec
   gyr = s.gyr;
   if (valid) {
     acc.head<2>() -= acc_correction(s.rate);  // item 5: bias + coupling
+    // The tilt c leans x/y into the axis: they read c·f_z. The bias holds its share at the
+    // windows' axial force; on a moving vehicle f_z changes (a horizontal axis's braking or
+    // cornering, 0.5 g: 2 mg for 0.25°), constant in S and so turning in the body frame.
+    // f_z is the z reading with its own lean (−c·f_S,xy, below) put back: left in, gravity
+    // in the plane would come back as c·c·f_S (0.014 mg along it for 0.3°). Its window
+    // intercept is the raw one's: the lean turns with the platform.
+    acc.head<2>() -= gyr_c * (s.acc.z() + gyr_c.dot(s.acc.head<2>()) - acc_axial_ref);
     gyr.head<2>() -= gyr_correction(s.rate);
   }
   gyr.head<2>() -= gyr_g * acc.head<2>();  // the same instants' force (a mean's mean)

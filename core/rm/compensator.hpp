@@ -36,6 +36,9 @@ struct Correction {
   double axial_scale = 0.0;  ///< relative
   double axial_acc = 0.0;    ///< [m/s²] the axial accelerometer's error (AxialAccelerometer)
   double in_plane_scale = 0.0;  ///< the in-plane accelerometers' common scale error (InPlaneScale)
+  /// The raw axial force over the bias windows: the in-plane accelerometers of a sensor
+  /// tilted by c read c·f_z, and acc_b0 holds c·acc_axial_ref of it [m/s²].
+  double acc_axial_ref = 0.0;
   /// The in-plane gyros' unmodulated g-sensitivity (GyroGSensitivity): gyro −= gyr_g·accel
   /// [rad/s per m/s²], the corrected in-plane force of the same sample.
   Eigen::Matrix2d gyr_g = Eigen::Matrix2d::Zero();

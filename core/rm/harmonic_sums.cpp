@@ -4,12 +4,12 @@
 
 namespace rimu {
 
-void HarmonicSums::add(double theta, double w, const Eigen::Vector2d& acc_xy,
+void HarmonicSums::add(double theta, double w, const Eigen::Vector3d& acc,
                        const Eigen::Vector2d& gyr_xy) {
-  add_cs(std::cos(theta), std::sin(theta), w, acc_xy, gyr_xy);
+  add_cs(std::cos(theta), std::sin(theta), w, acc, gyr_xy);
 }
 
-void HarmonicSums::add_cs(double c, double s, double w, const Eigen::Vector2d& acc_xy,
+void HarmonicSums::add_cs(double c, double s, double w, const Eigen::Vector3d& acc,
                           const Eigen::Vector2d& gyr_xy) {
   if (n == 0.0) {
     ref_g = w;
@@ -22,25 +22,28 @@ void HarmonicSums::add_cs(double c, double s, double w, const Eigen::Vector2d& a
   gram_a.noalias() += pa * pa.transpose();
   m_gx += gyr_xy.x() * pg;
   m_gy += gyr_xy.y() * pg;
-  m_ax += acc_xy.x() * pa;
-  m_ay += acc_xy.y() * pa;
+  m_ax += acc.x() * pa;
+  m_ay += acc.y() * pa;
+  m_az += acc.z() * pa;
 }
 
 namespace {
 // q' = q − d  ⇒  φ' = T φ with T = I − d·e3·e0ᵀ.
-void shift(Eigen::Matrix4d& gram, Eigen::Vector4d& m1, Eigen::Vector4d& m2, double d) {
+void shift(Eigen::Matrix4d& gram, Eigen::Vector4d& m1, Eigen::Vector4d& m2, double d,
+           Eigen::Vector4d* m3 = nullptr) {
   if (d == 0.0) return;
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   T(3, 0) = -d;
   gram = T * gram * T.transpose();
   m1 = T * m1;
   m2 = T * m2;
+  if (m3) *m3 = T * *m3;
 }
 }  // namespace
 
 void HarmonicSums::shift_to(double new_ref_g, double new_ref_a) {
   shift(gram_g, m_gx, m_gy, new_ref_g - ref_g);
-  shift(gram_a, m_ax, m_ay, new_ref_a - ref_a);
+  shift(gram_a, m_ax, m_ay, new_ref_a - ref_a, &m_az);
   ref_g = new_ref_g;
   ref_a = new_ref_a;
 }
@@ -60,6 +63,7 @@ void HarmonicSums::merge(const HarmonicSums& other) {
   m_gy += o.m_gy;
   m_ax += o.m_ax;
   m_ay += o.m_ay;
+  m_az += o.m_az;
 }
 
 void HarmonicSums::centre() { shift_to(mean_g(), mean_a()); }

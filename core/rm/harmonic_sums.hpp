@@ -19,11 +19,14 @@ struct HarmonicSums {
   Eigen::Vector4d m_gy = Eigen::Vector4d::Zero();
   Eigen::Vector4d m_ax = Eigen::Vector4d::Zero();    ///< Σ f_x φ_a
   Eigen::Vector4d m_ay = Eigen::Vector4d::Zero();
+  /// Σ f_z φ_a: the axial force, whose share c·f_z a tilted sensor's in-plane accelerometers
+  /// read (the window's intercept of it is in their bias; Correction::acc_axial_ref).
+  Eigen::Vector4d m_az = Eigen::Vector4d::Zero();
 
   /// The first sample sets the references (good conditioning of the sums).
-  void add(double theta, double w, const Eigen::Vector2d& acc_xy, const Eigen::Vector2d& gyr_xy);
+  void add(double theta, double w, const Eigen::Vector3d& acc, const Eigen::Vector2d& gyr_xy);
   /// The same with cos θ and sin θ already at hand.
-  void add_cs(double c, double s, double w, const Eigen::Vector2d& acc_xy, const Eigen::Vector2d& gyr_xy);
+  void add_cs(double c, double s, double w, const Eigen::Vector3d& acc, const Eigen::Vector2d& gyr_xy);
   /// Re-expresses the sums for new references.
   void shift_to(double new_ref_g, double new_ref_a);
   /// Adds another segment's sums (shifted to this one's references).

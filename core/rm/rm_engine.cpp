@@ -770,7 +770,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       const BufferedSample& s = buf[i];
       const double th = PhaseModel::theta(seg, s.angle);
       const double c = std::cos(th), sn = std::sin(th);
-      hs.add_cs(c, sn, s.rate, s.acc.head<2>(), s.gyr.head<2>());
+      hs.add_cs(c, sn, s.rate, s.acc, s.gyr.head<2>());
       if (!motion) continue;
       if (learn) ripple.add(th, s.rate / omega);
       Eigen::Vector3d a, g;
@@ -980,6 +980,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       // The seed's Eq. 12: this revolution's mean, nothing carried over.
       corr.gyr_b0 = sol.gyr_b3;
       corr.acc_b0 = sol.acc_b3;
+      corr.acc_axial_ref = sol.acc_z_b3;
       in_plane_ref = BiasReference{true, sol.period, t};
     } else {
       // The tracker's mean of n overlapping windows, one a control point, spans one
@@ -988,6 +989,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         in_plane_ref = BiasReference{true, sol.period * (1.0 + (tracker.windows() - 1.0) / o.magnets), t};
       corr.gyr_b0 = tracker.gyr_b0(gc);
       corr.acc_b0 = tracker.acc_b0(ac);
+      corr.acc_axial_ref = tracker.acc_axial();
     }
     corr.gyr_c = gc;
     corr.acc_c = ac;

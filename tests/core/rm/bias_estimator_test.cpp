@@ -41,7 +41,8 @@ struct Rev {
       Eigen::Vector2d a, g;
       sample(tau, th, w, a, g);
       const int k = std::min(segs - 1, static_cast<int>((tau - tau0) / T * segs));
-      out[static_cast<std::size_t>(k)].add(th, w, a, g);
+      // An axial force that changes (a tilted sensor's x/y read c·f_z): shifted as f_x is.
+      out[static_cast<std::size_t>(k)].add(th, w, Eigen::Vector3d(a.x(), a.y(), 9.81 + 0.3 * std::sin(1.7 * tau)), g);
     }
     return out;
   }
@@ -60,6 +61,7 @@ TEST(HarmonicSums, ShiftAndMergeEqualDirectSums) {
   EXPECT_NEAR((a.gram_g - b.gram_g).norm(), 0.0, 1e-9 * b.gram_g.norm());
   EXPECT_NEAR((a.gram_a - b.gram_a).norm(), 0.0, 1e-9 * b.gram_a.norm());
   EXPECT_NEAR((a.m_ax - b.m_ax).norm(), 0.0, 1e-9 * b.m_ax.norm());
+  EXPECT_NEAR((a.m_az - b.m_az).norm(), 0.0, 1e-9 * b.m_az.norm());
   EXPECT_NEAR(a.gram_g(0, 3), 0.0, 1e-9);
   EXPECT_NEAR(a.mean_g(), b.mean_g(), 1e-12);
 }
@@ -70,7 +72,7 @@ TEST(FitAxis, ExactForTheModel) {
   for (int i = 0; i < 300; ++i) {
     const double th = 0.021 * i + 0.1 * std::sin(0.021 * i), w = 2.6 + 0.05 * std::cos(0.021 * i);
     const double q = w - 2.6;
-    h.add(th, w, {0.3 + 2.0 * std::cos(th) - 1.0 * std::sin(th) + 0.7 * (w * w - 6.76), 0.0},
+    h.add(th, w, {0.3 + 2.0 * std::cos(th) - 1.0 * std::sin(th) + 0.7 * (w * w - 6.76), 0.0, 9.81},
           {-0.1 + 0.5 * std::cos(th) + 0.25 * std::sin(th) + 0.01 * q, 0.0});
   }
   h.centre();
@@ -83,7 +85,7 @@ TEST(FitAxis, ExactForTheModel) {
   EXPECT_NEAR(a(3), 0.7, 1e-7);
   // No spread of q: the 3×3 fit, c = 0.
   HarmonicSums flat;
-  for (int i = 0; i < 100; ++i) flat.add(0.0628 * i, 2.6, {1.0 + std::cos(0.0628 * i), 0}, {0, 0});
+  for (int i = 0; i < 100; ++i) flat.add(0.0628 * i, 2.6, {1.0 + std::cos(0.0628 * i), 0.0, 9.81}, {0, 0});
   flat.centre();
   const Eigen::Vector4d f = fit_axis(flat.gram_a, flat.m_ax);
   EXPECT_NEAR(f(0), 1.0, 1e-9);

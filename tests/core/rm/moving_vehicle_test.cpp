@@ -378,6 +378,45 @@ TEST(RmEngine, TheAxialGyroLosesTheTiltsShareOfTheBodysRateAcrossTheAxis) {
   EXPECT_LT(spread, 0.5 * kDeg / 3600.0) << spread / kDeg * 3600.0 << " °/h";
 }
 
+TEST(RmEngine, TheInPlaneAccelerometersLoseTheTiltsShareOfAChangingAxialForce) {
+  // The same tilt leans x/y into the axis: they read c·f_z. Standing, f_z is constant and its
+  // share sits in the bias; a horizontal axis's braking and cornering change it (here
+  // ±3 m/s² at 0.3 Hz: 2.7 mg in S, turning in the body frame). The correction takes the
+  // change against the bias windows' axial force. Measured: the worse axis's spread of 2 s
+  // blocks 0.89 mg uncorrected, 0.0009 mg with it.
+  Synth s;
+  s.t_lock = 10.0;
+  s.tilt = {0.0076, -0.0043};
+  s.surge_amp = 3.0;
+  s.surge_from = s.t_start + 70.0;
+  RmOptions o;
+  o.sampling = Sampling::point;
+  o.mode = RmMode::continuous;
+  Collect c;
+  RmEngine eng(o, c);
+  s.run(eng, 120.0, nullptr, false);
+  ASSERT_TRUE(eng.status().coupling_valid);
+  Eigen::Vector2d block = Eigen::Vector2d::Zero(), sum = block, sum2 = block;
+  double tau = 0.0;
+  int blocks = 0;
+  for (const Output& x : c.out) {
+    if (!x.rm || to_seconds(x.t_ns) < s.surge_from + 10.0) continue;
+    block += x.dv.head<2>() - s.f_body.head<2>() * x.dt;
+    tau += x.dt;
+    if (tau >= 2.0 - 1e-9) {
+      sum += block / tau;
+      sum2 += (block / tau).cwiseAbs2();
+      ++blocks;
+      block.setZero();
+      tau = 0.0;
+    }
+  }
+  ASSERT_GE(blocks, 15);
+  const Eigen::Vector2d mean = sum / blocks;
+  const double spread = (sum2 / blocks - mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt().maxCoeff();
+  EXPECT_LT(spread, 0.01e-3 * 9.81) << spread / 9.81e-3 << " mg";
+}
+
 TEST(AxialZupt, RefusesATurnTheDetectorMissed) {
   RmOptions o;
   AxialZupt z(o);

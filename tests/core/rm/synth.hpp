@@ -42,12 +42,17 @@ struct Synth {
   /// is the gyros.
   double sway_amp = 0.0, sway_hz = 0.7, sway_from = 1e30;
   double sway(double t) const { return t < sway_from ? 0.0 : sway_amp * std::sin(2.0 * kPi * sway_hz * (t - sway_from)); }
+  /// From `surge_from` on the specific force along the axis changes by
+  /// surge_amp·sin(2π·surge_hz·(t − surge_from)) [m/s²] (a horizontal axis's braking and
+  /// cornering).
+  double surge_amp = 0.0, surge_hz = 0.3, surge_from = 1e30;
+  double surge(double t) const { return t < surge_from ? 0.0 : surge_amp * std::sin(2.0 * kPi * surge_hz * (t - surge_from)); }
   Eigen::Vector2d acc_bias{0.02, -0.015};
   Eigen::Vector2d acc_scale{0.0, 0.0};  ///< in-plane accelerometers' scale errors: acc x/y ×(1 + s)
   Eigen::Vector2d gyr_bias{0.003, -0.002};
-  /// The sensor's tilt on the platform: gyro x/y += tilt · ω_platform, and the z axis leans
-  /// −tilt into the plane: acc z −= tilt · f_S,xy, gyro z −= tilt · ω_S,xy (x/y's lean
-  /// tilt·f_z is constant in S, a bias: left out).
+  /// The sensor's tilt on the platform: x/y lean tilt into the axis (gyro x/y += tilt ·
+  /// ω_platform, acc x/y += tilt · f_z) and the z axis leans −tilt into the plane (acc z −=
+  /// tilt · f_S,xy, gyro z −= tilt · ω_S,xy).
   Eigen::Vector2d tilt{0.0, 0.0};
   Eigen::Vector2d lever{0.0, 0.0};     ///< acc x/y += −ω_platform² · lever
   double acc_z_bias = 0.05, gyr_z_bias = 0.002, gyr_z_scale = 0.0;
@@ -96,9 +101,10 @@ struct Synth {
     };
     ImuSample x;
     x.t_ns = device_ns(t);
-    x.acc = to_sensor(f_body);
-    x.acc.head<2>() = x.acc.head<2>().cwiseProduct(Eigen::Vector2d::Ones() + acc_scale) + acc_bias - w * w * lever;
-    x.acc.z() += acc_z_bias - tilt.dot(to_sensor(f_body).head<2>());
+    const Eigen::Vector3d f = f_body + Eigen::Vector3d(0.0, 0.0, surge(t));
+    x.acc = to_sensor(f);
+    x.acc.head<2>() = x.acc.head<2>().cwiseProduct(Eigen::Vector2d::Ones() + acc_scale) + acc_bias - w * w * lever + tilt * f.z();
+    x.acc.z() += acc_z_bias - tilt.dot(to_sensor(f).head<2>());
     x.gyr = to_sensor(w_body + Eigen::Vector3d(sway(t), 0.0, 0.0));
     const double lean = tilt.dot(x.gyr.head<2>());
     x.gyr.head<2>() += gyr_bias + tilt * w;
