@@ -200,6 +200,7 @@ BiasSolution window(std::uint64_t first, std::uint64_t last, double u, const Eig
   s.ref_g = u;
   s.gamma_g = 0.0;
   s.gyr_b3 = b3;
+  s.acc_z_b3 = 9.8 + b3.x() / 100.0;  // the axial force, averaged as the biases are
   return s;
 }
 
@@ -275,12 +276,14 @@ TEST(BiasTracker, AveragesStandingWindowsAndHoldsWhileMoving) {
   // Moving windows are held off.
   t.add(window(5, 8, 2.6, Eigen::Vector2d(100.0, 0.0)), false);
   EXPECT_NEAR(t.gyr_b0(Eigen::Vector2d::Zero()).x(), 11.0, 1e-12);
+  EXPECT_NEAR(t.acc_axial(), 9.8 + 0.11, 1e-12);
   // The bias at zero rate for a coupling c: b3 − c·u.
   EXPECT_NEAR(t.gyr_b0(c).x(), 11.0 - 0.004 * 2.6, 1e-12);
   // Past the memory each window weighs 1/8.
   for (int k = 0; k < 200; ++k) t.add(window(10 + k, 13 + k, 2.6, Eigen::Vector2d(20.0, 0.0)), true);
   t.add(window(300, 303, 2.6, Eigen::Vector2d(28.0, 0.0)), true);
   EXPECT_NEAR(t.gyr_b0(Eigen::Vector2d::Zero()).x(), 21.0, 1e-9);
+  EXPECT_NEAR(t.acc_axial(), 9.8 + 0.21, 1e-9);
 }
 
 TEST(AxialZupt, FollowsTheStandingRateAndFallsBackToItsOffsetWhileMoving) {
