@@ -204,6 +204,39 @@ BiasSolution window(std::uint64_t first, std::uint64_t last, double u, const Eig
   return s;
 }
 
+/// The spread (population std) over 2 s blocks of RM outputs from `from` on of each block's
+/// mean error against a constant body-frame truth (f, w): what `rimuctl eval --block 2`
+/// reports, on Synth's noiseless streams.
+struct TiltBlockSpread {
+  Eigen::Vector3d acc = Eigen::Vector3d::Zero(), gyr = Eigen::Vector3d::Zero();
+  int blocks = 0;
+};
+TiltBlockSpread tilt_block_spread(const std::vector<Output>& out, double from, const Eigen::Vector3d& f,
+                                  const Eigen::Vector3d& w) {
+  Eigen::Matrix<double, 6, 1> block = Eigen::Matrix<double, 6, 1>::Zero(), sum = block, sum2 = block;
+  double tau = 0.0;
+  TiltBlockSpread r;
+  for (const Output& x : out) {
+    if (!x.rm || to_seconds(x.t_ns) < from) continue;
+    block.head<3>() += x.dv - f * x.dt;
+    block.tail<3>() += x.dth - w * x.dt;
+    tau += x.dt;
+    if (tau >= 2.0 - 1e-9) {
+      sum += block / tau;
+      sum2 += (block / tau).cwiseAbs2();
+      ++r.blocks;
+      block.setZero();
+      tau = 0.0;
+    }
+  }
+  if (r.blocks == 0) return r;
+  const Eigen::Matrix<double, 6, 1> mean = sum / r.blocks;
+  const Eigen::Matrix<double, 6, 1> sd = (sum2 / r.blocks - mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+  r.acc = sd.head<3>();
+  r.gyr = sd.tail<3>();
+  return r;
+}
+
 TEST(CouplingLearner, FromTheLockAcrossAMotionUntilTheLockAges) {
   RmOptions o;
   CouplingLearner cl(o);
@@ -361,24 +394,11 @@ TEST(RmEngine, TheAxialGyroLosesTheTiltsShareOfTheBodysRateAcrossTheAxis) {
   RmEngine eng(o, c);
   s.run(eng, 120.0, nullptr, false);
   ASSERT_EQ(eng.status().vehicle, VehicleState::moving);
-  // The spread of the axial error over 2 s blocks from 10 s into the sway (the body's axial
-  // rate is w_body.z; the axial bias held while moving is a constant here, not the tilt's).
-  double block = 0.0, tau = 0.0, sum = 0.0, sum2 = 0.0;
-  int blocks = 0;
-  for (const Output& x : c.out) {
-    if (!x.rm || to_seconds(x.t_ns) < s.sway_from + 10.0) continue;
-    block += x.dth.z() - s.w_body.z() * x.dt;
-    tau += x.dt;
-    if (tau >= 2.0 - 1e-9) {
-      sum += block / tau;
-      sum2 += (block / tau) * (block / tau);
-      ++blocks;
-      block = tau = 0.0;
-    }
-  }
-  ASSERT_GE(blocks, 15);
-  const double mean = sum / blocks, spread = std::sqrt(std::max(0.0, sum2 / blocks - mean * mean));
-  EXPECT_LT(spread, 0.5 * kDeg / 3600.0) << spread / kDeg * 3600.0 << " °/h";
+  // From 10 s into the sway (the axial bias held while moving is a constant here, not the
+  // tilt's: the spread leaves it out).
+  const TiltBlockSpread b = tilt_block_spread(c.out, s.sway_from + 10.0, s.f_body, s.w_body);
+  ASSERT_GE(b.blocks, 15);
+  EXPECT_LT(b.gyr.z(), 0.5 * kDeg / 3600.0) << b.gyr.z() / kDeg * 3600.0 << " °/h";
 }
 
 TEST(RmEngine, TheInPlaneAccelerometersLoseTheTiltsShareOfAChangingAxialForce) {
@@ -399,24 +419,9 @@ TEST(RmEngine, TheInPlaneAccelerometersLoseTheTiltsShareOfAChangingAxialForce) {
   RmEngine eng(o, c);
   s.run(eng, 120.0, nullptr, false);
   ASSERT_TRUE(eng.status().coupling_valid);
-  Eigen::Vector2d block = Eigen::Vector2d::Zero(), sum = block, sum2 = block;
-  double tau = 0.0;
-  int blocks = 0;
-  for (const Output& x : c.out) {
-    if (!x.rm || to_seconds(x.t_ns) < s.surge_from + 10.0) continue;
-    block += x.dv.head<2>() - s.f_body.head<2>() * x.dt;
-    tau += x.dt;
-    if (tau >= 2.0 - 1e-9) {
-      sum += block / tau;
-      sum2 += (block / tau).cwiseAbs2();
-      ++blocks;
-      block.setZero();
-      tau = 0.0;
-    }
-  }
-  ASSERT_GE(blocks, 15);
-  const Eigen::Vector2d mean = sum / blocks;
-  const double spread = (sum2 / blocks - mean.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt().maxCoeff();
+  const TiltBlockSpread b = tilt_block_spread(c.out, s.surge_from + 10.0, s.f_body, s.w_body);
+  ASSERT_GE(b.blocks, 15);
+  const double spread = b.acc.head<2>().maxCoeff();
   EXPECT_LT(spread, 0.01e-3 * 9.81) << spread / 9.81e-3 << " mg";
 }
 
