@@ -28,22 +28,29 @@ void HarmonicSums::add_cs(double c, double s, double w, const Eigen::Vector3d& a
 }
 
 namespace {
-// q' = q − d  ⇒  φ' = T φ with T = I − d·e3·e0ᵀ.
-void shift(Eigen::Matrix4d& gram, Eigen::Vector4d& m1, Eigen::Vector4d& m2, double d,
-           Eigen::Vector4d* m3 = nullptr) {
-  if (d == 0.0) return;
+// q' = q − d  ⇒  φ' = T φ with T = I − d·e3·e0ᵀ: the Gram matrix becomes T·G·Tᵀ, each
+// moment vector T·m.
+Eigen::Matrix4d shift_map(double d) {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   T(3, 0) = -d;
-  gram = T * gram * T.transpose();
-  m1 = T * m1;
-  m2 = T * m2;
-  if (m3) *m3 = T * *m3;
+  return T;
 }
 }  // namespace
 
 void HarmonicSums::shift_to(double new_ref_g, double new_ref_a) {
-  shift(gram_g, m_gx, m_gy, new_ref_g - ref_g);
-  shift(gram_a, m_ax, m_ay, new_ref_a - ref_a, &m_az);
+  if (const double d = new_ref_g - ref_g; d != 0.0) {
+    const Eigen::Matrix4d T = shift_map(d);
+    gram_g = T * gram_g * T.transpose();
+    m_gx = T * m_gx;
+    m_gy = T * m_gy;
+  }
+  if (const double d = new_ref_a - ref_a; d != 0.0) {
+    const Eigen::Matrix4d T = shift_map(d);
+    gram_a = T * gram_a * T.transpose();
+    m_ax = T * m_ax;
+    m_ay = T * m_ay;
+    m_az = T * m_az;
+  }
   ref_g = new_ref_g;
   ref_a = new_ref_a;
 }

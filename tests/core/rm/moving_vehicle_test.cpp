@@ -237,6 +237,20 @@ TiltBlockSpread tilt_block_spread(const std::vector<Output>& out, double from, c
   return r;
 }
 
+/// An engine fed a Synth stream of point samples, `continuous` outputs, left unfinished (the
+/// status is the stream's end's).
+struct ContinuousSynthRun {
+  Collect c;
+  RmEngine eng;
+  ContinuousSynthRun(const Synth& s, double duration) : eng(options(), c) { s.run(eng, duration, nullptr, false); }
+  static RmOptions options() {
+    RmOptions o;
+    o.sampling = Sampling::point;
+    o.mode = RmMode::continuous;
+    return o;
+  }
+};
+
 TEST(CouplingLearner, FromTheLockAcrossAMotionUntilTheLockAges) {
   RmOptions o;
   CouplingLearner cl(o);
@@ -361,16 +375,11 @@ TEST(RmEngine, AControlPointFollowsThePlatformsRateProfileWhileTheBodyTurnsAbout
   s.roll_amp = 4.0 * kDeg;
   s.roll_hz = 1.0;
   s.roll_from = s.t_start + 70.0;
-  RmOptions o;
-  o.sampling = Sampling::point;
-  o.mode = RmMode::continuous;
-  Collect c;
-  RmEngine eng(o, c);
-  s.run(eng, 110.0, nullptr, false);
-  ASSERT_EQ(eng.status().vehicle, VehicleState::moving);
-  EXPECT_TRUE(c.has_event("vehicle_moving"));
-  ASSERT_TRUE(eng.status().profile_valid);
-  const double misfit = eng.status().platform_misfit_rad;
+  const ContinuousSynthRun r(s, 110.0);
+  ASSERT_EQ(r.eng.status().vehicle, VehicleState::moving);
+  EXPECT_TRUE(r.c.has_event("vehicle_moving"));
+  ASSERT_TRUE(r.eng.status().profile_valid);
+  const double misfit = r.eng.status().platform_misfit_rad;
   EXPECT_GT(misfit, 0.0);
   EXPECT_LT(misfit, 0.002 * kDeg) << misfit / kDeg << "°";
 }
@@ -387,16 +396,11 @@ TEST(RmEngine, TheAxialGyroLosesTheTiltsShareOfTheBodysRateAcrossTheAxis) {
   s.tilt = {0.0076, -0.0043};  // 0.5° towards azimuth −29.5°
   s.sway_amp = 5.0 * kDeg;
   s.sway_from = s.t_start + 70.0;
-  RmOptions o;
-  o.sampling = Sampling::point;
-  o.mode = RmMode::continuous;
-  Collect c;
-  RmEngine eng(o, c);
-  s.run(eng, 120.0, nullptr, false);
-  ASSERT_EQ(eng.status().vehicle, VehicleState::moving);
+  const ContinuousSynthRun r(s, 120.0);
+  ASSERT_EQ(r.eng.status().vehicle, VehicleState::moving);
   // From 10 s into the sway (the axial bias held while moving is a constant here, not the
   // tilt's: the spread leaves it out).
-  const TiltBlockSpread b = tilt_block_spread(c.out, s.sway_from + 10.0, s.f_body, s.w_body);
+  const TiltBlockSpread b = tilt_block_spread(r.c.out, s.sway_from + 10.0, s.f_body, s.w_body);
   ASSERT_GE(b.blocks, 15);
   EXPECT_LT(b.gyr.z(), 0.5 * kDeg / 3600.0) << b.gyr.z() / kDeg * 3600.0 << " °/h";
 }
@@ -412,14 +416,9 @@ TEST(RmEngine, TheInPlaneAccelerometersLoseTheTiltsShareOfAChangingAxialForce) {
   s.tilt = {0.0076, -0.0043};
   s.surge_amp = 3.0;
   s.surge_from = s.t_start + 70.0;
-  RmOptions o;
-  o.sampling = Sampling::point;
-  o.mode = RmMode::continuous;
-  Collect c;
-  RmEngine eng(o, c);
-  s.run(eng, 120.0, nullptr, false);
-  ASSERT_TRUE(eng.status().coupling_valid);
-  const TiltBlockSpread b = tilt_block_spread(c.out, s.surge_from + 10.0, s.f_body, s.w_body);
+  const ContinuousSynthRun r(s, 120.0);
+  ASSERT_TRUE(r.eng.status().coupling_valid);
+  const TiltBlockSpread b = tilt_block_spread(r.c.out, s.surge_from + 10.0, s.f_body, s.w_body);
   ASSERT_GE(b.blocks, 15);
   const double spread = b.acc.head<2>().maxCoeff();
   EXPECT_LT(spread, 0.01e-3 * 9.81) << spread / 9.81e-3 << " mg";
