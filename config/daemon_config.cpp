@@ -34,6 +34,8 @@ const Names<CouplingMethod> coupling_names = {
 const Names<xbus::InertialInput> inertial_names = {{"rates", xbus::InertialInput::rates},
                                                    {"increments", xbus::InertialInput::increments}};
 const Names<Sampling> sampling_names = {{"point", Sampling::point}, {"mean", Sampling::mean}};
+const Names<TiltedAxialAcc> tilted_names = {
+    {"off", TiltedAxialAcc::off}, {"next_start", TiltedAxialAcc::next_start}, {"now", TiltedAxialAcc::now}};
 const Names<xbus::DeltaVFrame> deltav_frame_names = {{"start", xbus::DeltaVFrame::start}, {"end", xbus::DeltaVFrame::end}};
 const Names<reed::ModemLine> modem_line_names = {
     {"cts", reed::ModemLine::cts}, {"dsr", reed::ModemLine::dsr}, {"dcd", reed::ModemLine::dcd}, {"ri", reed::ModemLine::ri}};
@@ -139,6 +141,7 @@ void describe_rm(V& v, Rm& rm) {  // RmOptions, the `rm` section
   v.flag("axial_zupt", rm.axial_zupt);
   v.flag("axial_acc", rm.axial_acc);  // the axial accelerometer against normal gravity (site)
   v.number("axial_acc_max_tilt_deg", rm.axial_acc_max_tilt_deg, NumberRange::closed(0, 80));
+  v.choice("axial_acc_tilted", rm.axial_acc_tilted, tilted_names);  // … beyond it, from standstills' tilts
   v.flag("in_plane_scale", rm.in_plane_scale);  // the in-plane accelerometers' common scale (site, horizontal axis)
   v.number("in_plane_scale_max_elevation_deg", rm.in_plane_scale_max_elevation_deg, NumberRange::closed(0, 10));
   v.flag("g_sensitivity", rm.g_sensitivity);  // the in-plane gyros' unmodulated g-sensitivity (site)

@@ -132,6 +132,7 @@ void read_vehicle(ObjectReader& r, sim::VehicleOptions& v) {
   r.read_number("jerk_mps3", v.jerk_mps3, NumberRange::non_negative(1e3));
   r.read_number("vibration", v.vibration, NumberRange::non_negative(100));
   r.read_number("road", v.road, NumberRange::non_negative(100));
+  r.read_number("terrain", v.terrain, NumberRange::non_negative(100));
 }
 
 void read_output(ObjectReader& r, sim::OutputOptions& o) {
@@ -294,6 +295,7 @@ nlohmann::json sim_options_to_json(const sim::SimOptions& o) {
       {"jerk_mps3", v.jerk_mps3},
       {"vibration", v.vibration},
       {"road", v.road},
+      {"terrain", v.terrain},
   };
 
   const sim::OutputOptions& out = o.output;

@@ -33,6 +33,8 @@ const char* cause_text(RmCause c) {
     case RmCause::no_standstill: return "no standstill yet: the bias comes from a moving vehicle";
     case RmCause::platform_misfit:
       return "the platform's rate no longer follows its learned profile between control points (the rotator changes speed, or the profile is another platform's): the platform angle between control points errs; a standstill relearns the profile";
+    case RmCause::for_next_start:
+      return "kept for the next start, not applied in this run (rm.axial_acc_tilted next_start; now applies it at once)";
   }
   return "";
 }
@@ -61,6 +63,10 @@ std::string event_detail(const RmEvent& ev) {
       return fmt::format("axial bias {:+.3f} deg/h ({:+.3f} deg/h) at a standstill, from {:.1f} s standing", ev.value * rad_s_to_deg_h,
                          ev.value2 * rad_s_to_deg_h, ev.seconds);
     case RmEventKind::axial_acc_estimated:
+      if (std::isfinite(ev.value2))
+        return fmt::format("axial accelerometer error {:+.3f} ± {:.3f} mg from the standstills' tilts, {:.1f} s standing{}{}",
+                           ev.value / standard_gravity * 1e3, ev.value2 / standard_gravity * 1e3, ev.seconds,
+                           ev.cause == RmCause::none ? "" : ": ", cause_text(ev.cause));
       return fmt::format("axial accelerometer error {:+.3f} mg against normal gravity, from {:.1f} s standing",
                          ev.value / standard_gravity * 1e3, ev.seconds);
     case RmEventKind::magnets_calibrated: return fmt::format("magnet angles from {} revolution(s)", ev.revs);
@@ -114,6 +120,7 @@ nlohmann::json event_fields(const RmEvent& ev) {
     case RmEventKind::axial_acc_estimated:
       put("axial_acc", ev.value);
       put("standing_s", ev.seconds);
+      if (std::isfinite(ev.value2)) put("sigma", ev.value2);  // the tilted fit's
       break;
     case RmEventKind::g_sensitivity_estimated:
       if (std::isfinite(ev.value) && std::isfinite(ev.value2)) j["g_sensitivity"] = {ev.value, ev.value2};

@@ -93,9 +93,11 @@ nlohmann::json status_message(const StatusFacts& f) {
   if (st.profile_valid) inst["profile_revs"] = st.profile_revs;
   if (st.platform_misfit_rad > 0.0) inst["platform_misfit_deg"] = st.platform_misfit_rad * rad_to_deg;
   if (st.waiting_for && *st.waiting_for) inst["waiting_for"] = st.waiting_for;
-  // The axial accelerometer against normal gravity: no_site | unobservable | learning | estimated.
+  // The axial accelerometer against normal gravity: no_site | unobservable | learning | estimated | held.
   inst["axial_acc"] = to_string(st.axial_acc_state);
-  if (st.axial_acc_state == GravityFitState::estimated) inst["axial_acc_standing_s"] = st.axial_acc_s;
+  if (st.axial_acc_state == GravityFitState::estimated || st.axial_acc_state == GravityFitState::held)
+    inst["axial_acc_standing_s"] = st.axial_acc_s;
+  if (std::isfinite(st.axial_acc_next_start)) inst["axial_acc_next_start"] = st.axial_acc_next_start;
   // The in-plane accelerometers' common scale against normal gravity (a horizontal axis).
   inst["in_plane_scale"] = to_string(st.in_plane_scale_state);
   if (st.in_plane_scale_state == GravityFitState::estimated) inst["in_plane_scale_standing_s"] = st.in_plane_scale_s;

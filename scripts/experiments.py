@@ -60,6 +60,15 @@ T = 300.0
 DURATION = WINDOW_FROM + T + 5.0
 
 
+
+# `--terrain X`: the drives' road slopes scaled (vehicle.terrain; None: the profiles' own).
+# 0 gives the level roads of the simulator before session 23, bit for bit.
+TERRAIN = None
+
+
+def terrain_sets():
+    return [] if TERRAIN is None else ["--set", f"vehicle.terrain={TERRAIN}"]
+
 def run(cmd, **kw):
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
     if r.returncode != 0:
@@ -278,7 +287,7 @@ class MotionRunner(Runner):
                "--seed", str(seed), "--out", out, "--truth", truth]
         if static:
             cmd += ["--set", "platform.rate_dps=0"]
-        run(cmd)
+        run(cmd + terrain_sets())
         return out, truth
 
     def replay_drive(self, stream, mounting, tag, state_dir=None):
@@ -921,7 +930,7 @@ class SweepRunner(MotionRunner):
                              '"DeltaQ","DeltaV","StatusWord"]']
         if static:
             cmd += ["--set", "platform.rate_dps=0"]
-        run(cmd)
+        run(cmd + terrain_sets())
         return out, truth
 
     def replay_draw(self, d, stream, mode):
@@ -1285,6 +1294,9 @@ def main():
     ap.add_argument("--sweep", type=int, metavar="N",
                     help="the sweep of issue 19: N random draws (N >= 40 for the real thing); writes --sweep-out")
     ap.add_argument("--seed", type=int, default=1, help="with --sweep: the draws' seed")
+    ap.add_argument("--terrain", type=float, default=None,
+                    help="scale the drives' road slopes (vehicle.terrain; 0: level roads, the simulator before "
+                         "session 23)")
     ap.add_argument("--sweep-out", default=os.path.join(ROOT, "build", "experiments"),
                     help="with --sweep: the folder for sweep.md and sweep.json")
     ap.add_argument("--sweep-t", type=float, default=T, help="with --sweep: the Eq. (3) window [s] (default 300)")
@@ -1298,6 +1310,8 @@ def main():
                     help="with --sweep: exit 1 when a draw misses a target (also RIMU_SWEEP_ASSERT=1); "
                          "without it the exit status says only whether every draw ran and every figure is there")
     args = ap.parse_args()
+    global TERRAIN
+    TERRAIN = args.terrain
     seeds = list(range(1, args.seeds + 1))
     if args.sweep is not None:
         if args.sweep < 1:

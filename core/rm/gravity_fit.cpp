@@ -17,6 +17,7 @@ const char* to_string(GravityFitState s) {
     case GravityFitState::unobservable: return "unobservable";
     case GravityFitState::learning: return "learning";
     case GravityFitState::estimated: return "estimated";
+    case GravityFitState::held: return "held";
   }
   return "no_site";
 }

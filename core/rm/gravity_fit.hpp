@@ -18,6 +18,7 @@ enum class GravityFitState {
   unobservable,  ///< the axis's attitude hides this error from |f| = γ
   learning,      ///< standing, but fewer than 5 s of quiet standing so far
   estimated,     ///< an estimate holds (from standing, or loaded from calibration.json)
+  held,          ///< estimated, kept for the next start and not applied in this run (`rm.axial_acc_tilted` next_start)
 };
 const char* to_string(GravityFitState s);
 

@@ -13,7 +13,7 @@ InPlaneScale::InPlaneScale(const RmOptions& o)
       revs_(o.magnets, o.acc_noise_density),
       state_(gamma_ > 0.0 ? GravityFitState::learning : GravityFitState::no_site) {}
 
-bool InPlaneScale::add(const Eigen::Vector3d& f, double duration) {
+bool InPlaneScale::add(const Eigen::Vector3d& f, double duration, double axial_acc) {
   if (state_ == GravityFitState::no_site || !f.allFinite() || !(duration > 0.0)) return false;
   if (!(std::abs(f.z()) <= max_fz_) || !(gamma_ * gamma_ - f.z() * f.z() > 0.0) || !(f.head<2>().norm() > 0.0)) {
     if (state_ != GravityFitState::estimated) state_ = GravityFitState::unobservable;
@@ -23,6 +23,8 @@ bool InPlaneScale::add(const Eigen::Vector3d& f, double duration) {
   if (state_ == GravityFitState::unobservable) state_ = GravityFitState::learning;
   Eigen::Vector3d read = f;
   read.head<2>() *= 1.0 + scale_;  // as read: revolutions either side of an update compare
+  read.z() += axial_acc;           // (of either estimate)
+  axial_ = axial_acc;
   const auto block = revs_.add(read, duration);
   return block && take(*block);
 }
@@ -32,7 +34,8 @@ void InPlaneScale::interrupt() { revs_.interrupt(); }
 void InPlaneScale::end_standstill() { revs_.end_standstill(); }
 
 bool InPlaneScale::take(const StandingRevolutions::Block& b) {
-  const Eigen::Vector3d f = b.mean();
+  Eigen::Vector3d f = b.mean();
+  f.z() -= axial_;  // corrected by the axial accelerometer's estimate now
   // |f_xy| = (1 + s̄)·√(γ² − f_z²): the relative excess beyond the estimate is what it misses.
   const double expected = (1.0 + scale_) * std::sqrt(gamma_ * gamma_ - f.z() * f.z());
   const double residual = f.head<2>().norm() / expected - 1.0;

@@ -48,8 +48,9 @@ class InPlaneScale {
   explicit InPlaneScale(const RmOptions& o);
 
   /// A quiet standing segment: its body-frame mean specific force, already corrected by the
-  /// current estimate, and its duration [s]. True when the estimate changed.
-  bool add(const Eigen::Vector3d& acc_mean, double duration);
+  /// current estimate and by the axial accelerometer's `axial_acc` (AxialAccelerometer), and
+  /// its duration [s]. True when the estimate changed.
+  bool add(const Eigen::Vector3d& acc_mean, double duration, double axial_acc = 0.0);
   /// A segment that cannot be used (not quiet): the revolution so far goes.
   void interrupt();
   /// The vehicle moves: the standstill's reference goes too (the next standstill has its own).
@@ -78,6 +79,7 @@ class InPlaneScale {
   GravityFitState state_;
   double scale_ = 0.0;
   double seconds_ = 0.0;
+  double axial_ = 0.0;  ///< the axial correction of the last segment (the blocks hold f_z as read)
 };
 
 }  // namespace rimu

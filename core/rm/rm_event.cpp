@@ -60,6 +60,7 @@ const char* to_string(RmCause cause) {
     case RmCause::not_rotating: return "not_rotating";
     case RmCause::no_standstill: return "no_standstill";
     case RmCause::platform_misfit: return "platform_misfit";
+    case RmCause::for_next_start: return "for_next_start";
   }
   return "none";
 }

@@ -22,7 +22,7 @@ enum class RmEventKind : std::uint8_t {
   axial_calibration_skipped, ///< cause: too_little_locked
   axial_calibrated,          ///< value = bias, value2 = scale, revs, t0/t1 = revolution window
   axial_bias_updated,        ///< value = new bias, value2 = change [rad/s], seconds = standing time used
-  axial_acc_estimated,       ///< value = the axial accelerometer's error [m/s²], seconds = standing time used
+  axial_acc_estimated,       ///< value = the axial accelerometer's error [m/s²], seconds = standing time used; value2 = its σ from the tilts (an axis far from the vertical)
   magnets_calibrated,        ///< revs
   coupling_learned,          ///< value/value2 = gyro x/y coupling, revs; cause: from_lock | from_ripple
   vehicle_moving,            ///< the vehicle-dynamics detector: motion
@@ -60,9 +60,10 @@ enum class RmCause : std::uint8_t {
   not_rotating,        ///< degraded: rotation compensation inactive
   no_standstill,       ///< degraded: no standstill yet, estimates from a moving vehicle
   platform_misfit,     ///< degraded: the platform model no longer predicts the control points
+  for_next_start,      ///< axial_acc_estimated: kept for the next start, not applied in this run
 };
 /// The last cause: move it when a cause is appended (range checks use it).
-inline constexpr RmCause kLastRmCause = RmCause::platform_misfit;
+inline constexpr RmCause kLastRmCause = RmCause::for_next_start;
 const char* to_string(RmCause cause);
 
 /// A state change, reported once when it happens. Fields that a kind does not use keep

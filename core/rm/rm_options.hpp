@@ -31,6 +31,10 @@ const char* to_string(CouplingMethod m);
 /// the value at its time stamp, or the mean over its output interval ending there (Xsens'
 /// strapdown integration below the internal rate; DeltaQ/DeltaV divided by the interval).
 enum class Sampling { point, mean };
+/// `rm.axial_acc_tilted`: the axial accelerometer far from the vertical, from standstills at
+/// different tilts (TiltedGravityFit): not at all, estimated and kept for the next start, or
+/// applied at once.
+enum class TiltedAxialAcc { off, next_start, now };
 
 struct RmOptions {
   // --- rm ---
@@ -93,6 +97,11 @@ struct RmOptions {
   double axial_acc_max_tilt_deg = 45.0;  ///< the axis within this of the vertical: observable
   double axial_acc_max_change = 0.5;     ///< [m/s²] a larger first estimate is not taken (51 mg: motion)
   double axial_acc_max_drift = 0.02;     ///< [m/s²] once estimated, larger changes are not taken (2 mg: warm-up and drift are less)
+  /// Beyond `axial_acc_max_tilt_deg`, the axial accelerometer from standstills at different
+  /// tilts jointly with the in-plane common scale (TiltedGravityFit): `rm.axial_acc_tilted`.
+  /// `next_start` keeps the outputs' correction through the run (a GNSS/INS filter that has
+  /// calibrated the bias would take a step for an error) and saves the estimate for the next.
+  TiltedAxialAcc axial_acc_tilted = TiltedAxialAcc::next_start;
   /// The in-plane accelerometers' common scale error from standstills against normal gravity
   /// on an axis near the horizontal (InPlaneScale; needs `latitude_deg`): `rm.in_plane_scale`.
   bool in_plane_scale = true;

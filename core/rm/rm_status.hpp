@@ -1,6 +1,7 @@
 #pragma once
 // What the RM core exposes about itself: state, estimates and counters (the `status`
 // message), and the state changes it reports (the `event` message).
+#include <limits>
 #include <Eigen/Core>
 
 #include <array>
@@ -90,6 +91,8 @@ struct RmStatus {
   GravityFitState axial_acc_state = GravityFitState::no_site;
   double axial_acc = 0.0;       ///< [m/s²] applied (b + k·γ)
   double axial_acc_s = 0.0;     ///< quiet standing seconds behind it
+  /// [m/s²] with axial_acc_state `held`: the estimate kept for the next start (NaN: none)
+  double axial_acc_next_start = std::numeric_limits<double>::quiet_NaN();
   /// The in-plane accelerometers' common scale error (InPlaneScale): what it waits for or holds.
   GravityFitState in_plane_scale_state = GravityFitState::no_site;
   double in_plane_scale = 0.0;    ///< applied (relative: 1e-3 is 0.1 %)

@@ -27,6 +27,8 @@ DriveParams drive_params(const VehicleOptions& o) {
       p.stop_max_s = 30.0;
       p.road_pitch = 0.1 * deg_to_rad;
       p.road_roll = 0.1 * deg_to_rad;
+      p.grade = 1.5 * deg_to_rad;
+      p.crossfall = 1.0 * deg_to_rad;
       p.vibration_acc = 0.1;
       p.vibration_rate = 0.05 * deg_to_rad;
       break;
@@ -35,6 +37,8 @@ DriveParams drive_params(const VehicleOptions& o) {
       p.yaw_accel = 10.0 * deg_to_rad;
       p.road_pitch = 0.4 * deg_to_rad;
       p.road_roll = 0.3 * deg_to_rad;
+      p.grade = 2.5 * deg_to_rad;
+      p.crossfall = 1.5 * deg_to_rad;
       p.vibration_acc = 0.5;
       p.vibration_rate = 0.3 * deg_to_rad;
       break;
@@ -47,6 +51,8 @@ DriveParams drive_params(const VehicleOptions& o) {
       p.road_pitch = 2.5 * deg_to_rad;
       p.road_roll = 2.0 * deg_to_rad;
       p.road_speed = 6.0;
+      p.grade = 4.0 * deg_to_rad;
+      p.crossfall = 2.0 * deg_to_rad;
       p.vibration_acc = 3.0;
       p.vibration_rate = 3.0 * deg_to_rad;
       break;
@@ -54,6 +60,8 @@ DriveParams drive_params(const VehicleOptions& o) {
   if (o.jerk_mps3 > 0.0) p.jerk = o.jerk_mps3;
   p.road_pitch *= o.road;
   p.road_roll *= o.road;
+  p.grade *= o.terrain;
+  p.crossfall *= o.terrain;
   p.vibration_acc *= o.vibration;
   p.vibration_rate *= o.vibration;
   return p;

@@ -33,6 +33,8 @@ struct DriveParams {
   double road_pitch = 0.0;      ///< [rad] road pitch amplitude (sum of 3 sinusoids, 0.3–2 Hz) at full speed
   double road_roll = 0.0;       ///< [rad] road roll amplitude
   double road_speed = 10.0;     ///< [m/s] road and vibration scale with min(1, v / this)
+  double grade = 0.0;           ///< [rad] the road's slope along the way (sum of 3 sinusoids over the distance, 300–3000 m)
+  double crossfall = 0.0;       ///< [rad] the road's slope across (sum of 3 sinusoids over the distance, 100–1000 m)
   double vibration_acc = 0.0;   ///< [m/s²] vertical vibration amplitude (x, y: half), 10–30 Hz
   double vibration_rate = 0.0;  ///< [rad/s] angular vibration amplitude per axis, 10–30 Hz
 };

@@ -64,6 +64,11 @@ GroundVehicle::GroundVehicle(const VehicleOptions& options, double start_s, std:
   for (int i = 0; i < 3; ++i) vib_angle_[i] = waves(vib, params_.vibration_rate, 10.0, 30.0, true);
   const double acc_scale[3] = {0.5, 0.5, 1.0};
   for (int i = 0; i < 3; ++i) vib_speed_[i] = waves(vib, params_.vibration_acc * acc_scale[i], 10.0, 30.0, true);
+  // Terrain: "frequencies" in cycles per metre (wavelengths 300–3000 m along, 100–1000 m across).
+  Rng terrain(seed, RngStream::vehicle_terrain);
+  terrain_[0] = waves(terrain, params_.grade, 1.0 / 3000.0, 1.0 / 300.0, false);
+  terrain_[1] = waves(terrain, params_.crossfall, 1.0 / 1000.0, 1.0 / 100.0, false);
+  for (int i = 0; i < 2; ++i) terrain0_[i] = wave_sum(terrain_[i], 1.0, 0.0, 0.0).value;
   reset();
 }
 
@@ -82,14 +87,26 @@ GroundVehicle::Kinematics GroundVehicle::kinematics(const Node& n0, double t, bo
   k.a = standing ? 0.0 : n0.a + n0.j * tau;
   k.psi = n0.psi + n0.r * tau + 0.5 * n0.r_dot * tau * tau;
   k.r = n0.r + n0.r_dot * tau;
+  // The terrain at the distance driven; its rates are d/dt = v·d/dd.
+  const double dist = standing ? n0.dist : n0.dist + n0.v * tau + 0.5 * n0.a * tau * tau + n0.j * tau * tau * tau / 6.0;
+  const WaveSum grade = wave_sum(terrain_[0], 1.0, 0.0, dist), cross = wave_sum(terrain_[1], 1.0, 0.0, dist);
+  k.grade = grade.value - terrain0_[0];
+  k.grade_rate = k.v * grade.rate;
+  k.cross = cross.value - terrain0_[1];
+  k.cross_rate = k.v * cross.rate;
   // Road and vibration scale with the speed.
   const double vr = params_.road_speed;
   k.s = std::min(1.0, k.v / vr);
   k.s_dot = k.v < vr ? k.a / vr : 0.0;
   const double heading = heading0_ + k.psi;
   const Eigen::Vector3d fwd(std::cos(heading), std::sin(heading), 0.0), left(-std::sin(heading), std::cos(heading), 0.0);
-  k.velocity = k.v * fwd;
-  k.acceleration = k.a * fwd + k.v * k.r * left;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const double cg = std::cos(k.grade), sg = std::sin(k.grade);
+  // v^L = v·u, u = cos σ·fwd + sin σ·up; du/dt = ψ̇ cos σ·left + σ̇ (−sin σ·fwd + cos σ·up).
+  // (Written term by term: on a level road every product is the level road's, bit for bit.)
+  k.velocity = k.v * cg * fwd + k.v * sg * up;
+  k.acceleration = k.a * cg * fwd + k.v * k.r * cg * left + k.a * sg * up +
+                   k.v * k.grade_rate * (cg * up - sg * fwd);
   for (int i = 0; i < 3; ++i) {
     const WaveSum w = wave_sum(vib_speed_[i], k.s, k.s_dot, t);
     k.velocity[i] += w.value;
@@ -204,6 +221,7 @@ GroundVehicle::Node GroundVehicle::step(Node& n) {
     m.susp = {};
   }
   m.standing = still && m.susp == std::array<double, 4>{};
+  m.dist = n.dist + n.v * dt + 0.5 * n.a * dt * dt + j * dt * dt * dt / 6.0;
   const bool standing = n.standing && m.standing;
   m.vel = kinematics(n, m.t, standing).velocity;
   m.pos = position_at(n, m.t, standing, m.vel);
@@ -248,11 +266,11 @@ DriveState GroundVehicle::at(double t) {
   const WaveSum vib_pitch = wave_sum(vib_angle_[1], s, s_dot, t);
   const WaveSum vib_yaw = wave_sum(vib_angle_[2], s, s_dot, t);
 
-  const double roll = q + road_roll.value + vib_roll.value;
-  const double pitch = p + road_pitch.value + vib_pitch.value;
+  const double roll = q + k.cross + road_roll.value + vib_roll.value;
+  const double pitch = p - k.grade + road_pitch.value + vib_pitch.value;
   const double yaw = heading0_ + psi + vib_yaw.value;
-  const double roll_dot = q_dot + road_roll.rate + vib_roll.rate;
-  const double pitch_dot = p_dot + road_pitch.rate + vib_pitch.rate;
+  const double roll_dot = q_dot + k.cross_rate + road_roll.rate + vib_roll.rate;
+  const double pitch_dot = p_dot - k.grade_rate + road_pitch.rate + vib_pitch.rate;
   const double yaw_dot = r + vib_yaw.rate;
   // C_V^L = Rz(ψ)·Ry(θ)·Rx(φ) on top of the ground's roll and pitch at rest; ω_LV^V from the
   // Euler rates (z-y-x): (φ̇ − ψ̇ sin θ, θ̇ cos φ + ψ̇ sin φ cos θ, −θ̇ sin φ + ψ̇ cos φ cos θ).

@@ -15,8 +15,13 @@
 //   pitch/roll += s·Σ A_i sin(2π f_i t + φ_i),  f_i ∈ [0.3, 2] Hz
 //   angular vibration: roll/pitch/yaw += s·Σ (R/ω_i) sin(ω_i t + φ_i), ω_i/2π ∈ [10, 30] Hz
 //   linear vibration velocity (L): v_vib = s·Σ (A/ω_i) sin(ω_i t + φ_i)
-// Attitude C_V^L = Rz(ψ₀+ψ+δψ)·Ry(θ₀+p+…)·Rx(φ₀+q+…); the origin moves horizontally along the
-// heading ψ_h = ψ₀ + ψ:  v^L = v (cos ψ_h, sin ψ_h, 0) + v_vib,  a^L = dv^L/dt.
+// Terrain: the road's slope along the way σ(d) and across it κ(d) (left side up), functions of
+// the distance d driven: Σ₃ Aᵢ sin(2π d/λᵢ + φᵢ) less its value at d = 0 (the start is where the
+// ground's roll and pitch at rest say), λ ∈ [300, 3000] m along, [100, 1000] m across. So the
+// standstills stand at different tilts, as on a real road.
+// Attitude C_V^L = Rz(ψ₀+ψ+δψ)·Ry(θ₀+p−σ+…)·Rx(φ₀+q+κ+…) (a positive pitch is nose down); the
+// origin moves along the heading ψ_h = ψ₀ + ψ up the slope:
+//   v^L = v u + v_vib,  u = (cos σ cos ψ_h, cos σ sin ψ_h, sin σ),  a^L = dv^L/dt.
 //
 // The angles are w.r.t. the local level frame L at the vehicle's place (ENU, moving with it):
 // ψ is the heading from east at the current place, v^L the velocity in that frame. The
@@ -67,6 +72,7 @@ class GroundVehicle {
     double v = 0.0, a = 0.0, j = 0.0;        ///< j: jerk until the next node
     double psi = 0.0, r = 0.0, r_dot = 0.0;  ///< r_dot: yaw acceleration until the next node
     std::array<double, 4> susp{};            ///< p, ṗ, q, q̇
+    double dist = 0.0;                       ///< distance driven [m]
     bool standing = true;
     Eigen::Vector3d pos = Eigen::Vector3d::Zero();  ///< (φ, λ, h)
     Eigen::Vector3d vel = Eigen::Vector3d::Zero();  ///< v^L at t
@@ -74,6 +80,7 @@ class GroundVehicle {
   /// The smooth motion between node n0 and the next at time t (no suspension).
   struct Kinematics {
     double v = 0.0, a = 0.0, psi = 0.0, r = 0.0, s = 0.0, s_dot = 0.0;
+    double grade = 0.0, grade_rate = 0.0, cross = 0.0, cross_rate = 0.0;  ///< σ, σ̇, κ, κ̇
     Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), acceleration = Eigen::Vector3d::Zero();
   };
   struct Wave {
@@ -100,6 +107,8 @@ class GroundVehicle {
   std::array<std::vector<Wave>, 2> road_;        ///< pitch, roll
   std::array<std::vector<Wave>, 3> vib_angle_;   ///< roll, pitch, yaw (angle amplitudes)
   std::array<std::vector<Wave>, 3> vib_speed_;   ///< east, north, up (velocity amplitudes)
+  std::array<std::vector<Wave>, 2> terrain_;     ///< slope along, across (ω: rad per metre)
+  std::array<double, 2> terrain0_{};             ///< their values at d = 0
 
   RouteGenerator route_;
   DriveSegment segment_;

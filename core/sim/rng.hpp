@@ -19,6 +19,7 @@ enum class RngStream : std::uint64_t {
   vehicle_road = 7,       ///< road pitch/roll phases and frequencies
   vehicle_vibration = 8,  ///< vibration phases and frequencies
   imperfections = 9,      ///< rimu-sim --randomize: the drawn sensor and installation errors
+  vehicle_terrain = 10,   ///< the road's slopes along and across: phases and wavelengths
 };
 
 /// SplitMix64 of seed and stream: well-spread engine seeds for nearby user seeds.

@@ -256,6 +256,9 @@ Expected<void> validate(const SimOptions& o) {
     return Error::at(nullptr, "/vehicle/vibration", "must be zero or positive");
   }
   if (!(v.road >= 0.0 && std::isfinite(v.road))) return Error::at(nullptr, "/vehicle/road", "must be zero or positive");
+  if (!(v.terrain >= 0.0 && std::isfinite(v.terrain))) {
+    return Error::at(nullptr, "/vehicle/terrain", "must be zero or positive");
+  }
   for (std::size_t i = 0; i < v.segments.size(); ++i) {
     const DriveSegment& seg = v.segments[i];
     const std::string base = "vehicle/segments/" + std::to_string(i);

@@ -167,6 +167,7 @@ struct VehicleOptions {
   double jerk_mps3 = 0.0;  ///< longitudinal jerk limit (0: the profile's)
   double vibration = 1.0;  ///< scale of the profile's vibration (0: none)
   double road = 1.0;       ///< scale of the profile's road pitch and roll (0: none)
+  double terrain = 1.0;    ///< scale of the profile's slopes along and across the road (0: a level road)
 
   /// Whether the vehicle drives (a profile or explicit segments).
   bool drives() const { return profile != DriveProfile::none || !segments.empty(); }

@@ -275,7 +275,8 @@ std::string metrics_text(const nlohmann::json& st, const PageExtras& x) {
                  num(inst, "profile_revs"));
   std::vector<std::string_view> acc_states;
   for (const GravityFitState a :
-       {GravityFitState::no_site, GravityFitState::unobservable, GravityFitState::learning, GravityFitState::estimated})
+       {GravityFitState::no_site, GravityFitState::unobservable, GravityFitState::learning, GravityFitState::estimated,
+        GravityFitState::held})
     acc_states.emplace_back(to_string(a));
   const std::string acc_state = str(inst, "axial_acc");
   p.one_of("rimu_axial_acc_state", "The axial accelerometer's estimate against normal gravity (1 for the current state).",

@@ -38,6 +38,9 @@ TEST(DaemonConfig, DefaultsAreTheInterfaceValues) {
   EXPECT_EQ(c.rm.bias, BiasMethod::harmonic);
   EXPECT_TRUE(c.rm.axial_calibration);
   EXPECT_TRUE(c.rm.magnet_calibration);
+  EXPECT_EQ(c.rm.axial_acc_tilted, TiltedAxialAcc::next_start);
+  EXPECT_EQ(load_text(R"({"rm":{"axial_acc_tilted":"now"}})").rm.axial_acc_tilted, TiltedAxialAcc::now);
+  EXPECT_EQ(load_text(R"({"rm":{"axial_acc_tilted":"off"}})").rm.axial_acc_tilted, TiltedAxialAcc::off);
 }
 
 TEST(DaemonConfig, ReadsTheDocumentedExample) {
@@ -159,6 +162,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"rm":{"bias":"median"}})", "/rm/bias"},
         BadCase{R"({"rm":{"axial_calibration":"yes"}})", "/rm/axial_calibration"},
         BadCase{R"({"rm":{"magnet_calibration":1}})", "/rm/magnet_calibration"},
+        BadCase{R"({"rm":{"axial_acc_tilted":true}})", "/rm/axial_acc_tilted"},
+        BadCase{R"({"rm":{"axial_acc_tilted":"later"}})", "/rm/axial_acc_tilted"},
         BadCase{R"({"rm":{"moed":"paper"}})", "/rm/moed"},
         BadCase{R"({"rm":[]})", "/rm"},
         BadCase{R"({"reed":{"source":"usb"}})", "/reed/source"},

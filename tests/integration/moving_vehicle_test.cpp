@@ -183,6 +183,85 @@ TEST(MovingVehicle, TheInPlaneScaleIsEstimatedOnAHorizontalAxisAndKept) {
   EXPECT_NE(show.out.find("in-plane scale"), std::string::npos) << show.out;
 }
 
+// A longitudinal axis on a road with slopes (sim-drive-longitudinal.json, seed 1: stops at 0,
+// 0.31, −2.33, 0.68 and 0.99° elevation): the axial accelerometer, horizontal and unobservable
+// from one tilt, is estimated from the stops' tilts (TiltedGravityFit). `rm.axial_acc_tilted`
+// `now` removes it at once, and the free-inertial position drifts less for it; the default
+// `next_start` keeps this run's outputs as they were (`held`), saves it, and the next start
+// applies it from its first output. The fit off, and the same drive on a level road, leave it
+// `unobservable`.
+TEST(MovingVehicle, TheAxialAccelerometerOfAHorizontalAxisIsTakenFromStopsOnASlope) {
+  TempDir d;
+  auto simulate_longitudinal = [&](const std::string& name, const std::vector<std::string>& extra, int seed = 1) {
+    std::vector<std::string> args = {"--config", examples + "sim-drive-longitudinal.json", "--seed", std::to_string(seed),
+                                     "--out", d.file(name + ".bin"), "--truth", d.file(name + ".truth")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const ProcessResult sim = run_process(bin("rimu-sim"), args);
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  };
+  auto nav60 = [&](const std::string& run, const std::string& truth) {
+    const ProcessResult ev = run_process(bin("rimuctl"), {"eval", "--nav", "--truth", d.file(truth + ".truth"), "--jsonl",
+                                                          d.file(run + ".jsonl"), "--window", "30", "--json"});
+    EXPECT_EQ(ev.exit_code, 0) << ev.err;
+    return nlohmann::json::parse(ev.out)["rows"]["run"]["60"]["pos_h_m"]["rms"].get<double>();
+  };
+  simulate_longitudinal("slope", {});
+  std::string first_line;
+  std::getline(std::ifstream(d.file("slope.truth")) >> std::ws, first_line);
+  const nlohmann::json header = nlohmann::json::parse(first_line);
+  const double truth = header["config"]["sensor"]["acc"]["turn_on_bias_mg"][2].get<double>() * 9.80665e-3;
+  ASSERT_GT(std::abs(truth), 0.02) << "a turn-on bias worth estimating";
+  const std::string site = R"("site":{"latitude_deg":50.45,"axis_azimuth_deg":90},"rm":{"mode":"continuous")";
+  const auto lines = replay_run(d, "slope", "{" + site + R"(,"axial_acc_tilted":"now"}})");
+  EXPECT_TRUE(has_event(lines, "axial_acc_estimated"));
+  const nlohmann::json last = last_status(lines);
+  ASSERT_TRUE(last.contains("installation"));
+  EXPECT_EQ(last["installation"].value("axial_acc", ""), "estimated") << last["installation"].dump();
+  ASSERT_TRUE(last["bias"].contains("axial_acc")) << last["bias"].dump();
+  const double estimate = last["bias"]["axial_acc"].get<double>();
+  EXPECT_NEAR(estimate, truth, 0.4 * std::abs(truth)) << "the tilts' lever: σ ≈ 0.7 mg here";
+  EXPECT_GT(last["installation"].value("axial_acc_standing_s", 0.0), 60.0);
+  // The fit off: the axis stays unobservable and the position drifts more.
+  std::filesystem::copy_file(d.file("slope.bin"), d.file("slope-off.bin"));
+  const auto off = replay_run(d, "slope-off", "{" + site + R"(,"axial_acc_tilted":"off"}})");
+  EXPECT_EQ(last_status(off)["installation"].value("axial_acc", ""), "unobservable");
+  const double with = nav60("slope", "slope"), without = nav60("slope-off", "slope");
+  EXPECT_LT(with, 0.9 * without) << "free-inertial position after 60 s [m]";
+  std::printf("[ measure  ] axial acc %.3f mg (truth %.3f mg); nav position after 60 s %.1f m, %.1f m without\n",
+              estimate / 9.80665e-3, truth / 9.80665e-3, with, without);
+  // next_start (the default): held, the same estimate, the outputs those of the fit off;
+  // saved, and applied by the next start (the same sensor on another drive) from the first.
+  const std::filesystem::path state = state_dir(d);
+  std::filesystem::copy_file(d.file("slope.bin"), d.file("slope-held.bin"));
+  const auto held = replay_run(d, "slope-held", "{" + site + "}}", {"--state", state.string()});
+  const nlohmann::json held_last = last_status(held);
+  EXPECT_EQ(held_last["installation"].value("axial_acc", ""), "held") << held_last["installation"].dump();
+  EXPECT_NEAR(held_last["installation"].value("axial_acc_next_start", 0.0), estimate, 1e-9);
+  EXPECT_FALSE(held_last["bias"].contains("axial_acc")) << "not applied in this run";
+  EXPECT_EQ(nav60("slope-held", "slope"), without);
+  bool announced = false;
+  for (const auto& j : held)
+    announced |= j.value("event", "") == "axial_acc_estimated" && j.value("reason", "") == "for_next_start";
+  EXPECT_TRUE(announced);
+  const nlohmann::json saved = nlohmann::json::parse(std::ifstream(state / "calibration.json"));
+  EXPECT_NEAR(saved.value("axial_acc_mps2", 0.0), estimate, 1e-9) << saved.dump();
+  simulate_longitudinal("next", {}, 2);
+  const auto next = replay_run(d, "next", "{" + site + "}}", {"--state", state.string()});
+  bool first_rotating_applied = false, seen_rotating = false;
+  for (const auto& j : next) {
+    if (j.value("type", "") != "status" || j.value("state", "") != "rotating" || seen_rotating) continue;
+    seen_rotating = true;
+    first_rotating_applied = j["installation"].value("axial_acc", "") == "estimated" &&
+                             std::abs(j["bias"].value("axial_acc", 0.0) - estimate) < 1e-9;
+  }
+  EXPECT_TRUE(first_rotating_applied);
+  // A level road: every stop at the start's tilt, nothing to tell.
+  simulate_longitudinal("level", {"--set", "vehicle.terrain=0"});
+  const auto level = replay_run(d, "level", "{" + site + "}}");
+  EXPECT_EQ(last_status(level)["installation"].value("axial_acc", ""), "unobservable");
+  EXPECT_FALSE(has_event(level, "axial_acc_estimated"));
+}
+
 TEST(MovingVehicle, StateDirectoryKeepsTheInstallation) {
   TempDir d;
   const std::filesystem::path state = state_dir(d);

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/earth_model.hpp"
 #include "core/sim/drive_profile.hpp"
@@ -119,11 +121,15 @@ TEST(Drive, StandingMeansNoMotionAtAll) {
       ASSERT_EQ(s.speed, 0.0) << t;
       ASSERT_TRUE(s.velocity.isZero(0.0)) << t;
       ASSERT_TRUE(s.rate_dot.isZero(0.0)) << t;
-      // Heading changes from stop to stop; the level vehicle feels exactly gravity and the
-      // Earth rate of its heading at the place where it stands (the start place before it
-      // first drives: exactly the fixed vehicle's).
+      // Heading and the road's slopes change from stop to stop; the vehicle feels exactly
+      // gravity and the Earth rate at its attitude where it stands (the start place before it
+      // first drives, level: exactly the fixed vehicle's).
       const Eigen::Matrix3d c_lb = s.body_to_level.transpose();
-      ASSERT_TRUE((s.body_to_level.col(2) - Eigen::Vector3d::UnitZ()).isZero(1e-15)) << t;
+      if (t < start) {
+        ASSERT_TRUE((s.body_to_level.col(2) - Eigen::Vector3d::UnitZ()).isZero(1e-15)) << t;
+      } else {  // within the profile's grade and crossfall (2.5° and 1.5°, from their values at the start)
+        ASSERT_GE(s.body_to_level(2, 2), std::cos(2.0 * (2.5 + 1.5) * deg_to_rad)) << t;
+      }
       const double lat = s.position.x();
       const Eigen::Vector3d w_ie = Eigen::Vector3d(0.0, std::cos(lat), std::sin(lat)) * earth_rate;
       if (t < start) {
@@ -143,6 +149,39 @@ TEST(Drive, StandingMeansNoMotionAtAll) {
   EXPECT_GE(stops, 1);
   EXPECT_GT(standing_after_start, 1000);  // ≥ 10 s at lights
   EXPECT_GT(moving, 30000);
+}
+
+// The road's slopes (vehicle.terrain): the vehicle stands at a different tilt at each stop,
+// climbs and descends along the way, and a level road (terrain 0) keeps every stop level.
+TEST(Drive, TheRoadsSlopesTiltTheStandstillsAndLiftTheRoute) {
+  auto stop_tilts = [](double terrain, double& height_span) {
+    VehicleOptions o = driving(DriveProfile::drive);
+    o.terrain = terrain;
+    const VehicleModel m(o, 30.0, 5);
+    std::vector<double> tilts;
+    bool was_standing = true;
+    double h_lo = 0.0, h_hi = 0.0;
+    for (int i = 0; i < 60000; ++i) {  // 600 s at 100 Hz
+      const VehicleState s = m.at(i * 0.01);
+      h_lo = std::min(h_lo, s.position.z());
+      h_hi = std::max(h_hi, s.position.z());
+      if (s.standing && !was_standing) tilts.push_back(std::acos(std::min(1.0, s.body_to_level(2, 2))) * rad_to_deg);
+      was_standing = s.standing;
+    }
+    height_span = h_hi - h_lo;
+    return tilts;
+  };
+  double span = 0.0, level_span = 0.0;
+  const std::vector<double> tilts = stop_tilts(1.0, span);
+  const std::vector<double> level = stop_tilts(0.0, level_span);
+  ASSERT_GE(tilts.size(), 3u);
+  ASSERT_EQ(level.size(), tilts.size());  // the same route: the slopes move only the attitude and the height
+  const auto [lo, hi] = std::minmax_element(tilts.begin(), tilts.end());
+  EXPECT_GT(*hi - *lo, 0.5);  // stops at tilts that differ [°]
+  EXPECT_LT(*hi, 2.0 * (2.5 + 1.5));
+  EXPECT_GT(span, 5.0);  // it climbs [m]
+  for (double x : level) EXPECT_LT(x, 1e-6);
+  EXPECT_LT(level_span, 0.05);  // only the vibration's heave
 }
 
 TEST(Drive, ExplicitSegmentsStopAndStand) {
@@ -302,6 +341,9 @@ TEST(Drive, ValidationNamesThePointer) {
   o.vehicle.vibration = std::nan("");
   EXPECT_EQ(error(o), "/vehicle/vibration");
   o.vehicle.vibration = 1.0;
+  o.vehicle.terrain = -0.5;
+  EXPECT_EQ(error(o), "/vehicle/terrain");
+  o.vehicle.terrain = 1.0;
   EXPECT_TRUE(validate(o).has_value());
 }
 
