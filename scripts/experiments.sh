@@ -18,6 +18,8 @@
 #                          of docs/results.md). N = 40 takes ~7 min with 2 processes.
 #   scripts/experiments.sh --rates [--write-docs]  one randomized draw at platform rates 60, 150,
 #                          300 and -150 °/s on each axis (the sweep turns at 150 °/s only)
+#   --terrain X (with any of them): scale the drives' road slopes (vehicle.terrain; 0: the level
+#                          roads of before session 23, whose figures it reproduces)
 # At most 2 processes run at once (--jobs 1 for one).
 set -euo pipefail
 cd "$(dirname "$0")/.."
