@@ -99,7 +99,6 @@ struct EngineState {
   // seconds behind the value applied (AxialAccelerometer; or the saved constants').
   GravityFitState axial_acc_state = GravityFitState::no_site;
   double axial_acc_s = 0.0;
-  double axial_acc_next_start = std::numeric_limits<double>::quiet_NaN();  ///< `held`: the tilted fit's
 };
 }  // namespace
 
@@ -263,8 +262,8 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
         c.rate_profile[i] = ripple.coefficients()(static_cast<Eigen::Index>(i + 1));
       c.profile_revs = ripple.revolutions();
     }
-    if (std::isfinite(st.axial_acc_next_start)) {  // the tilted fit's, for the next start
-      c.axial_acc = st.axial_acc_next_start;
+    if (const auto held = axial_acc.held()) {  // the tilted fit's, for the next start
+      c.axial_acc = *held;
       c.axial_acc_s = st.axial_acc_s;
     } else if (st.axial_acc_state == GravityFitState::estimated) {
       c.axial_acc = corr.axial_acc;
@@ -887,6 +886,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
   /// (AxialAccelerometer; its body-frame mean is already corrected by the estimate).
   void axial_acc_standstill(const SegmentMotion& m, double duration, double t) {
     if (!o.axial_acc || !aware || !axial_acc.site_known() || !m.has_means) return;
+    const bool was_held = axial_acc.held().has_value();
     const auto change =
         axial_acc.add(m.acc_mean, duration, st.axial_acc_state == GravityFitState::estimated, t, corr.in_plane_scale);
     if (!axial_acc.observable()) {
@@ -909,14 +909,13 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
       axial_acc_ref = BiasReference{true, axial_acc.reference_seconds(), t};
     } else if (const auto held = axial_acc.held()) {
       // Kept for the next start (calibration.json); this run's outputs keep their correction.
-      if (!std::isfinite(st.axial_acc_next_start)) {
+      if (!was_held) {
         RmEvent ev = make_event(t, RmEventKind::axial_acc_estimated, RmCause::for_next_start);
         ev.value = *held;
         ev.value2 = axial_acc.tilted_fit().axial_sigma();
         ev.seconds = axial_acc.seconds();
         event(ev);
       }
-      st.axial_acc_next_start = *held;
       st.axial_acc_s = axial_acc.seconds();
       if (st.axial_acc_state != GravityFitState::estimated) st.axial_acc_state = GravityFitState::held;
     } else if (st.axial_acc_state != GravityFitState::estimated && st.axial_acc_state != GravityFitState::held) {
@@ -1158,7 +1157,7 @@ struct RmEngine::Impl : OutputIntegrator::Emit {
     s.refused_g_sensitivity = gsens.rejected();
     s.axial_acc = corr.axial_acc;
     s.axial_acc_s = st.axial_acc_s;
-    s.axial_acc_next_start = st.axial_acc_next_start;
+    if (const auto held = axial_acc.held()) s.axial_acc_next_start = *held;
     s.in_plane_scale_state = o.in_plane_scale && aware ? scale.state() : GravityFitState::no_site;
     s.in_plane_scale = scale.scale();
     s.in_plane_scale_s = scale.seconds();
