@@ -121,14 +121,18 @@ TEST(LiveMetrics, ThePageAgreesWithStatusAndReloadsTheAllowList) {
   next["publish"]["allow"] = {"127.0.0.1"};
   d.rewrite_config(next);
   d.signal(SIGHUP);
+  // Polls that come before the reload has applied are refused too (and counted).
+  int refused_polls = 0;
   ASSERT_TRUE(lm_wait_until(
       [&] {
         page = lm_get(port, "/metrics").value_or("");
-        return page.rfind("HTTP/1.1 200 ", 0) == 0;
+        const bool served = page.rfind("HTTP/1.1 200 ", 0) == 0;
+        if (!served) ++refused_polls;
+        return served;
       },
       3s))
       << d.log();
-  EXPECT_EQ(lm_value(page, "rimu_metrics_refused_sources_total"), 1.0);
+  EXPECT_EQ(lm_value(page, "rimu_metrics_refused_sources_total"), 1.0 + refused_polls);
   d.signal(SIGTERM);
   EXPECT_EQ(d.wait(3s), 0) << d.log();
 }
