@@ -18,10 +18,10 @@ std::optional<double> AxialAccelerometer::add(const Eigen::Vector3d& f, double d
   if (!site_known() || !f.allFinite() || !(duration > 0.0)) return std::nullopt;
   // f_z = ±γ·cos(tilt): beyond the limit (or |f_xy| > γ: motion) this fit says nothing.
   const double axial2 = gamma_ * gamma_ - f.head<2>().squaredNorm();
-  observable_ = axial2 > 0.0 && std::sqrt(axial2) >= gamma_ * min_cos_;
-  if (observable_ == tilted_mode_) revs_.end_standstill();  // the axis crossed the limit
-  tilted_mode_ = !observable_;
-  if (tilted_mode_) return add_tilted(f, duration, t, in_plane_scale);
+  const bool near_vertical = axial2 > 0.0 && std::sqrt(axial2) >= gamma_ * min_cos_;
+  if (near_vertical != near_vertical_) revs_.end_standstill();  // the axis crossed the limit
+  near_vertical_ = near_vertical;
+  if (!near_vertical_) return add_tilted(f, duration, t, in_plane_scale);
   Eigen::Vector3d read = f;
   read.z() += value_;  // as read: revolutions either side of an update compare
   const auto block = revs_.add(read, duration);

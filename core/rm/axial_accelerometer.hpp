@@ -70,18 +70,18 @@ class AxialAccelerometer {
   bool site_known() const { return gamma_ > 0.0; }
   /// The axis was last seen within the tilt limit, or beyond it with the tilted fit informed
   /// (true until a segment says otherwise).
-  bool observable() const { return tilted_mode_ ? tilted_.informed() : observable_; }
+  bool observable() const { return near_vertical_ || tilted_.informed(); }
   /// The axis was last seen beyond the tilt limit: the estimate is the tilted fit's.
-  bool tilted() const { return tilted_mode_; }
+  bool tilted() const { return !near_vertical_; }
   const TiltedGravityFit& tilted_fit() const { return tilted_; }
   /// With `rm.axial_acc_tilted` next_start: the tilted fit's estimate once informed, kept
   /// for the next start (value() stays what this run applies).
   std::optional<double> held() const { return held_; }
   /// The standing seconds behind the estimate.
-  double seconds() const { return tilted_mode_ ? tilted_.seconds() : fit_.seconds(); }
+  double seconds() const { return tilted() ? tilted_.seconds() : fit_.seconds(); }
   /// What the estimate is worth in seconds of white noise on the axis (its variance N²/this):
   /// near the vertical the standing seconds, beyond the limit far fewer (the tilts' lever).
-  double reference_seconds() const { return tilted_mode_ ? tilted_.equivalent_seconds() : fit_.seconds(); }
+  double reference_seconds() const { return tilted() ? tilted_.equivalent_seconds() : fit_.seconds(); }
   /// Readings refused as motion: revolutions that disagreed, and changes beyond the limits.
   int rejected() const { return fit_.rejected() + revs_.disagreed() + tilted_.refused(); }
 
@@ -93,8 +93,7 @@ class AxialAccelerometer {
   double min_cos_ = 0.0;  ///< cos(max tilt)
   StandingRevolutions revs_;
   GatedResidual fit_;
-  bool observable_ = true;
-  bool tilted_mode_ = false;
+  bool near_vertical_ = true;  ///< the axis was last seen within the tilt limit
   std::optional<double> held_;
   TiltedGravityFit tilted_;
   double value_ = 0.0;  ///< the estimate applied

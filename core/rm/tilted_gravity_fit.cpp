@@ -34,7 +34,7 @@ bool TiltedGravityFit::add(double f_z, double h, double duration, double t) {
   if (!(gamma_ > 0.0) || !std::isfinite(f_z) || !std::isfinite(h) || !(duration > 0.0)) return false;
   // The bias walks from the last block taken to this one.
   Eigen::Matrix2d p = p_;
-  if (started_ && t > t_) p(0, 0) += walk_q_ * (t - t_);
+  if (seconds_ > 0.0 && t > t_) p(0, 0) += walk_q_ * (t - t_);
   // The measurement |(f_z − e, h/(1 + s))| = γ, linearised at the estimate.
   const double z = f_z - x_(0);
   const double k = 1.0 + x_(1);
@@ -55,7 +55,6 @@ bool TiltedGravityFit::add(double f_z, double h, double duration, double t) {
   // Joseph form: the covariance stays symmetric and positive.
   const Eigen::Matrix2d a = Eigen::Matrix2d::Identity() - gain * H;
   p_ = a * p * a.transpose() + gain * r * gain.transpose();
-  started_ = true;
   t_ = std::max(t_, t);
   seconds_ += duration;
   return true;

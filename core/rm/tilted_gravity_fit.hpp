@@ -63,9 +63,8 @@ class TiltedGravityFit {
   double walk_q_;  ///< [(m/s²)²/s]
   Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
   Eigen::Matrix2d p_ = Eigen::Matrix2d::Zero();
-  double t_ = 0.0;
+  double t_ = 0.0;         ///< the last block taken (once seconds_ > 0)
   double seconds_ = 0.0;
-  bool started_ = false;
   int refused_ = 0;
 };
 

@@ -53,6 +53,26 @@ TEST(InPlaneScale, TakesTheCommonScaleAtAnyDirectionOfGravityInThePlane) {
   }
 }
 
+// The axial accelerometer's correction changing within a standstill (an estimate applied
+// mid-way) is no step for the standstill's revolutions: they compare as read, and the
+// expected in-plane magnitude uses the correction in force now.
+TEST(InPlaneScale, AnAxialCorrectionWithinTheStandstillDoesNotEndIt) {
+  const RmOptions o = scale_site();
+  const double gamma = gravity_at_site();
+  const double elevation = 2.0 * deg_to_rad, axial_error = 0.03;  // 3 mg, corrected after 6 s
+  InPlaneScale s(o);
+  for (int k = 0; k < 40; ++k) {
+    const double applied = k < 10 ? 0.0 : axial_error;
+    Eigen::Vector3d f = horizontal_force(gamma, elevation, 0.3, 6e-4, axial_error);
+    f.head<2>() /= 1.0 + s.scale();
+    f.z() -= applied;
+    s.add(f, 0.6, applied);
+  }
+  EXPECT_EQ(s.rejected(), 0) << "the step was taken for motion";
+  EXPECT_EQ(s.state(), GravityFitState::estimated);
+  EXPECT_NEAR(s.scale(), 6e-4, 2e-6);  // the axial error corrected: no e_z·tan(elevation) left
+}
+
 TEST(InPlaneScale, TheAxialErrorLeavesItsShareAlongGravity) {
   // e_z on the axial reading moves the expected in-plane magnitude √(γ² − f_z²): the
   // estimate takes e_z·f_z/(γ² − f_z²), so the output along gravity keeps e_z·tan(elevation).
